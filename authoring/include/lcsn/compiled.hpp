@@ -1,0 +1,116 @@
+// lcsn compiled form: the model with every derived quantity precomputed, in the float32 form the
+// evaluators (and the shader library's data buffers) use. compile() is deterministic; the CPU
+// reference evaluator and the renderer read only this.
+#pragma once
+
+#include <cstdint>
+#include <variant>
+#include <vector>
+
+#include <glm/vec2.hpp>
+#include <glm/vec3.hpp>
+
+#include "lcsn/model.hpp"
+
+namespace lcsn {
+
+// A Gaussian ready to evaluate: m = e^T P e with e = q - center, value = amp * (exp(-m/2) - alpha + beta m)
+// for m < m_max (the taper makes value and gradient reach 0 together at the cut, see docs/model.md).
+struct CGaussian {
+    float amp = 0.f;                 // A / h0, h0 = 1 - alpha (so the peak is exactly A)
+    glm::vec2 center{0.f};
+    float pxx = 0.f, pxy = 0.f, pyy = 0.f;  // precision matrix P = Sigma^-1
+};
+
+struct CKernel {
+    int first = 0, count = 0;        // range in CSpot::gaussians
+    float support = 0.f;             // radius of the disc around the impulse that holds every Gaussian's support
+};
+
+struct CShape {
+    int kind = 0;                    // ShapeKind
+    glm::vec2 center{0.f};
+    glm::vec2 inv_size{1.f};
+    float cos_r = 1.f, sin_r = 0.f;
+    float amplitude = 1.f;
+    float edge0 = 0.f;               // 1 - softness: falloff starts at this normalised distance
+};
+
+struct CDensity {
+    enum Type { None = 0, Constant = 1, Profile = 2, Image = 3, Layer = 4 };
+    int type = None;
+    float value = 1.f;               // Constant
+    glm::ivec2 period{1, 1};         // Profile, Image: layer cells
+    float base = 0.f;                // Profile
+    std::vector<CShape> shapes;      // Profile
+    glm::ivec2 size{0, 0};           // Image texels
+    std::vector<float> texels;       // Image, row-major
+    int layer = -1;                  // Layer
+};
+
+struct CParam {
+    float min = 0.f, range = 0.f;    // value = min + range * t
+    int layer = -1;                  // -1: t is random; else t = density of that layer
+};
+
+struct CSpot {
+    uint32_t seed = 0;
+    int cell_size = 1;
+    glm::ivec2 period{0, 0};         // tile period in layer cells; 0 = not tiled
+    float m_max = 0.f;               // squared Mahalanobis radius of the cut, 2 ln(1/cutoff)
+    float alpha = 0.f, beta = 0.f;   // taper: alpha = eps (1 + m_max/2), beta = eps/2
+    int distribution = 0;            // DistributionType
+    int subdivisions = 1;
+    float jitter = 1.f;
+    int poisson_lo = 0;              // Poisson count = poisson_lo + #{k : word >= poisson_table[k]}
+    std::vector<uint32_t> poisson_table;
+    int weights = 0;                 // WeightMode
+    CDensity density;
+    int select_mode = 0;             // KernelSelectMode
+    glm::ivec2 grid{1, 1};
+    CDensity select_density;
+    CParam rotation, scale;
+    std::vector<CKernel> kernels;
+    std::vector<CGaussian> gaussians;
+    float support = 0.f;             // max kernel support x max scale, layer cells
+    // Closed-form statistics of the raw layer value (see moments.hpp).
+    double mean = 0.0, stddev = 1.0;
+};
+
+struct CLrpStratum {
+    int cell_size = 1;
+    glm::ivec2 period{0, 0};
+    int cosines = 1;
+    std::vector<glm::vec3> freqs;    // (fx, fy, amplitude), fx/fy in cycles per texture unit
+};
+
+struct CLrp {
+    uint32_t seed = 0;
+    std::vector<CLrpStratum> strata;
+    double mean = 0.0, stddev = 1.0;
+};
+
+struct CLayer {
+    LayerRole role = LayerRole::Output;
+    double weight = 1.0;
+    DensityMap density_map;
+    std::variant<CSpot, CLrp> body;
+};
+
+struct CompiledTexture {
+    Texture source;                  // the model it was compiled from
+    std::vector<CLayer> layers;
+    std::vector<int> output_layers;  // indices of Output-role layers with weight > 0
+    double output_norm = 1.0;        // 1 / sqrt(sum of squared output weights)
+    OutputMap output;
+    glm::ivec2 tile_period{0, 0};
+};
+
+// Builds the compiled form. Assumes a validated model (see asset.hpp); throws std::invalid_argument
+// on anything it cannot compile.
+CompiledTexture compile(const Texture& texture);
+
+// Poisson inverse-CDF table for `mean`: count = lo + #{k : word >= table[k]} (word uniform uint32).
+void poisson_table(double mean, int& lo, std::vector<uint32_t>& table);
+
+}  // namespace lcsn

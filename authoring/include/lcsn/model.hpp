@@ -1,0 +1,192 @@
+// lcsn: Locally Controlled Spot Noise (Pavie et al., WSCG 2016).
+// The model: plain data, as authored. Every default lives here, once, as a default member
+// initializer with its meaning. The asset loader starts from a default-constructed struct, so a
+// field missing from a .lcsn.json file takes exactly the value written here.
+// Units: "texture units" are the units of the evaluation point p (the integer part of p is the
+// integer cell of the precision API). Each layer has its own lattice whose cell is `cell_size`
+// texture units; kernel and profile geometry are given in that layer's cells. See docs/model.md.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <variant>
+#include <vector>
+
+#include <glm/vec2.hpp>
+
+namespace lcsn {
+
+// ---- Limits: the valid ranges the loader enforces and the shader library sizes its arrays by. ----
+namespace limits {
+constexpr int kFormatVersion = 1;           // the only asset version this build reads and writes
+constexpr int kMaxLayers = 16;              // spot + LRP layers in one texture
+constexpr int kMaxKernels = 256;            // kernels in one spot layer's bank (16 x 16 grid)
+constexpr int kMaxGaussians = 64;           // Gaussians in one kernel
+constexpr double kMinSigma = 1e-4;          // layer cells
+constexpr double kMaxSigma = 4.0;           // layer cells
+constexpr double kMaxCenter = 8.0;          // |centre component|, layer cells
+constexpr double kMaxSupport = 8.0;         // kernel support radius x max scale, layer cells
+constexpr int kMaxCellSize = 1 << 16;       // texture units per layer cell
+constexpr int kMaxSubdivisions = 8;         // jittered: s x s impulses per cell
+constexpr double kMaxPoissonMean = 256.0;   // impulses per cell
+constexpr int kMaxPoissonTable = 256;       // entries of the Poisson inverse-CDF table
+constexpr double kMinCutoff = 1e-6;         // truncation level epsilon, fraction of the peak
+constexpr double kMaxCutoff = 0.1;
+constexpr int kMaxProfileShapes = 32;
+constexpr int kMaxProfileImage = 256;       // texels per axis of an image profile
+constexpr int kMaxProfilePeriod = 4096;     // layer cells per axis
+constexpr int kMaxStrata = 16;              // LRP strata
+constexpr int kMaxCosines = 64;             // cosines per LRP cell
+constexpr int kMaxFrequencies = 256;        // candidate frequencies per stratum
+constexpr int kMaxTilePeriod = 1 << 20;     // texture units
+}  // namespace limits
+
+// ---- Kernel (Eq. 3): a sum of anisotropic Gaussians. ----
+struct Gaussian {
+    double amplitude = 1.0;          // peak value A; any finite value, negative gives a dark spot
+    glm::dvec2 center{0.0, 0.0};     // offset from the impulse, layer cells, |c_i| <= 8
+    glm::dvec2 sigma{0.1, 0.1};      // standard deviations along its own axes, layer cells, [1e-4, 4]
+    double rotation = 0.0;           // angle of the first axis from +x towards +y, radians
+};
+
+struct Kernel {
+    std::vector<Gaussian> gaussians; // 1..64 Gaussians
+};
+
+// ---- Density sources (Eq. 5): d(p) in [0, 1], the probability of keeping an impulse at p. ----
+enum class ShapeKind { Ellipse, Box, Stripe };
+
+// One analytic shape of a periodic profile. Evaluated at the periodic image of p nearest to `center`.
+struct ProfileShape {
+    ShapeKind kind = ShapeKind::Ellipse;
+    glm::dvec2 center{0.5, 0.5};     // layer cells, inside the period
+    glm::dvec2 size{0.25, 0.25};     // ellipse: radii; box: half extents; stripe: size.x = half width
+    double rotation = 0.0;           // radians; stripe: direction of the band
+    double amplitude = 1.0;          // added to the profile inside the shape, [-1, 1]
+    double softness = 0.5;           // 0 = hard edge, 1 = smooth from the centre; falloff width, [0, 1]
+};
+
+struct DensityConstant {
+    double value = 1.0;              // [0, 1]
+};
+
+struct DensityProfile {
+    glm::ivec2 period{1, 1};         // layer cells per period, 1..4096
+    double base = 0.0;               // profile value outside every shape, [0, 1]
+    std::vector<ProfileShape> shapes;// summed onto base, result clamped to [0, 1]
+};
+
+struct DensityImage {
+    glm::ivec2 period{1, 1};         // layer cells covered by the whole image, 1..4096
+    glm::ivec2 size{0, 0};           // texels, 1..256 per axis
+    std::vector<double> values;      // size.x * size.y values in [0, 1], row-major, row 0 at y = 0
+    std::string file;                // optional: path (relative to the asset) the values were read from
+};
+
+struct DensityLayer {
+    int layer = -1;                  // index of a layer whose role is Density
+};
+
+// monostate = no density control (every impulse is kept).
+using DensitySource = std::variant<std::monostate, DensityConstant, DensityProfile, DensityImage, DensityLayer>;
+
+// ---- Impulse distribution. ----
+enum class DistributionType { Jittered, Poisson };
+
+struct Distribution {
+    DistributionType type = DistributionType::Jittered;
+    int subdivisions = 1;            // jittered: s x s impulses per cell, one per sub-cell, 1..8
+    double jitter = 1.0;             // jittered: 0 = sub-cell centres, 1 = anywhere in the sub-cell
+    double mean = 8.0;               // poisson: mean impulses per cell, (0, 256]
+};
+
+// Impulse weights w_j. Density-controlled noise (Eq. 5) uses |w_j|: AbsoluteUniform.
+enum class WeightMode { SignedUniform, SignedBinary, AbsoluteUniform, Constant };
+
+// ---- Kernel choice per impulse. ----
+enum class KernelSelectMode { Cell, Random, Density };
+
+struct KernelSelect {
+    KernelSelectMode mode = KernelSelectMode::Cell;
+    glm::ivec2 grid{1, 1};           // cell: GX x GY kernels, kernel (x mod GX) + GX * (y mod GY)
+    DensitySource density;           // density: kernel 0 where xi < d(p_j), else kernel 1
+};
+
+// Per-impulse rotation or scale: min + (max - min) * t, t uniform random or read from a density layer.
+enum class ParamSource { Random, Layer };
+
+struct ImpulseParam {
+    double min = 0.0;
+    double max = 0.0;
+    ParamSource source = ParamSource::Random;
+    int layer = -1;                  // source = Layer: index of a Density-role layer
+};
+
+// What a layer contributes to: the output sum (Eq. 4), or a global density field for other layers.
+enum class LayerRole { Output, Density };
+
+// How a Density-role layer's normalised value (zero mean, unit variance) becomes d in [0, 1].
+struct DensityMap {
+    double mid = 0.5;                // d at the layer's mean
+    double amplitude = 0.25;         // d change per standard deviation; d is clamped to [0, 1]
+};
+
+// ---- Spot layer (Eq. 2 / Eq. 5). ----
+struct SpotLayer {
+    std::string name;
+    LayerRole role = LayerRole::Output;
+    double weight = 1.0;             // Eq. 4 weight of the normalised layer, >= 0
+    uint32_t seed = 0;               // mixed with the texture seed and the layer index
+    int cell_size = 1;               // texture units per lattice cell, 1..65536
+    double cutoff = 1e-3;            // truncation: a Gaussian ends where it falls to cutoff x its peak
+    Distribution distribution;
+    WeightMode weights = WeightMode::SignedUniform;
+    DensitySource density;           // keep test xi_j < d(p_j); none keeps all impulses
+    KernelSelect kernel_select;
+    ImpulseParam rotation{0.0, 0.0}; // radians
+    ImpulseParam scale{1.0, 1.0};    // multiplies the kernel, (0, 8]
+    DensityMap density_map;          // used when role = Density
+    std::vector<Kernel> kernels;     // the bank, 1..256 kernels
+};
+
+// ---- Cosine LRP layer (Eq. 1). ----
+struct LrpFrequency {
+    glm::dvec2 f{0.0, 0.0};          // cycles per texture unit
+    double amplitude = 1.0;          // >= 0
+};
+
+struct LrpStratum {
+    int cell_size = 1;               // texture units per lattice cell
+    int cosines = 4;                 // cosines per cell, drawn among the candidates, 1..64
+    std::vector<LrpFrequency> frequencies; // candidates, 1..256
+};
+
+struct LrpLayer {
+    std::string name;
+    LayerRole role = LayerRole::Output;
+    double weight = 1.0;
+    uint32_t seed = 0;
+    DensityMap density_map;
+    std::vector<LrpStratum> strata;  // 1..16
+};
+
+using Layer = std::variant<SpotLayer, LrpLayer>;
+
+// Final mapping of the normalised composite n (zero mean, unit variance) to the output value.
+struct OutputMap {
+    double mid = 0.5;                // value at the mean
+    double amplitude = 1.0 / 6.0;    // value change per standard deviation: +-3 sigma spans [0, 1]
+    bool clamp = false;              // clamp to [0, 1] (integer image formats always clamp)
+};
+
+struct Texture {
+    int version = limits::kFormatVersion;
+    std::string name;
+    std::string description;
+    uint32_t seed = 1;
+    glm::ivec2 tile_period{0, 0};    // texture units; 0 = not tileable; else a multiple of every period
+    OutputMap output;
+    std::vector<Layer> layers;       // 1..16, at least one Output layer
+};
+
+}  // namespace lcsn

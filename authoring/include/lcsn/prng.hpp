@@ -1,0 +1,50 @@
+// lcsn PRNG: integer-only (uint32, wrapping), so that C++ and every shader dialect agree bit for bit.
+// - lcsn_hash: Chris Wellons' "lowbias32" integer hash (full avalanche, bijective).
+// - cell seeding: the hash is chained over (x, y, layer seed), so neighbouring cells get unrelated
+//   seeds and nothing repeats within 2^32 cells per axis (Lagae's Morton seed repeats every 2^16).
+// - stream: PCG-RXS-M-XS 32 (O'Neill): an LCG step with an output permutation. The LCG is full
+//   period (2^32) and the permutation hides its weak low bits.
+// - uniforms: the top 24 bits scaled by 2^-24, so the value is exact in float and lies in [0, 1).
+// Every shader dialect mirrors these functions line by line; tests/unit/test_prng.cpp holds the
+// golden vectors they all run.
+#pragma once
+
+#include <cstdint>
+
+namespace lcsn {
+
+inline uint32_t hash_u32(uint32_t x) {
+    x ^= x >> 16;
+    x *= 0x7feb352du;
+    x ^= x >> 15;
+    x *= 0x846ca68bu;
+    x ^= x >> 16;
+    return x;
+}
+
+// Seed of cell (x, y) of a layer. Cells are int32 cast to uint32 (two's complement, as in GLSL).
+inline uint32_t cell_seed(int32_t x, int32_t y, uint32_t layer_seed) {
+    uint32_t h = hash_u32(static_cast<uint32_t>(x) ^ 0x9e3779b9u);
+    h = hash_u32(h ^ static_cast<uint32_t>(y));
+    return hash_u32(h ^ layer_seed);
+}
+
+// Seed of layer `index` of a texture with seed `texture_seed` and per-layer seed `layer_seed`.
+inline uint32_t layer_seed(uint32_t texture_seed, uint32_t index, uint32_t layer_seed_value) {
+    return hash_u32(hash_u32(texture_seed ^ 0x85ebca6bu) ^ (index * 0x27d4eb2fu) ^ hash_u32(layer_seed_value));
+}
+
+// One PCG-RXS-M-XS step: advances *state and returns a 32-bit random word.
+inline uint32_t rng_next(uint32_t& state) {
+    state = state * 747796405u + 2891336453u;
+    uint32_t word = ((state >> ((state >> 28u) + 4u)) ^ state) * 277803737u;
+    return (word >> 22u) ^ word;
+}
+
+// Uniform float in [0, 1) from a random word: exact in float32.
+inline float u01(uint32_t word) { return static_cast<float>(word >> 8u) * (1.0f / 16777216.0f); }
+
+// Uniform index in [0, n) from a random word, n <= 65536; integer-only so shaders agree exactly.
+inline uint32_t rand_index(uint32_t word, uint32_t n) { return ((word >> 16u) * n) >> 16u; }
+
+}  // namespace lcsn

@@ -1,0 +1,180 @@
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+#include "lcsn/compiled.hpp"
+#include "lcsn/moments.hpp"
+#include "lcsn/prng.hpp"
+
+namespace lcsn {
+namespace {
+
+CGaussian compile_gaussian(const Gaussian& g, double alpha) {
+    CGaussian c;
+    const double cr = std::cos(g.rotation), sr = std::sin(g.rotation);
+    const double a = 1.0 / (g.sigma.x * g.sigma.x), b = 1.0 / (g.sigma.y * g.sigma.y);
+    c.amp = static_cast<float>(g.amplitude / (1.0 - alpha));
+    c.center = glm::vec2(static_cast<float>(g.center.x), static_cast<float>(g.center.y));
+    c.pxx = static_cast<float>(a * cr * cr + b * sr * sr);
+    c.pxy = static_cast<float>((a - b) * cr * sr);
+    c.pyy = static_cast<float>(a * sr * sr + b * cr * cr);
+    return c;
+}
+
+CDensity compile_density(const DensitySource& src) {
+    CDensity d;
+    if (const auto* c = std::get_if<DensityConstant>(&src)) {
+        d.type = CDensity::Constant;
+        d.value = static_cast<float>(c->value);
+    } else if (const auto* p = std::get_if<DensityProfile>(&src)) {
+        d.type = CDensity::Profile;
+        d.period = p->period;
+        d.base = static_cast<float>(p->base);
+        for (const ProfileShape& s : p->shapes) {
+            CShape cs;
+            cs.kind = static_cast<int>(s.kind);
+            cs.center = glm::vec2(static_cast<float>(s.center.x), static_cast<float>(s.center.y));
+            cs.inv_size = glm::vec2(static_cast<float>(1.0 / s.size.x), static_cast<float>(1.0 / s.size.y));
+            cs.cos_r = static_cast<float>(std::cos(s.rotation));
+            cs.sin_r = static_cast<float>(std::sin(s.rotation));
+            cs.amplitude = static_cast<float>(s.amplitude);
+            cs.edge0 = static_cast<float>(1.0 - s.softness);
+            d.shapes.push_back(cs);
+        }
+    } else if (const auto* im = std::get_if<DensityImage>(&src)) {
+        d.type = CDensity::Image;
+        d.period = im->period;
+        d.size = im->size;
+        d.texels.assign(im->values.begin(), im->values.end());
+    } else if (const auto* l = std::get_if<DensityLayer>(&src)) {
+        d.type = CDensity::Layer;
+        d.layer = l->layer;
+    }
+    return d;
+}
+
+CParam compile_param(const ImpulseParam& p) {
+    CParam c;
+    c.min = static_cast<float>(p.min);
+    c.range = static_cast<float>(p.max - p.min);
+    c.layer = p.source == ParamSource::Layer ? p.layer : -1;
+    return c;
+}
+
+glm::ivec2 layer_period(glm::ivec2 tile, int cell_size) {
+    return glm::ivec2(tile.x > 0 ? tile.x / cell_size : 0, tile.y > 0 ? tile.y / cell_size : 0);
+}
+
+CSpot compile_spot(const SpotLayer& l, uint32_t seed, glm::ivec2 tile) {
+    CSpot c;
+    c.seed = seed;
+    c.cell_size = l.cell_size;
+    c.period = layer_period(tile, l.cell_size);
+    const double eps = l.cutoff;
+    const double m_max = 2.0 * std::log(1.0 / eps);
+    const double alpha = eps * (1.0 + 0.5 * m_max);
+    c.m_max = static_cast<float>(m_max);
+    c.alpha = static_cast<float>(alpha);
+    c.beta = static_cast<float>(0.5 * eps);
+    c.distribution = static_cast<int>(l.distribution.type);
+    c.subdivisions = l.distribution.subdivisions;
+    c.jitter = static_cast<float>(l.distribution.jitter);
+    if (l.distribution.type == DistributionType::Poisson) poisson_table(l.distribution.mean, c.poisson_lo, c.poisson_table);
+    c.weights = static_cast<int>(l.weights);
+    c.density = compile_density(l.density);
+    c.select_mode = static_cast<int>(l.kernel_select.mode);
+    c.grid = l.kernel_select.grid;
+    c.select_density = compile_density(l.kernel_select.density);
+    c.rotation = compile_param(l.rotation);
+    c.scale = compile_param(l.scale);
+    float max_support = 0.f;
+    for (const Kernel& k : l.kernels) {
+        CKernel ck;
+        ck.first = static_cast<int>(c.gaussians.size());
+        ck.count = static_cast<int>(k.gaussians.size());
+        double support = 0.0;
+        for (const Gaussian& g : k.gaussians) {
+            c.gaussians.push_back(compile_gaussian(g, alpha));
+            support = std::max(support, std::hypot(g.center.x, g.center.y) +
+                                            std::sqrt(m_max) * std::max(g.sigma.x, g.sigma.y));
+        }
+        ck.support = static_cast<float>(support);
+        max_support = std::max(max_support, ck.support);
+        c.kernels.push_back(ck);
+    }
+    c.support = max_support * static_cast<float>(std::max(std::fabs(l.scale.min), std::fabs(l.scale.max)));
+    return c;
+}
+
+CLrp compile_lrp(const LrpLayer& l, uint32_t seed, glm::ivec2 tile) {
+    CLrp c;
+    c.seed = seed;
+    for (const LrpStratum& s : l.strata) {
+        CLrpStratum cs;
+        cs.cell_size = s.cell_size;
+        cs.period = layer_period(tile, s.cell_size);
+        cs.cosines = s.cosines;
+        for (const LrpFrequency& f : s.frequencies)
+            cs.freqs.emplace_back(static_cast<float>(f.f.x), static_cast<float>(f.f.y), static_cast<float>(f.amplitude));
+        c.strata.push_back(std::move(cs));
+    }
+    return c;
+}
+
+}  // namespace
+
+void poisson_table(double mean, int& lo, std::vector<uint32_t>& table) {
+    // table[k] = round(CDF(lo + k) * 2^32), from the pmf in double. Counts whose cumulative
+    // probability rounds to 0 (below lo) or to 1 (past the last entry) are folded into the ends.
+    constexpr double kTwo32 = 4294967296.0;
+    table.clear();
+    lo = -1;
+    double cdf = 0.0;
+    for (int n = 0; n < 100000; ++n) {
+        cdf += std::exp(n * std::log(mean) - mean - std::lgamma(n + 1.0));
+        const double t = std::floor(std::min(cdf, 1.0) * kTwo32 + 0.5);  // nearest 2^-32 step
+        if (lo < 0) {
+            if (t < 1.0) continue;
+            lo = n;
+        }
+        if (t >= kTwo32) break;
+        table.push_back(static_cast<uint32_t>(t));
+        if (static_cast<int>(table.size()) > limits::kMaxPoissonTable)
+            throw std::invalid_argument("Poisson mean " + std::to_string(mean) + " needs a table over " +
+                                        std::to_string(limits::kMaxPoissonTable) + " entries");
+    }
+}
+
+CompiledTexture compile(const Texture& t) {
+    CompiledTexture c;
+    c.source = t;
+    c.output = t.output;
+    c.tile_period = t.tile_period;
+    double sum_w2 = 0.0;
+    for (size_t i = 0; i < t.layers.size(); ++i) {
+        CLayer cl;
+        if (const auto* sp = std::get_if<SpotLayer>(&t.layers[i])) {
+            cl.role = sp->role;
+            cl.weight = sp->weight;
+            cl.density_map = sp->density_map;
+            cl.body = compile_spot(*sp, layer_seed(t.seed, static_cast<uint32_t>(i), sp->seed), t.tile_period);
+        } else {
+            const LrpLayer& lr = std::get<LrpLayer>(t.layers[i]);
+            cl.role = lr.role;
+            cl.weight = lr.weight;
+            cl.density_map = lr.density_map;
+            cl.body = compile_lrp(lr, layer_seed(t.seed, static_cast<uint32_t>(i), lr.seed), t.tile_period);
+        }
+        if (cl.role == LayerRole::Output && cl.weight > 0.0) {
+            c.output_layers.push_back(static_cast<int>(i));
+            sum_w2 += cl.weight * cl.weight;
+        }
+        c.layers.push_back(std::move(cl));
+    }
+    if (sum_w2 <= 0.0) throw std::invalid_argument("texture has no output layer with a weight > 0");
+    c.output_norm = 1.0 / std::sqrt(sum_w2);
+    compute_moments(c);
+    return c;
+}
+
+}  // namespace lcsn

@@ -1,0 +1,345 @@
+// CPU reference evaluator. Mirrors shaderlib/ line by line: keep the float operations in this order.
+#include "lcsn/evaluate.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "lcsn/prng.hpp"
+
+namespace lcsn {
+namespace {
+
+constexpr float kTwoPi = 6.28318530717958647692f;
+constexpr float kHalfPi = 1.57079632679489661923f;
+// Cell ranges are widened by this much so that float rounding never drops a cell whose impulses
+// reach the point (an extra cell only adds exact zeros).
+constexpr float kSupportMargin = 1e-4f;
+
+int32_t floor_div(int32_t a, int32_t k) {
+    int32_t q = a / k;
+    if ((a % k) != 0 && a < 0) --q;
+    return q;
+}
+int32_t floor_mod(int32_t a, int32_t k) {
+    int32_t r = a % k;
+    return r < 0 ? r + k : r;
+}
+int32_t wrap_add(int32_t a, int32_t b) {
+    return static_cast<int32_t>(static_cast<uint32_t>(a) + static_cast<uint32_t>(b));
+}
+
+// Texture point -> lattice point of a layer with `cell_size` texture units per cell.
+void to_layer(Point p, int cell_size, glm::ivec2& cell, glm::vec2& local) {
+    if (cell_size == 1) {
+        cell = p.cell;
+        local = p.offset;
+        return;
+    }
+    const float k = static_cast<float>(cell_size);
+    for (int a = 0; a < 2; ++a) {
+        cell[a] = floor_div(p.cell[a], cell_size);
+        local[a] = (static_cast<float>(floor_mod(p.cell[a], cell_size)) + p.offset[a]) / k;
+    }
+}
+
+// Lattice point of a layer -> texture point.
+Point from_layer(glm::ivec2 cell, glm::vec2 local, int cell_size) {
+    Point p;
+    const float k = static_cast<float>(cell_size);
+    for (int a = 0; a < 2; ++a) {
+        const float lk = local[a] * k;
+        const float whole = std::floor(lk);
+        p.cell[a] = static_cast<int32_t>(static_cast<uint32_t>(cell[a]) * static_cast<uint32_t>(cell_size) +
+                                         static_cast<uint32_t>(static_cast<int32_t>(whole)));
+        p.offset[a] = lk - whole;
+    }
+    return p;
+}
+
+float smoothstep01(float x) {
+    x = std::min(std::max(x, 0.f), 1.f);
+    return x * x * (3.f - 2.f * x);
+}
+
+// Normalised-distance falloff of a profile shape: 1 inside, 0 outside, smooth over [edge0, 1].
+float shape_falloff(float t, float edge0) {
+    if (edge0 >= 1.f) return t < 1.f ? 1.f : 0.f;
+    return 1.f - smoothstep01((t - edge0) / (1.f - edge0));
+}
+
+// LRP window along one axis: W(t)^2 + W(t - 1)^2 = 1 on [0, 1], W C1 and zero for |t| >= 1.
+float lrp_window(float t, float& dw) {
+    const float a = std::min(std::fabs(t), 1.f);
+    const float phi = a * a * (3.f - 2.f * a);
+    const float dphi = 6.f * a * (1.f - a);
+    const float w = std::cos(kHalfPi * phi);
+    dw = -std::sin(kHalfPi * phi) * kHalfPi * dphi * (t < 0.f ? -1.f : 1.f);
+    return w;
+}
+
+Sample eval_spot(const CompiledTexture& tex, const CSpot& spot, Point p) {
+    glm::ivec2 cell;
+    glm::vec2 g;
+    to_layer(p, spot.cell_size, cell, g);
+    const float r = spot.support + kSupportMargin;
+    const int x0 = static_cast<int>(std::floor(g.x - r)), x1 = static_cast<int>(std::floor(g.x + r));
+    const int y0 = static_cast<int>(std::floor(g.y - r)), y1 = static_cast<int>(std::floor(g.y + r));
+    Sample s;
+    for (int dy = y0; dy <= y1; ++dy) {
+        for (int dx = x0; dx <= x1; ++dx) {
+            const glm::ivec2 c(wrap_add(cell.x, dx), wrap_add(cell.y, dy));
+            const glm::ivec2 wc = wrap_cell(c, spot.period);
+            uint32_t rng = cell_seed(wc.x, wc.y, spot.seed);
+            const int n = impulse_count(spot, rng);
+            for (int k = 0; k < n; ++k) {
+                const Impulse imp = make_impulse(tex, spot, c, k, n, rng);
+                if (imp.weight == 0.f) continue;
+                const float ddx = g.x - (static_cast<float>(dx) + imp.local.x);
+                const float ddy = g.y - (static_cast<float>(dy) + imp.local.y);
+                const glm::vec2 q((imp.cos_r * ddx + imp.sin_r * ddy) * imp.inv_scale,
+                                  (imp.cos_r * ddy - imp.sin_r * ddx) * imp.inv_scale);
+                const Sample ks = eval_kernel(spot, imp.kernel, q);
+                s.value += imp.weight * ks.value;
+                s.gradient.x += imp.weight * (imp.cos_r * ks.gradient.x - imp.sin_r * ks.gradient.y) * imp.inv_scale;
+                s.gradient.y += imp.weight * (imp.sin_r * ks.gradient.x + imp.cos_r * ks.gradient.y) * imp.inv_scale;
+            }
+        }
+    }
+    s.gradient /= static_cast<float>(spot.cell_size);
+    return s;
+}
+
+Sample eval_lrp(const CLrp& lrp, Point p) {
+    Sample s;
+    for (const CLrpStratum& st : lrp.strata) {
+        glm::ivec2 cell;
+        glm::vec2 g;
+        to_layer(p, st.cell_size, cell, g);
+        const float k = static_cast<float>(st.cell_size);
+        const int bx = g.x < 0.5f ? -1 : 0, by = g.y < 0.5f ? -1 : 0;
+        const uint32_t nf = static_cast<uint32_t>(st.freqs.size());
+        for (int dy = by; dy <= by + 1; ++dy) {
+            for (int dx = bx; dx <= bx + 1; ++dx) {
+                const float tx = g.x - (static_cast<float>(dx) + 0.5f);
+                const float ty = g.y - (static_cast<float>(dy) + 0.5f);
+                float dwx, dwy;
+                const float wx = lrp_window(tx, dwx), wy = lrp_window(ty, dwy);
+                const float w = wx * wy;
+                if (w == 0.f) continue;
+                const glm::ivec2 wc = wrap_cell(glm::ivec2(wrap_add(cell.x, dx), wrap_add(cell.y, dy)), st.period);
+                uint32_t rng = cell_seed(wc.x, wc.y, lrp.seed);
+                const float ox = tx * k, oy = ty * k;  // offset from the cell centre, texture units
+                float sum = 0.f, dsx = 0.f, dsy = 0.f;
+                for (int j = 0; j < st.cosines; ++j) {
+                    const glm::vec3 fr = st.freqs[rand_index(rng_next(rng), nf)];
+                    const float phase = kTwoPi * u01(rng_next(rng));
+                    const float arg = kTwoPi * (fr.x * ox + fr.y * oy) + phase;
+                    const float c = std::cos(arg), sn = std::sin(arg);
+                    sum += fr.z * c;
+                    dsx -= fr.z * sn * kTwoPi * fr.x;
+                    dsy -= fr.z * sn * kTwoPi * fr.y;
+                }
+                s.value += w * sum;
+                s.gradient.x += w * dsx + sum * (dwx * wy) / k;
+                s.gradient.y += w * dsy + sum * (wx * dwy) / k;
+            }
+        }
+    }
+    return s;
+}
+
+}  // namespace
+
+Point split_point(glm::dvec2 p) {
+    Point r;
+    for (int a = 0; a < 2; ++a) {
+        const double f = std::floor(p[a]);
+        r.cell[a] = static_cast<int32_t>(f);
+        r.offset[a] = static_cast<float>(p[a] - f);
+        if (r.offset[a] >= 1.f) {  // p just below an integer rounds up in float
+            r.offset[a] = 0.f;
+            r.cell[a] = wrap_add(r.cell[a], 1);
+        }
+    }
+    return r;
+}
+
+glm::ivec2 wrap_cell(glm::ivec2 cell, glm::ivec2 period) {
+    if (period.x > 0) cell.x = floor_mod(cell.x, period.x);
+    if (period.y > 0) cell.y = floor_mod(cell.y, period.y);
+    return cell;
+}
+
+int impulse_count(const CSpot& spot, uint32_t& rng) {
+    if (spot.distribution == static_cast<int>(DistributionType::Jittered)) return spot.subdivisions * spot.subdivisions;
+    const uint32_t word = rng_next(rng);
+    // Binary search: number of table entries <= word (the table is non-decreasing).
+    const auto it = std::upper_bound(spot.poisson_table.begin(), spot.poisson_table.end(), word);
+    return spot.poisson_lo + static_cast<int>(it - spot.poisson_table.begin());
+}
+
+Impulse make_impulse(const CompiledTexture& tex, const CSpot& spot, glm::ivec2 cell, int k, int /*count*/,
+                     uint32_t& rng) {
+    // Always exactly 7 draws, in this order, whatever the configuration.
+    const uint32_t w_x = rng_next(rng), w_y = rng_next(rng), w_weight = rng_next(rng), w_keep = rng_next(rng),
+                   w_kernel = rng_next(rng), w_rot = rng_next(rng), w_scale = rng_next(rng);
+    Impulse imp;
+    if (spot.distribution == static_cast<int>(DistributionType::Jittered)) {
+        const int s = spot.subdivisions;
+        const float fs = static_cast<float>(s);
+        imp.local.x = (static_cast<float>(k % s) + 0.5f + spot.jitter * (u01(w_x) - 0.5f)) / fs;
+        imp.local.y = (static_cast<float>(k / s) + 0.5f + spot.jitter * (u01(w_y) - 0.5f)) / fs;
+    } else {
+        imp.local = glm::vec2(u01(w_x), u01(w_y));
+    }
+    switch (static_cast<WeightMode>(spot.weights)) {
+        case WeightMode::SignedUniform: imp.weight = 2.f * u01(w_weight) - 1.f; break;
+        case WeightMode::SignedBinary: imp.weight = (w_weight >> 31u) != 0u ? 1.f : -1.f; break;
+        case WeightMode::AbsoluteUniform: imp.weight = u01(w_weight); break;
+        case WeightMode::Constant: imp.weight = 1.f; break;
+    }
+    if (spot.density.type != CDensity::None) {
+        const float d = eval_density(tex, spot.density, spot.cell_size, cell, imp.local);
+        if (!(u01(w_keep) < d)) imp.weight = 0.f;
+    }
+    const int nk = static_cast<int>(spot.kernels.size());
+    switch (static_cast<KernelSelectMode>(spot.select_mode)) {
+        case KernelSelectMode::Cell:
+            imp.kernel = floor_mod(cell.x, spot.grid.x) + spot.grid.x * floor_mod(cell.y, spot.grid.y);
+            break;
+        case KernelSelectMode::Random: imp.kernel = static_cast<int>(rand_index(w_kernel, static_cast<uint32_t>(nk))); break;
+        case KernelSelectMode::Density: {
+            const float d = eval_density(tex, spot.select_density, spot.cell_size, cell, imp.local);
+            imp.kernel = u01(w_kernel) < d ? 0 : 1;
+            break;
+        }
+    }
+    const auto param = [&](const CParam& prm, uint32_t word) {
+        if (prm.range == 0.f) return prm.min;
+        const float t = prm.layer < 0 ? u01(word)
+                                      : eval_density_layer(tex, prm.layer, from_layer(cell, imp.local, spot.cell_size));
+        return prm.min + prm.range * t;
+    };
+    const float theta = param(spot.rotation, w_rot);
+    imp.cos_r = std::cos(theta);
+    imp.sin_r = std::sin(theta);
+    imp.inv_scale = 1.f / param(spot.scale, w_scale);
+    return imp;
+}
+
+Sample eval_kernel(const CSpot& spot, int kernel, glm::vec2 q) {
+    Sample s;
+    const CKernel& kr = spot.kernels[static_cast<size_t>(kernel)];
+    for (int i = kr.first; i < kr.first + kr.count; ++i) {
+        const CGaussian& gs = spot.gaussians[static_cast<size_t>(i)];
+        const float ex = q.x - gs.center.x, ey = q.y - gs.center.y;
+        const float px = gs.pxx * ex + gs.pxy * ey, py = gs.pxy * ex + gs.pyy * ey;
+        const float m = ex * px + ey * py;
+        if (m < spot.m_max) {
+            const float e = std::exp(-0.5f * m);
+            s.value += gs.amp * (e - spot.alpha + spot.beta * m);
+            const float gf = gs.amp * (2.f * spot.beta - e);
+            s.gradient.x += gf * px;
+            s.gradient.y += gf * py;
+        }
+    }
+    return s;
+}
+
+float eval_density(const CompiledTexture& tex, const CDensity& density, int cell_size, glm::ivec2 cell,
+                   glm::vec2 local) {
+    switch (density.type) {
+        case CDensity::None: return 1.f;
+        case CDensity::Constant: return density.value;
+        case CDensity::Layer: return eval_density_layer(tex, density.layer, from_layer(cell, local, cell_size));
+        default: break;
+    }
+    const glm::vec2 per(static_cast<float>(density.period.x), static_cast<float>(density.period.y));
+    const glm::vec2 pp(static_cast<float>(floor_mod(cell.x, density.period.x)) + local.x,
+                       static_cast<float>(floor_mod(cell.y, density.period.y)) + local.y);
+    if (density.type == CDensity::Profile) {
+        float d = density.base;
+        for (const CShape& sh : density.shapes) {
+            float dx = pp.x - sh.center.x, dy = pp.y - sh.center.y;
+            dx -= per.x * std::floor(dx / per.x + 0.5f);  // nearest periodic image
+            dy -= per.y * std::floor(dy / per.y + 0.5f);
+            const float rx = sh.cos_r * dx + sh.sin_r * dy, ry = sh.cos_r * dy - sh.sin_r * dx;
+            float t;
+            if (sh.kind == static_cast<int>(ShapeKind::Ellipse)) {
+                t = std::sqrt(rx * sh.inv_size.x * rx * sh.inv_size.x + ry * sh.inv_size.y * ry * sh.inv_size.y);
+            } else if (sh.kind == static_cast<int>(ShapeKind::Box)) {
+                t = std::max(std::fabs(rx) * sh.inv_size.x, std::fabs(ry) * sh.inv_size.y);
+            } else {
+                t = std::fabs(ry) * sh.inv_size.x;
+            }
+            d += sh.amplitude * shape_falloff(t, sh.edge0);
+        }
+        return std::min(std::max(d, 0.f), 1.f);
+    }
+    // Image: bilinear, periodic, texel centres at (i + 0.5) / size of the period.
+    const float u = pp.x / per.x * static_cast<float>(density.size.x) - 0.5f;
+    const float v = pp.y / per.y * static_cast<float>(density.size.y) - 0.5f;
+    const float fu = std::floor(u), fv = std::floor(v);
+    const float au = u - fu, av = v - fv;
+    const int w = density.size.x, h = density.size.y;
+    const int i0 = floor_mod(static_cast<int>(fu), w), j0 = floor_mod(static_cast<int>(fv), h);
+    const int i1 = (i0 + 1) % w, j1 = (j0 + 1) % h;
+    const auto t = [&](int i, int j) { return density.texels[static_cast<size_t>(j * w + i)]; };
+    const float top = t(i0, j0) + au * (t(i1, j0) - t(i0, j0));
+    const float bot = t(i0, j1) + au * (t(i1, j1) - t(i0, j1));
+    return top + av * (bot - top);
+}
+
+float eval_density_layer(const CompiledTexture& tex, int index, Point p) {
+    const CLayer& layer = tex.layers[static_cast<size_t>(index)];
+    const Sample raw = eval_layer_raw(tex, index, p);
+    double mean = 0.0, stddev = 1.0;
+    if (const auto* sp = std::get_if<CSpot>(&layer.body)) {
+        mean = sp->mean;
+        stddev = sp->stddev;
+    } else {
+        const CLrp& lr = std::get<CLrp>(layer.body);
+        mean = lr.mean;
+        stddev = lr.stddev;
+    }
+    const float n = (raw.value - static_cast<float>(mean)) / static_cast<float>(stddev);
+    const float d = static_cast<float>(layer.density_map.mid) + static_cast<float>(layer.density_map.amplitude) * n;
+    return std::min(std::max(d, 0.f), 1.f);
+}
+
+Sample eval_layer_raw(const CompiledTexture& tex, int index, Point p) {
+    const CLayer& layer = tex.layers[static_cast<size_t>(index)];
+    if (const auto* sp = std::get_if<CSpot>(&layer.body)) return eval_spot(tex, *sp, p);
+    return eval_lrp(std::get<CLrp>(layer.body), p);
+}
+
+Sample evaluate(const CompiledTexture& tex, Point p) {
+    float n = 0.f;
+    glm::vec2 grad(0.f);
+    for (int index : tex.output_layers) {
+        const CLayer& layer = tex.layers[static_cast<size_t>(index)];
+        const Sample raw = eval_layer_raw(tex, index, p);
+        double mean, stddev;
+        if (const auto* sp = std::get_if<CSpot>(&layer.body)) {
+            mean = sp->mean;
+            stddev = sp->stddev;
+        } else {
+            mean = std::get<CLrp>(layer.body).mean;
+            stddev = std::get<CLrp>(layer.body).stddev;
+        }
+        const float w = static_cast<float>(layer.weight / stddev);  // Eq. 4 energy normalisation
+        n += w * (raw.value - static_cast<float>(mean));
+        grad += w * raw.gradient;
+    }
+    const float scale = static_cast<float>(tex.output_norm * tex.output.amplitude);
+    Sample s;
+    s.value = static_cast<float>(tex.output.mid) + scale * n;
+    s.gradient = scale * grad;
+    if (tex.output.clamp) {
+        if (s.value <= 0.f || s.value >= 1.f) s.gradient = glm::vec2(0.f);
+        s.value = std::min(std::max(s.value, 0.f), 1.f);
+    }
+    return s;
+}
+
+}  // namespace lcsn

@@ -1,0 +1,262 @@
+#include "lcsn/render.hpp"
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <stdexcept>
+#include <string>
+#include <thread>
+
+#include "lcsn/evaluate.hpp"
+#include "lcsn/prng.hpp"
+
+namespace lcsn {
+namespace {
+
+constexpr int kTile = 64;  // fixed tile size: the work split never depends on the thread count
+
+int floor_to_int(double v) { return static_cast<int>(std::floor(v)); }
+
+struct TileBuffers {
+    std::vector<float> value, gx, gy;
+    void reset(size_t n, bool grad) {
+        value.assign(n, 0.f);
+        if (grad) {
+            gx.assign(n, 0.f);
+            gy.assign(n, 0.f);
+        }
+    }
+};
+
+// Adds one spot layer's raw value (and gradient) over a tile by splatting its impulses.
+uint64_t splat_spot(const CompiledTexture& tex, const CSpot& sp, const RenderParams& rp, int i0, int j0, int tw,
+                    int th, bool grad, TileBuffers& out) {
+    const double k = sp.cell_size;
+    const double h = rp.scale / k;  // layer cells per pixel
+    // Layer coordinates of the tile's first pixel centre, split into an integer base and a local part.
+    const double u0 = (rp.origin.x + (i0 + 0.5) * rp.scale) / k;
+    const double v0 = (rp.origin.y + (j0 + 0.5) * rp.scale) / k;
+    const int bx = floor_to_int(u0), by = floor_to_int(v0);
+    const double lx0 = u0 - bx, ly0 = v0 - by;  // tile origin relative to base cell
+    const double r = sp.support + 1e-4;
+    const int cx0 = floor_to_int(lx0 - r) - 1, cx1 = floor_to_int(lx0 + (tw - 1) * h + r);
+    const int cy0 = floor_to_int(ly0 - r) - 1, cy1 = floor_to_int(ly0 + (th - 1) * h + r);
+    const double M = sp.m_max, alpha = sp.alpha, beta = sp.beta;
+    const float inv_k = 1.f / static_cast<float>(sp.cell_size);
+    uint64_t evals = 0;
+    for (int dy = cy0; dy <= cy1; ++dy) {
+        for (int dx = cx0; dx <= cx1; ++dx) {
+            const glm::ivec2 c(static_cast<int32_t>(static_cast<uint32_t>(bx) + static_cast<uint32_t>(dx)),
+                               static_cast<int32_t>(static_cast<uint32_t>(by) + static_cast<uint32_t>(dy)));
+            const glm::ivec2 wc = wrap_cell(c, sp.period);
+            uint32_t rng = cell_seed(wc.x, wc.y, sp.seed);
+            const int n = impulse_count(sp, rng);
+            for (int q = 0; q < n; ++q) {
+                const Impulse imp = make_impulse(tex, sp, c, q, n, rng);
+                if (imp.weight == 0.f) continue;
+                const double px = dx + double(imp.local.x), py = dy + double(imp.local.y);  // relative to base
+                const double cr = imp.cos_r, sr = imp.sin_r, is = imp.inv_scale;
+                // q(a, b) = R(-theta) (l(a, b) - p) / s, affine in the tile pixel indices (a, b).
+                const double ddx = lx0 - px, ddy = ly0 - py;
+                const double q0x = (cr * ddx + sr * ddy) * is, q0y = (cr * ddy - sr * ddx) * is;
+                const double qax = cr * h * is, qay = -sr * h * is;  // d q / d a
+                const double qbx = sr * h * is, qby = cr * h * is;   // d q / d b
+                const CKernel& kr = sp.kernels[static_cast<size_t>(imp.kernel)];
+                for (int gi = kr.first; gi < kr.first + kr.count; ++gi) {
+                    const CGaussian& g = sp.gaussians[static_cast<size_t>(gi)];
+                    const double pxx = g.pxx, pxy = g.pxy, pyy = g.pyy;
+                    const double e0x = q0x - g.center.x, e0y = q0y - g.center.y;
+                    // Quadratic form in (a, b): m = [a b] Q [a b]^T + 2 [a b] l + e0^T P e0.
+                    const double Qaa = qax * (pxx * qax + pxy * qay) + qay * (pxy * qax + pyy * qay);
+                    const double Qab = qax * (pxx * qbx + pxy * qby) + qay * (pxy * qbx + pyy * qby);
+                    const double Qbb = qbx * (pxx * qbx + pxy * qby) + qby * (pxy * qbx + pyy * qby);
+                    const double la = qax * (pxx * e0x + pxy * e0y) + qay * (pxy * e0x + pyy * e0y);
+                    const double lb = qbx * (pxx * e0x + pxy * e0y) + qby * (pxy * e0x + pyy * e0y);
+                    const double c0 = e0x * (pxx * e0x + pxy * e0y) + e0y * (pxy * e0x + pyy * e0y);
+                    const double det = Qaa * Qbb - Qab * Qab;
+                    // Centre row of the ellipse and its half extent in b: m < M.
+                    const double bc = (la * Qab - lb * Qaa) / det;
+                    const double hb = std::sqrt(M * Qaa / det);
+                    const int b_lo = std::max(0, static_cast<int>(std::ceil(bc - hb)));
+                    const int b_hi = std::min(th - 1, static_cast<int>(std::floor(bc + hb)));
+                    if (b_lo > b_hi) continue;
+                    const double amp = double(g.amp) * imp.weight;
+                    for (int b = b_lo; b <= b_hi; ++b) {
+                        // m(a) = Qaa a^2 + 2 (Qab b + la) a + (Qbb b^2 + 2 lb b + c0)
+                        const double B = 2.0 * (Qab * b + la);
+                        const double C = Qbb * b * b + 2.0 * lb * b + c0 - M;
+                        const double disc = B * B - 4.0 * Qaa * C;
+                        if (disc <= 0.0) continue;
+                        const double sq = std::sqrt(disc);
+                        const int a_lo = std::max(0, static_cast<int>(std::ceil((-B - sq) / (2.0 * Qaa))));
+                        const int a_hi = std::min(tw - 1, static_cast<int>(std::floor((-B + sq) / (2.0 * Qaa))));
+                        if (a_lo > a_hi) continue;
+                        float* vrow = out.value.data() + static_cast<size_t>(b) * kTile;
+                        const double ebx = e0x + b * qbx, eby = e0y + b * qby;
+                        for (int a = a_lo; a <= a_hi; ++a) {
+                            const double ex = ebx + a * qax, ey = eby + a * qay;
+                            const double pex = pxx * ex + pxy * ey, pey = pxy * ex + pyy * ey;
+                            const double m = ex * pex + ey * pey;
+                            if (m >= M) continue;
+                            const double e = std::exp(-0.5 * m);
+                            vrow[a] += static_cast<float>(amp * (e - alpha + beta * m));
+                            ++evals;
+                            if (grad) {
+                                const double gf = amp * (2.0 * beta - e) * is;
+                                const size_t o = static_cast<size_t>(b) * kTile + static_cast<size_t>(a);
+                                out.gx[o] += static_cast<float>(gf * (cr * pex - sr * pey)) * inv_k;
+                                out.gy[o] += static_cast<float>(gf * (sr * pex + cr * pey)) * inv_k;
+                            }
+                        }
+                    }
+                }
+            }
+        }
+    }
+    return evals;
+}
+
+float layer_mean(const CLayer& l) {
+    if (const auto* sp = std::get_if<CSpot>(&l.body)) return static_cast<float>(sp->mean);
+    return static_cast<float>(std::get<CLrp>(l.body).mean);
+}
+double layer_stddev(const CLayer& l) {
+    if (const auto* sp = std::get_if<CSpot>(&l.body)) return sp->stddev;
+    return std::get<CLrp>(l.body).stddev;
+}
+
+void write_pixel(const CompiledTexture& tex, const RenderParams& rp, Image& img, int x, int y, float value,
+                 glm::vec2 grad) {
+    if (tex.output.clamp) {
+        if (value <= 0.f || value >= 1.f) grad = glm::vec2(0.f);
+        value = std::min(std::max(value, 0.f), 1.f);
+    }
+    float* px = img.pixels.data() + (static_cast<size_t>(y) * img.width + x) * img.channels;
+    switch (rp.channel) {
+        case Channel::Value: px[0] = value; break;
+        case Channel::Gradient: px[0] = grad.x; px[1] = grad.y; break;
+        case Channel::Normal: {
+            const float nx = -rp.bump * grad.x, ny = -rp.bump * grad.y;
+            const float inv = 1.f / std::sqrt(nx * nx + ny * ny + 1.f);
+            px[0] = 0.5f + 0.5f * nx * inv;
+            px[1] = 0.5f + 0.5f * ny * inv;
+            px[2] = 0.5f + 0.5f * inv;
+            break;
+        }
+    }
+}
+
+uint64_t render_tile(const CompiledTexture& tex, const RenderParams& rp, Image& img, int tile_x, int tile_y) {
+    const int i0 = tile_x * kTile, j0 = tile_y * kTile;
+    const int tw = std::min(kTile, rp.width - i0), th = std::min(kTile, rp.height - j0);
+    const bool grad = rp.channel != Channel::Value;
+    uint64_t evals = 0;
+    if (!rp.splat) {
+        for (int b = 0; b < th; ++b)
+            for (int a = 0; a < tw; ++a) {
+                const glm::dvec2 p = rp.origin + glm::dvec2(i0 + a + 0.5, j0 + b + 0.5) * rp.scale;
+                Sample s = evaluate(tex, split_point(p));
+                // evaluate() already clamps; write_pixel's clamp is then a no-op.
+                write_pixel(tex, rp, img, i0 + a, j0 + b, s.value, s.gradient);
+            }
+        return 0;
+    }
+    const size_t n = static_cast<size_t>(kTile) * kTile;
+    std::vector<float> total(n, 0.f), tgx(grad ? n : 0, 0.f), tgy(grad ? n : 0, 0.f);
+    TileBuffers buf;
+    for (int index : tex.output_layers) {
+        const CLayer& layer = tex.layers[static_cast<size_t>(index)];
+        buf.reset(n, grad);
+        if (const auto* sp = std::get_if<CSpot>(&layer.body)) {
+            evals += splat_spot(tex, *sp, rp, i0, j0, tw, th, grad, buf);
+        } else {
+            for (int b = 0; b < th; ++b)
+                for (int a = 0; a < tw; ++a) {
+                    const glm::dvec2 p = rp.origin + glm::dvec2(i0 + a + 0.5, j0 + b + 0.5) * rp.scale;
+                    const Sample s = eval_layer_raw(tex, index, split_point(p));
+                    const size_t o = static_cast<size_t>(b) * kTile + a;
+                    buf.value[o] = s.value;
+                    if (grad) {
+                        buf.gx[o] = s.gradient.x;
+                        buf.gy[o] = s.gradient.y;
+                    }
+                }
+        }
+        const float w = static_cast<float>(layer.weight / layer_stddev(layer));
+        const float mean = layer_mean(layer);
+        for (size_t o = 0; o < n; ++o) {
+            total[o] += w * (buf.value[o] - mean);
+            if (grad) {
+                tgx[o] += w * buf.gx[o];
+                tgy[o] += w * buf.gy[o];
+            }
+        }
+    }
+    const float scale = static_cast<float>(tex.output_norm * tex.output.amplitude);
+    const float mid = static_cast<float>(tex.output.mid);
+    for (int b = 0; b < th; ++b)
+        for (int a = 0; a < tw; ++a) {
+            const size_t o = static_cast<size_t>(b) * kTile + a;
+            const glm::vec2 g = grad ? glm::vec2(scale * tgx[o], scale * tgy[o]) : glm::vec2(0.f);
+            write_pixel(tex, rp, img, i0 + a, j0 + b, mid + scale * total[o], g);
+        }
+    return evals;
+}
+
+}  // namespace
+
+void check_render_size(int width, int height) {
+    if (width < 1 || height < 1 || width > 65536 || height > 65536)
+        throw std::invalid_argument("size " + std::to_string(width) + "x" + std::to_string(height) +
+                                    ": each side must be in 1..65536");
+    if (static_cast<int64_t>(width) * height > (int64_t(1) << 28))
+        throw std::invalid_argument("size " + std::to_string(width) + "x" + std::to_string(height) +
+                                    ": at most 268435456 pixels");
+}
+
+Image render(const CompiledTexture& tex, const RenderParams& rp, RenderStats* stats) {
+    check_render_size(rp.width, rp.height);
+    if (!(rp.scale > 0.0) || !std::isfinite(rp.scale)) throw std::invalid_argument("scale must be finite and > 0");
+    if (!std::isfinite(rp.origin.x) || !std::isfinite(rp.origin.y)) throw std::invalid_argument("origin must be finite");
+    const auto t0 = std::chrono::steady_clock::now();
+    Image img;
+    img.width = rp.width;
+    img.height = rp.height;
+    img.channels = rp.channel == Channel::Value ? 1 : rp.channel == Channel::Gradient ? 2 : 3;
+    img.pixels.assign(static_cast<size_t>(rp.width) * rp.height * img.channels, 0.f);
+    const int tiles_x = (rp.width + kTile - 1) / kTile, tiles_y = (rp.height + kTile - 1) / kTile;
+    const int tiles = tiles_x * tiles_y;
+    int threads = rp.threads > 0 ? rp.threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+    threads = std::min(threads, tiles);
+    std::atomic<int> next{0}, done{0};
+    std::atomic<uint64_t> evals{0};
+    const auto worker = [&] {
+        for (int t; (t = next.fetch_add(1)) < tiles;) {
+            evals += render_tile(tex, rp, img, t % tiles_x, t / tiles_x);
+            ++done;
+        }
+    };
+    std::vector<std::thread> pool;
+    if (rp.progress) {
+        // The calling thread only reports progress while `threads` workers render.
+        for (int i = 0; i < threads; ++i) pool.emplace_back(worker);
+        while (done.load() < tiles) {
+            rp.progress(static_cast<double>(done.load()) / tiles);
+            std::this_thread::sleep_for(std::chrono::milliseconds(100));
+        }
+    } else {
+        for (int i = 1; i < threads; ++i) pool.emplace_back(worker);
+        worker();
+    }
+    for (auto& th : pool) th.join();
+    if (rp.progress) rp.progress(1.0);
+    if (stats) {
+        stats->seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+        stats->gaussian_evals = evals.load();
+        stats->threads = threads;
+    }
+    return img;
+}
+
+}  // namespace lcsn

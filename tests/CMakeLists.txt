@@ -1,0 +1,13 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+# Unit tests: every tests/unit/test_*.cpp goes into one GoogleTest binary.
+file(GLOB LCSN_UNIT_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/unit/*.cpp)
+add_executable(lcsn_unit_tests ${LCSN_UNIT_TESTS})
+target_link_libraries(lcsn_unit_tests PRIVATE lcsn::core GTest::gtest GTest::gtest_main nlohmann_json::nlohmann_json)
+target_compile_options(lcsn_unit_tests PRIVATE ${LCSN_STRICT_FP})
+target_compile_definitions(lcsn_unit_tests PRIVATE
+  LCSN_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  LCSN_CLI="$<TARGET_FILE:lcsn>")
+add_dependencies(lcsn_unit_tests lcsn)
+gtest_discover_tests(lcsn_unit_tests DISCOVERY_TIMEOUT 60)

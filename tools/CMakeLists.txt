@@ -1,0 +1,5 @@
+# The `lcsn` command line.
+file(GLOB LCSN_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/lcsn/*.cpp)
+add_executable(lcsn ${LCSN_CLI_SOURCES})
+target_link_libraries(lcsn PRIVATE lcsn::core nlohmann_json::nlohmann_json)
+target_compile_options(lcsn PRIVATE -Wall -Wextra)
