@@ -3,3 +3,4 @@ file(GLOB LCSN_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/lcsn/*.
 add_executable(lcsn ${LCSN_CLI_SOURCES})
 target_link_libraries(lcsn PRIVATE lcsn::core nlohmann_json::nlohmann_json)
 target_compile_options(lcsn PRIVATE -Wall -Wextra)
+target_compile_definitions(lcsn PRIVATE LCSN_VERSION="${PROJECT_VERSION}")

@@ -231,24 +231,17 @@ Image render(const CompiledTexture& tex, const RenderParams& rp, RenderStats* st
     threads = std::min(threads, tiles);
     std::atomic<int> next{0}, done{0};
     std::atomic<uint64_t> evals{0};
-    const auto worker = [&] {
+    // The calling thread renders too, and is the only one that reports progress (between its tiles).
+    const auto worker = [&](bool report) {
         for (int t; (t = next.fetch_add(1)) < tiles;) {
             evals += render_tile(tex, rp, img, t % tiles_x, t / tiles_x);
-            ++done;
+            const int d = ++done;
+            if (report && rp.progress) rp.progress(static_cast<double>(d) / tiles);
         }
     };
     std::vector<std::thread> pool;
-    if (rp.progress) {
-        // The calling thread only reports progress while `threads` workers render.
-        for (int i = 0; i < threads; ++i) pool.emplace_back(worker);
-        while (done.load() < tiles) {
-            rp.progress(static_cast<double>(done.load()) / tiles);
-            std::this_thread::sleep_for(std::chrono::milliseconds(100));
-        }
-    } else {
-        for (int i = 1; i < threads; ++i) pool.emplace_back(worker);
-        worker();
-    }
+    for (int i = 1; i < threads; ++i) pool.emplace_back(worker, false);
+    worker(true);
     for (auto& th : pool) th.join();
     if (rp.progress) rp.progress(1.0);
     if (stats) {
