@@ -1,0 +1,218 @@
+#include "lcsn/image_io.hpp"
+
+#include <algorithm>
+#include <atomic>
+#include <cerrno>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <memory>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include <fcntl.h>
+#include <unistd.h>
+
+#include <OpenImageIO/imageio.h>
+
+namespace lcsn {
+namespace {
+
+std::string lower(std::string s) {
+    for (char& c : s) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+    return s;
+}
+
+// Splits "dir/name.ext" into "dir/name" and ".ext" (the extension of the file name only).
+void split_extension(const std::string& path, std::string& stem, std::string& ext) {
+    const size_t slash = path.find_last_of('/');
+    const size_t dot = path.find_last_of('.');
+    if (dot == std::string::npos || (slash != std::string::npos && dot < slash) ||
+        dot == (slash == std::string::npos ? 0 : slash + 1)) {  // no dot in the name, or a dot file
+        stem = path;
+        ext.clear();
+        return;
+    }
+    stem = path.substr(0, dot);
+    ext = path.substr(dot);
+}
+
+const char* format_name(ImageFormat f) {
+    switch (f) {
+        case ImageFormat::Png: return "PNG";
+        case ImageFormat::Exr: return "EXR";
+        case ImageFormat::Tiff: return "TIFF";
+    }
+    return "?";
+}
+
+float clamp01(float v) {
+    if (!(v > 0.f)) return 0.f;  // NaN and negatives
+    return v < 1.f ? v : 1.f;
+}
+
+std::string oiio_error(const std::string& primary) {
+    std::string e = primary;
+    const std::string global = OIIO::geterror();
+    if (!global.empty()) e += e.empty() ? global : "; " + global;
+    while (!e.empty() && (e.back() == '\n' || e.back() == ' ')) e.pop_back();
+    return e.empty() ? std::string("unknown OpenImageIO error") : e;
+}
+
+// Creates a new, empty, uniquely named file "<stem>.tmp-<pid>-<n><ext>" and returns its name.
+std::string create_temp(const std::string& path, const std::string& stem, const std::string& ext) {
+    static std::atomic<unsigned> counter{0};
+    for (int attempt = 0; attempt < 100; ++attempt) {
+        const std::string tmp = stem + ".tmp-" + std::to_string(static_cast<long>(::getpid())) + "-" +
+                                std::to_string(counter.fetch_add(1)) + ext;
+        const int fd = ::open(tmp.c_str(), O_CREAT | O_EXCL | O_WRONLY | O_CLOEXEC, 0666);
+        if (fd >= 0) {
+            ::close(fd);
+            return tmp;
+        }
+        if (errno != EEXIST)
+            throw std::runtime_error("cannot write " + path + ": cannot create a temporary file " + tmp + ": " +
+                                     std::strerror(errno));
+    }
+    throw std::runtime_error("cannot write " + path + ": cannot find a free temporary file name");
+}
+
+}  // namespace
+
+ImageFormat image_format_for(const std::string& path) {
+    std::string stem, ext;
+    split_extension(path, stem, ext);
+    const std::string e = lower(ext);
+    if (e == ".png") return ImageFormat::Png;
+    if (e == ".exr") return ImageFormat::Exr;
+    if (e == ".tif" || e == ".tiff") return ImageFormat::Tiff;
+    throw std::invalid_argument(path + ": " + (ext.empty() ? std::string("no file extension") : "extension \"" + ext + "\"") +
+                                " is not an image format this build writes; use .png, .exr, .tif or .tiff");
+}
+
+int resolve_bits(ImageFormat format, const WriteOptions& options) {
+    const int b = options.bits;
+    switch (format) {
+        case ImageFormat::Png:
+            if (b == 0) return 8;
+            if (b == 8 || b == 16) return b;
+            break;
+        case ImageFormat::Tiff:
+            if (b == 0) return 8;
+            if (b == 8 || b == 16 || b == 32) return b;
+            break;
+        case ImageFormat::Exr:
+            if (b == 0) return 32;
+            if (b == 16 || b == 32) return b;
+            break;
+    }
+    const char* allowed = format == ImageFormat::Png ? "8 or 16" : format == ImageFormat::Tiff ? "8, 16 or 32 (float)"
+                                                                                            : "16 (half) or 32 (float)";
+    throw std::invalid_argument(std::string(format_name(format)) + " cannot be written with " + std::to_string(b) +
+                                " bits per channel; use " + allowed);
+}
+
+double default_gradient_scale(const Image& image) {
+    float m = 0.f;
+    for (float v : image.pixels)
+        if (std::isfinite(v)) m = std::max(m, std::fabs(v));
+    return m > 0.f ? 0.5 / static_cast<double>(m) : 1.0;
+}
+
+void write_image(const Image& image, const std::string& path, const WriteOptions& options, WriteReport* report) {
+    const ImageFormat format = image_format_for(path);
+    const int bits = resolve_bits(format, options);
+    if (image.channels < 1 || image.channels > 3)
+        throw std::invalid_argument(path + ": cannot write an image with " + std::to_string(image.channels) +
+                                    " channels (1, 2 or 3 expected)");
+    if (image.width < 1 || image.height < 1 ||
+        image.pixels.size() != static_cast<size_t>(image.width) * image.height * image.channels)
+        throw std::invalid_argument(path + ": image of " + std::to_string(image.width) + "x" +
+                                    std::to_string(image.height) + "x" + std::to_string(image.channels) +
+                                    " with " + std::to_string(image.pixels.size()) + " samples is inconsistent");
+    if (!(options.gradient_scale >= 0.0) || !std::isfinite(options.gradient_scale))
+        throw std::invalid_argument("gradient scale must be finite and >= 0");
+
+    WriteReport rep;
+    rep.format = format;
+    rep.bits = bits;
+    rep.float_data = format == ImageFormat::Exr || bits == 32;
+
+    // Samples to write, as float, in the file's channel layout.
+    const size_t npix = static_cast<size_t>(image.width) * image.height;
+    int out_channels = image.channels;
+    std::vector<float> data;
+    const float* src = image.pixels.data();
+    if (rep.float_data) {
+        // Raw: the render's own samples.
+    } else if (image.channels == 2) {
+        const double s = options.gradient_scale > 0.0 ? options.gradient_scale : default_gradient_scale(image);
+        rep.gradient_encoded = true;
+        rep.gradient_scale = s;
+        out_channels = 3;
+        data.resize(npix * 3);
+        for (size_t i = 0; i < npix; ++i) {
+            data[3 * i + 0] = clamp01(static_cast<float>(0.5 + s * src[2 * i + 0]));
+            data[3 * i + 1] = clamp01(static_cast<float>(0.5 + s * src[2 * i + 1]));
+            data[3 * i + 2] = 0.f;
+        }
+        src = data.data();
+    } else {
+        data.resize(image.pixels.size());
+        for (size_t i = 0; i < data.size(); ++i) data[i] = clamp01(src[i]);
+        src = data.data();
+    }
+
+    OIIO::TypeDesc type = OIIO::TypeDesc::UINT8;
+    if (bits == 16) type = format == ImageFormat::Exr ? OIIO::TypeDesc::HALF : OIIO::TypeDesc::UINT16;
+    if (bits == 32) type = OIIO::TypeDesc::FLOAT;
+    OIIO::ImageSpec spec(image.width, image.height, out_channels, type);
+    if (out_channels == 2) spec.channelnames = {"R", "G"};
+    if (out_channels == 3) spec.channelnames = {"R", "G", "B"};
+    spec.attribute("Software", "lcsn");
+    if (format == ImageFormat::Exr) spec.attribute("compression", "zip");
+    if (format == ImageFormat::Tiff) spec.attribute("compression", "zip");
+
+    std::string stem, ext;
+    split_extension(path, stem, ext);
+    const std::string tmp = create_temp(path, stem, ext);
+    std::string error;
+    {
+        std::unique_ptr<OIIO::ImageOutput> out = OIIO::ImageOutput::create(tmp);
+        if (!out) {
+            error = oiio_error("");
+        } else if (!out->open(tmp, spec)) {
+            error = oiio_error(out->geterror());
+        } else {
+            if (!out->write_image(OIIO::TypeDesc::FLOAT, src)) error = oiio_error(out->geterror());
+            if (!out->close() && error.empty()) error = oiio_error(out->geterror());
+        }
+    }  // the output is closed and destroyed before the temporary file is removed or renamed
+    if (error.empty() && std::rename(tmp.c_str(), path.c_str()) != 0) error = std::strerror(errno);
+    if (!error.empty()) {
+        std::remove(tmp.c_str());
+        throw std::runtime_error("cannot write " + path + ": " + error);
+    }
+    if (report) *report = rep;
+}
+
+Image read_image(const std::string& path) {
+    std::unique_ptr<OIIO::ImageInput> in = OIIO::ImageInput::open(path);
+    if (!in) throw std::runtime_error("cannot read " + path + ": " + oiio_error(""));
+    const OIIO::ImageSpec& spec = in->spec();
+    Image img;
+    img.width = spec.width;
+    img.height = spec.height;
+    img.channels = spec.nchannels;
+    img.pixels.resize(static_cast<size_t>(spec.width) * spec.height * spec.nchannels);
+    if (!in->read_image(0, 0, 0, spec.nchannels, OIIO::TypeDesc::FLOAT, img.pixels.data())) {
+        const std::string e = oiio_error(in->geterror());
+        in->close();
+        throw std::runtime_error("cannot read " + path + ": " + e);
+    }
+    in->close();
+    return img;
+}
+
+}  // namespace lcsn

@@ -1,0 +1,183 @@
+// `lcsn render ASSET -o OUT`: validate everything, render, write atomically, report.
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <iostream>
+#include <limits>
+#include <sstream>
+#include <string>
+
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <nlohmann/json.hpp>
+
+#include "cli.hpp"
+#include "lcsn/asset.hpp"
+#include "lcsn/compiled.hpp"
+#include "lcsn/image_io.hpp"
+#include "lcsn/render.hpp"
+
+namespace lcsn::cli {
+namespace {
+
+const char* channel_name(Channel c) {
+    switch (c) {
+        case Channel::Value: return "value";
+        case Channel::Gradient: return "gradient";
+        case Channel::Normal: return "normal";
+    }
+    return "?";
+}
+
+// Fails early (before any rendering) when the output cannot possibly be written.
+void check_output_path(const std::string& path) {
+    struct stat st {};
+    if (::stat(path.c_str(), &st) == 0 && S_ISDIR(st.st_mode))
+        throw InputError("cannot write " + path + ": it is a directory");
+    const size_t slash = path.find_last_of('/');
+    const std::string dir = slash == std::string::npos ? "." : slash == 0 ? "/" : path.substr(0, slash);
+    if (::stat(dir.c_str(), &st) != 0)
+        throw InputError("cannot write " + path + ": folder " + dir + ": " + std::strerror(errno));
+    if (!S_ISDIR(st.st_mode)) throw InputError("cannot write " + path + ": " + dir + " is not a folder");
+    if (::access(dir.c_str(), W_OK | X_OK) != 0)
+        throw InputError("cannot write " + path + ": folder " + dir + ": " + std::strerror(errno));
+}
+
+// A progress bar on stderr, drawn only after the render has run for a while.
+class ProgressBar {
+public:
+    void operator()(double fraction) {
+        const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+        if (!shown_ && (fraction >= 1.0 || elapsed < 0.5)) return;
+        shown_ = true;
+        constexpr int kWidth = 40;
+        const int filled = static_cast<int>(std::lround(std::min(std::max(fraction, 0.0), 1.0) * kWidth));
+        std::string bar(static_cast<size_t>(filled), '#');
+        bar.append(static_cast<size_t>(kWidth - filled), '-');
+        std::fprintf(stderr, "\rrendering [%s] %3d%%  %.1f s", bar.c_str(), static_cast<int>(fraction * 100.0 + 1e-9),
+                     elapsed);
+        if (fraction >= 1.0) std::fputs("\n", stderr);
+        std::fflush(stderr);
+    }
+
+private:
+    std::chrono::steady_clock::time_point start_ = std::chrono::steady_clock::now();
+    bool shown_ = false;
+};
+
+}  // namespace
+
+int cmd_render(const RenderArgs& a) {
+    // 1. Arguments (no file is touched until every check has passed).
+    RenderParams rp;
+    if (!a.size.empty()) {
+        const glm::ivec2 s = parse_size(a.size, "--size");
+        rp.width = s.x;
+        rp.height = s.y;
+    }
+    check_size(glm::ivec2(rp.width, rp.height), "--size");
+    if (!a.origin.empty()) rp.origin = parse_pair(a.origin, "--origin");
+    if (a.scale_given) rp.scale = a.scale;
+    if (!(rp.scale > 0.0) || !std::isfinite(rp.scale))
+    {
+        std::ostringstream v;
+        v << a.scale;
+        throw InputError("--scale " + v.str() + ": must be finite and > 0 (texture units per pixel)");
+    }
+    rp.channel = a.channel == "gradient" ? Channel::Gradient : a.channel == "normal" ? Channel::Normal : Channel::Value;
+    if (a.bump_given) {
+        if (!std::isfinite(a.bump)) throw InputError("--bump: must be finite");
+        rp.bump = static_cast<float>(a.bump);
+    }
+    if (!(a.gradient_scale >= 0.0) || !std::isfinite(a.gradient_scale))
+        throw InputError("--gradient-scale: must be finite and >= 0 (0 = 0.5 / max |g| of the image)");
+    rp.threads = a.threads;
+    rp.splat = !a.reference;
+
+    WriteOptions wo;
+    wo.bits = a.bits;
+    wo.gradient_scale = a.gradient_scale;
+    ImageFormat format;
+    try {
+        format = image_format_for(a.output);
+    } catch (const std::invalid_argument& e) {
+        throw InputError(std::string("-o ") + e.what());
+    }
+    try {
+        resolve_bits(format, wo);
+    } catch (const std::invalid_argument& e) {
+        throw InputError("--bits " + std::to_string(a.bits) + ": " + e.what());
+    }
+    check_output_path(a.output);
+
+    // 2. The asset.
+    Texture texture = load_asset(a.asset);  // AssetError: "<file>: <field>: <problem>"
+    CompiledTexture tex;
+    try {
+        tex = compile(texture);
+    } catch (const std::exception& e) {
+        throw InputError(a.asset + ": " + e.what());
+    }
+
+    // 3. Render.
+    ProgressBar bar;
+    if (::isatty(STDERR_FILENO)) rp.progress = [&bar](double f) { bar(f); };
+    RenderStats stats;
+    Image img = render(tex, rp, &stats);
+
+    double lo = std::numeric_limits<double>::infinity(), hi = -lo, sum = 0.0;
+    for (float v : img.pixels) {
+        lo = std::min(lo, double(v));
+        hi = std::max(hi, double(v));
+        sum += v;
+    }
+    const double mean = img.pixels.empty() ? 0.0 : sum / static_cast<double>(img.pixels.size());
+
+    // 4. Write (atomic: nothing is left behind on failure).
+    WriteReport wr;
+    write_image(img, a.output, wo, &wr);
+
+    // 5. Report.
+    const double pixels = static_cast<double>(rp.width) * rp.height;
+    const double mpix_s = stats.seconds > 0.0 ? pixels / 1e6 / stats.seconds : 0.0;
+    const double evals_px = static_cast<double>(stats.gaussian_evals) / pixels;
+    if (a.json) {
+        nlohmann::ordered_json j;
+        j["command"] = "render";
+        j["asset"] = a.asset;
+        j["output"] = a.output;
+        j["width"] = rp.width;
+        j["height"] = rp.height;
+        j["channel"] = channel_name(rp.channel);
+        j["threads"] = stats.threads;
+        j["seconds"] = stats.seconds;
+        j["mpix_per_s"] = mpix_s;
+        // The point evaluator does not count its evaluations.
+        j["gaussian_evals_per_pixel"] = rp.splat ? nlohmann::ordered_json(evals_px) : nlohmann::ordered_json(nullptr);
+        j["min"] = lo;
+        j["max"] = hi;
+        j["mean"] = mean;
+        j["renderer"] = rp.splat ? "splat" : "point";
+        j["bits"] = wr.bits;
+        j["float"] = wr.float_data;
+        if (wr.gradient_encoded) j["gradient_scale"] = wr.gradient_scale;
+        std::cout << j.dump() << std::endl;
+    } else {
+        std::ostringstream s;
+        s.precision(4);
+        s << "wrote " << a.output << ": " << rp.width << "x" << rp.height << " " << channel_name(rp.channel) << ", "
+          << (wr.float_data ? (wr.bits == 16 ? "half" : "float") : std::to_string(wr.bits) + "-bit") << ", "
+          << (rp.splat ? "splat" : "point") << " renderer, " << stats.seconds << " s (" << mpix_s << " Mpix/s, "
+          << stats.threads << " threads)";
+        if (rp.splat) s << ", " << evals_px << " Gaussian evals/pixel";
+        s << ", min " << lo << " max " << hi << " mean " << mean;
+        if (wr.gradient_encoded) s << ", stored as 0.5 + " << wr.gradient_scale << " g";
+        std::cout << s.str() << std::endl;
+    }
+    return kExitOk;
+}
+
+}  // namespace lcsn::cli
