@@ -634,7 +634,8 @@ private:
                 const std::string sp = idx(key(path, "shapes"), i);
                 for (int a = 0; a < 2; ++a)
                     closed(s.center[a], 0.0, p->period[a], idx(key(sp, "center"), static_cast<size_t>(a)));
-                for (int a = 0; a < 2; ++a) positive(s.size[a], idx(key(sp, "size"), static_cast<size_t>(a)));
+                for (int a = 0; a < 2; ++a)
+                    closed(s.size[a], limits::kMinShapeSize, limits::kMaxProfilePeriod, idx(key(sp, "size"), static_cast<size_t>(a)));
                 finite(s.rotation, key(sp, "rotation"));
                 closed(s.amplitude, -1.0, 1.0, key(sp, "amplitude"));
                 closed(s.softness, 0.0, 1.0, key(sp, "softness"));

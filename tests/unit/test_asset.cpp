@@ -187,7 +187,7 @@ Texture rich_texture() {
     prof.base = 0.1;
     ProfileShape e, b, s;
     e.center = {1.0 / 3.0, 0.1};
-    e.size = {1e-7, 0.7};
+    e.size = {1.0e-4 + 1e-9, 0.7};
     e.rotation = -0.0;
     e.amplitude = -1.0 / 3.0;
     b.kind = ShapeKind::Box;
@@ -595,7 +595,7 @@ TEST(Asset, EachRuleHasItsError) {
         {"shape softness", [](json& j) { j["layers"][0]["density"] = profile({{{"softness", -1}}}); },
          "layers[0].density.shapes[0].softness", "-1 must be in [0, 1]"},
         {"shape size", [](json& j) { j["layers"][0]["density"] = profile({{{"size", {0.5, 0}}}}); },
-         "layers[0].density.shapes[0].size[1]", "0 must be > 0"},
+         "layers[0].density.shapes[0].size[1]", "0 must be in [0.0001, 4096]"},
         {"shape center", [](json& j) { j["layers"][0]["density"] = profile({{{"center", {2.5, 0}}}}); },
          "layers[0].density.shapes[0].center[0]", "2.5 must be in [0, 2]"},
         {"image size 0",
@@ -717,14 +717,16 @@ TEST(Asset, WrongVersion) {
 
 TEST(Asset, TruncatedFile) {
     const std::string text = to_json(rich_texture());
-    const AssetError e = expect_error([&] { parse_asset(text.substr(0, text.size() / 2), "cut.lcsn.json"); });
+    // Cut at a line end near the middle, so the text ends between tokens.
+    const std::string cut = text.substr(0, text.find('\n', text.size() / 2) + 1);
+    const AssetError e = expect_error([&] { parse_asset(cut, "cut.lcsn.json"); });
     EXPECT_EQ(e.path(), "");
     EXPECT_EQ(e.message().rfind("invalid JSON: parse error at line ", 0), 0u) << e.message();
     EXPECT_NE(e.message().find("unexpected end of input"), std::string::npos) << e.message();
     EXPECT_EQ(std::string(e.what()).rfind("cut.lcsn.json: invalid JSON", 0), 0u);
     // Same through a file.
     TempDir dir("truncated");
-    write_text(dir.path / "cut.lcsn.json", text.substr(0, text.size() / 2));
+    write_text(dir.path / "cut.lcsn.json", cut);
     EXPECT_THROW(load_asset((dir.path / "cut.lcsn.json").string()), AssetError);
     // Empty text.
     EXPECT_NE(expect_error([] { parse_asset(""); }).message().find("invalid JSON"), std::string::npos);

@@ -33,6 +33,7 @@ constexpr int kMaxPoissonTable = 256;       // entries of the Poisson inverse-CD
 constexpr double kMinCutoff = 1e-6;         // truncation level epsilon, fraction of the peak
 constexpr double kMaxCutoff = 0.1;
 constexpr int kMaxProfileShapes = 32;
+constexpr double kMinShapeSize = 1e-4;      // profile shape radii / half extents, layer cells
 constexpr int kMaxProfileImage = 256;       // texels per axis of an image profile
 constexpr int kMaxProfilePeriod = 4096;     // layer cells per axis
 constexpr int kMaxStrata = 16;              // LRP strata
