@@ -75,7 +75,10 @@ std::string fmt_double(double v) {
 
 }  // namespace
 
+namespace lcsn::cli { int cmd_fit(int argc, char** argv); int cmd_compare(int argc, char** argv); }  // cmd_fit.cpp, cmd_compare.cpp
 int main(int argc, char** argv) {
+    if (argc >= 2 && std::string(argv[1]) == "fit") return lcsn::cli::cmd_fit(argc - 1, argv + 1);
+    if (argc >= 2 && std::string(argv[1]) == "compare") return lcsn::cli::cmd_compare(argc - 1, argv + 1);
     const lcsn::RenderParams defaults;
     CLI::App app{"lcsn " LCSN_VERSION ": Locally Controlled Spot Noise (Pavie et al., WSCG 2016): render, inspect "
                  "and benchmark .lcsn.json texture assets.",

@@ -1,0 +1,545 @@
+// By-example fitting (`lcsn fit`, `lcsn compare`): spectrum, structure split, Gaussian fits, metrics,
+// the assembled asset, and the command line's bad-input handling. Every example is generated here.
+#include <gtest/gtest.h>
+
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <limits>
+#include <map>
+#include <set>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "lcsn/asset.hpp"
+#include "lcsn/compiled.hpp"
+#include "lcsn/fit/fit.hpp"
+#include "lcsn/fit/gaussians.hpp"
+#include "lcsn/fit/metrics.hpp"
+#include "lcsn/fit/spectrum.hpp"
+#include "lcsn/fit/testset.hpp"
+#include "lcsn/image_io.hpp"
+#include "lcsn/render.hpp"
+
+namespace fs = std::filesystem;
+using namespace lcsn::fit;
+
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+lcsn::Image to_image(const Plane& p) {
+    lcsn::Image im;
+    im.width = p.width;
+    im.height = p.height;
+    im.channels = 1;
+    im.pixels = p.v;
+    return im;
+}
+
+// Deterministic noise in [-1, 1).
+struct Lcg {
+    uint64_t s;
+    explicit Lcg(uint64_t seed) : s(seed) {}
+    double next() {
+        s = s * 6364136223846793005ull + 1442695040888963407ull;
+        return double(s >> 11) / 4503599627370496.0 - 1.0;
+    }
+};
+
+double correlation(const std::vector<float>& a, const std::vector<float>& b) {
+    double ma = 0, mb = 0;
+    for (size_t i = 0; i < a.size(); ++i) {
+        ma += a[i];
+        mb += b[i];
+    }
+    ma /= a.size();
+    mb /= b.size();
+    double sab = 0, saa = 0, sbb = 0;
+    for (size_t i = 0; i < a.size(); ++i) {
+        sab += (a[i] - ma) * (b[i] - mb);
+        saa += (a[i] - ma) * (a[i] - ma);
+        sbb += (b[i] - mb) * (b[i] - mb);
+    }
+    return sab / std::sqrt(saa * sbb);
+}
+
+// Mean power on the axes (kx = 0 or ky = 0) over the mean power off the axes, for frequencies at least
+// kmin bins from DC along the other axis (the lowest frequencies hold the ramp's own smooth energy).
+double axis_ratio(const Plane& power, int kmin) {
+    double on = 0, off = 0;
+    int non = 0, noff = 0;
+    for (int y = 0; y < power.height; ++y)
+        for (int x = 0; x < power.width; ++x) {
+            const int kx = std::min(x, power.width - x), ky = std::min(y, power.height - y);
+            if (std::max(kx, ky) < kmin) continue;
+            if (x == 0 || y == 0) {
+                on += power(x, y);
+                ++non;
+            } else if (kx >= kmin && ky >= kmin) {
+                off += power(x, y);
+                ++noff;
+            }
+        }
+    return (on / non) / (off / noff);
+}
+
+}  // namespace
+
+// ---- Spectrum ----
+
+// A smooth, non-periodic ramp plus white noise: the raw DFT shows the border as a bright cross on the
+// axes; the periodic component's spectrum has none (axes and off-axes carry the same mean power, the
+// noise's).
+TEST(FitSpectrum, PeriodicSmoothRemovesTheBorderCross) {
+    const int W = 128, H = 96;
+    Plane u(W, H);
+    Lcg rng(7);
+    for (int y = 0; y < H; ++y)
+        for (int x = 0; x < W; ++x) u(x, y) = static_cast<float>(0.2 + 0.5 * x / W + 0.3 * y / H + 0.02 * rng.next());
+    const PeriodicSmooth ps = periodic_smooth(u);
+    for (size_t i = 0; i < u.size(); ++i) ASSERT_NEAR(ps.periodic.v[i] + ps.smooth.v[i], u.v[i], 1e-6);
+    EXPECT_NEAR(mean(ps.smooth), 0.0, 1e-6);
+    // Measured: raw 1075, periodic component 1.23 (8 bins from DC and more).
+    const double raw = axis_ratio(power_spectrum(u, false), 8);
+    const double per = axis_ratio(power_spectrum(u, true), 8);
+    std::cout << "[ measured ] axis / off-axis power: raw " << raw << ", periodic component " << per << "\n";
+    EXPECT_GT(raw, 100.0);
+    EXPECT_LT(per, 1.5);
+    EXPECT_GT(per, 0.7);
+}
+
+// The structure region holds the requested fraction of the energy (at least r, overshooting by at most one
+// conjugate pair), and the structure image carries exactly that energy (Parseval).
+TEST(FitSpectrum, StructureFractionIsHonoured) {
+    const Plane p = periodic_smooth(generate_test_texture(TestTexture::Noise, 128, 128, 3)).periodic;
+    for (double r : {0.05, 0.2, 0.5, 0.9, 1.0}) {
+        const StructureSplit s = split_structure(p, r);
+        EXPECT_GE(s.fraction, r * (1.0 - 1e-9)) << r;
+        // R is the smallest such set: without its weakest pair it holds less than r.
+        const Plane pw = power_spectrum(p, false);
+        double weakest = 1e300;
+        for (size_t i = 1; i < pw.size(); ++i)
+            if (s.region[i]) weakest = std::min(weakest, double(pw.v[i]));
+        EXPECT_LT(s.fraction - 2.0 * weakest / s.total_energy, r) << r;
+        EXPECT_LE(s.fraction, r + 0.02) << r;
+        EXPECT_NEAR(variance(s.structure), s.structure_energy, 1e-5 * s.total_energy) << r;
+        EXPECT_NEAR(mean(s.structure), 0.0, 1e-6);
+        double rem = 0.0;
+        for (float v : s.remainder_power.v) rem += v;
+        EXPECT_NEAR(rem + s.structure_energy, s.total_energy, 1e-5 * s.total_energy) << r;
+        EXPECT_NEAR(s.total_energy, variance(p), 1e-5 * s.total_energy);
+        // R is symmetric (conjugate pairs), so the structure image is real: checked by Parseval above.
+        for (int y = 0; y < p.height; ++y)
+            for (int x = 0; x < p.width; ++x)
+                ASSERT_EQ(s.region[size_t(y) * p.width + x],
+                          s.region[size_t((p.height - y) % p.height) * p.width + (p.width - x) % p.width]);
+    }
+    // A periodic image whose energy sits in one frequency pair: R is that pair.
+    Plane c(64, 64);
+    for (int y = 0; y < 64; ++y)
+        for (int x = 0; x < 64; ++x) c(x, y) = static_cast<float>(std::cos(2 * kPi * 4 * x / 64.0) + 0.01 * std::cos(2 * kPi * 9 * y / 64.0));
+    const StructureSplit s = split_structure(c, 0.2);
+    int count = 0;
+    for (uint8_t v : s.region) count += v;
+    EXPECT_EQ(count, 2);
+    EXPECT_TRUE(s.region[4] && s.region[60]);
+}
+
+// ---- Gaussian fitting ----
+
+// Three separated anisotropic Gaussians drawn with the fitter's own profile are recovered by lm.
+TEST(FitGaussians, LmRecoversAKnownGaussianSum) {
+    const int N = 96;
+    const std::vector<PixelGaussian> truth = {from_sigma(1.0, 30.0, 35.0, 7.0, 3.0, 0.4),
+                                              from_sigma(-0.6, 66.0, 30.0, 5.0, 4.0, -1.1),
+                                              from_sigma(0.8, 50.0, 70.0, 9.0, 2.5, 1.3)};
+    Plane t(N, N);
+    draw_gaussians(truth, t, false);
+    FitWindow w;
+    w.width = w.height = N;
+    w.target = t.v.data();
+    w.sigma_min = 0.5;
+    w.sigma_max = 32.0;
+    FitStats st;
+    const std::vector<PixelGaussian> fit = fit_gaussians(w, 3, Method::Lm, &st);
+    ASSERT_EQ(fit.size(), 3u);
+    EXPECT_LT(st.final_sse, 1e-8 * st.initial_sse + 1e-10);
+    for (const PixelGaussian& g : truth) {
+        const PixelGaussian* best = nullptr;
+        double dmin = 1e30;
+        for (const PixelGaussian& f : fit) {
+            const double d = std::hypot(f.cx - g.cx, f.cy - g.cy);
+            if (d < dmin) {
+                dmin = d;
+                best = &f;
+            }
+        }
+        ASSERT_NE(best, nullptr);
+        double s1, s2, r, t1, t2, tr;
+        sigma_rotation(*best, s1, s2, r);
+        sigma_rotation(g, t1, t2, tr);
+        EXPECT_LT(dmin, 0.02);
+        EXPECT_NEAR(best->amplitude, g.amplitude, 0.005);
+        EXPECT_NEAR(s1, t1, 0.01 * t1);
+        EXPECT_NEAR(s2, t2, 0.01 * t2);
+        const double dr = std::remainder(r - tr, kPi);
+        EXPECT_LT(std::fabs(dr), 0.01);
+    }
+}
+
+// Ellipse fitting finds a single clean Gaussian too (its half-peak contour is an exact ellipse).
+TEST(FitGaussians, EllipseFindsASingleGaussian) {
+    const int N = 64;
+    const std::vector<PixelGaussian> truth = {from_sigma(1.0, 32.0, 30.0, 8.0, 4.0, 0.5)};
+    Plane t(N, N);
+    draw_gaussians(truth, t, false);
+    FitWindow w;
+    w.width = w.height = N;
+    w.target = t.v.data();
+    const std::vector<PixelGaussian> fit = fit_gaussians(w, 4, Method::Ellipse);
+    ASSERT_EQ(fit.size(), 1u);
+    double s1, s2, r;
+    sigma_rotation(fit[0], s1, s2, r);
+    EXPECT_NEAR(fit[0].cx, 32.0, 0.5);
+    EXPECT_NEAR(fit[0].cy, 30.0, 0.5);
+    EXPECT_NEAR(s1, 8.0, 1.0);
+    EXPECT_NEAR(s2, 4.0, 0.7);
+    EXPECT_LT(std::fabs(std::remainder(r - 0.5, kPi)), 0.05);
+    EXPECT_NEAR(fit[0].amplitude, 1.0, 0.1);
+}
+
+// The benchmark claim, on the generated set (bricks, weave, blobs, Gaussian sums, noise; 256 x 256,
+// 4 x 4 blocks of 64 px, J = 8, default r = 0.2): lm is well above ellipse in mean block PSNR. Measured
+// when this test was written: lm - ellipse = +17.3 / +4.0 / +15.9 / +13.7 / +16.0 dB (mean +13.4).
+TEST(FitGaussians, LmBeatsEllipseOnTheGeneratedSet) {
+    double sum = 0.0;
+    int n = 0;
+    for (TestTexture t : test_textures()) {
+        const lcsn::Image im = to_image(generate_test_texture(t, 256, 256, 1));
+        FitOptions o;
+        o.blocks_x = o.blocks_y = 4;
+        o.gaussians = 8;
+        o.method = Method::Ellipse;
+        const double el = fit_example(im, o).mean_block_psnr;
+        o.method = Method::Lm;
+        const double lm = fit_example(im, o).mean_block_psnr;
+        std::cout << "[ measured ] " << test_texture_name(t) << ": ellipse " << el << " dB, lm " << lm << " dB\n";
+        EXPECT_GT(lm, el + 2.0) << test_texture_name(t);
+        sum += lm - el;
+        ++n;
+    }
+    EXPECT_GT(sum / n, 8.0);
+}
+
+// ---- Metrics ----
+
+TEST(FitMetrics, IdenticalImagesAndDifferentTextures) {
+    const Plane a = generate_test_texture(TestTexture::Noise, 128, 128, 1);
+    const Plane a2 = generate_test_texture(TestTexture::Noise, 128, 128, 2);  // another realisation
+    const Plane b = generate_test_texture(TestTexture::Bricks, 128, 128, 1);
+    const Metrics same = compare_images(a, a);
+    EXPECT_NEAR(same.log_spectrum_radial_db, 0.0, 1e-9);
+    EXPECT_NEAR(same.log_spectrum_2d_db, 0.0, 1e-9);
+    EXPECT_NEAR(same.histogram_wasserstein, 0.0, 1e-12);
+    EXPECT_NEAR(same.autocorrelation_ssim, 1.0, 1e-9);
+    const Metrics real = compare_images(a, a2), other = compare_images(a, b);
+    std::cout << "[ measured ] two noise realisations: " << real.log_spectrum_radial_db << " / "
+              << real.log_spectrum_2d_db << " dB, W1 " << real.histogram_wasserstein << ", SSIM "
+              << real.autocorrelation_ssim << "; noise vs bricks: " << other.log_spectrum_radial_db << " / "
+              << other.log_spectrum_2d_db << " dB, W1 " << other.histogram_wasserstein << ", SSIM "
+              << other.autocorrelation_ssim << "\n";
+    EXPECT_LT(real.log_spectrum_radial_db, other.log_spectrum_radial_db);
+    EXPECT_LT(real.log_spectrum_2d_db, other.log_spectrum_2d_db);
+    EXPECT_LT(real.histogram_wasserstein, other.histogram_wasserstein);
+    EXPECT_GT(real.autocorrelation_ssim, other.autocorrelation_ssim);
+    // A shift is the same texture: circular shift leaves spectrum, histogram and autocorrelation unchanged.
+    Plane s(a.width, a.height);
+    for (int y = 0; y < a.height; ++y)
+        for (int x = 0; x < a.width; ++x) s(x, y) = a.wrapped(x + 37, y + 11);
+    EXPECT_NEAR(histogram_wasserstein(a, s), 0.0, 1e-12);
+    EXPECT_THROW(compare_images(a, Plane(64, 64)), std::invalid_argument);
+    // Block PSNR: exact 100 dB cap, and 20 log10(range / rms error) otherwise.
+    Plane r(8, 8), e(8, 8);
+    for (int i = 0; i < 64; ++i) {
+        r.v[i] = float(i % 8) / 7.f;
+        e.v[i] = r.v[i] + (i % 2 ? 0.01f : -0.01f);
+    }
+    EXPECT_EQ(block_psnr(r, r, 0, 0, 8, 8), 100.0);
+    EXPECT_NEAR(block_psnr(r, e, 0, 0, 8, 8), 40.0, 1e-3);
+}
+
+// ---- The assembled asset ----
+
+// The fitted asset validates, round-trips through JSON, and its synthesis has the example's mean and
+// variance. The reconstruction (kernels on their blocks) is what the spot layer renders without jitter:
+// the kernel coordinates (cells, centre, rotation) follow the model's conventions.
+TEST(FitPipeline, AssetValidatesMatchesStatisticsAndPlacesKernels) {
+    const lcsn::Image im = to_image(generate_test_texture(TestTexture::GaussianSum, 192, 192, 2));
+    FitOptions o;
+    o.blocks_x = o.blocks_y = 3;
+    o.gaussians = 6;
+    const FitResult fit = fit_example(im, o);
+    EXPECT_NO_THROW(lcsn::validate(fit.main.texture));
+    const lcsn::Texture back = lcsn::parse_asset(lcsn::to_json(fit.main.texture), "fit.lcsn.json");
+    EXPECT_EQ(lcsn::to_json(back), lcsn::to_json(fit.main.texture));
+    ASSERT_EQ(fit.main.texture.layers.size(), 2u);
+    const auto& spot = std::get<lcsn::SpotLayer>(fit.main.texture.layers[0]);
+    EXPECT_EQ(spot.cell_size, kUnitsPerBlock);
+    EXPECT_EQ(spot.kernels.size(), 9u);
+    EXPECT_EQ(spot.kernel_select.grid, glm::ivec2(3, 3));
+    EXPECT_DOUBLE_EQ(fit.render_scale, double(kUnitsPerBlock) / 64.0);
+
+    // Each layer's variance is measured on this very render and its mean removed, so what is left is the
+    // chance covariance of the two layers over 192 x 192 pixels (measured: -6%).
+    const Plane syn = image_luminance(synthesize(fit, fit.width, fit.height));
+    EXPECT_NEAR(mean(syn), mean(fit.example), 0.01 * std::sqrt(variance(fit.example)));
+    EXPECT_NEAR(variance(syn), variance(fit.example), 0.12 * variance(fit.example));
+
+    // The spot layer alone, no jitter, unnormalised output: a linear image of the reconstruction.
+    lcsn::Texture t = fit.main.texture;
+    t.layers.resize(1);
+    auto& s0 = std::get<lcsn::SpotLayer>(t.layers[0]);
+    s0.distribution.jitter = 0.0;
+    t.output = lcsn::OutputMap{0.0, 1.0, false};
+    const Plane spot_only = image_luminance(render_fitted(t, fit.render_scale, fit.width, fit.height));
+    EXPECT_GT(correlation(spot_only.v, fit.reconstruction.v), 0.9999);
+    EXPECT_GT(fit.mean_block_psnr, 20.0);
+}
+
+// A colour example: the luminance asset plus one asset per channel; the channels share the lattice, the
+// seeds, the Gaussian shapes and the LRP frequencies, and each has its own mean and variance.
+TEST(FitPipeline, ColourSharesShapesAndMatchesEachChannel) {
+    const Plane g = generate_test_texture(TestTexture::Blobs, 128, 128, 4);
+    const Plane n = generate_test_texture(TestTexture::Noise, 128, 128, 5);
+    lcsn::Image im;
+    im.width = im.height = 128;
+    im.channels = 4;  // RGBA: alpha ignored
+    im.pixels.resize(128 * 128 * 4);
+    for (int i = 0; i < 128 * 128; ++i) {
+        im.pixels[i * 4 + 0] = 0.8f * g.v[i] + 0.1f;
+        im.pixels[i * 4 + 1] = 0.5f * g.v[i] + 0.3f * n.v[i];
+        im.pixels[i * 4 + 2] = 0.2f + 0.4f * n.v[i];
+        im.pixels[i * 4 + 3] = 1.0f;
+    }
+    FitOptions o;
+    o.blocks_x = o.blocks_y = 2;
+    o.gaussians = 5;
+    const FitResult fit = fit_example(im, o);
+    ASSERT_TRUE(fit.colour);
+    ASSERT_EQ(fit.channels.size(), 3u);
+    const lcsn::Image syn = synthesize(fit, 128, 128);
+    ASSERT_EQ(syn.channels, 3);
+    const auto& lum_spot = std::get<lcsn::SpotLayer>(fit.main.texture.layers[0]);
+    for (int c = 0; c < 3; ++c) {
+        const lcsn::Texture& t = fit.channels[c].texture;
+        EXPECT_NO_THROW(lcsn::validate(t));
+        EXPECT_EQ(t.seed, fit.main.texture.seed);
+        const auto& spot = std::get<lcsn::SpotLayer>(t.layers[0]);
+        ASSERT_EQ(spot.kernels.size(), lum_spot.kernels.size());
+        for (size_t k = 0; k < spot.kernels.size(); ++k) {
+            ASSERT_EQ(spot.kernels[k].gaussians.size(), lum_spot.kernels[k].gaussians.size());
+            for (size_t i = 0; i < spot.kernels[k].gaussians.size(); ++i) {
+                EXPECT_EQ(spot.kernels[k].gaussians[i].center, lum_spot.kernels[k].gaussians[i].center);
+                EXPECT_EQ(spot.kernels[k].gaussians[i].sigma, lum_spot.kernels[k].gaussians[i].sigma);
+            }
+        }
+        Plane ch(128, 128), ex(128, 128);
+        for (int i = 0; i < 128 * 128; ++i) {
+            ch.v[i] = syn.pixels[i * 3 + c];
+            ex.v[i] = im.pixels[i * 4 + c];
+        }
+        EXPECT_NEAR(mean(ch), mean(ex), 0.02 * std::sqrt(variance(ex))) << c;
+        EXPECT_NEAR(variance(ch), variance(ex), 0.05 * variance(ex)) << c;
+    }
+}
+
+// ---- Command line ----
+
+namespace {
+
+struct CliRun {
+    int rc = -1;
+    std::string out, err;
+};
+
+std::string slurp(const fs::path& p) {
+    std::ifstream f(p, std::ios::binary);
+    std::ostringstream s;
+    s << f.rdbuf();
+    return s.str();
+}
+
+class FitCli : public ::testing::Test {
+protected:
+    void SetUp() override {
+        std::string tmpl = (fs::temp_directory_path() / "lcsn-fit-XXXXXX").string();
+        ASSERT_NE(::mkdtemp(tmpl.data()), nullptr);
+        root_ = tmpl;
+        work_ = root_ / "work";
+        fs::create_directory(work_);
+    }
+    void TearDown() override {
+        std::error_code ec;
+        fs::remove_all(root_, ec);
+    }
+    // Runs every command at once, in work/.
+    std::vector<CliRun> run_all(const std::vector<std::string>& args) const {
+        std::string script = "cd '" + work_.string() + "' || exit 99\n";
+        for (size_t i = 0; i < args.size(); ++i) {
+            const std::string n = std::to_string(i), r = root_.string();
+            script += "{ '" LCSN_CLI "' " + args[i] + " >'" + r + "/out." + n + "' 2>'" + r + "/err." + n +
+                      "'; echo $? >'" + r + "/rc." + n + "'; } &\n";
+        }
+        script += "wait\n";
+        std::ofstream(root_ / "run.sh") << script;
+        const int status = std::system(("sh '" + (root_ / "run.sh").string() + "'").c_str());
+        EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0);
+        std::vector<CliRun> out(args.size());
+        for (size_t i = 0; i < args.size(); ++i) {
+            const std::string n = std::to_string(i);
+            const std::string rc = slurp(root_ / ("rc." + n));
+            out[i].rc = rc.empty() ? -1 : std::stoi(rc);
+            out[i].out = slurp(root_ / ("out." + n));
+            out[i].err = slurp(root_ / ("err." + n));
+        }
+        return out;
+    }
+    std::set<std::string> files() const {
+        std::set<std::string> s;
+        for (const auto& e : fs::recursive_directory_iterator(work_))
+            s.insert(fs::relative(e.path(), work_).string());
+        return s;
+    }
+    void write(const Plane& p, const std::string& name) const { lcsn::write_image(to_image(p), (work_ / name).string()); }
+
+    fs::path root_, work_;
+};
+
+}  // namespace
+
+TEST_F(FitCli, FitsCompareAndWritesAReport) {
+    write(generate_test_texture(TestTexture::Blobs, 96, 96, 1), "blobs.png");
+    write(generate_test_texture(TestTexture::Noise, 96, 96, 1), "noise.png");
+    const std::vector<CliRun> r = run_all({"fit blobs.png -o blobs.lcsn.json --blocks 2x2 --gaussians 4 --json --report rep",
+                                        "compare blobs.png blobs.png --json", "compare blobs.png noise.png"});
+    ASSERT_EQ(r[0].rc, 0) << r[0].err;
+    const nlohmann::json j = nlohmann::json::parse(r[0].out);
+    for (const char* k : {"method", "gaussians", "blocks", "mean_block_psnr_db", "seconds", "log_spectrum_radial_db",
+                          "log_spectrum_2d_db", "histogram_wasserstein", "autocorrelation_ssim"})
+        EXPECT_TRUE(j.contains(k)) << k;
+    EXPECT_EQ(j["method"], "lm");
+    EXPECT_EQ(j["gaussians"], 4);
+    EXPECT_EQ(j["blocks"], nlohmann::json::array({2, 2}));
+    EXPECT_NO_THROW(lcsn::load_asset((work_ / "blobs.lcsn.json").string()));
+    for (const char* f : {"index.html", "example.png", "structure.png", "kernels.png", "synthesis.png",
+                          "spectrum_example.png", "spectrum_synthesis.png", "psnr.png"})
+        EXPECT_TRUE(fs::exists(work_ / "rep" / f)) << f;
+    ASSERT_EQ(r[1].rc, 0) << r[1].err;
+    const nlohmann::json c = nlohmann::json::parse(r[1].out);
+    EXPECT_DOUBLE_EQ(c["log_spectrum_radial_db"].get<double>(), 0.0);
+    EXPECT_DOUBLE_EQ(c["autocorrelation_ssim"].get<double>(), 1.0);
+    EXPECT_EQ(r[2].rc, 0) << r[2].err;
+    EXPECT_NE(r[2].out.find("autocorrelation SSIM"), std::string::npos);
+    // A colour example: the luminance asset and one per channel; random kernel choice; ellipse.
+    {
+        const Plane g = generate_test_texture(TestTexture::Blobs, 64, 64, 2);
+        lcsn::Image c;
+        c.width = c.height = 64;
+        c.channels = 3;
+        for (float v : g.v) c.pixels.insert(c.pixels.end(), {v, 0.5f * v + 0.2f, 1.f - v});
+        lcsn::WriteOptions w16;
+        w16.bits = 16;
+        lcsn::write_image(c, (work_ / "rgb.png").string(), w16);
+        const CliRun rc = run_all({"fit rgb.png -o c.lcsn.json --blocks 2x2 --gaussians 3 --kernel-select random "
+                                   "--method ellipse"})[0];
+        ASSERT_EQ(rc.rc, 0) << rc.err;
+        for (const char* f : {"c.lcsn.json", "c.r.lcsn.json", "c.g.lcsn.json", "c.b.lcsn.json"}) {
+            const lcsn::Texture t = lcsn::load_asset((work_ / f).string());
+            EXPECT_EQ(std::get<lcsn::SpotLayer>(t.layers[0]).kernel_select.mode, lcsn::KernelSelectMode::Random) << f;
+        }
+    }
+    // No temporary file or folder left; rerunning replaces the earlier report.
+    const CliRun again = run_all({"fit blobs.png -o blobs.lcsn.json --blocks 2x2 --gaussians 4 --report rep"})[0];
+    EXPECT_EQ(again.rc, 0) << again.err;
+    for (const std::string& f : files()) EXPECT_EQ(f.find(".tmp"), std::string::npos) << f;
+}
+
+// Every bad input: exit 1, a message naming the input and what was expected, and nothing written.
+TEST_F(FitCli, BadInputExitsOneAndLeavesNothing) {
+    write(generate_test_texture(TestTexture::Noise, 96, 96, 1), "good.png");
+    write(generate_test_texture(TestTexture::Noise, 32, 32, 1), "small.png");
+    write(Plane(64, 64, 0.5f), "flat.png");
+    {
+        std::ofstream(work_ / "corrupt.png") << "this is not an image";
+        const std::string png = slurp(work_ / "good.png");  // a truncated PNG
+        std::ofstream(work_ / "truncated.png", std::ios::binary) << png.substr(0, png.size() / 2);
+        Plane nan = generate_test_texture(TestTexture::Noise, 64, 64, 2), inf = nan;
+        nan(10, 20) = std::numeric_limits<float>::quiet_NaN();
+        inf(5, 6) = std::numeric_limits<float>::infinity();
+        write(nan, "nan.exr");
+        write(inf, "inf.exr");
+        fs::create_directory(work_ / "folder");
+        fs::create_directory(work_ / "notreport");
+        std::ofstream(work_ / "notreport" / "keep.txt") << "user data";
+    }
+    const std::set<std::string> before = files();
+    struct Case {
+        std::string args, names, expects;
+    };
+    const std::vector<Case> cases = {
+        {"fit missing.png -o a.lcsn.json", "missing.png", "expected"},
+        {"fit corrupt.png -o a.lcsn.json", "corrupt.png", "expected"},
+        {"fit truncated.png -o a.lcsn.json", "truncated.png", "expected"},
+        {"fit small.png -o a.lcsn.json", "small.png", "too small"},
+        {"fit flat.png -o a.lcsn.json", "flat.png", "constant"},
+        {"fit nan.exr -o a.lcsn.json", "nan.exr", "NaN"},
+        {"fit inf.exr -o a.lcsn.json", "inf.exr", "Inf"},
+        {"fit good.png -o a.lcsn.json --gaussians 0", "--gaussians", "1..64"},
+        {"fit good.png -o a.lcsn.json --gaussians 65", "--gaussians", "1..64"},
+        {"fit good.png -o a.lcsn.json --blocks 0x4", "--blocks", "1..16"},
+        {"fit good.png -o a.lcsn.json --blocks 17x2", "--blocks", "1..16"},
+        {"fit good.png -o a.lcsn.json --ratio 0", "--ratio", "0 < r <= 1"},
+        {"fit good.png -o a.lcsn.json --ratio 1.5", "--ratio", "0 < r <= 1"},
+        {"fit good.png -o nodir/a.lcsn.json --blocks 2x2", "nodir/a.lcsn.json", "expected"},
+        {"fit good.png -o folder --blocks 2x2", "folder", "expected"},
+        {"fit good.png -o a.lcsn.json --blocks 2x2 --report notreport", "notreport", "expected"},
+        {"fit good.png -o a.lcsn.json --blocks 2x2 --report nodir/rep", "nodir", "expected"},
+        {"compare good.png small.png", "small.png", "same size"},
+        {"compare good.png missing.png", "missing.png", "expected"},
+        {"compare nan.exr nan.exr", "nan.exr", "NaN"},
+    };
+    std::vector<std::string> args;
+    for (const Case& c : cases) args.push_back(c.args);
+    const std::vector<CliRun> r = run_all(args);
+    for (size_t i = 0; i < cases.size(); ++i) {
+        EXPECT_EQ(r[i].rc, 1) << cases[i].args << "\n" << r[i].err;
+        EXPECT_NE(r[i].err.find(cases[i].names), std::string::npos) << cases[i].args << "\n" << r[i].err;
+        EXPECT_NE(r[i].err.find(cases[i].expects), std::string::npos) << cases[i].args << "\n" << r[i].err;
+        EXPECT_TRUE(r[i].out.empty()) << cases[i].args;
+    }
+    EXPECT_EQ(files(), before);
+}
+
+TEST_F(FitCli, BadUsageExitsTwo) {
+    write(generate_test_texture(TestTexture::Noise, 64, 64, 1), "good.png");
+    const std::set<std::string> before = files();
+    const std::vector<CliRun> r =
+        run_all({"fit good.png -o a.lcsn.json --blocks eight", "fit good.png -o a.lcsn.json --gaussians many",
+                 "fit good.png -o a.lcsn.json --method magic", "fit good.png -o a.lcsn.json --frobnicate",
+                 "fit good.png", "fit -o a.lcsn.json", "compare good.png", "fit good.png -o a.lcsn.json --kernel-select x"});
+    for (const CliRun& x : r) {
+        EXPECT_EQ(x.rc, 2) << x.err;
+        EXPECT_NE(x.err.find("Usage"), std::string::npos) << x.err;
+    }
+    EXPECT_EQ(files(), before);
+}

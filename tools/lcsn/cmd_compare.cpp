@@ -1,0 +1,78 @@
+// `lcsn compare A B`: texture statistics between two images of the same size (docs/by-example.md,
+// "Metrics"): log power-spectrum distances (radial, 2-D), the Wasserstein distance of the grey-level
+// histograms and the SSIM of the autocorrelations, on the luminance of colour images. Parses its own
+// arguments. Exit status: 0 success, 1 bad input, 2 bad usage.
+#include <iomanip>
+#include <iostream>
+#include <string>
+
+#include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
+
+#include "cli.hpp"
+#include "lcsn/fit/fit.hpp"
+#include "lcsn/fit/metrics.hpp"
+
+namespace lcsn::cli {
+
+int cmd_compare(int argc, char** argv);
+
+int cmd_compare(int argc, char** argv) {
+    CLI::App app{"Compare two images of the same size by texture statistics (no PSNR: two realisations of a "
+                 "texture differ pixel by pixel). Colour images are compared on their luminance.",
+                 "lcsn compare"};
+    std::string a, b;
+    bool json = false;
+    app.add_option("a", a, "First image (e.g. the example)")->required();
+    app.add_option("b", b, "Second image (e.g. a synthesis)")->required();
+    app.add_flag("--json", json, "Print one JSON line on stdout");
+    app.footer("Exit status: 0 success, 1 bad input (unreadable image, NaN/Inf pixels, sizes differ), 2 bad usage.");
+    try {
+        app.parse(argc, argv);
+    } catch (const CLI::CallForHelp&) {
+        std::cout << app.help();
+        return kExitOk;
+    } catch (const CLI::ParseError& e) {
+        std::cerr << "lcsn compare: error: " << e.what() << "\n\n" << app.help();
+        return kExitUsage;
+    }
+    try {
+        const fit::Plane pa = fit::luminance_plane(fit::read_example(a), a);
+        const fit::Plane pb = fit::luminance_plane(fit::read_example(b), b);
+        if (pa.width != pb.width || pa.height != pb.height)
+            throw InputError(a + " is " + std::to_string(pa.width) + "x" + std::to_string(pa.height) + " and " + b +
+                             " is " + std::to_string(pb.width) + "x" + std::to_string(pb.height) +
+                             "; expected two images of the same size");
+        if (pa.width < 8 || pa.height < 8)
+            throw InputError(a + ": " + std::to_string(pa.width) + "x" + std::to_string(pa.height) +
+                             " is too small; expected at least 8x8 pixels");
+        const fit::Metrics m = fit::compare_images(pa, pb);
+        if (json) {
+            nlohmann::ordered_json j;
+            j["command"] = "compare";
+            j["a"] = a;
+            j["b"] = b;
+            j["size"] = {pa.width, pa.height};
+            j["log_spectrum_radial_db"] = m.log_spectrum_radial_db;
+            j["log_spectrum_2d_db"] = m.log_spectrum_2d_db;
+            j["histogram_wasserstein"] = m.histogram_wasserstein;
+            j["autocorrelation_ssim"] = m.autocorrelation_ssim;
+            std::cout << j.dump() << "\n";
+        } else {
+            std::cout << "compare " << a << " " << b << " (" << pa.width << "x" << pa.height << ")\n"
+                      << std::fixed << std::setprecision(3) << "  log power spectrum distance, radial  "
+                      << m.log_spectrum_radial_db << " dB\n"
+                      << "  log power spectrum distance, 2-D    " << m.log_spectrum_2d_db << " dB\n"
+                      << std::setprecision(5) << "  histogram Wasserstein distance (W1) " << m.histogram_wasserstein
+                      << "\n"
+                      << std::setprecision(4) << "  autocorrelation SSIM                " << m.autocorrelation_ssim
+                      << "\n";
+        }
+        return kExitOk;
+    } catch (const std::exception& e) {
+        std::cerr << "lcsn compare: error: " << e.what() << "\n";
+        return kExitInput;
+    }
+}
+
+}  // namespace lcsn::cli
