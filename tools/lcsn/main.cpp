@@ -134,11 +134,16 @@ int main(int argc, char** argv) {
         ->check(CLI::Range(1, 1000));
     bench->add_flag("--json", ba.json, "Print one JSON object per configuration, one per line, on stdout");
 
+    // ---- fit, compare: listed for the help text; dispatched to cmd_fit.cpp / cmd_compare.cpp above ----
+    app.add_subcommand("fit", "Fit an asset to an example image (by-example authoring)")->allow_extras();
+    app.add_subcommand("compare", "Compare two texture images: spectrum, histogram and autocorrelation metrics")
+        ->allow_extras();
+
     // ---- help ----
     // Listed for the help text; main() handles `lcsn help [COMMAND]` before parsing.
     std::string help_topic;
     CLI::App* help = app.add_subcommand("help", "Show this help, or a command's help: lcsn help COMMAND");
-    help->add_option("command", help_topic, "render, info or bench");
+    help->add_option("command", help_topic, "render, info, bench, fit or compare");
 
     // Subcommand help names the command in full ("Usage: lcsn render ...").
     const auto sub_help = [](CLI::App* sub) {
@@ -160,7 +165,12 @@ int main(int argc, char** argv) {
                 std::cout << sub_help(s);
                 return kExitOk;
             }
-        std::cerr << "lcsn: error: 'help' takes one of: render, info, bench\n\n" << app.help();
+        if (argc == 3 && (std::string(argv[2]) == "fit" || std::string(argv[2]) == "compare")) {
+            char help_flag[] = "--help";
+            char* forwarded[] = {argv[2], help_flag, nullptr};
+            return std::string(argv[2]) == "fit" ? lcsn::cli::cmd_fit(2, forwarded) : lcsn::cli::cmd_compare(2, forwarded);
+        }
+        std::cerr << "lcsn: error: 'help' takes one of: render, info, bench, fit, compare\n\n" << app.help();
         return kExitUsage;
     }
     CLI::App* parsed = nullptr;
