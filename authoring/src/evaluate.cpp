@@ -111,7 +111,10 @@ Sample eval_spot(const CompiledTexture& tex, const CSpot& spot, Point p) {
 
 Sample eval_lrp(const CLrp& lrp, Point p) {
     Sample s;
-    for (const CLrpStratum& st : lrp.strata) {
+    for (size_t si = 0; si < lrp.strata.size(); ++si) {
+        const CLrpStratum& st = lrp.strata[si];
+        // Each stratum has its own stream: strata sharing a cell size must not get locked phases.
+        const uint32_t stratum_seed = lrp.seed ^ (static_cast<uint32_t>(si) * 0x9e3779b9u);
         glm::ivec2 cell;
         glm::vec2 g;
         to_layer(p, st.cell_size, cell, g);
@@ -127,7 +130,7 @@ Sample eval_lrp(const CLrp& lrp, Point p) {
                 const float w = wx * wy;
                 if (w == 0.f) continue;
                 const glm::ivec2 wc = wrap_cell(glm::ivec2(wrap_add(cell.x, dx), wrap_add(cell.y, dy)), st.period);
-                uint32_t rng = cell_seed(wc.x, wc.y, lrp.seed);
+                uint32_t rng = cell_seed(wc.x, wc.y, stratum_seed);
                 const float ox = tx * k, oy = ty * k;  // offset from the cell centre, texture units
                 float sum = 0.f, dsx = 0.f, dsy = 0.f;
                 for (int j = 0; j < st.cosines; ++j) {
