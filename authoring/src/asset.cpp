@@ -733,6 +733,10 @@ private:
                     positive(g.sigma[a], p);
                     closed(g.sigma[a], limits::kMinSigma, limits::kMaxSigma, p);
                 }
+                if (std::max(g.sigma.x, g.sigma.y) > limits::kMaxAnisotropy * std::min(g.sigma.x, g.sigma.y))
+                    fail(key(gp, "sigma"), "[" + num(g.sigma.x) + ", " + num(g.sigma.y) +
+                                               "] is too anisotropic; the larger sigma must be at most " +
+                                               num(limits::kMaxAnisotropy) + " x the smaller");
                 finite(g.rotation, key(gp, "rotation"));
                 support = std::max(support, std::hypot(g.center.x, g.center.y) + reach * std::max(g.sigma.x, g.sigma.y));
             }

@@ -205,7 +205,7 @@ Texture rich_texture() {
     a.scale = {0.5, 1.0 / 3.0 + 1.0, ParamSource::Random, -1};
     a.kernels.resize(2);
     a.kernels[0].gaussians = {gauss(1e-7, {0.1, -1.0 / 3.0}, {0.1, 0.2}, 0.3),
-                              gauss(-2.5, {0.0, 0.0}, {1e-4, 1.0 / 3.0}, -1e-7)};
+                              gauss(-2.5, {0.0, 0.0}, {1e-4, 1.0 / 30.0}, -1e-7)};
     a.kernels[1].gaussians = {gauss(1.0, {-0.25, 0.25}, {0.15, 0.15}, 0.0)};
 
     SpotLayer p;  // Poisson, image density, density-selected kernels
@@ -521,6 +521,8 @@ TEST(Asset, EachRuleHasItsError) {
          "layers[0].kernels[0].gaussians[0].sigma[1]", "1e-05 must be in [0.0001, 4]"},
         {"sigma big", [](json& j) { j["layers"][0]["kernels"][0]["gaussians"][0]["sigma"] = {4.5, 0.1}; },
          "layers[0].kernels[0].gaussians[0].sigma[0]", "4.5 must be in [0.0001, 4]"},
+        {"sigma anisotropic", [](json& j) { j["layers"][0]["kernels"][0]["gaussians"][0]["sigma"] = {0.5, 1e-4}; },
+         "layers[0].kernels[0].gaussians[0].sigma", "[0.5, 0.0001] is too anisotropic"},
         {"center far", [](json& j) { j["layers"][0]["kernels"][0]["gaussians"][0]["center"] = {0, -8.5}; },
          "layers[0].kernels[0].gaussians[0].center[1]", "-8.5 must be in [-8, 8]"},
         {"support", [](json& j) { j["layers"][0]["kernels"][0]["gaussians"][0]["sigma"] = {2.5, 0.1}; },

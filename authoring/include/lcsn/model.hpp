@@ -24,6 +24,7 @@ constexpr int kMaxKernels = 256;            // kernels in one spot layer's bank 
 constexpr int kMaxGaussians = 64;           // Gaussians in one kernel
 constexpr double kMinSigma = 1e-4;          // layer cells
 constexpr double kMaxSigma = 4.0;           // layer cells
+constexpr double kMaxAnisotropy = 1000.0;   // sigma.max / sigma.min of one Gaussian (keeps float P definite)
 constexpr double kMaxCenter = 8.0;          // |centre component|, layer cells
 constexpr double kMaxSupport = 8.0;         // kernel support radius x max scale, layer cells
 constexpr int kMaxCellSize = 1 << 16;       // texture units per layer cell
