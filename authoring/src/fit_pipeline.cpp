@@ -509,16 +509,24 @@ FitResult fit_example(const Image& image, const FitOptions& o) {
         const double es = use_spot ? cf.structure_energy : 0.0, el = use_lrp ? cf.remainder_energy : 0.0;
         const double fs = es / (es + el), fl = el / (es + el);
         const double Ws = use_spot ? std::sqrt(fs / vs) : 0.0, Wl = use_lrp ? std::sqrt(fl / vl) : 0.0;
-        const double norm = 1.0 / std::sqrt(Ws * Ws + Wl * Wl);
-        const double mean_n = norm * (Ws * ms + Wl * ml);
+        if (ispot >= 0) set_weight(t.layers[ispot], Ws);
+        if (ilrp >= 0) set_weight(t.layers[ilrp], Wl);
+        // The output map from the combined render at the example's size: over a finite region the two
+        // layers are not exactly uncorrelated, so matching each alone would miss the mean and variance.
+        double mc = 0.0, vc = 0.0;
+        {
+            Texture both = t;
+            both.output = OutputMap{0.0, 1.0, false};
+            image_stats(render_fitted(both, res.render_scale, w, h, {0.0, 0.0}, o.threads), mc, vc);
+        }
+        (void)ms;
+        (void)ml;
         const double sd = std::sqrt(std::max(cf.variance, 0.0));
-        t.output.amplitude = sd / norm;
-        t.output.mid = cf.mean - t.output.amplitude * mean_n;
+        t.output.amplitude = sd / std::sqrt(std::max(vc, 1e-30));
+        t.output.mid = cf.mean - t.output.amplitude * mc;
         bool in01 = true;
         for (float v : d.example.v) in01 = in01 && v >= 0.f && v <= 1.f;
         t.output.clamp = in01;
-        if (ispot >= 0) set_weight(t.layers[ispot], Ws);
-        if (ilrp >= 0) set_weight(t.layers[ilrp], Wl);
         // A layer that measured no variance is dropped (its weight would be 0).
         if (ilrp >= 0 && !use_lrp) t.layers.erase(t.layers.begin() + ilrp);
         if (ispot >= 0 && !use_spot) t.layers.erase(t.layers.begin() + ispot);
