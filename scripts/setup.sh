@@ -8,6 +8,8 @@ PACKAGES=(
   cmake ninja-build g++ pkg-config python3
   libglm-dev nlohmann-json3-dev libcli11-dev libgtest-dev
   libopenimageio-dev openimageio-tools libopencv-dev
+  glslang-tools spirv-cross
+  libegl-dev libgl-dev libgles-dev libegl1-mesa-dev libgl1-mesa-dri
 )
 
 missing=()

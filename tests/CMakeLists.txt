@@ -11,3 +11,4 @@ target_compile_definitions(lcsn_unit_tests PRIVATE
   LCSN_CLI="$<TARGET_FILE:lcsn>")
 add_dependencies(lcsn_unit_tests lcsn)
 gtest_discover_tests(lcsn_unit_tests DISCOVERY_TIMEOUT 60)
+add_subdirectory(gpu)

@@ -1,0 +1,13 @@
+# lcsn GL runtime: headless EGL contexts, a GL entry-point loader, shader programs with file/line
+# error reports, data upload paths and GpuRenderer (see runtime/include/lcsn/gl/*.hpp).
+# Used by tests/gpu; the tools (lcsn render --backend gl, lcsn-view, lcsn bench --backend gl) can
+# add_subdirectory(shaderlib) and link lcsn::gl. Needs the EGL and GL headers (libegl-dev, libgl-dev).
+if(NOT TARGET lcsn_gl)
+  find_package(OpenGL REQUIRED COMPONENTS EGL)
+  add_library(lcsn_gl STATIC ${CMAKE_CURRENT_LIST_DIR}/runtime/src/gl.cpp ${CMAKE_CURRENT_LIST_DIR}/runtime/src/shaderlib.cpp)
+  add_library(lcsn::gl ALIAS lcsn_gl)
+  target_include_directories(lcsn_gl PUBLIC ${CMAKE_CURRENT_LIST_DIR}/runtime/include)
+  target_link_libraries(lcsn_gl PUBLIC lcsn::core OpenGL::EGL)
+  target_compile_definitions(lcsn_gl PRIVATE LCSN_SHADERLIB_SOURCE_DIR="${CMAKE_CURRENT_LIST_DIR}")
+  target_compile_options(lcsn_gl PRIVATE ${LCSN_STRICT_FP} -Wall -Wextra)
+endif()
