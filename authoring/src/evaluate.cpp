@@ -88,12 +88,7 @@ Sample eval_spot(const CompiledTexture& tex, const CSpot& spot, Point p) {
     for (int dy = y0; dy <= y1; ++dy) {
         for (int dx = x0; dx <= x1; ++dx) {
             const glm::ivec2 c(wrap_add(cell.x, dx), wrap_add(cell.y, dy));
-            const glm::ivec2 wc = wrap_cell(c, spot.period);
-            uint32_t rng = cell_seed(wc.x, wc.y, spot.seed);
-            const int n = impulse_count(spot, rng);
-            for (int k = 0; k < n; ++k) {
-                const Impulse imp = make_impulse(tex, spot, c, k, n, rng);
-                if (imp.weight == 0.f) continue;
+            for_each_impulse(tex, spot, c, [&](const Impulse& imp) {
                 const float ddx = g.x - (static_cast<float>(dx) + imp.local.x);
                 const float ddy = g.y - (static_cast<float>(dy) + imp.local.y);
                 const glm::vec2 q((imp.cos_r * ddx + imp.sin_r * ddy) * imp.inv_scale,
@@ -102,7 +97,7 @@ Sample eval_spot(const CompiledTexture& tex, const CSpot& spot, Point p) {
                 s.value += imp.weight * ks.value;
                 s.gradient.x += imp.weight * (imp.cos_r * ks.gradient.x - imp.sin_r * ks.gradient.y) * imp.inv_scale;
                 s.gradient.y += imp.weight * (imp.sin_r * ks.gradient.x + imp.cos_r * ks.gradient.y) * imp.inv_scale;
-            }
+            });
         }
     }
     s.gradient /= static_cast<float>(spot.cell_size);
@@ -165,6 +160,11 @@ Point split_point(glm::dvec2 p) {
         }
     }
     return r;
+}
+
+uint32_t cell_seed_of(const CSpot& spot, glm::ivec2 cell) {
+    const glm::ivec2 wc = wrap_cell(cell, spot.period);
+    return cell_seed(wc.x, wc.y, spot.seed);
 }
 
 glm::ivec2 wrap_cell(glm::ivec2 cell, glm::ivec2 period) {
@@ -296,15 +296,7 @@ float eval_density(const CompiledTexture& tex, const CDensity& density, int cell
 float eval_density_layer(const CompiledTexture& tex, int index, Point p) {
     const CLayer& layer = tex.layers[static_cast<size_t>(index)];
     const Sample raw = eval_layer_raw(tex, index, p);
-    double mean = 0.0, stddev = 1.0;
-    if (const auto* sp = std::get_if<CSpot>(&layer.body)) {
-        mean = sp->mean;
-        stddev = sp->stddev;
-    } else {
-        const CLrp& lr = std::get<CLrp>(layer.body);
-        mean = lr.mean;
-        stddev = lr.stddev;
-    }
+    const double mean = layer_mean(layer), stddev = layer_stddev(layer);
     const float n = (raw.value - static_cast<float>(mean)) / static_cast<float>(stddev);
     const float d = static_cast<float>(layer.density_map.mid) + static_cast<float>(layer.density_map.amplitude) * n;
     return std::min(std::max(d, 0.f), 1.f);
@@ -322,14 +314,7 @@ Sample evaluate(const CompiledTexture& tex, Point p) {
     for (int index : tex.output_layers) {
         const CLayer& layer = tex.layers[static_cast<size_t>(index)];
         const Sample raw = eval_layer_raw(tex, index, p);
-        double mean, stddev;
-        if (const auto* sp = std::get_if<CSpot>(&layer.body)) {
-            mean = sp->mean;
-            stddev = sp->stddev;
-        } else {
-            mean = std::get<CLrp>(layer.body).mean;
-            stddev = std::get<CLrp>(layer.body).stddev;
-        }
+        const double mean = layer_mean(layer), stddev = layer_stddev(layer);
         const float w = static_cast<float>(layer.weight / stddev);  // Eq. 4 energy normalisation
         n += w * (raw.value - static_cast<float>(mean));
         grad += w * raw.gradient;

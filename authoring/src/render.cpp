@@ -49,12 +49,7 @@ uint64_t splat_spot(const CompiledTexture& tex, const CSpot& sp, const RenderPar
         for (int dx = cx0; dx <= cx1; ++dx) {
             const glm::ivec2 c(static_cast<int32_t>(static_cast<uint32_t>(bx) + static_cast<uint32_t>(dx)),
                                static_cast<int32_t>(static_cast<uint32_t>(by) + static_cast<uint32_t>(dy)));
-            const glm::ivec2 wc = wrap_cell(c, sp.period);
-            uint32_t rng = cell_seed(wc.x, wc.y, sp.seed);
-            const int n = impulse_count(sp, rng);
-            for (int q = 0; q < n; ++q) {
-                const Impulse imp = make_impulse(tex, sp, c, q, n, rng);
-                if (imp.weight == 0.f) continue;
+            for_each_impulse(tex, sp, c, [&](const Impulse& imp) {
                 const double px = dx + double(imp.local.x), py = dy + double(imp.local.y);  // relative to base
                 const double cr = imp.cos_r, sr = imp.sin_r, is = imp.inv_scale;
                 // q(a, b) = R(-theta) (l(a, b) - p) / s, affine in the tile pixel indices (a, b).
@@ -111,19 +106,10 @@ uint64_t splat_spot(const CompiledTexture& tex, const CSpot& sp, const RenderPar
                         }
                     }
                 }
-            }
+            });
         }
     }
     return evals;
-}
-
-float layer_mean(const CLayer& l) {
-    if (const auto* sp = std::get_if<CSpot>(&l.body)) return static_cast<float>(sp->mean);
-    return static_cast<float>(std::get<CLrp>(l.body).mean);
-}
-double layer_stddev(const CLayer& l) {
-    if (const auto* sp = std::get_if<CSpot>(&l.body)) return sp->stddev;
-    return std::get<CLrp>(l.body).stddev;
 }
 
 void write_pixel(const CompiledTexture& tex, const RenderParams& rp, Image& img, int x, int y, float value,
@@ -184,7 +170,7 @@ uint64_t render_tile(const CompiledTexture& tex, const RenderParams& rp, Image& 
                 }
         }
         const float w = static_cast<float>(layer.weight / layer_stddev(layer));
-        const float mean = layer_mean(layer);
+        const float mean = static_cast<float>(layer_mean(layer));
         for (size_t o = 0; o < n; ++o) {
             total[o] += w * (buf.value[o] - mean);
             if (grad) {

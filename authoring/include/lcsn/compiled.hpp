@@ -106,6 +106,16 @@ struct CompiledTexture {
     glm::ivec2 tile_period{0, 0};
 };
 
+// Closed-form mean and standard deviation of a layer's raw value (moments.hpp).
+inline double layer_mean(const CLayer& l) {
+    if (const auto* sp = std::get_if<CSpot>(&l.body)) return sp->mean;
+    return std::get<CLrp>(l.body).mean;
+}
+inline double layer_stddev(const CLayer& l) {
+    if (const auto* sp = std::get_if<CSpot>(&l.body)) return sp->stddev;
+    return std::get<CLrp>(l.body).stddev;
+}
+
 // Builds the compiled form. Assumes a validated model (see asset.hpp); throws std::invalid_argument
 // on anything it cannot compile.
 CompiledTexture compile(const Texture& texture);

@@ -48,6 +48,11 @@ Impulse make_impulse(const CompiledTexture& tex, const CSpot& spot, glm::ivec2 c
 // Wrapped cell (tile period) and its seed.
 glm::ivec2 wrap_cell(glm::ivec2 cell, glm::ivec2 period);
 
+// Calls f(impulse) for every impulse of lattice cell `cell` (unwrapped) of `spot` that the density
+// test keeps, in generation order: the one loop the point evaluator and the renderer share.
+template <typename F>
+void for_each_impulse(const CompiledTexture& tex, const CSpot& spot, glm::ivec2 cell, F&& f);
+
 // Density d in [0, 1] of a density source at a point of the owning layer's lattice.
 float eval_density(const CompiledTexture& tex, const CDensity& density, int cell_size, glm::ivec2 cell,
                    glm::vec2 local);
@@ -64,5 +69,17 @@ Sample eval_kernel(const CSpot& spot, int kernel, glm::vec2 q);
 // The texture's output value and gradient.
 Sample evaluate(const CompiledTexture& tex, Point p);
 inline Sample evaluate(const CompiledTexture& tex, glm::dvec2 p) { return evaluate(tex, split_point(p)); }
+
+uint32_t cell_seed_of(const CSpot& spot, glm::ivec2 cell);
+
+template <typename F>
+void for_each_impulse(const CompiledTexture& tex, const CSpot& spot, glm::ivec2 cell, F&& f) {
+    uint32_t rng = cell_seed_of(spot, cell);
+    const int n = impulse_count(spot, rng);
+    for (int k = 0; k < n; ++k) {
+        const Impulse imp = make_impulse(tex, spot, cell, k, n, rng);
+        if (imp.weight != 0.f) f(imp);
+    }
+}
 
 }  // namespace lcsn
