@@ -1,0 +1,58 @@
+// lcsn packed files: the GPU data of gpu_pack.hpp (one array of vec4, docs/shaderlib.md §4) written as
+// files an engine loads as they are (`lcsn pack`). docs/asset-format.md, "Packed layouts", specifies
+// every file; the layout of the data itself is pack_gpu_data()'s, unchanged.
+//
+//   ubo      NAME.ubo.bin       the vec4 array, std140 (array stride 16), little-endian float32, no header
+//            NAME.ubo.json      its layout: block and member, offsets, strides, vec4 count, GLSL, macros
+//   texture  NAME.tex.f32       RGBA32F texels, 256 x rows, row 0 first, little-endian float32, no header
+//            NAME.tex.json      width, height, texel layout, macros
+//            NAME.tex.exr       the same texels as a float32 (not half) RGBA OpenEXR, lossless zip
+//   godot    NAME.image.tres    Godot 4 ImageTexture with an embedded FORMAT_RGBAF Image
+//            NAME.material.tres Godot 4 ShaderMaterial (embedded Shader) with shader_parameter/lcsn_data
+//                               = the vec4 array as an Array of Vector4
+//
+// Writing is all or nothing: every file goes to a temporary file in DIR first (the real extension
+// kept last), then all are renamed; on any failure the temporary files are removed and no file of
+// the call is left behind.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "lcsn/gpu_pack.hpp"
+
+namespace lcsn {
+
+enum class PackFormat { Ubo, Texture, Godot };
+
+// "ubo", "texture", "godot" or "all" (every format). Throws std::invalid_argument naming the value.
+std::vector<PackFormat> parse_pack_formats(const std::string& text);
+const char* to_string(PackFormat f);
+
+// One written file.
+struct PackedFile {
+    std::string path;      // DIR/NAME.<suffix>
+    std::string kind;      // "ubo.bin", "ubo.json", "tex.f32", "tex.json", "tex.exr", "image.tres", "material.tres"
+    uint64_t bytes = 0;
+};
+
+// File contents, in memory (the writer and the tests use them). `name` is NAME (used inside the JSON
+// and .tres files to name the sibling files).
+std::string ubo_binary(const GpuData& gpu);                          // data.size() * 16 bytes
+std::string ubo_json(const GpuData& gpu, const std::string& name);
+std::string texture_raw(const GpuData& gpu);                         // width * height * 16 bytes
+std::string texture_json(const GpuData& gpu, const std::string& name);
+std::string godot_image_tres(const GpuData& gpu);
+std::string godot_material_tres(const GpuData& gpu, const std::string& name);
+
+// Writes the formats' files for `gpu` as DIR/NAME.* (see above). Creates DIR (and its parents) when
+// missing. Throws std::runtime_error naming the path and the cause; nothing of this call is left
+// behind then (a DIR it created is removed again when empty).
+std::vector<PackedFile> write_pack(const GpuData& gpu, const std::string& dir, const std::string& name,
+                                   const std::vector<PackFormat>& formats);
+
+// NAME for an asset path: its file name without ".lcsn.json" (or ".json", or the last extension).
+std::string pack_name_for(const std::string& asset_path);
+
+}  // namespace lcsn
