@@ -2,10 +2,13 @@
 # The main job: sets up, then renders every example listed in examples/gallery.txt.
 #   scripts/gallery.sh            -> out/gallery/*.png (+ out/gallery/index.md)
 #   scripts/gallery.sh --docs     -> docs/gallery/*.png and docs/gallery.md (what the repository shows)
+# LCSN=path/to/lcsn skips the setup and uses that binary.
 set -euo pipefail
 cd "$(dirname "$0")/.."
-bash scripts/setup.sh
-LCSN=build/release/tools/lcsn
+if [ -z "${LCSN:-}" ]; then
+  bash scripts/setup.sh
+  LCSN=build/release/tools/lcsn
+fi
 dest=out/gallery
 page=out/gallery/index.md
 imgdir=.
@@ -22,7 +25,8 @@ tmp_page=$(mktemp)
 } > "$tmp_page"
 n=0
 while IFS='|' read -r name args caption; do
-  name=$(echo "$name" | xargs); args=$(echo "$args" | xargs); caption=$(echo "$caption" | xargs)
+  trim() { sed -e 's/^[[:space:]]*//' -e 's/[[:space:]]*$//' <<< "$1"; }
+  name=$(trim "$name"); args=$(trim "$args"); caption=$(trim "$caption")
   [ -z "$name" ] && continue
   case "$name" in \#*) continue ;; esac
   n=$((n + 1))
