@@ -12,3 +12,4 @@ target_compile_definitions(lcsn_unit_tests PRIVATE
 add_dependencies(lcsn_unit_tests lcsn)
 gtest_discover_tests(lcsn_unit_tests DISCOVERY_TIMEOUT 60)
 add_subdirectory(gpu)
+add_subdirectory(integrations)

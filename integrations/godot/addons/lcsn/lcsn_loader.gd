@@ -1,0 +1,119 @@
+## Loads the output of `lcsn pack` (docs/asset-format.md, "Packed layouts") into a ShaderMaterial
+## whose shader includes res://addons/lcsn/lcsn.gdshaderinc.
+##
+##   texture path (shader: #define LCSN_DATA_TEXTURE 1):
+##     NAME.tex.json (+ NAME.tex.f32 beside it)  -> Image FORMAT_RGBAF 256 x H -> "lcsn_data_tex"
+##     NAME.image.tres                           -> load()ed ImageTexture      -> "lcsn_data_tex"
+##   array path (shader: #define LCSN_DATA_TEXTURE 0, #define LCSN_DATA_SIZE >= N):
+##     NAME.ubo.bin (N vec4, little-endian float32) -> Array of Vector4 -> "lcsn_data"
+##     NAME.material.tres                           -> its shader_parameter/lcsn_data
+##
+## The floats go to the GPU as they are. Never let Godot import the data as an image (.exr, .png):
+## the importers convert to half / 8 bit or compress, which destroys the packed integers.
+## An .lcsn.json asset cannot be loaded here: it needs the compiler; run `lcsn pack` first.
+##
+## Not yet tested in a real Godot (docs/integrations/godot.md); written for Godot 4.0+.
+class_name LcsnLoader
+extends RefCounted
+
+const TEXELS_PER_ROW := 256   # LCSN_DATA_WIDTH
+const LAYOUT_VERSION := 1     # header vec4 0 .x
+
+
+## The data texture from NAME.tex.json and the raw NAME.tex.f32 it names.
+static func load_texture(tex_json_path: String) -> ImageTexture:
+	var text := FileAccess.get_file_as_string(tex_json_path)
+	if text.is_empty():
+		push_error("lcsn: cannot read %s" % tex_json_path)
+		return null
+	var meta = JSON.parse_string(text)
+	if typeof(meta) != TYPE_DICTIONARY or meta.get("format", "") != "lcsn-texture":
+		push_error("lcsn: %s is not an lcsn-texture sidecar" % tex_json_path)
+		return null
+	if int(meta.get("layout_version", 0)) != LAYOUT_VERSION:
+		push_error("lcsn: %s: layout_version %s (this loader reads %d)" % [tex_json_path, str(meta.get("layout_version")), LAYOUT_VERSION])
+		return null
+	var width := int(meta.get("width", 0))
+	var height := int(meta.get("height", 0))
+	if width != TEXELS_PER_ROW or height <= 0:
+		push_error("lcsn: %s: expected width 256 and height > 0" % tex_json_path)
+		return null
+	var raw_path := tex_json_path.get_base_dir().path_join(str(meta.get("raw", "")))
+	return texture_from_bytes(FileAccess.get_file_as_bytes(raw_path), height)
+
+
+## The data texture from the bytes of NAME.tex.f32 (256 x height x 16 bytes).
+static func texture_from_bytes(bytes: PackedByteArray, height: int) -> ImageTexture:
+	var expected := TEXELS_PER_ROW * height * 16
+	if bytes.size() != expected:
+		push_error("lcsn: texture data is %d bytes, expected %d" % [bytes.size(), expected])
+		return null
+	var image := Image.create_from_data(TEXELS_PER_ROW, height, false, Image.FORMAT_RGBAF, bytes)
+	return ImageTexture.create_from_image(image)
+
+
+## The N vec4 of NAME.ubo.bin, zero-padded to data_size (the shader's LCSN_DATA_SIZE) when > N.
+static func load_vectors(ubo_bin_path: String, data_size: int = 0) -> Array:
+	var bytes := FileAccess.get_file_as_bytes(ubo_bin_path)
+	if bytes.is_empty() or bytes.size() % 16 != 0:
+		push_error("lcsn: %s: size %d is not a positive multiple of 16" % [ubo_bin_path, bytes.size()])
+		return []
+	var f := bytes.to_float32_array()   # little-endian on every platform Godot 4 runs on
+	if int(f[0]) != LAYOUT_VERSION:
+		push_error("lcsn: %s: layout version %s (this loader reads %d)" % [ubo_bin_path, str(f[0]), LAYOUT_VERSION])
+		return []
+	var n := f.size() / 4
+	if data_size > 0 and n > data_size:
+		push_error("lcsn: %s: %d vec4 exceed LCSN_DATA_SIZE %d; raise it or use the texture path" % [ubo_bin_path, n, data_size])
+		return []
+	var v: Array = []
+	v.resize(max(n, data_size))
+	for i in v.size():
+		v[i] = Vector4(f[4 * i], f[4 * i + 1], f[4 * i + 2], f[4 * i + 3]) if i < n else Vector4()
+	return v
+
+
+## Texture path: path is NAME.tex.json or NAME.image.tres. Returns false on failure.
+static func apply_texture(material: ShaderMaterial, path: String) -> bool:
+	var tex: Texture2D = null
+	if path.ends_with(".tex.json"):
+		tex = load_texture(path)
+	elif path.ends_with(".tres") or path.ends_with(".res"):
+		tex = load(path) as Texture2D
+	else:
+		push_error("lcsn: %s: expected NAME.tex.json or NAME.image.tres" % path)
+	if tex == null:
+		return false
+	material.set_shader_parameter("lcsn_data_tex", tex)
+	return true
+
+
+## Array path: path is NAME.ubo.bin or NAME.material.tres. Returns false on failure.
+static func apply_array(material: ShaderMaterial, path: String, data_size: int = 0) -> bool:
+	var v: Array = []
+	if path.ends_with(".ubo.bin"):
+		v = load_vectors(path, data_size)
+	elif path.ends_with(".tres") or path.ends_with(".res"):
+		var packed := load(path) as ShaderMaterial
+		if packed != null:
+			var data = packed.get_shader_parameter("lcsn_data")
+			if data != null:
+				v = Array(data)
+	else:
+		push_error("lcsn: %s: expected NAME.ubo.bin or NAME.material.tres" % path)
+	if v.is_empty():
+		push_error("lcsn: no data loaded from %s" % path)
+		return false
+	material.set_shader_parameter("lcsn_data", v)
+	return true
+
+
+## Picks the path from the file name: .tex.json / .image.tres -> texture, .ubo.bin /
+## .material.tres -> array.
+static func apply(material: ShaderMaterial, path: String, data_size: int = 0) -> bool:
+	if path.ends_with(".lcsn.json"):
+		push_error("lcsn: %s is an unpacked asset; run `lcsn pack` and load its output" % path)
+		return false
+	if path.ends_with(".tex.json") or path.ends_with(".image.tres"):
+		return apply_texture(material, path)
+	return apply_array(material, path, data_size)

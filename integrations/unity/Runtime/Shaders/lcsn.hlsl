@@ -1,0 +1,1191 @@
+// GENERATED FILE -- do not edit. Source: shaderlib/src/lcsn.lcsl; regenerate with
+// `python3 shaderlib/generate.py` (a test fails when this file differs from the source).
+// Dialect: HLSL (Shader Model 5+).
+// ============================================================================================
+// lcsn shader library: Locally Controlled Spot Noise (Pavie, Gilet, Dischler, Ghazanfarpour,
+// WSCG 2016), evaluated per pixel, bit-compatible with the CPU reference evaluator of lcsn
+// (authoring/src/evaluate.cpp): integer and PRNG results are identical, float results agree to
+// float rounding (docs/shaderlib.md states the tolerances the parity tests hold it to).
+//
+// Everything the model has: the PRNG and cell seeding, multi-Gaussian kernels with the tapered
+// cut-off (value and analytic gradient), spot layers with jittered or Poisson impulses, density
+// control by a constant, a periodic profile (analytic shapes or an image) or a global density
+// layer, kernel choice per cell / at random / by density, per-impulse rotation and scale, the
+// windowed cosine LRP layer, the normalised composite, normals, tileable mode, and the
+// integer-cell + offset entry point for large worlds.
+//
+// The texture itself is data: lcsn's pack_gpu() (authoring/include/lcsn/gpu_pack.hpp) turns a
+// compiled asset into an array of float4 that this file reads through ONE hook, lcsn_fetch(index).
+// Two ready implementations (a uniform array and an RGBA32F texture), or bring your own.
+//
+// Naming: every public function and uniform starts with lcsn_, every macro with LCSN_;
+// lcsn_impl_* is the private implementation (do not call it, it may change). No overloading.
+// License: MIT (same as the lcsn repository).
+// ============================================================================================
+// Dialect: HLSL, Shader Model 5.0 and later (FXC, DXC, glslang), Unity and Unreal friendly.
+//   #define LCSN_DATA_TEXTURE 1      // options first (see "Options" below)
+//   #include "lcsn.hlsl"
+//   float4 main(float4 pos : SV_Position, float2 uv : TEXCOORD0) : SV_Target {
+//       float3 e = lcsn_eval_uv(uv * 8.0);
+//       return float4(e.xxx, 1.0);
+//   }
+// Unity (Shader Graph Custom Function, File mode): include this file and wrap lcsn_eval_uv in a
+// function named MyNoise_float(float2 UV, out float3 Out). Unreal: map the folder with
+// AddShaderSourceDirectoryMapping and #include it from a .ush; call it from a Custom node.
+// In an engine, LCSN_FETCH_CUSTOM=1 lets you read the data from a StructuredBuffer instead.
+// ============================================================================================
+
+#ifndef LCSN_HLSL
+#define LCSN_HLSL
+
+// ---- Options: define any of these before including this file. Defaults shown. ----------------
+// Data access (the hook lcsn_fetch):
+#ifndef LCSN_FETCH_CUSTOM
+#define LCSN_FETCH_CUSTOM 0        // 1: you define float4 lcsn_fetch(int index) before including this file
+#endif
+#ifndef LCSN_DATA_TEXTURE
+#define LCSN_DATA_TEXTURE 0        // 1: data in the RGBA32F texture lcsn_data_tex; 0: in the uniform array lcsn_data
+#endif
+#ifndef LCSN_DATA_SIZE
+#define LCSN_DATA_SIZE 1024        // float4 in the uniform array; at least the packed size (GpuData::data.size())
+#endif
+#ifndef LCSN_DATA_WIDTH
+#define LCSN_DATA_WIDTH 256        // texels per row of lcsn_data_tex (gpu_layout::kTexelsPerRow)
+#endif
+// Features (compile out what a texture does not use; lcsn_supported() tells whether it fits):
+#ifndef LCSN_ENABLE_LRP
+#define LCSN_ENABLE_LRP 1          // 0: no cosine LRP layers (they evaluate to 0)
+#endif
+#ifndef LCSN_ENABLE_DENSITY_LAYERS
+#define LCSN_ENABLE_DENSITY_LAYERS 1  // 0: no global density fields from density-role layers (read as d = 1)
+#endif
+// Loop bounds (compile-time, for GLSL ES / HLSL / Godot; the defaults are the model's limits, so
+// every valid texture is evaluated exactly; smaller values are faster but truncate silently:
+// compare with GpuData's max_* fields):
+#ifndef LCSN_MAX_LAYERS
+#define LCSN_MAX_LAYERS 16         // layers of a texture
+#endif
+#ifndef LCSN_MAX_GAUSSIANS
+#define LCSN_MAX_GAUSSIANS 64      // Gaussians per kernel
+#endif
+#ifndef LCSN_MAX_IMPULSES
+#define LCSN_MAX_IMPULSES 512      // impulses per lattice cell (jittered: s*s <= 64; Poisson: lo + table <= 512)
+#endif
+#ifndef LCSN_MAX_CELL_SPAN
+#define LCSN_MAX_CELL_SPAN 19      // lattice cells visited per axis: ceil(2 * support) + 1, support <= 8
+#endif
+#ifndef LCSN_MAX_SHAPES
+#define LCSN_MAX_SHAPES 32         // shapes of a density profile
+#endif
+#ifndef LCSN_MAX_STRATA
+#define LCSN_MAX_STRATA 16         // strata of an LRP layer
+#endif
+#ifndef LCSN_MAX_COSINES
+#define LCSN_MAX_COSINES 64        // cosines per LRP cell
+#endif
+#define LCSN_POISSON_SEARCH_STEPS 9  // binary search steps: ceil(log2(256 + 1)) for a 256-entry table
+
+// Constants (float32 values of the reference's constants).
+#define LCSN_TWO_PI 6.28318530717958647692        // 2 pi
+#define LCSN_HALF_PI 1.57079632679489661923       // pi / 2
+#define LCSN_INV_2_24 5.9604644775390625e-08      // 2^-24, exact: u01 = float(word >> 8) * 2^-24
+#define LCSN_SUPPORT_MARGIN 0.0001                 // cell ranges widened by this (reference: kSupportMargin)
+
+// ---- The data hook ---------------------------------------------------------------------------
+// lcsn_fetch -- float4 number `index` of the packed texture data (pack_gpu(), docs/shaderlib.md).
+//   index   0 .. packed size - 1; the library never reads outside the packed array
+//   returns the float4 exactly as packed (float32; integers as float values, 32-bit words as halves)
+//   cost    one uniform or texel read; the library reads ~15 per layer and pixel, then 1.5 per
+//           Gaussian tested, 1 per Poisson search step, 1 per LRP cosine
+// Implementations: LCSN_DATA_TEXTURE 1: texelFetch of lcsn_data_tex (RGBA32F, LCSN_DATA_WIDTH
+// texels per row, nearest, no mipmaps); LCSN_DATA_TEXTURE 0: the uniform array lcsn_data
+// (LCSN_DATA_SIZE float4); LCSN_FETCH_CUSTOM 1: yours, defined before including this file.
+#if LCSN_FETCH_CUSTOM == 0
+#if LCSN_DATA_TEXTURE
+#ifndef LCSN_DATA_TEX_REGISTER
+#define LCSN_DATA_TEX_REGISTER t0   // register of lcsn_data_tex
+#endif
+Texture2D<float4> lcsn_data_tex : register(LCSN_DATA_TEX_REGISTER);
+float4 lcsn_fetch(int index) {
+    return lcsn_data_tex.Load(int3(index % LCSN_DATA_WIDTH, index / LCSN_DATA_WIDTH, 0));
+}
+#else
+#ifndef LCSN_DATA_CB_REGISTER
+#define LCSN_DATA_CB_REGISTER b0    // register of the constant buffer lcsn_data_cb
+#endif
+cbuffer lcsn_data_cb : register(LCSN_DATA_CB_REGISTER) {
+    float4 lcsn_data[LCSN_DATA_SIZE];
+};
+float4 lcsn_fetch(int index) {
+    return lcsn_data[index];
+}
+#endif
+#endif
+
+// ==== Public API: PRNG (integer-only; identical to authoring/include/lcsn/prng.hpp) ==========
+
+// lcsn_hash -- Chris Wellons' "lowbias32" integer hash: a bijection with near-ideal avalanche.
+//   x        any 32-bit word
+//   returns  the hashed word
+//   cost     2 multiplies, 3 xor-shifts
+uint lcsn_hash(uint x) {
+    x = x ^ (x >> 16u);
+    x = x * 0x7feb352du;
+    x = x ^ (x >> 15u);
+    x = x * 0x846ca68bu;
+    x = x ^ (x >> 16u);
+    return x;
+}
+
+// lcsn_cell_seed -- seed of lattice cell `cell` of a layer: the hash chained over x, y and the
+// layer seed (no repetition along an axis before 2^32 cells, unlike Lagae's Morton seed).
+//   cell        lattice cell (int32, reinterpreted as uint32: two's complement)
+//   layer_seed  the layer's seed (lcsn_layer_seed)
+//   returns     the first state of the cell's stream
+//   cost        3 hashes
+uint lcsn_cell_seed(int2 cell, uint layer_seed) {
+    uint h = lcsn_hash(uint(cell.x) ^ 0x9e3779b9u);
+    h = lcsn_hash(h ^ uint(cell.y));
+    return lcsn_hash(h ^ layer_seed);
+}
+
+// lcsn_layer_seed -- seed of layer `index` of a texture (the packed data already holds it).
+//   texture_seed  the asset's seed; index  0..15; layer_seed_value  the layer's own seed field
+//   returns       hash(hash(texture_seed ^ 0x85ebca6b) ^ index * 0x27d4eb2f ^ hash(layer_seed_value))
+//   cost          3 hashes
+uint lcsn_layer_seed(uint texture_seed, uint index, uint layer_seed_value) {
+    return lcsn_hash(lcsn_hash(texture_seed ^ 0x85ebca6bu) ^ (index * 0x27d4eb2fu) ^ lcsn_hash(layer_seed_value));
+}
+
+// lcsn_rng_next -- one step of the cell stream, PCG-RXS-M-XS 32 (full period 2^32).
+//   state    the stream state (inout), advanced by one LCG step
+//   returns  a 32-bit random word
+//   cost     2 multiplies, 2 shifts
+uint lcsn_rng_next(inout uint state) {
+    state = state * 747796405u + 2891336453u;
+    uint word = ((state >> ((state >> 28u) + 4u)) ^ state) * 277803737u;
+    return (word >> 22u) ^ word;
+}
+
+// lcsn_u01 -- uniform float in [0, 1) from a random word: the top 24 bits times 2^-24 (exact, never 1).
+//   word     a random word
+//   returns  float in [0, 1), a multiple of 2^-24
+float lcsn_u01(uint word) {
+    return float(word >> 8u) * LCSN_INV_2_24;
+}
+
+// lcsn_rand_index -- uniform index in [0, n) from a random word, integer-only.
+//   word     a random word; n  1..65536
+//   returns  ((word >> 16) * n) >> 16
+uint lcsn_rand_index(uint word, uint n) {
+    return ((word >> 16u) * n) >> 16u;
+}
+
+// ==== Private implementation: integer lattice arithmetic =====================================
+
+// floor(a / k) for k > 0, defined for every int32 a (GLSL leaves / and % of negatives undefined).
+int lcsn_impl_floor_div(int a, int k) {
+    int q = a / k;
+    if (a < 0) {
+        q = -1 - (-(a + 1)) / k;
+    }
+    return q;
+}
+
+// a mod k in [0, k) for k > 0 (wrapping arithmetic: exact for every int32 a).
+int lcsn_impl_floor_mod(int a, int k) {
+    return int(uint(a) - uint(lcsn_impl_floor_div(a, k)) * uint(k));
+}
+
+// a + b with 32-bit wrap-around (cells wrap at 2^32).
+int lcsn_impl_wrap_add(int a, int b) {
+    return int(uint(a) + uint(b));
+}
+
+// Cell taken modulo the tile period (per axis; 0 = not tiled) before seeding.
+int2 lcsn_impl_wrap_cell(int2 cell, int2 period) {
+    int2 c = cell;
+    if (period.x > 0) {
+        c.x = lcsn_impl_floor_mod(c.x, period.x);
+    }
+    if (period.y > 0) {
+        c.y = lcsn_impl_floor_mod(c.y, period.y);
+    }
+    return c;
+}
+
+// Texture point (integer cell + offset, texture units) -> lattice cell + local position of a layer.
+void lcsn_impl_to_layer(int2 pcell, float2 poff, int cell_size, out int2 cell, out float2 local) {
+    cell = pcell;
+    local = poff;
+    if (cell_size != 1) {
+        float k = float(cell_size);
+        cell = int2(lcsn_impl_floor_div(pcell.x, cell_size), lcsn_impl_floor_div(pcell.y, cell_size));
+        local = float2((float(lcsn_impl_floor_mod(pcell.x, cell_size)) + poff.x) / k,
+                     (float(lcsn_impl_floor_mod(pcell.y, cell_size)) + poff.y) / k);
+    }
+}
+
+// Lattice cell + local position of a layer -> texture point (integer cell + offset).
+void lcsn_impl_from_layer(int2 cell, float2 local, int cell_size, out int2 pcell, out float2 poff) {
+    float k = float(cell_size);
+    float lkx = local.x * k;
+    float lky = local.y * k;
+    float wx = floor(lkx);
+    float wy = floor(lky);
+    pcell = int2(int(uint(cell.x) * uint(cell_size) + uint(int(wx))), int(uint(cell.y) * uint(cell_size) + uint(int(wy))));
+    poff = float2(lkx - wx, lky - wy);
+}
+
+// Component i (0..3) of v, without dynamic vector indexing.
+float lcsn_impl_component(float4 v, int i) {
+    float2 h = v.zw;
+    if (i < 2) {
+        h = v.xy;
+    }
+    float c = h.y;
+    if (i % 2 == 0) {
+        c = h.x;
+    }
+    return c;
+}
+
+// Component i (0..3) of an int4.
+int lcsn_impl_icomponent(int4 v, int i) {
+    int2 h = v.zw;
+    if (i < 2) {
+        h = v.xy;
+    }
+    int c = h.y;
+    if (i % 2 == 0) {
+        c = h.x;
+    }
+    return c;
+}
+
+// v with component i (0..3) replaced by x.
+float4 lcsn_impl_set_component(float4 v, int i, float x) {
+    float4 r = v;
+    if (i == 0) {
+        r.x = x;
+    }
+    if (i == 1) {
+        r.y = x;
+    }
+    if (i == 2) {
+        r.z = x;
+    }
+    if (i == 3) {
+        r.w = x;
+    }
+    return r;
+}
+
+// A 32-bit word stored as two 16-bit halves (hi, lo).
+uint lcsn_impl_word(float hi, float lo) {
+    return (uint(hi) << 16u) | uint(lo);
+}
+
+// Record offset of layer `layer` (header float4 5..8).
+int lcsn_impl_layer_record(int layer) {
+    return int(lcsn_impl_component(lcsn_fetch(5 + layer / 4), layer % 4));
+}
+
+// ==== Private implementation: kernels, profiles, windows =====================================
+
+// Kernel value and gradient at q (kernel coordinates, layer cells): a sum of tapered Gaussians,
+// value A (exp(-m/2) - alpha + beta m), m = e^T P e, e = q - center, for m < m_max.
+// block: offset of the kernel's Gaussian pairs; count: its Gaussians; cut = (m_max, alpha, beta).
+float3 lcsn_impl_kernel(int block, int count, float3 cut, float2 q) {
+    float3 s = float3(0.0, 0.0, 0.0);
+    int n = min(count, LCSN_MAX_GAUSSIANS);
+    [loop] for (int i = 0; i < n; i += 2) {
+        int pair = block + 3 * (i / 2);
+        float4 ga = lcsn_fetch(pair);
+        float4 gp = lcsn_fetch(pair + 2);
+        // Gaussian i: (amp, cx, cy, pxx) = ga, (pxy, pyy) = gp.xy
+        float ex = q.x - ga.y;
+        float ey = q.y - ga.z;
+        float px = ga.w * ex + gp.x * ey;
+        float py = gp.x * ex + gp.y * ey;
+        float m = ex * px + ey * py;
+        if (m < cut.x) {
+            float e = exp(-0.5 * m);
+            s.x = s.x + ga.x * (e - cut.y + cut.z * m);
+            float gf = ga.x * (2.0 * cut.z - e);
+            s.y = s.y + gf * px;
+            s.z = s.z + gf * py;
+        }
+        if (i + 1 < n) {
+            float4 gb = lcsn_fetch(pair + 1);
+            // Gaussian i + 1: (amp, cx, cy, pxx) = gb, (pxy, pyy) = gp.zw
+            float ex2 = q.x - gb.y;
+            float ey2 = q.y - gb.z;
+            float px2 = gb.w * ex2 + gp.z * ey2;
+            float py2 = gp.z * ex2 + gp.w * ey2;
+            float m2 = ex2 * px2 + ey2 * py2;
+            if (m2 < cut.x) {
+                float e2 = exp(-0.5 * m2);
+                s.x = s.x + gb.x * (e2 - cut.y + cut.z * m2);
+                float gf2 = gb.x * (2.0 * cut.z - e2);
+                s.y = s.y + gf2 * px2;
+                s.z = s.z + gf2 * py2;
+            }
+        }
+    }
+    return s;
+}
+
+float lcsn_impl_smoothstep01(float x) {
+    float c = min(max(x, 0.0), 1.0);
+    return c * c * (3.0 - 2.0 * c);
+}
+
+// Profile shape falloff of the normalised distance t: 1 inside, 0 outside, smooth over [edge0, 1].
+float lcsn_impl_shape_falloff(float t, float edge0) {
+    float f = 0.0;
+    if (edge0 >= 1.0) {
+        if (t < 1.0) {
+            f = 1.0;
+        }
+    } else {
+        f = 1.0 - lcsn_impl_smoothstep01((t - edge0) / (1.0 - edge0));
+    }
+    return f;
+}
+
+// Density of a constant, profile or image source (record `src`) at local position `local` of
+// lattice cell `cell`; layer sources are handled by the callers (lcsn_impl_density_*).
+// (Single exit, flat branches: see "Control flow" in docs/shaderlib.md.)
+float lcsn_impl_density_profile(int src, int2 cell, float2 local) {
+    float4 h = lcsn_fetch(src);          // (type 2, value, period.x, period.y)
+    float4 sh = lcsn_fetch(src + 1);     // (base, shape count, size.x, size.y)
+    int payload = int(lcsn_fetch(src + 2).x);
+    float2 per = float2(h.z, h.w);
+    float2 pp = float2(float(lcsn_impl_floor_mod(cell.x, int(h.z))) + local.x, float(lcsn_impl_floor_mod(cell.y, int(h.w))) + local.y);
+    float d = sh.x;
+    int count = min(int(sh.y), LCSN_MAX_SHAPES);
+    [loop] for (int i = 0; i < count; ++i) {
+        float4 s0 = lcsn_fetch(payload + 3 * i);      // (kind, center.x, center.y, amplitude)
+        float4 s1 = lcsn_fetch(payload + 3 * i + 1);  // (inv_size.x, inv_size.y, cos_r, sin_r)
+        float edge0 = lcsn_fetch(payload + 3 * i + 2).x;
+        float dx = pp.x - s0.y;
+        float dy = pp.y - s0.z;
+        dx = dx - per.x * floor(dx / per.x + 0.5);  // nearest periodic image
+        dy = dy - per.y * floor(dy / per.y + 0.5);
+        float rx = s1.z * dx + s1.w * dy;
+        float ry = s1.z * dy - s1.w * dx;
+        int kind = int(s0.x);
+        float t = abs(ry) * s1.x;                                          // stripe
+        if (kind == 0) {
+            t = sqrt(rx * s1.x * rx * s1.x + ry * s1.y * ry * s1.y);      // ellipse
+        }
+        if (kind == 1) {
+            t = max(abs(rx) * s1.x, abs(ry) * s1.y);                       // box
+        }
+        d = d + s0.w * lcsn_impl_shape_falloff(t, edge0);
+    }
+    return min(max(d, 0.0), 1.0);
+}
+
+// Image: bilinear, periodic, texel centres at (i + 0.5) / size of the period.
+float lcsn_impl_density_image(int src, int2 cell, float2 local) {
+    float4 h = lcsn_fetch(src);          // (type 3, value, period.x, period.y)
+    float4 sh = lcsn_fetch(src + 1);     // (base, shape count, size.x, size.y)
+    int payload = int(lcsn_fetch(src + 2).x);
+    float2 per = float2(h.z, h.w);
+    float2 pp = float2(float(lcsn_impl_floor_mod(cell.x, int(h.z))) + local.x, float(lcsn_impl_floor_mod(cell.y, int(h.w))) + local.y);
+    int w = max(int(sh.z), 1);          // (max: no division by 0 in lanes that skip this function)
+    int hh = max(int(sh.w), 1);
+    float u = pp.x / per.x * float(w) - 0.5;
+    float v = pp.y / per.y * float(hh) - 0.5;
+    float fu = floor(u);
+    float fv = floor(v);
+    float au = u - fu;
+    float av = v - fv;
+    int i0 = lcsn_impl_floor_mod(int(fu), w);
+    int j0 = lcsn_impl_floor_mod(int(fv), hh);
+    int i1 = (i0 + 1) % w;
+    int j1 = (j0 + 1) % hh;
+    int t00 = j0 * w + i0;
+    int t10 = j0 * w + i1;
+    int t01 = j1 * w + i0;
+    int t11 = j1 * w + i1;
+    float v00 = lcsn_impl_component(lcsn_fetch(payload + t00 / 4), t00 % 4);
+    float v10 = lcsn_impl_component(lcsn_fetch(payload + t10 / 4), t10 % 4);
+    float v01 = lcsn_impl_component(lcsn_fetch(payload + t01 / 4), t01 % 4);
+    float v11 = lcsn_impl_component(lcsn_fetch(payload + t11 / 4), t11 % 4);
+    float top = v00 + au * (v10 - v00);
+    float bot = v01 + au * (v11 - v01);
+    return top + av * (bot - top);
+}
+
+// Constant (1), profile (2) or image (3) source; none (0) reads 1.
+float lcsn_impl_density_local(int src, int2 cell, float2 local) {
+    float4 h = lcsn_fetch(src);          // (type, value, period.x, period.y)
+    int type = int(h.x);
+    float d = 1.0;
+    if (type == 1) {
+        d = h.y;
+    }
+    if (type == 2) {
+        d = lcsn_impl_density_profile(src, cell, local);
+    }
+    if (type == 3) {
+        d = lcsn_impl_density_image(src, cell, local);
+    }
+    return d;
+}
+
+// LRP window along one axis: w(t) = cos(pi/2 smoothstep(|t|)), w(t)^2 + w(t - 1)^2 = 1 on [0, 1].
+float lcsn_impl_lrp_window(float t, out float dw) {
+    float a = min(abs(t), 1.0);
+    float phi = a * a * (3.0 - 2.0 * a);
+    float dphi = 6.0 * a * (1.0 - a);
+    float w = cos(LCSN_HALF_PI * phi);
+    float sgn = 1.0;
+    if (t < 0.0) {
+        sgn = -1.0;
+    }
+    dw = -sin(LCSN_HALF_PI * phi) * LCSN_HALF_PI * dphi * sgn;
+    return w;
+}
+
+// ==== Private implementation: spot layer parameters and impulse count ======================
+
+// A spot layer record (pack_gpu), read once per layer and pixel.
+struct lcsn_impl_Spot {
+    int rec;            // record offset
+    uint seed;          // layer seed
+    int cell_size;      // texture units per lattice cell
+    int2 period;       // tile period in cells, 0 = not tiled
+    float support;      // layer support radius, cells
+    float3 cut;           // (m_max, alpha, beta) of the tapered cut-off
+    int distribution;   // 0 jittered, 1 Poisson
+    int subdivisions;   // jittered: s
+    float jitter;       // jittered: [0, 1]
+    int weights;        // 0 signed uniform, 1 signed binary, 2 absolute uniform, 3 constant
+    int poisson_lo;     // Poisson count = poisson_lo + #{k : word >= table[k]}
+    int poisson_size;   // table entries
+    int poisson_table;  // table offset
+    int keep;           // density type of the keep test (0 none, 1 constant, 2 profile, 3 image, 4 layer)
+    int keep_layer;     // keep = 4: the density layer
+    int select_mode;    // 0 cell, 1 random, 2 density
+    int select_type;    // select_mode = 2: density type of the kernel choice
+    int select_layer;   // select_type = 4: the density layer
+    int2 grid;         // cell selection grid
+    int kernels;        // bank size
+    int kernel_table;   // kernel table offset
+    float3 rotation;      // (min, range, layer or -1)
+    float3 scale;         // (min, range, layer or -1)
+};
+
+lcsn_impl_Spot lcsn_impl_load_spot(int rec) {
+    float4 kd = lcsn_fetch(rec);         // (type, role, summed, cell_size)
+    float4 sd = lcsn_fetch(rec + 1);     // (seed hi, seed lo, mean, stddev)
+    float4 nm = lcsn_fetch(rec + 2);     // (wnorm, mid, amplitude, support)
+    float4 pc = lcsn_fetch(rec + 3);     // (period.x, period.y, m_max, alpha)
+    float4 td = lcsn_fetch(rec + 4);     // (beta, weights, distribution, subdivisions)
+    float4 pt = lcsn_fetch(rec + 5);     // (jitter, poisson_lo, table size, table offset)
+    float4 sl = lcsn_fetch(rec + 6);     // (select mode, grid.x, grid.y, kernel count)
+    float4 rp = lcsn_fetch(rec + 7);     // (kernel table, rotation min, range, layer)
+    float4 sp = lcsn_fetch(rec + 8);     // (scale min, range, layer, 0)
+    lcsn_impl_Spot p;
+    p.rec = rec;
+    p.seed = lcsn_impl_word(sd.x, sd.y);
+    p.cell_size = int(kd.w);
+    p.period = int2(int(pc.x), int(pc.y));
+    p.support = nm.w;
+    p.cut = float3(pc.z, pc.w, td.x);
+    p.distribution = int(td.z);
+    p.subdivisions = int(td.w);
+    p.jitter = pt.x;
+    p.weights = int(td.y);
+    p.poisson_lo = int(pt.y);
+    p.poisson_size = int(pt.z);
+    p.poisson_table = int(pt.w);
+    p.keep = int(lcsn_fetch(rec + 9).x);
+    p.keep_layer = int(lcsn_fetch(rec + 11).y);
+    p.select_type = int(lcsn_fetch(rec + 12).x);
+    p.select_layer = int(lcsn_fetch(rec + 14).y);
+    p.select_mode = int(sl.x);
+    p.grid = int2(int(sl.y), int(sl.z));
+    p.kernels = int(sl.w);
+    p.kernel_table = int(rp.x);
+    p.rotation = rp.yzw;
+    p.scale = sp.xyz;
+    return p;
+}
+
+// Impulses of a cell before the density test; Poisson layers draw one word from `rng`.
+int lcsn_impl_impulse_count(lcsn_impl_Spot p, inout uint rng) {
+    int n = p.subdivisions * p.subdivisions;
+    if (p.distribution != 0) {
+        uint word = lcsn_rng_next(rng);
+        // Binary search, a fixed number of steps without break: the number of table entries <= word
+        // (the table is non-decreasing).
+        int lo = 0;
+        int hi = p.poisson_size;
+        [loop] for (int it = 0; it < LCSN_POISSON_SEARCH_STEPS; ++it) {
+            int mid = min((lo + hi) / 2, max(p.poisson_size - 1, 0));
+            float4 e = lcsn_fetch(p.poisson_table + mid / 2);
+            float2 hw = e.xy;
+            if (mid % 2 == 1) {
+                hw = e.zw;
+            }
+            bool le = lcsn_impl_word(hw.x, hw.y) <= word;
+            if (lo < hi && le) {
+                lo = mid + 1;
+            }
+            if (lo < hi && !le) {
+                hi = mid;
+            }
+        }
+        n = p.poisson_lo + lo;
+    }
+    return n;
+}
+
+// Gaussian block offset and count of kernel `kernel` (kernel table: 2 kernels per float4).
+int2 lcsn_impl_kernel_range(int table, int kernel) {
+    float4 kt = lcsn_fetch(table + kernel / 2);
+    int2 r = int2(int(kt.x), int(kt.y));
+    if (kernel % 2 == 1) {
+        r = int2(int(kt.z), int(kt.w));
+    }
+    return r;
+}
+
+// ==== Private implementation: LRP layer ======================================================
+#if LCSN_ENABLE_LRP
+// Raw value and gradient of the LRP layer at record `rec`.
+float3 lcsn_impl_lrp(int rec, int2 pcell, float2 poff) {
+    float3 s = float3(0.0, 0.0, 0.0);
+    float4 kind = lcsn_fetch(rec);
+    float4 sd = lcsn_fetch(rec + 1);
+    uint seed = lcsn_impl_word(sd.x, sd.y);
+    int nstrata = min(int(kind.w), LCSN_MAX_STRATA);
+    [loop] for (int si = 0; si < nstrata; ++si) {
+        // Each stratum has its own stream (strata sharing a cell size must not get locked phases).
+        uint stratum_seed = seed ^ (uint(si) * 0x9e3779b9u);
+        float4 st = lcsn_fetch(rec + 3 + 2 * si);      // (cell_size, period.x, period.y, cosines)
+        float4 sf = lcsn_fetch(rec + 3 + 2 * si + 1);  // (frequency offset, count, 0, 0)
+        int cell_size = int(st.x);
+        int2 period = int2(int(st.y), int(st.z));
+        int cosines = min(int(st.w), LCSN_MAX_COSINES);
+        int freqs = int(sf.x);
+        uint nf = uint(int(sf.y));
+        int2 cell;
+        float2 g;
+        lcsn_impl_to_layer(pcell, poff, cell_size, cell, g);
+        float k = float(cell_size);
+        int bx = 0;
+        int by = 0;
+        if (g.x < 0.5) {
+            bx = -1;
+        }
+        if (g.y < 0.5) {
+            by = -1;
+        }
+        // The 2 x 2 nearest cell centres, row by row as the reference visits them.
+        [loop] for (int ci = 0; ci < 4; ++ci) {
+            int dx = bx + ci % 2;
+            int dy = by + ci / 2;
+            float tx = g.x - (float(dx) + 0.5);
+            float ty = g.y - (float(dy) + 0.5);
+            float dwx;
+            float dwy;
+            float wx = lcsn_impl_lrp_window(tx, dwx);
+            float wy = lcsn_impl_lrp_window(ty, dwy);
+            float w = wx * wy;
+            if (w != 0.0) {
+                int2 wc = lcsn_impl_wrap_cell(int2(lcsn_impl_wrap_add(cell.x, dx), lcsn_impl_wrap_add(cell.y, dy)), period);
+                uint rng = lcsn_cell_seed(wc, stratum_seed);
+                float ox = tx * k;   // offset from the cell centre, texture units
+                float oy = ty * k;
+                float sum = 0.0;
+                float dsx = 0.0;
+                float dsy = 0.0;
+                [loop] for (int j = 0; j < cosines; ++j) {
+                    float4 fr = lcsn_fetch(freqs + int(lcsn_rand_index(lcsn_rng_next(rng), nf)));
+                    float phase = LCSN_TWO_PI * lcsn_u01(lcsn_rng_next(rng));
+                    float arg = LCSN_TWO_PI * (fr.x * ox + fr.y * oy) + phase;
+                    float c = cos(arg);
+                    float sn = sin(arg);
+                    sum = sum + fr.z * c;
+                    dsx = dsx - fr.z * sn * LCSN_TWO_PI * fr.x;
+                    dsy = dsy - fr.z * sn * LCSN_TWO_PI * fr.y;
+                }
+                s.x = s.x + w * sum;
+                s.y = s.y + (w * dsx + sum * (dwx * wy) / k);
+                s.z = s.z + (w * dsy + sum * (wx * dwy) / k);
+            }
+        }
+    }
+    return s;
+}
+#endif
+
+// ==== Private implementation: spot layers ====================================================
+// The spot evaluator exists twice: level 0 never reads a density layer (density-role layers are
+// evaluated with it: they cannot depend on a layer, and GLSL has no recursion), level 1 reads
+// density layers through lcsn_impl_dlayer_1, which evaluates them at level 0.
+
+// Level 0: layer references are unreachable (rejected by pack_gpu for density-role layers).
+float lcsn_impl_dlayer_0(int layer, int2 pcell, float2 poff) {
+    return 1.0;
+}
+
+// ---- template spot expanded with L=0 ----
+// Impulse k of lattice cell `cell` (unwrapped) of spot layer p; `rng` is the cell's stream,
+// advanced by exactly 7 draws (x, y, weight, keep, kernel, rotation, scale).
+// Outputs: local position in the cell, weight (0 = dropped by the density test), kernel index,
+// (cos, sin) of the rotation and 1 / scale.
+// Density layers read by the impulse (keep test, kernel choice, rotation, scale: the 4 slots of
+// `layers`) are evaluated in one loop, once per distinct layer, through ONE call site of the
+// density-layer evaluator: the same field at the same point gives the same value as the
+// reference's separate evaluations, and the shader stays small (one inlined copy).
+void lcsn_impl_impulse_0(lcsn_impl_Spot p, int2 cell, int k, inout uint rng, out float2 local, out float weight,
+                          out int kernel, out float2 rot, out float inv_scale) {
+    uint w_x = lcsn_rng_next(rng);
+    uint w_y = lcsn_rng_next(rng);
+    uint w_weight = lcsn_rng_next(rng);
+    uint w_keep = lcsn_rng_next(rng);
+    uint w_kernel = lcsn_rng_next(rng);
+    uint w_rot = lcsn_rng_next(rng);
+    uint w_scale = lcsn_rng_next(rng);
+    if (p.distribution == 0) {
+        int s = p.subdivisions;
+        float fs = float(s);
+        local = float2((float(k % s) + 0.5 + p.jitter * (lcsn_u01(w_x) - 0.5)) / fs,
+                     (float(k / s) + 0.5 + p.jitter * (lcsn_u01(w_y) - 0.5)) / fs);
+    } else {
+        local = float2(lcsn_u01(w_x), lcsn_u01(w_y));
+    }
+    weight = 1.0;                                          // constant
+    if (p.weights == 0) {
+        weight = 2.0 * lcsn_u01(w_weight) - 1.0;          // signed uniform [-1, 1)
+    }
+    if (p.weights == 1) {
+        weight = -1.0;                                     // signed binary: top bit
+        if ((w_weight >> 31u) != 0u) {
+            weight = 1.0;
+        }
+    }
+    if (p.weights == 2) {
+        weight = lcsn_u01(w_weight);                       // absolute uniform [0, 1)
+    }
+    // Density layers: slot 0 keep test, 1 kernel choice, 2 rotation, 3 scale (-1 = none).
+    int4 layers = int4(-1, -1, -1, -1);
+    if (p.keep == 4) {
+        layers.x = p.keep_layer;
+    }
+    if (p.select_mode == 2 && p.select_type == 4) {
+        layers.y = p.select_layer;
+    }
+    if (p.rotation.y != 0.0 && p.rotation.z >= 0.0) {
+        layers.z = int(p.rotation.z);
+    }
+    if (p.scale.y != 0.0 && p.scale.z >= 0.0) {
+        layers.w = int(p.scale.z);
+    }
+    float4 dl = float4(1.0, 1.0, 1.0, 1.0);
+    if (layers.x >= 0 || layers.y >= 0 || layers.z >= 0 || layers.w >= 0) {
+        int2 pc;
+        float2 po;
+        lcsn_impl_from_layer(cell, local, p.cell_size, pc, po);
+        [loop] for (int j = 0; j < 4; ++j) {
+            int layer = lcsn_impl_icomponent(layers, j);
+            float v = -1.0;
+            [loop] for (int i = 0; i < j; ++i) {
+                if (lcsn_impl_icomponent(layers, i) == layer) {
+                    v = lcsn_impl_component(dl, i);
+                }
+            }
+            if (layer >= 0 && v < 0.0) {
+                v = lcsn_impl_dlayer_0(layer, pc, po);    // the single call site
+            }
+            if (layer >= 0) {
+                dl = lcsn_impl_set_component(dl, j, v);
+            }
+        }
+    }
+    if (p.keep != 0) {
+        float d = dl.x;
+        if (p.keep != 4) {
+            d = lcsn_impl_density_local(p.rec + 9, cell, local);
+        }
+        if (!(lcsn_u01(w_keep) < d)) {
+            weight = 0.0;
+        }
+    }
+    if (p.select_mode == 0) {
+        kernel = lcsn_impl_floor_mod(cell.x, p.grid.x) + p.grid.x * lcsn_impl_floor_mod(cell.y, p.grid.y);
+    } else if (p.select_mode == 1) {
+        kernel = int(lcsn_rand_index(w_kernel, uint(p.kernels)));
+    } else {
+        float ds = dl.y;
+        if (p.select_type != 4) {
+            ds = lcsn_impl_density_local(p.rec + 12, cell, local);
+        }
+        kernel = 1;
+        if (lcsn_u01(w_kernel) < ds) {
+            kernel = 0;
+        }
+    }
+    float theta = p.rotation.x;
+    if (p.rotation.y != 0.0) {
+        float tr = lcsn_u01(w_rot);
+        if (p.rotation.z >= 0.0) {
+            tr = dl.z;
+        }
+        theta = p.rotation.x + p.rotation.y * tr;
+    }
+    rot = float2(cos(theta), sin(theta));
+    float scale = p.scale.x;
+    if (p.scale.y != 0.0) {
+        float ts = lcsn_u01(w_scale);
+        if (p.scale.z >= 0.0) {
+            ts = dl.w;
+        }
+        scale = p.scale.x + p.scale.y * ts;
+    }
+    inv_scale = 1.0 / scale;
+}
+
+// Raw value and gradient (per texture unit) of the spot layer at record `rec`.
+float3 lcsn_impl_spot_0(int rec, int2 pcell, float2 poff) {
+    lcsn_impl_Spot p = lcsn_impl_load_spot(rec);
+    int2 cell;
+    float2 g;
+    lcsn_impl_to_layer(pcell, poff, p.cell_size, cell, g);
+    float r = p.support + LCSN_SUPPORT_MARGIN;
+    int x0 = int(floor(g.x - r));
+    int x1 = int(floor(g.x + r));
+    int y0 = int(floor(g.y - r));
+    int y1 = int(floor(g.y + r));
+    float3 s = float3(0.0, 0.0, 0.0);
+    // Cells y0..y1 x x0..x1, row by row (the reference's order), at most LCSN_MAX_CELL_SPAN per axis,
+    // and their impulses, in ONE flat loop (a cell's impulses, then the next cell's): the same order
+    // as the reference's nested loops, with less loop nesting and better SIMD use when cells hold
+    // different impulse counts.
+    int nx = min(x1 - x0 + 1, LCSN_MAX_CELL_SPAN);
+    int ncells = nx * min(y1 - y0 + 1, LCSN_MAX_CELL_SPAN);
+    int ci = -1;                       // current cell
+    int n = 0;                         // its impulse count
+    int k = 0;                         // next impulse
+    int dx = 0;
+    int dy = 0;
+    int2 c = cell;
+    uint rng = 0u;
+    [loop] for (int it = 0; it < ncells * (LCSN_MAX_IMPULSES + 1); ++it) {
+        if (k >= n) {                  // next cell (a cell may hold no impulse)
+            ci = ci + 1;
+            k = 0;
+            n = 0;
+            if (ci < ncells) {
+                dx = x0 + ci % nx;
+                dy = y0 + ci / nx;
+                c = int2(lcsn_impl_wrap_add(cell.x, dx), lcsn_impl_wrap_add(cell.y, dy));
+                rng = lcsn_cell_seed(lcsn_impl_wrap_cell(c, p.period), p.seed);
+                n = min(lcsn_impl_impulse_count(p, rng), LCSN_MAX_IMPULSES);
+            }
+        }
+        if (ci >= ncells) {
+            break;
+        }
+        if (k < n) {
+            float2 local;
+            float weight;
+            int kernel;
+            float2 rot;
+            float inv_scale;
+            lcsn_impl_impulse_0(p, c, k, rng, local, weight, kernel, rot, inv_scale);
+            k = k + 1;
+            if (weight != 0.0) {
+                float ddx = g.x - (float(dx) + local.x);
+                float ddy = g.y - (float(dy) + local.y);
+                float2 q = float2((rot.x * ddx + rot.y * ddy) * inv_scale, (rot.x * ddy - rot.y * ddx) * inv_scale);
+                int2 kr = lcsn_impl_kernel_range(p.kernel_table, kernel);
+                float3 ks = lcsn_impl_kernel(kr.x, kr.y, p.cut, q);
+                s.x = s.x + weight * ks.x;
+                s.y = s.y + weight * (rot.x * ks.y - rot.y * ks.z) * inv_scale;
+                s.z = s.z + weight * (rot.y * ks.y + rot.x * ks.z) * inv_scale;
+            }
+        }
+    }
+    s.y = s.y / float(p.cell_size);
+    s.z = s.z / float(p.cell_size);
+    return s;
+}
+
+#if LCSN_ENABLE_DENSITY_LAYERS
+// Level 1: density layer `layer` at a texture point, mapped to [0, 1] by its density_map.
+float lcsn_impl_dlayer_1(int layer, int2 pcell, float2 poff) {
+    int rec = lcsn_impl_layer_record(layer);
+    float4 kd = lcsn_fetch(rec);         // (type, role, summed, ...)
+    float4 sd = lcsn_fetch(rec + 1);     // (seed hi, seed lo, mean, stddev)
+    float4 nm = lcsn_fetch(rec + 2);     // (wnorm, density_map.mid, density_map.amplitude, support)
+    float3 raw = float3(0.0, 0.0, 0.0);
+    if (int(kd.x) == 0) {
+        raw = lcsn_impl_spot_0(rec, pcell, poff);
+    } else {
+#if LCSN_ENABLE_LRP
+        raw = lcsn_impl_lrp(rec, pcell, poff);
+#endif
+    }
+    float n = (raw.x - sd.z) / sd.w;
+    float d = nm.y + nm.z * n;
+    return min(max(d, 0.0), 1.0);
+}
+#else
+float lcsn_impl_dlayer_1(int layer, int2 pcell, float2 poff) {
+    return 1.0;
+}
+#endif
+
+// ---- template spot expanded with L=1 ----
+// Impulse k of lattice cell `cell` (unwrapped) of spot layer p; `rng` is the cell's stream,
+// advanced by exactly 7 draws (x, y, weight, keep, kernel, rotation, scale).
+// Outputs: local position in the cell, weight (0 = dropped by the density test), kernel index,
+// (cos, sin) of the rotation and 1 / scale.
+// Density layers read by the impulse (keep test, kernel choice, rotation, scale: the 4 slots of
+// `layers`) are evaluated in one loop, once per distinct layer, through ONE call site of the
+// density-layer evaluator: the same field at the same point gives the same value as the
+// reference's separate evaluations, and the shader stays small (one inlined copy).
+void lcsn_impl_impulse_1(lcsn_impl_Spot p, int2 cell, int k, inout uint rng, out float2 local, out float weight,
+                          out int kernel, out float2 rot, out float inv_scale) {
+    uint w_x = lcsn_rng_next(rng);
+    uint w_y = lcsn_rng_next(rng);
+    uint w_weight = lcsn_rng_next(rng);
+    uint w_keep = lcsn_rng_next(rng);
+    uint w_kernel = lcsn_rng_next(rng);
+    uint w_rot = lcsn_rng_next(rng);
+    uint w_scale = lcsn_rng_next(rng);
+    if (p.distribution == 0) {
+        int s = p.subdivisions;
+        float fs = float(s);
+        local = float2((float(k % s) + 0.5 + p.jitter * (lcsn_u01(w_x) - 0.5)) / fs,
+                     (float(k / s) + 0.5 + p.jitter * (lcsn_u01(w_y) - 0.5)) / fs);
+    } else {
+        local = float2(lcsn_u01(w_x), lcsn_u01(w_y));
+    }
+    weight = 1.0;                                          // constant
+    if (p.weights == 0) {
+        weight = 2.0 * lcsn_u01(w_weight) - 1.0;          // signed uniform [-1, 1)
+    }
+    if (p.weights == 1) {
+        weight = -1.0;                                     // signed binary: top bit
+        if ((w_weight >> 31u) != 0u) {
+            weight = 1.0;
+        }
+    }
+    if (p.weights == 2) {
+        weight = lcsn_u01(w_weight);                       // absolute uniform [0, 1)
+    }
+    // Density layers: slot 0 keep test, 1 kernel choice, 2 rotation, 3 scale (-1 = none).
+    int4 layers = int4(-1, -1, -1, -1);
+    if (p.keep == 4) {
+        layers.x = p.keep_layer;
+    }
+    if (p.select_mode == 2 && p.select_type == 4) {
+        layers.y = p.select_layer;
+    }
+    if (p.rotation.y != 0.0 && p.rotation.z >= 0.0) {
+        layers.z = int(p.rotation.z);
+    }
+    if (p.scale.y != 0.0 && p.scale.z >= 0.0) {
+        layers.w = int(p.scale.z);
+    }
+    float4 dl = float4(1.0, 1.0, 1.0, 1.0);
+    if (layers.x >= 0 || layers.y >= 0 || layers.z >= 0 || layers.w >= 0) {
+        int2 pc;
+        float2 po;
+        lcsn_impl_from_layer(cell, local, p.cell_size, pc, po);
+        [loop] for (int j = 0; j < 4; ++j) {
+            int layer = lcsn_impl_icomponent(layers, j);
+            float v = -1.0;
+            [loop] for (int i = 0; i < j; ++i) {
+                if (lcsn_impl_icomponent(layers, i) == layer) {
+                    v = lcsn_impl_component(dl, i);
+                }
+            }
+            if (layer >= 0 && v < 0.0) {
+                v = lcsn_impl_dlayer_1(layer, pc, po);    // the single call site
+            }
+            if (layer >= 0) {
+                dl = lcsn_impl_set_component(dl, j, v);
+            }
+        }
+    }
+    if (p.keep != 0) {
+        float d = dl.x;
+        if (p.keep != 4) {
+            d = lcsn_impl_density_local(p.rec + 9, cell, local);
+        }
+        if (!(lcsn_u01(w_keep) < d)) {
+            weight = 0.0;
+        }
+    }
+    if (p.select_mode == 0) {
+        kernel = lcsn_impl_floor_mod(cell.x, p.grid.x) + p.grid.x * lcsn_impl_floor_mod(cell.y, p.grid.y);
+    } else if (p.select_mode == 1) {
+        kernel = int(lcsn_rand_index(w_kernel, uint(p.kernels)));
+    } else {
+        float ds = dl.y;
+        if (p.select_type != 4) {
+            ds = lcsn_impl_density_local(p.rec + 12, cell, local);
+        }
+        kernel = 1;
+        if (lcsn_u01(w_kernel) < ds) {
+            kernel = 0;
+        }
+    }
+    float theta = p.rotation.x;
+    if (p.rotation.y != 0.0) {
+        float tr = lcsn_u01(w_rot);
+        if (p.rotation.z >= 0.0) {
+            tr = dl.z;
+        }
+        theta = p.rotation.x + p.rotation.y * tr;
+    }
+    rot = float2(cos(theta), sin(theta));
+    float scale = p.scale.x;
+    if (p.scale.y != 0.0) {
+        float ts = lcsn_u01(w_scale);
+        if (p.scale.z >= 0.0) {
+            ts = dl.w;
+        }
+        scale = p.scale.x + p.scale.y * ts;
+    }
+    inv_scale = 1.0 / scale;
+}
+
+// Raw value and gradient (per texture unit) of the spot layer at record `rec`.
+float3 lcsn_impl_spot_1(int rec, int2 pcell, float2 poff) {
+    lcsn_impl_Spot p = lcsn_impl_load_spot(rec);
+    int2 cell;
+    float2 g;
+    lcsn_impl_to_layer(pcell, poff, p.cell_size, cell, g);
+    float r = p.support + LCSN_SUPPORT_MARGIN;
+    int x0 = int(floor(g.x - r));
+    int x1 = int(floor(g.x + r));
+    int y0 = int(floor(g.y - r));
+    int y1 = int(floor(g.y + r));
+    float3 s = float3(0.0, 0.0, 0.0);
+    // Cells y0..y1 x x0..x1, row by row (the reference's order), at most LCSN_MAX_CELL_SPAN per axis,
+    // and their impulses, in ONE flat loop (a cell's impulses, then the next cell's): the same order
+    // as the reference's nested loops, with less loop nesting and better SIMD use when cells hold
+    // different impulse counts.
+    int nx = min(x1 - x0 + 1, LCSN_MAX_CELL_SPAN);
+    int ncells = nx * min(y1 - y0 + 1, LCSN_MAX_CELL_SPAN);
+    int ci = -1;                       // current cell
+    int n = 0;                         // its impulse count
+    int k = 0;                         // next impulse
+    int dx = 0;
+    int dy = 0;
+    int2 c = cell;
+    uint rng = 0u;
+    [loop] for (int it = 0; it < ncells * (LCSN_MAX_IMPULSES + 1); ++it) {
+        if (k >= n) {                  // next cell (a cell may hold no impulse)
+            ci = ci + 1;
+            k = 0;
+            n = 0;
+            if (ci < ncells) {
+                dx = x0 + ci % nx;
+                dy = y0 + ci / nx;
+                c = int2(lcsn_impl_wrap_add(cell.x, dx), lcsn_impl_wrap_add(cell.y, dy));
+                rng = lcsn_cell_seed(lcsn_impl_wrap_cell(c, p.period), p.seed);
+                n = min(lcsn_impl_impulse_count(p, rng), LCSN_MAX_IMPULSES);
+            }
+        }
+        if (ci >= ncells) {
+            break;
+        }
+        if (k < n) {
+            float2 local;
+            float weight;
+            int kernel;
+            float2 rot;
+            float inv_scale;
+            lcsn_impl_impulse_1(p, c, k, rng, local, weight, kernel, rot, inv_scale);
+            k = k + 1;
+            if (weight != 0.0) {
+                float ddx = g.x - (float(dx) + local.x);
+                float ddy = g.y - (float(dy) + local.y);
+                float2 q = float2((rot.x * ddx + rot.y * ddy) * inv_scale, (rot.x * ddy - rot.y * ddx) * inv_scale);
+                int2 kr = lcsn_impl_kernel_range(p.kernel_table, kernel);
+                float3 ks = lcsn_impl_kernel(kr.x, kr.y, p.cut, q);
+                s.x = s.x + weight * ks.x;
+                s.y = s.y + weight * (rot.x * ks.y - rot.y * ks.z) * inv_scale;
+                s.z = s.z + weight * (rot.y * ks.y + rot.x * ks.z) * inv_scale;
+            }
+        }
+    }
+    s.y = s.y / float(p.cell_size);
+    s.z = s.z / float(p.cell_size);
+    return s;
+}
+
+// ==== Public API: evaluation =================================================================
+
+// lcsn_supported -- whether the loaded data fits this build: layout version 1 and every feature it
+// uses compiled in (LCSN_ENABLE_LRP, LCSN_ENABLE_DENSITY_LAYERS).
+//   returns  true when lcsn_eval computes the texture exactly; show a debug colour otherwise
+//   cost     one fetch
+bool lcsn_supported() {
+    float4 h = lcsn_fetch(0);            // (version, layer count, size, feature bits)
+    int features = int(h.w);
+    if (int(h.x) != 1) {
+        return false;
+    }
+    if (LCSN_ENABLE_LRP == 0 && (features % 2) == 1) {
+        return false;
+    }
+    if (LCSN_ENABLE_DENSITY_LAYERS == 0 && ((features / 2) % 2) == 1) {
+        return false;
+    }
+    return true;
+}
+
+// lcsn_layer_count -- number of layers of the loaded texture (1..16).
+int lcsn_layer_count() {
+    return int(lcsn_fetch(0).y);
+}
+
+// lcsn_layer_raw -- raw (un-normalised) value and gradient of one layer, for debugging views.
+//   layer    0 .. lcsn_layer_count() - 1 (output or density role)
+//   cell     integer part of the point, texture units; offset  fractional part, [0, 1)
+//   returns  float3(value, d/dx, d/dy), gradient per texture unit
+//   cost     that layer's share of lcsn_eval
+float3 lcsn_layer_raw(int layer, int2 cell, float2 offset) {
+    int rec = lcsn_impl_layer_record(layer);
+    if (int(lcsn_fetch(rec).x) == 0) {
+        return lcsn_impl_spot_1(rec, cell, offset);
+    }
+#if LCSN_ENABLE_LRP
+    return lcsn_impl_lrp(rec, cell, offset);
+#else
+    return float3(0.0, 0.0, 0.0);
+#endif
+}
+
+// lcsn_density_layer -- the density field d in [0, 1] of a density-role layer at a point (the
+// value impulses are tested against, Eq. 5).
+//   layer    index of a density-role layer; cell, offset  the point as in lcsn_eval
+//   returns  clamp(mid + amplitude * (raw - mean) / stddev, 0, 1); 1 when density layers are compiled out
+//   cost     one spot or LRP layer evaluation
+float lcsn_density_layer(int layer, int2 cell, float2 offset) {
+    return lcsn_impl_dlayer_1(layer, cell, offset);
+}
+
+// lcsn_eval -- the texture's output value and gradient at a point given as integer cell + offset.
+//   cell     integer part of the point, texture units; any int32 (cells wrap at 2^32): pass the
+//            integer part of a large-world coordinate here and results keep full precision
+//   offset   fractional part, [0, 1) per axis
+//   returns  float3(value, d value/dx, d value/dy), gradient per texture unit. value = mid +
+//            amplitude * n with n of zero mean and unit variance (+-3 sigma spans [0, 1] by
+//            default); clamped to [0, 1] (gradient 0 where clamped) when the asset asks for it
+//   cost     per output spot layer: (cells visited, ~(2 support + 1)^2) x (impulses per cell) x
+//            (7 PRNG draws + Gaussians per kernel, one exp each inside the support); density
+//            layers add one layer evaluation per impulse; LRP: 4 cells x cosines x strata
+float3 lcsn_eval(int2 cell, float2 offset) {
+    float4 info = lcsn_fetch(0);         // (version, layer count, size, features)
+    float4 outp = lcsn_fetch(1);         // (mid, scale, clamp, summed layers)
+    int nlayers = int(info.y);
+    float n = 0.0;
+    float2 grad = float2(0.0, 0.0);
+    [loop] for (int i = 0; i < min(nlayers, LCSN_MAX_LAYERS); ++i) {
+        int rec = lcsn_impl_layer_record(i);
+        float4 kd = lcsn_fetch(rec);     // (type, role, summed, ...)
+        if (int(kd.z) != 0) {          // summed: an output layer with weight > 0
+            float4 sd = lcsn_fetch(rec + 1);    // (seed hi, seed lo, mean, stddev)
+            float w = lcsn_fetch(rec + 2).x;  // weight / stddev (Eq. 4 energy normalisation)
+            float3 raw = float3(0.0, 0.0, 0.0);
+            if (int(kd.x) == 0) {
+                raw = lcsn_impl_spot_1(rec, cell, offset);
+            } else {
+#if LCSN_ENABLE_LRP
+                raw = lcsn_impl_lrp(rec, cell, offset);
+#endif
+            }
+            n = n + w * (raw.x - sd.z);
+            grad = grad + float2(w * raw.y, w * raw.z);
+        }
+    }
+    float value = outp.x + outp.y * n;
+    grad = float2(outp.y * grad.x, outp.y * grad.y);
+    if (outp.z != 0.0) {
+        if (value <= 0.0 || value >= 1.0) {
+            grad = float2(0.0, 0.0);
+        }
+        value = min(max(value, 0.0), 1.0);
+    }
+    return float3(value, grad.x, grad.y);
+}
+
+// lcsn_eval_uv -- lcsn_eval at a float point p (texture units), split into floor(p) + fract(p).
+//   p        texture units; precision degrades with |p| (float32: 0.06 units at 10^6), so for
+//            large worlds call lcsn_eval with the integer part kept separately
+//   returns  as lcsn_eval
+float3 lcsn_eval_uv(float2 p) {
+    float2 f = floor(p);
+    return lcsn_eval(int2(int(f.x), int(f.y)), p - f);
+}
+
+// lcsn_normal -- unit normal of the height field bump * value, from an lcsn_eval result.
+//   e        lcsn_eval's float3(value, d/dx, d/dy); bump  height per value unit, texture units (any)
+//   returns  normalize(-bump d/dx, -bump d/dy, 1) (x right, y down as in lcsn renders; flip y for
+//            a y-up tangent space); components in [-1, 1] (encode with * 0.5 + 0.5)
+//   cost     one square root
+float3 lcsn_normal(float3 e, float bump) {
+    float nx = -bump * e.y;
+    float ny = -bump * e.z;
+    float inv = 1.0 / sqrt(nx * nx + ny * ny + 1.0);
+    return float3(nx * inv, ny * inv, inv);
+}
+
+// lcsn_kernel -- value and gradient of kernel `kernel` of spot layer `layer` at q (kernel coordinates).
+//   layer    a spot layer; kernel  0 .. its bank size - 1; q  layer cells from the impulse
+//   returns  float3(value, d/dqx, d/dqy)
+//   cost     1.5 fetches and at most one exp per Gaussian
+float3 lcsn_kernel(int layer, int kernel, float2 q) {
+    lcsn_impl_Spot p = lcsn_impl_load_spot(lcsn_impl_layer_record(layer));
+    int2 kr = lcsn_impl_kernel_range(p.kernel_table, kernel);
+    return lcsn_impl_kernel(kr.x, kr.y, p.cut, q);
+}
+
+// lcsn_impulse_count -- impulses of lattice cell `cell` of spot layer `layer`, before the density test.
+//   cell     the layer's lattice cell (texture cell / cell_size), unwrapped (the tile period applies)
+//   returns  s*s (jittered) or the Poisson count drawn from the cell's stream
+//   cost     3 hashes, 1 PRNG step and <= 9 fetches
+int lcsn_impulse_count(int layer, int2 cell) {
+    lcsn_impl_Spot p = lcsn_impl_load_spot(lcsn_impl_layer_record(layer));
+    uint rng = lcsn_cell_seed(lcsn_impl_wrap_cell(cell, p.period), p.seed);
+    return lcsn_impl_impulse_count(p, rng);
+}
+
+// lcsn_impulse -- impulse k of lattice cell `cell` of spot layer `layer` (debug views, tests).
+//   k          0 .. lcsn_impulse_count(layer, cell) - 1
+//   transform  out: (cos rotation, sin rotation, 1 / scale)
+//   returns    float4(local.x, local.y, weight (0 when the density test drops it), kernel index)
+//   cost       7 (k + 1) PRNG steps plus one impulse's density evaluations
+float4 lcsn_impulse(int layer, int2 cell, int k, out float3 transform) {
+    lcsn_impl_Spot p = lcsn_impl_load_spot(lcsn_impl_layer_record(layer));
+    uint rng = lcsn_cell_seed(lcsn_impl_wrap_cell(cell, p.period), p.seed);
+    int n = lcsn_impl_impulse_count(p, rng);
+    [loop] for (int j = 0; j < min(7 * k, 7 * LCSN_MAX_IMPULSES); ++j) {
+        rng = rng * 747796405u + 2891336453u;   // skip one draw (the state step of lcsn_rng_next)
+    }
+    float2 local;
+    float weight;
+    int kernel;
+    float2 rot;
+    float inv_scale;
+    lcsn_impl_impulse_1(p, cell, k, rng, local, weight, kernel, rot, inv_scale);
+    transform = float3(rot.x, rot.y, inv_scale);
+    return float4(local.x, local.y, weight, float(kernel));
+}
+
+#endif
+

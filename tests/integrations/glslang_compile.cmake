@@ -1,0 +1,71 @@
+# Compiles one HLSL file with glslang's HLSL front end (glslangValidator -D -V -S frag -e ENTRY)
+# and requires SPIR-V output. A missing glslangValidator is a failure, never a skip.
+#   cmake -DGLSLANG=path -DSRC=file.hlsl -DOUT=file.spv [-DENTRY=main] [-DINCLUDES=a|b]
+#         [-DDEFINES=X=1|Y] [-DUNITY_SHADER=file.shader -DSTUB_DIR=dir] [-DEXPECT_FAIL=WORD]
+#         -P glslang_compile.cmake
+# EXPECT_FAIL=WORD: the negative control; passes only when glslang runs and reports an ERROR line
+# containing WORD (so an unrelated failure, e.g. a missing include, does not count).
+# $LCSN_GLSLANG overrides GLSLANG (as for the shaderlib runtime).
+# UNITY_SHADER: SRC is instead made from the HLSLPROGRAM ... ENDHLSL block of that .shader (the
+# #pragma lines dropped), its Packages/com.lcsn.spotnoise/... include resolved through a copy of the
+# package under STUB_DIR, and UnityCG.cginc from STUB_DIR (a stub with the few names it uses).
+cmake_minimum_required(VERSION 3.16)
+if(DEFINED ENV{LCSN_GLSLANG} AND NOT "$ENV{LCSN_GLSLANG}" STREQUAL "")
+  set(GLSLANG "$ENV{LCSN_GLSLANG}")
+endif()
+if(NOT GLSLANG OR GLSLANG MATCHES "NOTFOUND$" OR NOT EXISTS "${GLSLANG}")
+  message(FATAL_ERROR "glslangValidator not found (GLSLANG='${GLSLANG}'): install glslang-tools or set LCSN_GLSLANG; this test does not skip")
+endif()
+if(NOT ENTRY)
+  set(ENTRY main)
+endif()
+get_filename_component(out_dir "${OUT}" DIRECTORY)
+file(MAKE_DIRECTORY "${out_dir}")
+file(REMOVE "${OUT}")
+
+set(args -D -V -S frag -e ${ENTRY})
+if(UNITY_SHADER)
+  file(READ "${UNITY_SHADER}" text)
+  string(FIND "${text}" "HLSLPROGRAM" begin)
+  string(FIND "${text}" "ENDHLSL" end)
+  if(begin LESS 0 OR end LESS begin)
+    message(FATAL_ERROR "${UNITY_SHADER}: no HLSLPROGRAM ... ENDHLSL block")
+  endif()
+  math(EXPR begin "${begin} + 11")
+  math(EXPR len "${end} - ${begin}")
+  string(SUBSTRING "${text}" ${begin} ${len} program)
+  string(REGEX REPLACE "#pragma[^\n]*" "" program "${program}")
+  set(SRC "${OUT}.from_shader.hlsl")
+  file(WRITE "${SRC}" "${program}")
+  list(APPEND args "-I${STUB_DIR}")
+endif()
+if(INCLUDES)
+  string(REPLACE "|" ";" inc_list "${INCLUDES}")
+  foreach(dir IN LISTS inc_list)
+    list(APPEND args "-I${dir}")
+  endforeach()
+endif()
+if(DEFINES)
+  string(REPLACE "|" ";" def_list "${DEFINES}")
+  foreach(def IN LISTS def_list)
+    list(APPEND args "-D${def}")
+  endforeach()
+endif()
+
+execute_process(COMMAND "${GLSLANG}" ${args} "${SRC}" -o "${OUT}"
+                RESULT_VARIABLE rc OUTPUT_VARIABLE log ERROR_VARIABLE err)
+if(EXPECT_FAIL)
+  if(rc EQUAL 0)
+    message(FATAL_ERROR "glslangValidator accepted ${SRC}, which must be rejected (negative control)")
+  endif()
+  if(NOT "${log}${err}" MATCHES "ERROR: [^\n]*${EXPECT_FAIL}")
+    message(FATAL_ERROR "glslangValidator failed on ${SRC} (exit ${rc}) but not with an ERROR naming '${EXPECT_FAIL}':\n${log}${err}")
+  endif()
+  message(STATUS "rejected as expected: ${SRC}")
+  return()
+endif()
+if(NOT rc EQUAL 0 OR NOT EXISTS "${OUT}")
+  message(FATAL_ERROR "glslangValidator ${args} ${SRC} failed (exit ${rc}):\n${log}${err}")
+endif()
+file(SIZE "${OUT}" size)
+message(STATUS "OK ${SRC} [${DEFINES}] -> ${OUT} (${size} bytes of SPIR-V)")
