@@ -20,6 +20,7 @@ find_package(Threads REQUIRED)
 set(LCSN_STRICT_FP -ffp-contract=off)
 
 add_subdirectory(authoring)
+add_subdirectory(shaderlib)
 add_subdirectory(tools)
 if(LCSN_BUILD_TESTS)
   enable_testing()

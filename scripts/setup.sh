@@ -10,6 +10,7 @@ PACKAGES=(
   libopenimageio-dev openimageio-tools libopencv-dev
   glslang-tools spirv-cross
   libegl-dev libgl-dev libgles-dev libegl1-mesa-dev libgl1-mesa-dri
+  libglfw3-dev xvfb xauth
 )
 
 missing=()

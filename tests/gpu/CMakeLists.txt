@@ -24,3 +24,9 @@ target_link_libraries(lcsn_gpu_tests PRIVATE lcsn::gl lcsn::core GTest::gtest GT
 target_compile_options(lcsn_gpu_tests PRIVATE ${LCSN_STRICT_FP})
 target_compile_definitions(lcsn_gpu_tests PRIVATE LCSN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(lcsn_gpu_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600 LABELS gpu)
+# test_render_backend.cpp runs the built `lcsn` binary.
+target_compile_definitions(lcsn_gpu_tests PRIVATE LCSN_CLI="$<TARGET_FILE:lcsn>")
+add_dependencies(lcsn_gpu_tests lcsn)
+# test_viewer.cpp runs the built `lcsn-view` under xvfb-run.
+target_compile_definitions(lcsn_gpu_tests PRIVATE LCSN_VIEW="$<TARGET_FILE:lcsn-view>")
+add_dependencies(lcsn_gpu_tests lcsn-view)

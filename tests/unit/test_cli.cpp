@@ -389,7 +389,7 @@ TEST_F(Cli, UsageErrorsExitTwo) {
                                            "render a.lcsn.json --size 16x16",            // no -o
                                            "render a.lcsn.json -o out.png --size 64",    // bad --size syntax
                                            "render a.lcsn.json -o out.png --channel rgb",
-                                           "bench --backend gl --size 16x16"};
+                                           "bench --backend vulkan --size 16x16"};
     const std::vector<CmdResult> r = run_all(args);
     for (size_t i = 0; i < args.size(); ++i) {
         SCOPED_TRACE(args[i]);
@@ -400,7 +400,7 @@ TEST_F(Cli, UsageErrorsExitTwo) {
     EXPECT_NE(r[0].err.find("frobnicate"), std::string::npos) << r[0].err;
     EXPECT_NE(r[2].err.find("--output"), std::string::npos) << r[2].err;
     EXPECT_NE(r[3].err.find("--size"), std::string::npos) << r[3].err;
-    EXPECT_NE(r[5].err.find("backend gl is not built yet"), std::string::npos) << r[5].err;
+    EXPECT_NE(r[5].err.find("backend vulkan is not built yet"), std::string::npos) << r[5].err;
     expect_only({"a.lcsn.json"});
 }
 

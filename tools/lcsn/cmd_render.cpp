@@ -6,6 +6,7 @@
 #include <cstring>
 #include <iostream>
 #include <limits>
+#include <memory>
 #include <sstream>
 #include <string>
 
@@ -19,6 +20,8 @@
 #include "lcsn/compiled.hpp"
 #include "lcsn/image_io.hpp"
 #include "lcsn/render.hpp"
+#include "lcsn/gl/gl.hpp"
+#include "lcsn/gl/shaderlib.hpp"
 
 namespace lcsn::cli {
 namespace {
@@ -70,7 +73,16 @@ private:
 
 }  // namespace
 
-int cmd_render(const RenderArgs& a) {
+int cmd_render(const RenderArgs& a, const std::string& backend);  // declared in main.cpp too
+int cmd_render(const RenderArgs& a) { return cmd_render(a, "cpu"); }
+
+// `--backend cpu` (the splat renderer, or --reference: the point evaluator) or `--backend gl`
+// (GpuRenderer: the GLSL shader library on a headless EGL context). Every argument and the asset are
+// validated before a GL context is created, so a broken asset never reaches the GPU.
+int cmd_render(const RenderArgs& a, const std::string& backend) {
+    if (backend != "cpu" && backend != "gl") throw UsageError("--backend " + backend + ": must be cpu or gl");
+    const bool gl = backend == "gl";
+    if (gl && a.reference) throw UsageError("--reference is a CPU renderer: use it with --backend cpu");
     // 1. Arguments (no file is touched until every check has passed).
     RenderParams rp;
     if (!a.size.empty()) {
@@ -126,7 +138,26 @@ int cmd_render(const RenderArgs& a) {
     ProgressBar bar;
     if (::isatty(STDERR_FILENO)) rp.progress = [&bar](double f) { bar(f); };
     RenderStats stats;
-    Image img = render(tex, rp, &stats);
+    Image img;
+    std::string gl_renderer;
+    if (gl) {
+        // Context and shader errors are lcsn::gl::Error / ShaderError (dialect, file:line, driver log): exit 1.
+        std::unique_ptr<lcsn::gl::Context> ctx = lcsn::gl::Context::create(lcsn::gl::Api::Desktop);
+        gl_renderer = ctx->info().renderer;
+        lcsn::gl::GpuRenderer gpu(*ctx);
+        try {
+            gpu.set_texture(tex);
+        } catch (const std::invalid_argument& e) {
+            throw InputError(a.asset + ": does not fit the GPU data layout: " + e.what());
+        }
+        const auto t0 = std::chrono::steady_clock::now();
+        img = gpu.render(rp);
+        stats.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+        stats.threads = 1;
+        if (rp.progress) rp.progress(1.0);
+    } else {
+        img = render(tex, rp, &stats);
+    }
 
     double lo = std::numeric_limits<double>::infinity(), hi = -lo, sum = 0.0;
     for (float v : img.pixels) {
@@ -156,11 +187,13 @@ int cmd_render(const RenderArgs& a) {
         j["seconds"] = stats.seconds;
         j["mpix_per_s"] = mpix_s;
         // The point evaluator does not count its evaluations.
-        j["gaussian_evals_per_pixel"] = rp.splat ? nlohmann::ordered_json(evals_px) : nlohmann::ordered_json(nullptr);
+        j["gaussian_evals_per_pixel"] = rp.splat && !gl ? nlohmann::ordered_json(evals_px) : nlohmann::ordered_json(nullptr);
         j["min"] = lo;
         j["max"] = hi;
         j["mean"] = mean;
-        j["renderer"] = rp.splat ? "splat" : "point";
+        j["renderer"] = gl ? "gl" : rp.splat ? "splat" : "point";
+        j["backend"] = backend;
+        if (gl) j["renderer_string"] = gl_renderer;
         j["bits"] = wr.bits;
         j["float"] = wr.float_data;
         if (wr.gradient_encoded) j["gradient_scale"] = wr.gradient_scale;
@@ -170,9 +203,11 @@ int cmd_render(const RenderArgs& a) {
         s.precision(4);
         s << "wrote " << a.output << ": " << rp.width << "x" << rp.height << " " << channel_name(rp.channel) << ", "
           << (wr.float_data ? (wr.bits == 16 ? "half" : "float") : std::to_string(wr.bits) + "-bit") << ", "
-          << (rp.splat ? "splat" : "point") << " renderer, " << stats.seconds << " s (" << mpix_s << " Mpix/s, "
-          << stats.threads << " threads)";
-        if (rp.splat) s << ", " << evals_px << " Gaussian evals/pixel";
+          << (gl ? "gl (" + gl_renderer + ")" : rp.splat ? "splat" : "point") << " renderer, " << stats.seconds
+          << " s (" << mpix_s << " Mpix/s";
+        if (!gl) s << ", " << stats.threads << " threads";
+        s << ")";
+        if (rp.splat && !gl) s << ", " << evals_px << " Gaussian evals/pixel";
         s << ", min " << lo << " max " << hi << " mean " << mean;
         if (wr.gradient_encoded) s << ", stored as 0.5 + " << wr.gradient_scale << " g";
         std::cout << s.str() << std::endl;

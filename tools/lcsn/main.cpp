@@ -76,9 +76,12 @@ std::string fmt_double(double v) {
 }  // namespace
 
 namespace lcsn::cli { int cmd_fit(int argc, char** argv); int cmd_compare(int argc, char** argv); }  // cmd_fit.cpp, cmd_compare.cpp
+namespace lcsn::cli { int cmd_pack(int argc, char** argv); }  // cmd_pack.cpp
+namespace lcsn::cli { int cmd_render(const RenderArgs& args, const std::string& backend); }  // cmd_render.cpp
 int main(int argc, char** argv) {
     if (argc >= 2 && std::string(argv[1]) == "fit") return lcsn::cli::cmd_fit(argc - 1, argv + 1);
     if (argc >= 2 && std::string(argv[1]) == "compare") return lcsn::cli::cmd_compare(argc - 1, argv + 1);
+    if (argc >= 2 && std::string(argv[1]) == "pack") return lcsn::cli::cmd_pack(argc - 1, argv + 1);
     const lcsn::RenderParams defaults;
     CLI::App app{"lcsn " LCSN_VERSION ": Locally Controlled Spot Noise (Pavie et al., WSCG 2016): render, inspect "
                  "and benchmark .lcsn.json texture assets.",
@@ -90,6 +93,7 @@ int main(int argc, char** argv) {
 
     // ---- render ----
     RenderArgs ra;
+    std::string render_backend = "cpu";
     CLI::App* render = app.add_subcommand("render", "Render an asset to an image file (PNG, EXR, TIFF)");
     render->add_option("asset", ra.asset, "The .lcsn.json asset")->required();
     render->add_option("-o,--output", ra.output, "Output image: .png, .exr, .tif or .tiff")->required();
@@ -114,6 +118,9 @@ int main(int argc, char** argv) {
     render->add_option("--threads", ra.threads, "Worker threads (default 0 = all hardware threads)")
         ->check(CLI::Range(0, 4096));
     render->add_flag("--json", ra.json, "Print one JSON line of results on stdout");
+    render->add_option("--backend", render_backend,
+                       "cpu (default: the splat renderer) or gl (the GLSL shader library on a headless EGL context)")
+        ->check(CLI::IsMember({"cpu", "gl"}));
     render->add_flag("--reference", ra.reference,
                      "Evaluate every pixel with the point evaluator (slow reference) instead of splatting");
 
@@ -126,7 +133,7 @@ int main(int argc, char** argv) {
     // ---- bench ----
     BenchArgs ba;
     CLI::App* bench = app.add_subcommand("bench", "Measure rendering speed on the standard configurations");
-    bench->add_option("--backend", ba.backend, "Backend to measure (this build: cpu)")->required();
+    bench->add_option("--backend", ba.backend, "Backend to measure: cpu or gl")->required();
     bench->add_option("--size", ba.size, "Image size WxH in pixels (default 1024x1024)");
     bench->add_option("--threads", ba.threads, "Worker threads (default 0 = all hardware threads)")
         ->check(CLI::Range(0, 4096));
@@ -138,12 +145,13 @@ int main(int argc, char** argv) {
     app.add_subcommand("fit", "Fit an asset to an example image (by-example authoring)")->allow_extras();
     app.add_subcommand("compare", "Compare two texture images: spectrum, histogram and autocorrelation metrics")
         ->allow_extras();
+    app.add_subcommand("pack", "Pack an asset's GPU data into a uniform buffer, a data texture and Godot resources")->allow_extras();
 
     // ---- help ----
     // Listed for the help text; main() handles `lcsn help [COMMAND]` before parsing.
     std::string help_topic;
     CLI::App* help = app.add_subcommand("help", "Show this help, or a command's help: lcsn help COMMAND");
-    help->add_option("command", help_topic, "render, info, bench, fit or compare");
+    help->add_option("command", help_topic, "render, info, bench, fit, compare or pack");
 
     // Subcommand help names the command in full ("Usage: lcsn render ...").
     const auto sub_help = [](CLI::App* sub) {
@@ -165,12 +173,15 @@ int main(int argc, char** argv) {
                 std::cout << sub_help(s);
                 return kExitOk;
             }
-        if (argc == 3 && (std::string(argv[2]) == "fit" || std::string(argv[2]) == "compare")) {
+        if (argc == 3) {  // commands with their own parsers: forward `--help`
+            const std::string topic = argv[2];
             char help_flag[] = "--help";
             char* forwarded[] = {argv[2], help_flag, nullptr};
-            return std::string(argv[2]) == "fit" ? lcsn::cli::cmd_fit(2, forwarded) : lcsn::cli::cmd_compare(2, forwarded);
+            if (topic == "fit") return lcsn::cli::cmd_fit(2, forwarded);
+            if (topic == "compare") return lcsn::cli::cmd_compare(2, forwarded);
+            if (topic == "pack") return lcsn::cli::cmd_pack(2, forwarded);
         }
-        std::cerr << "lcsn: error: 'help' takes one of: render, info, bench, fit, compare\n\n" << app.help();
+        std::cerr << "lcsn: error: 'help' takes one of: render, info, bench, fit, compare, pack\n\n" << app.help();
         return kExitUsage;
     }
     CLI::App* parsed = nullptr;
@@ -212,7 +223,7 @@ int main(int argc, char** argv) {
         if (parsed == render) {
             ra.bump_given = render->count("--bump") > 0;
             ra.scale_given = render->count("--scale") > 0;
-            return cmd_render(ra);
+            return cmd_render(ra, render_backend);
         }
         if (parsed == info) return cmd_info(ia);
         return cmd_bench(ba);

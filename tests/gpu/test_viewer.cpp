@@ -1,0 +1,89 @@
+// `lcsn-view` under Xvfb: `--screenshot OUT.png --frames N` renders N frames in a GLFW window (an EGL
+// context on the X server), reads the window back and exits; the screenshot must match the CPU
+// reference render of the same view (`lcsn render --backend cpu`, 8-bit PNG).
+// Tolerance: every channel within 2/255 of the reference, except an allowance of at most 0.1% of the
+// channel values, which may differ by up to 8/255 (the GL and CPU values differ by up to 1e-4 of the
+// range, which can move a value across an 8-bit rounding boundary; 2/255 already covers that, the
+// allowance is for values at a clamp edge where the display path rounds on the GPU).
+// Needs xvfb-run (Debian: xvfb, xauth) and libglfw3: a missing one fails the test.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include "lcsn/image_io.hpp"
+#include "lcsn/render.hpp"
+
+namespace fs = std::filesystem;
+
+namespace {
+
+int sh(const std::string& cmd, std::string* log) {
+    const fs::path out = fs::temp_directory_path() / ("lcsn_viewer_log_" + std::to_string(::getpid()) + ".txt");
+    const int st = std::system((cmd + " > '" + out.string() + "' 2>&1").c_str());
+    std::ifstream in(out);
+    std::ostringstream s;
+    s << in.rdbuf();
+    if (log) *log = s.str();
+    fs::remove(out);
+    return WIFEXITED(st) ? WEXITSTATUS(st) : -1;
+}
+
+void compare_view(const std::string& asset, const std::string& channel) {
+    SCOPED_TRACE(asset + " " + channel);
+    const fs::path dir = fs::temp_directory_path() / ("lcsn_viewer_" + std::to_string(::getpid()) + "_" + channel);
+    fs::remove_all(dir);
+    fs::create_directories(dir);
+    const std::string a = std::string(LCSN_SOURCE_DIR) + "/examples/" + asset;
+    const std::string view = "--size 160x120 --origin=1.5,0.25 --scale 0.02 --channel " + channel;
+    std::string log;
+    ASSERT_EQ(sh("command -v xvfb-run", &log), 0) << "xvfb-run not found (Debian: apt-get install xvfb xauth)";
+    const int rc = sh("cd '" + dir.string() + "' && timeout 300 xvfb-run -a -s '-screen 0 640x480x24' '" LCSN_VIEW "' '" + a +
+                          "' " + view + " --screenshot shot.png --frames 3",
+                      &log);
+    ASSERT_EQ(rc, 0) << log;
+    ASSERT_NE(log.find("wrote shot.png"), std::string::npos) << log;
+    ASSERT_EQ(sh("cd '" + dir.string() + "' && '" LCSN_CLI "' render '" + a + "' -o ref.png --backend cpu " + view, &log), 0)
+        << log;
+    const lcsn::Image shot = lcsn::read_image((dir / "shot.png").string());
+    const lcsn::Image ref = lcsn::read_image((dir / "ref.png").string());
+    ASSERT_EQ(shot.width, 160);
+    ASSERT_EQ(shot.height, 120);
+    ASSERT_EQ(ref.width, shot.width);
+    ASSERT_EQ(ref.height, shot.height);
+    ASSERT_EQ(shot.channels, 3);
+    ASSERT_TRUE(ref.channels == 1 || ref.channels == 3) << ref.channels;
+    size_t over = 0, total = 0;
+    double worst = 0.0;
+    for (int y = 0; y < shot.height; ++y)
+        for (int x = 0; x < shot.width; ++x)
+            for (int c = 0; c < 3; ++c) {
+                const size_t i = size_t(y) * shot.width + x;
+                const double s = shot.pixels[i * 3 + c];
+                const double r = ref.pixels[i * ref.channels + (ref.channels == 1 ? 0 : c)];
+                const double d = std::abs(s - r) * 255.0;
+                worst = std::max(worst, d);
+                over += d > 2.0 + 1e-3;
+                ++total;
+            }
+    std::printf("[ viewer ] %s %s: max |screenshot - reference| %.1f/255, %zu of %zu values over 2/255\n", asset.c_str(),
+                channel.c_str(), worst, over, total);
+    EXPECT_LE(worst, 8.0 + 1e-3);
+    EXPECT_LE(double(over), 0.001 * double(total));
+    if (!::testing::Test::HasFailure()) fs::remove_all(dir);
+}
+
+TEST(Viewer, ScreenshotMatchesCpuReferenceValue) { compare_view("fig2a-two-gaussian-spot.lcsn.json", "value"); }
+
+TEST(Viewer, ScreenshotMatchesCpuReferenceNormal) { compare_view("fig3a-irregular.lcsn.json", "normal"); }
+
+}  // namespace
