@@ -181,7 +181,7 @@ int impulse_count(const CSpot& spot, uint32_t& rng) {
     return spot.poisson_lo + static_cast<int>(it - spot.poisson_table.begin());
 }
 
-Impulse make_impulse(const CompiledTexture& tex, const CSpot& spot, glm::ivec2 cell, int k, int /*count*/,
+Impulse make_impulse(const CompiledTexture& tex, const CSpot& spot, glm::ivec2 cell, int k,
                      uint32_t& rng) {
     // Always exactly 7 draws, in this order, whatever the configuration.
     const uint32_t w_x = rng_next(rng), w_y = rng_next(rng), w_weight = rng_next(rng), w_keep = rng_next(rng),

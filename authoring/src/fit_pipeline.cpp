@@ -492,16 +492,17 @@ FitResult fit_example(const Image& image, const FitOptions& o) {
         const auto set_weight = [](Layer& l, double wgt) {
             std::visit([&](auto& x) { x.weight = wgt; }, l);
         };
-        const auto measure = [&](int index, double& m, double& v) {
+        const auto measure = [&](int index, double& v) {
             Texture one = t;
             one.output = OutputMap{0.0, 1.0, false};
             for (size_t i = 0; i < one.layers.size(); ++i) set_weight(one.layers[i], int(i) == index ? 1.0 : 0.0);
             const Image im = render_fitted(one, res.render_scale, w, h, {0.0, 0.0}, o.threads);
+            double m = 0.0;
             image_stats(im, m, v);
         };
-        double ms = 0.0, vs = 0.0, ml = 0.0, vl = 0.0;
-        if (ispot >= 0) measure(ispot, ms, vs);
-        if (ilrp >= 0) measure(ilrp, ml, vl);
+        double vs = 0.0, vl = 0.0;
+        if (ispot >= 0) measure(ispot, vs);
+        if (ilrp >= 0) measure(ilrp, vl);
         const bool use_spot = ispot >= 0 && vs > 1e-12, use_lrp = ilrp >= 0 && vl > 1e-12;
         if (!use_spot && !use_lrp)
             throw FitError(src + ": nothing could be fitted (the fitted layers have no variance); expected a "
@@ -519,8 +520,6 @@ FitResult fit_example(const Image& image, const FitOptions& o) {
             both.output = OutputMap{0.0, 1.0, false};
             image_stats(render_fitted(both, res.render_scale, w, h, {0.0, 0.0}, o.threads), mc, vc);
         }
-        (void)ms;
-        (void)ml;
         const double sd = std::sqrt(std::max(cf.variance, 0.0));
         t.output.amplitude = sd / std::sqrt(std::max(vc, 1e-30));
         t.output.mid = cf.mean - t.output.amplitude * mc;

@@ -120,7 +120,7 @@ TEST_P(GpuInteger, ImpulseCountsKernelsBitExact) {
                 ASSERT_EQ(a[i * 4], static_cast<uint32_t>(n)) << d.name << " " << t.name << " layer " << li << ": impulse count";
                 if (k >= n) continue;
                 for (int j = 0; j < 7 * k; ++j) rng_next(rng);
-                const Impulse imp = make_impulse(t.compiled, *sp, cell, k, n, rng);
+                const Impulse imp = make_impulse(t.compiled, *sp, cell, k, rng);
                 ASSERT_EQ(a[i * 4 + 2], static_cast<uint32_t>(imp.kernel)) << d.name << " " << t.name << " layer " << li << ": kernel";
                 float g[6];
                 std::memcpy(&g[0], &a[i * 4 + 1], 4);  // weight

@@ -93,7 +93,7 @@ TEST(ShaderOnCpu, LayersDensityFieldsImpulsesKernelsAreBitExact) {
                     const int n = impulse_count(*sp, rng);
                     ASSERT_EQ(lcsn_shader::lcsn_impulse_count(li, cell), n) << t.name;
                     for (int k = 0; k < n; ++k) {
-                        const Impulse imp = make_impulse(t.compiled, *sp, cell, k, n, rng);
+                        const Impulse imp = make_impulse(t.compiled, *sp, cell, k, rng);
                         glm::vec3 tr;
                         const glm::vec4 g = lcsn_shader::lcsn_impulse(li, cell, k, tr);
                         ASSERT_EQ(bits(g.x), bits(imp.local.x));

@@ -126,7 +126,7 @@ std::vector<Point> support_edge_points(const CompiledTexture& tex, int layer, do
             uint32_t rng = cell_seed(wrap_cell(cell, sp.period).x, wrap_cell(cell, sp.period).y, sp.seed);
             const int n = impulse_count(sp, rng);
             for (int k = 0; k < n; ++k) {
-                const Impulse imp = make_impulse(tex, sp, cell, k, n, rng);
+                const Impulse imp = make_impulse(tex, sp, cell, k, rng);
                 if (imp.weight == 0.f) continue;
                 const CKernel& kr = sp.kernels[static_cast<size_t>(imp.kernel)];
                 for (int gi = kr.first; gi < kr.first + kr.count; ++gi) {

@@ -581,7 +581,7 @@ TEST(Stats, DensityControlKeepFraction) {
                 uint32_t rng = cell_seed(cell.x, cell.y, sp.seed);
                 const int cnt = impulse_count(sp, rng);
                 for (int k = 0; k < cnt; ++k) {
-                    const Impulse imp = make_impulse(tex, sp, cell, k, cnt, rng);
+                    const Impulse imp = make_impulse(tex, sp, cell, k, rng);
                     ++total;
                     if (imp.weight != 0.f) ++kept;
                 }

@@ -42,7 +42,7 @@ int impulse_count(const CSpot& spot, uint32_t& rng);
 
 // Generates impulse `k` of a cell; `rng` is the cell's stream, advanced by exactly 7 draws.
 // `cell` is the unwrapped cell (used for the density profile and the kernel grid).
-Impulse make_impulse(const CompiledTexture& tex, const CSpot& spot, glm::ivec2 cell, int k, int count,
+Impulse make_impulse(const CompiledTexture& tex, const CSpot& spot, glm::ivec2 cell, int k,
                      uint32_t& rng);
 
 // Wrapped cell (tile period) and its seed.
@@ -77,7 +77,7 @@ void for_each_impulse(const CompiledTexture& tex, const CSpot& spot, glm::ivec2 
     uint32_t rng = cell_seed_of(spot, cell);
     const int n = impulse_count(spot, rng);
     for (int k = 0; k < n; ++k) {
-        const Impulse imp = make_impulse(tex, spot, cell, k, n, rng);
+        const Impulse imp = make_impulse(tex, spot, cell, k, rng);
         if (imp.weight != 0.f) f(imp);
     }
 }
