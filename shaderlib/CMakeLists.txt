@@ -11,3 +11,18 @@ if(NOT TARGET lcsn_gl)
   target_compile_definitions(lcsn_gl PRIVATE LCSN_SHADERLIB_SOURCE_DIR="${CMAKE_CURRENT_LIST_DIR}")
   target_compile_options(lcsn_gl PRIVATE ${LCSN_STRICT_FP} -Wall -Wextra)
 endif()
+
+# The flattened Godot 3 library (generated, committed) embedded in lcsn_core as a string for
+# `lcsn pack --format godot3`: the tool writes exactly shaderlib/godot3/lcsn.godot3.glsl.
+if(TARGET lcsn_core AND NOT TARGET lcsn_godot3_library)
+  set(lcsn_godot3_glsl ${CMAKE_CURRENT_LIST_DIR}/godot3/lcsn.godot3.glsl)
+  set(lcsn_godot3_inc ${CMAKE_CURRENT_BINARY_DIR}/generated/lcsn/godot3_library.inc)
+  add_custom_command(OUTPUT ${lcsn_godot3_inc}
+                     COMMAND ${CMAKE_COMMAND} -DIN=${lcsn_godot3_glsl} -DOUT=${lcsn_godot3_inc}
+                             -P ${CMAKE_CURRENT_LIST_DIR}/godot3/embed.cmake
+                     DEPENDS ${lcsn_godot3_glsl} ${CMAKE_CURRENT_LIST_DIR}/godot3/embed.cmake
+                     COMMENT "Embedding the Godot 3 shader library")
+  add_custom_target(lcsn_godot3_library DEPENDS ${lcsn_godot3_inc})
+  add_dependencies(lcsn_core lcsn_godot3_library)
+  target_include_directories(lcsn_core PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
+endif()

@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """Generates the lcsn shader library's dialects from its one canonical source.
 
-    python3 shaderlib/generate.py            # rewrite shaderlib/{glsl,hlsl,godot}/ in place
+    python3 shaderlib/generate.py            # rewrite shaderlib/{glsl,hlsl,godot,godot3}/ in place
     python3 shaderlib/generate.py --check    # regenerate into a temp folder, fail on any difference
     python3 shaderlib/generate.py --out DIR  # write DIR/glsl/lcsn.glsl ... instead
     python3 shaderlib/generate.py --cpp FILE # the GLSL dialect as C++ for tests/gpu (not shipped)
@@ -10,7 +10,7 @@ Source: shaderlib/src/lcsn.lcsl, written in a subset of GLSL ES 3.00 that maps 1
 dialect (see docs/shaderlib.md, "The canonical source"), plus these generator directives, each on a
 line of its own:
 
-    //@if D...  / //@elif D... / //@else / //@endif   keep lines for dialects D (glsl es hlsl godot)
+    //@if D...  / //@elif D... / //@else / //@endif   keep lines for dialects D (glsl es hlsl godot godot3)
     //@template NAME ... //@endtemplate              a block with $L placeholders, emitted only by
     //@expand NAME L=V                               ... this: the block with $L replaced by V
     //@banner                                        dropped (marks the start of the file banner)
@@ -18,6 +18,10 @@ line of its own:
 and two tokens: $GUARD (the dialect's include-guard suffix) and LCSN_LOOP (HLSL: [loop]; others:
 nothing). The generator also lints the source: no overloading, public names prefixed, no splat
 constructors (HLSL has none), no ternaries, no identifiers reserved in any dialect.
+
+The Godot 3 file is flattened after translation (flatten_godot3): #if/#ifdef/#ifndef resolved and
+macros substituted (Godot 3 has no preprocessor), structs expanded into one variable per field (no
+structs in Godot 3.2), and uint literals written uint(N) (Godot 3.2 reads 16u as an int).
 
 Standard library only; deterministic output (the generated files are committed and checked).
 """
@@ -38,7 +42,14 @@ DIALECTS = {
     "es": ("glsl/lcsn_es.glsl", "GLSL_ES", "GLSL ES 3.00"),
     "hlsl": ("hlsl/lcsn.hlsl", "HLSL", "HLSL (Shader Model 5+)"),
     "godot": ("godot/lcsn.gdshaderinc", "GODOT", "Godot 4 shading language"),
+    "godot3": ("godot3/lcsn.godot3.glsl", "GODOT3", "Godot 3 shading language, flattened (no preprocessor)"),
 }
+
+# Godot 3 has no preprocessor: its file is the source with every #if resolved and every macro
+# replaced by its value. The values are the defaults of the source's own #ifndef blocks (the one
+# place options are defined), except these, which Godot 3 forces: no uniform arrays (so the data
+# texture is the only path) and no way to define lcsn_fetch before a pasted library.
+GODOT3_FORCED = {"LCSN_DATA_TEXTURE": "1", "LCSN_FETCH_CUSTOM": "0"}
 
 # GLSL -> HLSL: types (translated in code and comments, so the prose reads right) ...
 HLSL_TYPES = {
@@ -226,8 +237,10 @@ def generate(dialect, lines):
         "// `python3 shaderlib/generate.py` (a test fails when this file differs from the source).",
         "// Dialect: %s." % desc,
     ]
-    for _, line in numbered:
-        out.append(translate_line(line.replace("$GUARD", guard), dialect))
+    body = [translate_line(line.replace("$GUARD", guard), dialect) for _, line in numbered]
+    if dialect == "godot3":
+        body = flatten_godot3(body)
+    out += body
     text = "\n".join(out) + "\n"
     # Collapse runs of blank lines left by removed blocks.
     text = re.sub(r"\n{3,}", "\n\n", text)
@@ -236,6 +249,261 @@ def generate(dialect, lines):
         if "$" in code or "LCSN_LOOP" in code or "//@" in line:
             raise GenError("%s:%d: generator left %r" % (path, n, line))
     return text
+
+
+# ---- Godot 3 flattening ------------------------------------------------------------------------
+
+DIRECTIVE_RE = re.compile(r"^\s*#\s*(\w+)\s*(.*?)\s*$")
+UINT_LITERAL_RE = re.compile(r"\b(0x[0-9a-fA-F]+|\d+)u\b")
+STRUCT_RE = re.compile(r"^struct\s+(\w+)\s*\{\s*$")
+FIELD_RE = re.compile(r"^\s*(\w+)\s+(\w+)\s*;")
+
+
+def eval_condition(expr, macros, where):
+    """Value of an #if expression over integer macros (an undefined name reads 0, as in C)."""
+    def value(m):
+        v = macros.get(m.group(0), "0")
+        if not re.fullmatch(r"-?\d+", v):
+            raise GenError("%s: #if %s: macro %s is %r, not an integer" % (where, expr, m.group(0), v))
+        return v
+    py = IDENT_RE.sub(value, expr).replace("&&", " and ").replace("||", " or ")
+    py = re.sub(r"!(?!=)", " not ", py)
+    if re.search(r"[^\w\s()=!<>+*/%-]", py) or re.search(r"[A-Za-z_]", re.sub(r"\b(?:and|or|not)\b", "", py)):
+        raise GenError("%s: #if %s: unsupported expression" % (where, expr))
+    return bool(eval(py, {"__builtins__": {}}))
+
+
+def preprocess(lines, forced):
+    """The C preprocessor, as far as the library uses it: object-like #define; #if, #ifdef,
+    #ifndef, #elif, #else, #endif; macros substituted in code (comments stay as written).
+    `forced` values win over the file's own defaults. Directive lines are dropped."""
+    macros = dict(forced)
+    out = []
+    stack = []  # each: [this_branch_active, any_branch_taken, parent_active]
+    active = True
+    for n, line in enumerate(lines, 1):
+        where = "godot3 line %d" % n
+        code, comment = split_comment(line)
+        m = DIRECTIVE_RE.match(code)
+        if m:
+            directive, rest = m.group(1), m.group(2)
+            if directive in ("if", "ifdef", "ifndef"):
+                if directive == "if":
+                    cond = active and eval_condition(rest, macros, where)
+                else:
+                    cond = (rest in macros) == (directive == "ifdef")
+                stack.append([active and cond, active and cond, active])
+            elif directive in ("elif", "else", "endif") and not stack:
+                raise GenError("%s: #%s without #if" % (where, directive))
+            elif directive == "elif":
+                top = stack[-1]
+                top[0] = top[2] and not top[1] and eval_condition(rest, macros, where)
+                top[1] = top[1] or top[0]
+            elif directive == "else":
+                top = stack[-1]
+                top[0] = top[2] and not top[1]
+                top[1] = True
+            elif directive == "endif":
+                stack.pop()
+            elif directive == "define":
+                if active:
+                    name, _, value = rest.partition(" ")
+                    if "(" in name:
+                        raise GenError("%s: function-like macro %s cannot be flattened" % (where, name))
+                    if name not in forced:
+                        macros[name] = value.strip()
+            else:
+                raise GenError("%s: #%s cannot be flattened" % (where, directive))
+            active = stack[-1][0] if stack else True
+            continue
+        if active:
+            for _ in range(8):  # a macro whose value names a macro (none today; bounded)
+                new = IDENT_RE.sub(lambda i: macros.get(i.group(0), i.group(0)), code)
+                if new == code:
+                    break
+                code = new
+            out.append((code + comment).rstrip())
+    if stack:
+        raise GenError("godot3: unterminated #if")
+    return out, macros
+
+
+def split_call(text, open_paren):
+    """(arguments, index after ')') of the call whose '(' is text[open_paren]."""
+    depth, args, cur = 0, [], ""
+    for i in range(open_paren, len(text)):
+        c = text[i]
+        if c == "(":
+            depth += 1
+            if depth == 1:
+                continue
+        elif c == ")":
+            depth -= 1
+            if depth == 0:
+                args.append(cur.strip())
+                return args, i + 1
+        elif c == "," and depth == 1:
+            args.append(cur.strip())
+            cur = ""
+            continue
+        cur += c
+    raise GenError("godot3: call not closed on its line: %r" % text)
+
+
+def flatten_structs(lines):
+    """Godot 3.2 has no structs. A struct variable v becomes one variable per field (v_field): a
+    struct parameter becomes the field list, a struct argument the list of its fields, a function
+    `S f(a) { S v; ... return v; }` becomes `void f(a, out <fields of v>)` and `S v = f(a);` the
+    field declarations and `f(a, <fields of v>);`. Driven by the struct definitions alone."""
+    structs, body, i = {}, [], 0
+    while i < len(lines):  # collect the definitions, drop them
+        m = STRUCT_RE.match(split_comment(lines[i])[0].rstrip())
+        if not m:
+            body.append(lines[i])
+            i += 1
+            continue
+        fields = []
+        i += 1
+        while not lines[i].startswith("};"):
+            f = FIELD_RE.match(split_comment(lines[i])[0])
+            if f:
+                fields.append((f.group(1), f.group(2)))
+            i += 1
+        structs[m.group(1)] = fields
+        i += 1
+    if not structs:
+        return lines
+    used = set(IDENT_RE.findall("\n".join(split_comment(l)[0] for l in body)))
+    alt = "|".join(map(re.escape, structs))
+    param_re = re.compile(r"\b(%s)\s+(\w+)(?=\s*[,)])" % alt)
+    local_re = re.compile(r"^(\s*)(%s)\s+(\w+)\s*;\s*$" % alt)
+    init_re = re.compile(r"^(\s*)(%s)\s+(\w+)\s*=\s*(\w+)(\(.*\))\s*;\s*$" % alt)
+    return_re = re.compile(r"^\s*return\s+(\w+)\s*;\s*$")
+
+    def fields(var, sname, qualifier=""):
+        out = []
+        for t, f in structs[sname]:
+            name = "%s_%s" % (var, f)
+            if name in used:
+                raise GenError("godot3: flattening %s %s: %s already names something" % (sname, var, name))
+            out.append((qualifier + t + " " + name).strip())
+        return out
+
+    def names(var, sname):
+        return ["%s_%s" % (var, f) for _, f in structs[sname]]
+
+    sigs = {}     # function -> {argument position: struct}
+    returns = {}  # function -> struct it returns
+    out = []
+    i = 0
+    while i < len(body):
+        line = body[i]
+        code = split_comment(line)[0]
+        if not re.match(r"^(?:\w+\s+)+?\w+\s*\(", code) or code.rstrip().endswith(";"):  # not a function header
+            out.append(line)
+            i += 1
+            continue
+        j = i
+        while "{" not in split_comment(body[j])[0]:
+            j += 1
+        k = j
+        while not body[k].startswith("}"):
+            k += 1
+        header, fbody = body[i:j + 1], body[j + 1:k + 1]
+        joined = " ".join(split_comment(h)[0].strip() for h in header)
+        fname = re.match(r"^(?:\w+\s+)+?(\w+)\s*\(", joined).group(1)
+        params, _ = split_call(joined, joined.index("("))
+        scope = {}
+        for pos, prm in enumerate(params):
+            pm = param_re.search(prm + ")")
+            if pm:
+                sigs.setdefault(fname, {})[pos] = pm.group(1)
+                scope[pm.group(2)] = pm.group(1)
+        header = [param_re.sub(lambda m: ", ".join(fields(m.group(2), m.group(1))), h) for h in header]
+        ret_var = None
+        rm = re.match(r"^(%s)\s+" % alt, header[0])
+        if rm:  # returns a struct: its returned local's fields become out parameters
+            rets = [return_re.match(split_comment(b)[0]) for b in fbody if "return" in split_comment(b)[0]]
+            if len(rets) != 1 or not rets[0]:
+                raise GenError("godot3: %s returns a struct: needs exactly one 'return VARIABLE;'" % fname)
+            ret_var, sname = rets[0].group(1), rm.group(1)
+            returns[fname] = sname
+            scope[ret_var] = sname
+            header[0] = "void " + header[0][rm.end():]
+            last = header[-1]
+            close = last.rindex(")")
+            header[-1] = last[:close] + ", " + ", ".join(fields(ret_var, sname, "out ")) + last[close:]
+        out += header
+        for b in fbody:
+            code, comment = split_comment(b)
+            lm, im, rt = local_re.match(code), init_re.match(code), return_re.match(code)
+            if lm:
+                var, sname = lm.group(3), lm.group(2)
+                scope[var] = sname
+                if var == ret_var:
+                    continue  # the out parameters
+                code = lm.group(1) + "; ".join(fields(var, sname)) + ";"
+            elif im and im.group(4) in returns:
+                indent, sname, var, callee, call = im.groups()
+                scope[var] = sname
+                args, _ = split_call(call, 0)
+                code = "%s%s; %s(%s);" % (indent, "; ".join(fields(var, sname)), callee,
+                                          ", ".join(args + names(var, sname)))
+            elif rt and rt.group(1) == ret_var:
+                continue
+            for callee, positions in sigs.items():  # struct arguments -> their fields
+                start = 0
+                while True:
+                    cm = re.compile(r"\b%s\s*\(" % re.escape(callee)).search(code, start)
+                    if not cm:
+                        break
+                    args, end = split_call(code, cm.end() - 1)
+                    for pos in positions:
+                        if args[pos] not in scope:
+                            raise GenError("godot3: %s: struct argument %r is not a variable" % (callee, args[pos]))
+                        args[pos] = ", ".join(names(args[pos], scope[args[pos]]))
+                    call = "%s(%s)" % (callee, ", ".join(args))
+                    code = code[:cm.start()] + call + code[end:]
+                    start = cm.start() + len(call)
+            code = re.sub(r"\b(\w+)\.(\w+)\b", lambda m: "%s_%s" % m.groups() if m.group(1) in scope else m.group(0),
+                          code)
+            if re.search(r"\b(%s)\b" % alt, code):
+                raise GenError("godot3: %s: a use of a struct the flattener does not handle: %r" % (fname, b))
+            out.append((code + comment).rstrip())
+        i = k + 1
+    return out
+
+
+def godot3_uint(value):
+    """A uint literal for Godot 3.2, which reads 16u as an int (then rejects uint >> int) and an int
+    literal above 2^31 - 1 as 0: uint(N), or uint(N - 2^32) (a negative int converts to uint bit for
+    bit) for the large ones. Decimal, as for Godot 4."""
+    if value > 0x7FFFFFFF:
+        return "uint(%d)" % (value - (1 << 32))
+    return "uint(%d)" % value
+
+
+def flatten_godot3(lines):
+    """The Godot 4 text, made legal for Godot 3.2: preprocessed with the defaults, structs
+    expanded, uint literals as uint(N); then a comment naming the resolved options."""
+    flat, macros = preprocess(lines, GODOT3_FORCED)
+    flat = flatten_structs(flat)
+    out = []
+    for line in flat:
+        code, comment = split_comment(line)
+        code = UINT_LITERAL_RE.sub(lambda m: godot3_uint(int(m.group(1), 0)), code)
+        if "#" in code:
+            raise GenError("godot3: a preprocessor directive survived: %r" % line)
+        out.append((code + comment).rstrip())
+    # The options section's prose ("define any of these before including this file") is wrong
+    # here: in its place, the values the options were resolved to.
+    start = next(i for i, l in enumerate(out) if l.startswith("// ---- Options:"))
+    end = next(i for i, l in enumerate(out) if l.startswith("// ---- The data hook"))
+    options = sorted(n for n in macros if n.startswith("LCSN_") and re.fullmatch(r"-?\d+", macros[n]))
+    resolved = ["// ---- Options, resolved when this file was generated (Godot 3 has no preprocessor; the",
+                "// values are the #ifndef defaults of shaderlib/src/lcsn.lcsl, docs/shaderlib.md section 3):"]
+    resolved += ["//   %s %s" % (n, macros[n]) for n in options]
+    return out[:start] + resolved + [""] + out[end:]
 
 
 SWIZZLE_RE = re.compile(r"\b([A-Za-z_]\w*(?:\.[a-z_]\w*)*?)\.(xy|zw|yzw|xyz)\b")

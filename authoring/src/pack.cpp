@@ -161,8 +161,9 @@ std::vector<PackFormat> parse_pack_formats(const std::string& text) {
     if (text == "ubo") return {PackFormat::Ubo};
     if (text == "texture") return {PackFormat::Texture};
     if (text == "godot") return {PackFormat::Godot};
-    if (text == "all") return {PackFormat::Ubo, PackFormat::Texture, PackFormat::Godot};
-    throw std::invalid_argument("--format " + text + ": expected ubo, texture, godot or all");
+    if (text == "godot3") return {PackFormat::Godot3};
+    if (text == "all") return {PackFormat::Ubo, PackFormat::Texture, PackFormat::Godot, PackFormat::Godot3};
+    throw std::invalid_argument("--format " + text + ": expected ubo, texture, godot, godot3 or all");
 }
 
 const char* to_string(PackFormat f) {
@@ -170,6 +171,7 @@ const char* to_string(PackFormat f) {
         case PackFormat::Ubo: return "ubo";
         case PackFormat::Texture: return "texture";
         case PackFormat::Godot: return "godot";
+        case PackFormat::Godot3: return "godot3";
     }
     return "?";
 }
@@ -294,6 +296,34 @@ std::string godot_material_tres(const GpuData& gpu, const std::string& name) {
     return o;
 }
 
+const std::string& godot3_library() {
+    static const std::string text =
+#include "lcsn/godot3_library.inc"
+        ;
+    return text;
+}
+
+std::string godot3_shader(const GpuData& gpu, const std::string& name) {
+    // A complete spatial shader; users who write their own fragment() paste the library (or let
+    // the addon's LcsnLoader.flatten() do it) instead. Godot 3 has no #include to point at.
+    std::string o;
+    o += "// lcsn pack: " + name + " (" + n(vec4_count(gpu)) + " vec4; the data texture lcsn_data_tex is " +
+         name + ".tex.f32, 256 x " + n(gpu.height) + " RGBA32F,\n";
+    o += "// loaded with res://addons/lcsn/lcsn_loader.gd: LcsnLoader.load_texture). Godot 3.2+, GLES3.\n";
+    o += "shader_type spatial;\n\n";
+    o += godot3_library();
+    o += "\n// ---- Example: value as albedo, analytic normal (docs/integrations/godot3.md) ----\n";
+    o += "uniform float lcsn_uv_scale = 8.0;   // texture units per UV unit\n";
+    o += "uniform float lcsn_bump = 0.02;      // height per value unit, texture units\n";
+    o += "void fragment() {\n";
+    o += "    vec3 e = lcsn_eval_uv(UV * lcsn_uv_scale);\n";
+    o += "    ALBEDO = vec3(e.x);\n";
+    o += "    vec3 nrm = lcsn_normal(e, lcsn_bump);\n";
+    o += "    NORMALMAP = vec3(nrm.x, -nrm.y, nrm.z) * 0.5 + 0.5;   // y down (lcsn) -> green up (Godot)\n";
+    o += "}\n";
+    return o;
+}
+
 std::string pack_name_for(const std::string& asset_path) {
     std::string base = fs::path(asset_path).filename().string();
     for (const char* suffix : {".lcsn.json", ".json"}) {
@@ -334,6 +364,8 @@ std::vector<PackedFile> write_pack(const GpuData& gpu, const std::string& dir, c
     };
     std::vector<Pending> files;
     const auto add = [&](const std::string& kind, std::string bytes, bool exr = false) {
+        for (const Pending& q : files)
+            if (q.file.kind == kind) return;  // shared by two formats (tex.f32): written once
         Pending p;
         p.file.kind = kind;
         p.file.path = prefix + "." + kind;
@@ -349,9 +381,12 @@ std::vector<PackedFile> write_pack(const GpuData& gpu, const std::string& dir, c
             add("tex.f32", texture_raw(gpu));
             add("tex.json", texture_json(gpu, name));
             add("tex.exr", std::string(), true);
-        } else {
+        } else if (f == PackFormat::Godot) {
             add("image.tres", godot_image_tres(gpu));
             add("material.tres", godot_material_tres(gpu, name));
+        } else {
+            add("tex.f32", texture_raw(gpu));
+            add("godot3.shader", godot3_shader(gpu, name));
         }
     }
 

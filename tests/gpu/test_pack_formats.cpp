@@ -322,7 +322,7 @@ TEST(PackFormats, GodotResourcesParseBackExactly) {
     print_report("lcsn pack: godot");
 }
 
-// The CLI: --format all writes the seven files; --json lists them with their sizes.
+// The CLI: --format all writes the eight files (godot3 shares NAME.tex.f32); --json lists them with their sizes.
 TEST(PackFormats, CliWritesEveryFormatAndReportsJson) {
     TempDir tmp("cli");
     const fs::path out = tmp.path / "out" / "nested";
@@ -332,7 +332,7 @@ TEST(PackFormats, CliWritesEveryFormatAndReportsJson) {
     EXPECT_EQ(r.out.find('\n'), r.out.size() - 1) << "one line";
     EXPECT_EQ(j.at("command"), "pack");
     EXPECT_EQ(j.at("name"), "fig6-fabric-weave");
-    ASSERT_EQ(j.at("files").size(), 7u);
+    ASSERT_EQ(j.at("files").size(), 8u);
     uint64_t total = 0;
     for (const auto& f : j.at("files")) {
         const fs::path p = f.at("path").get<std::string>();
@@ -341,7 +341,7 @@ TEST(PackFormats, CliWritesEveryFormatAndReportsJson) {
         total += f.at("bytes").get<uint64_t>();
     }
     EXPECT_EQ(j.at("total_bytes").get<uint64_t>(), total);
-    EXPECT_EQ(files_in(out), 7u) << "no temporary files left";
+    EXPECT_EQ(files_in(out), 8u) << "no temporary files left";
     // The CLI's files are the library's.
     const GpuData packed = pack_gpu_data(compile(load_asset(example_path("fig6-fabric-weave"))));
     EXPECT_EQ(read_file(out / "fig6-fabric-weave.ubo.bin"), ubo_binary(packed));

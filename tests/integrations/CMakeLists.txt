@@ -74,3 +74,7 @@ add_test(NAME integrations.godot.examples_as_glsl_es
                  ${godot_addon} ${lcsn_int_out}/godot
                  ${godot_addon}/fabric_spatial.gdshader ${godot_addon}/canvas_item.gdshader ${godot_addon}/baked.gdshader)
 set_tests_properties(integrations.godot.examples_as_glsl_es PROPERTIES LABELS integrations TIMEOUT 60)
+
+# Real engine: Godot 3.2 (Debian's
+# godot3 under Xvfb).
+add_subdirectory(godot3)

@@ -10,6 +10,9 @@
 //   godot    NAME.image.tres    Godot 4 ImageTexture with an embedded FORMAT_RGBAF Image
 //            NAME.material.tres Godot 4 ShaderMaterial (embedded Shader) with shader_parameter/lcsn_data
 //                               = the vec4 array as an Array of Vector4
+//   godot3   NAME.tex.f32       the texture format's raw texels (Godot 3 loads them with Image.create_from_data)
+//            NAME.godot3.shader Godot 3 spatial shader: the flattened library (shaderlib/godot3/lcsn.godot3.glsl,
+//                               embedded at build time) and an example fragment(); no # directive
 //
 // Writing is all or nothing: every file goes to a temporary file in DIR first (the real extension
 // kept last), then all are renamed; on any failure the temporary files are removed and no file of
@@ -24,16 +27,18 @@
 
 namespace lcsn {
 
-enum class PackFormat { Ubo, Texture, Godot };
+enum class PackFormat { Ubo, Texture, Godot, Godot3 };
 
-// "ubo", "texture", "godot" or "all" (every format). Throws std::invalid_argument naming the value.
+// "ubo", "texture", "godot", "godot3" or "all" (every format; a file two formats share is written once).
+// Throws std::invalid_argument naming the value.
 std::vector<PackFormat> parse_pack_formats(const std::string& text);
 const char* to_string(PackFormat f);
 
 // One written file.
 struct PackedFile {
     std::string path;      // DIR/NAME.<suffix>
-    std::string kind;      // "ubo.bin", "ubo.json", "tex.f32", "tex.json", "tex.exr", "image.tres", "material.tres"
+    std::string kind;      // "ubo.bin", "ubo.json", "tex.f32", "tex.json", "tex.exr", "image.tres", "material.tres",
+                           // "godot3.shader"
     uint64_t bytes = 0;
 };
 
@@ -45,6 +50,10 @@ std::string texture_raw(const GpuData& gpu);                         // width * 
 std::string texture_json(const GpuData& gpu, const std::string& name);
 std::string godot_image_tres(const GpuData& gpu);
 std::string godot_material_tres(const GpuData& gpu, const std::string& name);
+// The Godot 3 library, flattened (no preprocessor, options at their defaults, texture data path):
+// shaderlib/godot3/lcsn.godot3.glsl as it was at build time.
+const std::string& godot3_library();
+std::string godot3_shader(const GpuData& gpu, const std::string& name);
 
 // Writes the formats' files for `gpu` as DIR/NAME.* (see above). Creates DIR (and its parents) when
 // missing. Throws std::runtime_error naming the path and the cause; nothing of this call is left
