@@ -11,6 +11,9 @@ PACKAGES=(
   glslang-tools spirv-cross
   libegl-dev libgl-dev libgles-dev libegl1-mesa-dev libgl1-mesa-dri
   libglfw3-dev xvfb xauth
+  libcpp-httplib-dev                 # lcsn serve (the web editor's local server)
+  nodejs chromium godot3             # web editor build and tests, Godot 4 (web export) and Godot 3 tests
+  fonts-dejavu-core
 )
 
 missing=()
@@ -26,6 +29,19 @@ if [ ${#missing[@]} -gt 0 ]; then
 else
   echo "setup: all ${#PACKAGES[@]} packages present"
 fi
+
+# npm packages of the web editor and the Godot 4 test, from their lockfiles. Re-installed only when
+# the lockfile changed (a stamp beside node_modules), so a second run costs nothing.
+for dir in integrations/web tests/integrations/godot4; do
+  [ -f "$dir/package-lock.json" ] || continue
+  stamp="$dir/node_modules/.lcsn-lock.sha256"
+  want="$(sha256sum "$dir/package-lock.json" | cut -d' ' -f1)"
+  if [ ! -f "$stamp" ] || [ "$(cat "$stamp")" != "$want" ]; then
+    echo "setup: npm ci in $dir"
+    (cd "$dir" && npm ci --no-audit --no-fund --loglevel=error)
+    echo "$want" > "$stamp"
+  fi
+done
 
 cmake --preset release >/dev/null
 cmake --build --preset release
