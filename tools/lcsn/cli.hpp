@@ -60,6 +60,8 @@ struct BenchArgs {
 int cmd_render(const RenderArgs& args);
 int cmd_info(const InfoArgs& args);
 int cmd_bench(const BenchArgs& args);
+// `lcsn serve` (cmd_serve.cpp) parses its own arguments; it returns when SIGINT or SIGTERM arrives.
+int cmd_serve(int argc, char** argv);
 
 // "WxH" (decimal, 'x' or 'X'). Malformed text: UsageError; a side over 2^31 - 1: InputError.
 glm::ivec2 parse_size(const std::string& text, const std::string& option);

@@ -82,6 +82,7 @@ int main(int argc, char** argv) {
     if (argc >= 2 && std::string(argv[1]) == "fit") return lcsn::cli::cmd_fit(argc - 1, argv + 1);
     if (argc >= 2 && std::string(argv[1]) == "compare") return lcsn::cli::cmd_compare(argc - 1, argv + 1);
     if (argc >= 2 && std::string(argv[1]) == "pack") return lcsn::cli::cmd_pack(argc - 1, argv + 1);
+    if (argc >= 2 && std::string(argv[1]) == "serve") return lcsn::cli::cmd_serve(argc - 1, argv + 1);
     const lcsn::RenderParams defaults;
     CLI::App app{"lcsn " LCSN_VERSION ": Locally Controlled Spot Noise (Pavie et al., WSCG 2016): render, inspect "
                  "and benchmark .lcsn.json texture assets.",
@@ -141,17 +142,18 @@ int main(int argc, char** argv) {
         ->check(CLI::Range(1, 1000));
     bench->add_flag("--json", ba.json, "Print one JSON object per configuration, one per line, on stdout");
 
-    // ---- fit, compare: listed for the help text; dispatched to cmd_fit.cpp / cmd_compare.cpp above ----
+    // ---- fit, compare, pack, serve: listed for the help text; dispatched to their own parsers above ----
     app.add_subcommand("fit", "Fit an asset to an example image (by-example authoring)")->allow_extras();
     app.add_subcommand("compare", "Compare two texture images: spectrum, histogram and autocorrelation metrics")
         ->allow_extras();
     app.add_subcommand("pack", "Pack an asset's GPU data into a uniform buffer, a data texture and Godot resources")->allow_extras();
+    app.add_subcommand("serve", "Serve the web editor on 127.0.0.1 (validation and packing by this build)")->allow_extras();
 
     // ---- help ----
     // Listed for the help text; main() handles `lcsn help [COMMAND]` before parsing.
     std::string help_topic;
     CLI::App* help = app.add_subcommand("help", "Show this help, or a command's help: lcsn help COMMAND");
-    help->add_option("command", help_topic, "render, info, bench, fit, compare or pack");
+    help->add_option("command", help_topic, "render, info, bench, fit, compare, pack or serve");
 
     // Subcommand help names the command in full ("Usage: lcsn render ...").
     const auto sub_help = [](CLI::App* sub) {
@@ -180,8 +182,9 @@ int main(int argc, char** argv) {
             if (topic == "fit") return lcsn::cli::cmd_fit(2, forwarded);
             if (topic == "compare") return lcsn::cli::cmd_compare(2, forwarded);
             if (topic == "pack") return lcsn::cli::cmd_pack(2, forwarded);
+            if (topic == "serve") return lcsn::cli::cmd_serve(2, forwarded);
         }
-        std::cerr << "lcsn: error: 'help' takes one of: render, info, bench, fit, compare, pack\n\n" << app.help();
+        std::cerr << "lcsn: error: 'help' takes one of: render, info, bench, fit, compare, pack, serve\n\n" << app.help();
         return kExitUsage;
     }
     CLI::App* parsed = nullptr;

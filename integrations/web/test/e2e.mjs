@@ -1,0 +1,275 @@
+// Browser test of the web editor: `lcsn serve` + Debian's chromium (SwiftShader) via playwright-core.
+//   node test/e2e.mjs --lcsn BUILD/tools/lcsn --dist BUILD/web/dist --out DIR [--perf]
+// 1. every example asset of examples/gallery.txt: the plane view's screenshot equals `lcsn render` of
+//    the same region, to 1 step of 8 bits;
+// 2. dragging a Gaussian's centre translates the image by exactly the centre's shift (a one-Gaussian
+//    kernel without per-impulse rotation), and the view renders a reduced preview while dragging;
+// 3. changing the density period from 2 to 4 cells empties the cells the profile's shapes no longer
+//    cover (the texture is flat there) and keeps spots where they are;
+// 4. Save writes a file that `lcsn render` renders like the view, and loading it gives the same image;
+// 5. a malformed .lcsn.json dropped on the page shows the core's validation error; the page still works;
+// 6. --perf: frame time at 1200 x 1200, full resolution and drag preview.
+// Exit status 0 when every check passes; every check prints its numbers.
+import { spawn, execFileSync } from 'node:child_process';
+import fs from 'node:fs';
+import os from 'node:os';
+import path from 'node:path';
+import { fileURLToPath } from 'node:url';
+import { chromium } from 'playwright-core';
+import { compare, decodeGrey, stats } from './images.mjs';
+
+const here = path.dirname(fileURLToPath(import.meta.url));
+const repo = path.resolve(here, '../../..');
+const args = process.argv.slice(2);
+const opt = (name, fallback) => {
+  const i = args.indexOf(name);
+  return i >= 0 ? args[i + 1] : fallback;
+};
+const LCSN = opt('--lcsn');
+const DIST = opt('--dist');
+const OUT = opt('--out', fs.mkdtempSync(path.join(os.tmpdir(), 'lcsn-e2e-')));
+const PERF = args.includes('--perf');
+const CHROMIUM = opt('--chromium', '/usr/bin/chromium');
+const EXAMPLES = path.join(repo, 'examples');
+const TOLERANCE = { max: 1, differingFraction: 0.01 };  // 8-bit rounding of values equal to ~1e-6
+// SwiftShader evaluates this shader at roughly 10^4 pixels per second on 2 cores, so the checks use
+// 64 x 64 regions (the gallery's scale, from the origin) rather than the gallery's 384 x 384.
+const SIDE = Number(opt('--side', 64));
+
+const t0 = Date.now();
+let failures = 0;
+function check(ok, what, numbers) {
+  console.log(`${ok ? 'PASS' : 'FAIL'} [${((Date.now() - t0) / 1000).toFixed(1)} s] ${what}${numbers ? ' ' + JSON.stringify(numbers) : ''}`);
+  if (!ok) failures += 1;
+}
+function fatal(message) {
+  console.error(`e2e: ${message}`);
+  process.exit(1);
+}
+
+if (!LCSN || !fs.existsSync(LCSN)) fatal(`--lcsn ${LCSN}: the lcsn executable is missing`);
+if (!DIST || !fs.existsSync(path.join(DIST, 'index.html'))) fatal(`--dist ${DIST}: no built editor (npm run build)`);
+if (!fs.existsSync(CHROMIUM)) fatal(`${CHROMIUM} is missing: install Debian's chromium (scripts/setup.sh)`);
+fs.mkdirSync(OUT, { recursive: true });
+
+// The value-channel examples of the gallery, with their lcsn render arguments.
+function galleryCases() {
+  const seen = new Set();
+  const cases = [];
+  for (const line of fs.readFileSync(path.join(EXAMPLES, 'gallery.txt'), 'utf8').split('\n')) {
+    if (!line.trim() || line.startsWith('#')) continue;
+    const [name, renderArgs] = line.split('|').map((s) => s.trim());
+    if (renderArgs.includes('--channel') || seen.has(name)) continue;
+    seen.add(name);
+    const size = renderArgs.match(/--size (\d+)x(\d+)/), scale = renderArgs.match(/--scale ([0-9.e-]+)/);
+    if (!size || !scale) throw new Error(`gallery.txt: ${name}: no --size or --scale`);
+    cases.push({ name, file: `${name}.lcsn.json`, w: SIDE, h: SIDE, scale: Number(scale[1]) });
+  }
+  return cases;
+}
+
+function cpuRender(assetPath, { w, h, scale, ox = 0, oy = 0 }, tag) {
+  const out = path.join(OUT, `${tag}.cpu.png`);
+  execFileSync(LCSN, ['render', assetPath, '-o', out, '--size', `${w}x${h}`, '--scale', String(scale), `--origin=${ox},${oy}`]);
+  return decodeGrey(fs.readFileSync(out));
+}
+
+function startServer() {
+  return new Promise((resolve, reject) => {
+    const proc = spawn(LCSN, ['serve', '--port', '0', '--json', '--root', DIST, '--examples', EXAMPLES],
+      { stdio: ['ignore', 'pipe', 'inherit'] });
+    let buf = '';
+    proc.stdout.on('data', (d) => {
+      buf += d;
+      const nl = buf.indexOf('\n');
+      if (nl >= 0) resolve({ proc, url: JSON.parse(buf.slice(0, nl)).url });
+    });
+    proc.on('exit', (code) => reject(new Error(`lcsn serve exited with ${code} before listening`)));
+  });
+}
+
+// Test setup, not a UI check: all five view fields at once, so the (slow, software) GPU draws one frame.
+async function setView(page, { w, h, scale, ox = 0, oy = 0 }) {
+  await page.evaluate((v) => {
+    for (const [id, x] of Object.entries(v)) document.getElementById(id).value = String(x);
+    document.getElementById('view-scale').dispatchEvent(new Event('input'));
+  }, { 'view-w': w, 'view-h': h, 'view-ox': ox, 'view-oy': oy, 'view-scale': scale });
+  await page.evaluate(() => window.lcsnEditor.idle());
+}
+
+async function loadExampleViaUi(page, file) {
+  await page.selectOption('#examples', file);
+  await page.click('#load-example');
+  await page.waitForFunction((f) => window.lcsnEditor.state().file === f, file);
+  await page.evaluate(() => window.lcsnEditor.idle());
+}
+
+async function screenshot(page, tag) {
+  await page.evaluate(() => window.lcsnEditor.idle());
+  // 1:1 pixels: the canvas must sit on whole pixels at its own size (else the screenshot resamples it).
+  const box = await page.locator('#view').boundingBox();
+  const size = await page.evaluate(() => [document.getElementById('view').width, document.getElementById('view').height]);
+  if (![box.x, box.y].every(Number.isInteger) || box.width !== size[0] || box.height !== size[1]) {
+    throw new Error(`plane view not at 1:1 pixels: box ${JSON.stringify(box)}, framebuffer ${size}`);
+  }
+  const buf = await page.screenshot({ clip: box });
+  fs.writeFileSync(path.join(OUT, `${tag}.web.png`), buf);
+  return decodeGrey(buf);
+}
+
+function withinTolerance(d) {
+  return d.max <= TOLERANCE.max && d.differing <= TOLERANCE.differingFraction * d.pixels;
+}
+
+const { proc: server, url } = await startServer();
+const profile = fs.mkdtempSync(path.join(os.tmpdir(), 'lcsn-chromium-'));
+const context = await chromium.launchPersistentContext(profile, {
+  executablePath: CHROMIUM,
+  headless: true,
+  args: ['--no-sandbox', '--use-angle=swiftshader', '--enable-unsafe-swiftshader', '--disable-background-networking',
+    '--disable-component-update', '--disable-sync', '--disable-quic', '--no-first-run', '--force-color-profile=srgb'],
+  viewport: { width: 1700, height: 1400 },
+  deviceScaleFactor: 1,
+  acceptDownloads: true,
+});
+const page = context.pages()[0] ?? await context.newPage();
+const pageErrors = [];
+page.on('pageerror', (e) => pageErrors.push(String(e)));
+// The 422 replies to the malformed drops below are expected; Chromium logs every 4xx reply.
+page.on('console', (m) => m.type() === 'error' && !m.text().includes('status of 422') && pageErrors.push(m.text()));
+
+try {
+  page.setDefaultTimeout(180000);  // one software-rendered frame can take many seconds
+  const first = galleryCases()[0];
+  await page.goto(`${url}?example=${first.file}&w=${first.w}&h=${first.h}&scale=${first.scale}`);
+  await page.evaluate(() => window.lcsnEditor.ready);
+  console.log(`editor ready in ${((Date.now() - t0) / 1000).toFixed(1)} s (${url})`);
+
+  // 1. Every example against lcsn render.
+  for (const c of galleryCases()) {
+    await setView(page, c);
+    await loadExampleViaUi(page, c.file);
+    const web = await screenshot(page, c.name);
+    const cpu = cpuRender(path.join(EXAMPLES, c.file), c, c.name);
+    const d = compare(cpu, web);
+    check(withinTolerance(d) && web.width === c.w && web.height === c.h, `parity ${c.name} ${c.w}x${c.h} scale ${c.scale}`, d);
+  }
+
+  // 2. Drag the Gaussian of fig1a: the image moves with it.
+  const view1 = { w: SIDE, h: SIDE, scale: 1 / 64 };
+  await loadExampleViaUi(page, 'fig1a-gaussian-noise.lcsn.json');  // first: fig8 at a new view is slow
+  await setView(page, view1);
+  const before = await screenshot(page, 'drag-before');
+  const c0 = await page.evaluate(() => window.lcsnEditor.state().asset.layers[0].kernels[0].gaussians[0].center);
+  const start = await page.evaluate(() => window.lcsnEditor.handle(0, 'center'));
+  await page.mouse.move(start.x, start.y);
+  await page.mouse.down();
+  for (let k = 1; k <= 6; ++k) await page.mouse.move(start.x + 6 * k, start.y + 3 * k);
+  await page.evaluate(() => window.lcsnEditor.idle());
+  const preview = await page.evaluate(() => ({ w: document.getElementById('view').width, dragging: window.lcsnEditor.state().dragging }));
+  check(preview.dragging && preview.w === view1.w / 4, 'reduced-resolution preview while dragging', preview);
+  await page.mouse.up();
+  const after = await screenshot(page, 'drag-after');
+  const c1 = await page.evaluate(() => window.lcsnEditor.state().asset.layers[0].kernels[0].gaussians[0].center);
+  const shift = [0, 1].map((a) => (c1[a] - c0[a]) / view1.scale);  // cell_size 1: pixels
+  const integral = shift.every((s) => Math.abs(s - Math.round(s)) < 1e-9);
+  check(shift[0] > 0 && shift[1] > 0 && integral, 'drag moved the centre right and down by whole pixels', { c0, c1, shift });
+  const [sx, sy] = shift.map(Math.round);
+  const moved = compare(before, after, sx, sy), unmoved = compare(before, after);
+  check(withinTolerance(moved), `image translated by (${sx}, ${sy}) px`, moved);
+  check(unmoved.mean > 5, 'and differs from the unmoved image', unmoved);
+  const fig1aAfter = cpuRender(await saveAndRead(page, 'fig1a-moved'), view1, 'drag-saved');
+  check(withinTolerance(compare(fig1aAfter, after)), 'saved drag result renders like the view (lcsn render)', compare(fig1aAfter, after));
+
+  // 3. Density period 2 -> 4 on fig3c (shapes stay in [0, 2] cells of each period).
+  const view3 = { w: SIDE, h: SIDE, scale: 4 / SIDE };  // 4 cells across
+  await setView(page, view3);
+  await loadExampleViaUi(page, 'fig3c-regular.lcsn.json');
+  const p2 = await screenshot(page, 'period-2');
+  await page.fill('input[name="period-x"]', '4');
+  await page.fill('input[name="period-y"]', '4');
+  const p4 = await screenshot(page, 'period-4');
+  const cellOf = (px) => ((px + 0.5) * view3.scale) % 4;
+  // Cells in [2.1, 3.9] of a 4-cell period are beyond every shape plus the spots' reach (0.26 cells).
+  const empty = (x, y) => { const cx = cellOf(x), cy = cellOf(y); return (cx > 2.1 && cx < 3.9) || (cy > 2.1 && cy < 3.9); };
+  const full = (x, y) => cellOf(x) < 2 && cellOf(y) < 2;
+  const s2 = stats(p2, empty), s4 = stats(p4, empty), s4full = stats(p4, full);
+  check(s2.std > 5, 'period 2: spots everywhere (region later emptied)', s2);
+  check(s4.std <= 0.5, 'period 4: flat where no shape lies', s4);
+  check(s4full.std > 5, 'period 4: spots where the shapes are', s4full);
+
+  // 4. Save, render the saved file on the CPU, load it again.
+  const saved = await saveAndRead(page, 'fig3c-period4');
+  const savedAsset = JSON.parse(fs.readFileSync(saved, 'utf8'));
+  check(JSON.stringify(savedAsset.layers[0].density.period) === '[4,4]', 'saved file has the new period', savedAsset.layers[0].density.period);
+  const cpu4 = cpuRender(saved, view3, 'period-4-saved');
+  check(withinTolerance(compare(cpu4, p4)), 'lcsn render of the saved file equals the view', compare(cpu4, p4));
+  await loadExampleViaUi(page, 'fig1a-gaussian-noise.lcsn.json');
+  await page.setInputFiles('#open', saved);
+  await page.waitForFunction((f) => window.lcsnEditor.state().file === f, path.basename(saved));
+  const reloaded = await screenshot(page, 'period-4-reloaded');
+  check(compare(p4, reloaded).max === 0, 'reloaded file gives the same image, byte for byte', compare(p4, reloaded));
+
+  // 5. Malformed files dropped on the page.
+  const bad = '{"format": "lcsn", "version": 1, "layers": [{"type": "spot", "kernels": [{"gaussians": [{"sigma": [-2, 0.2]}]}]}]}';
+  await drop(page, 'bad.lcsn.json', bad);
+  const err1 = await page.evaluate(() => window.lcsnEditor.error());
+  check(err1 === 'bad.lcsn.json: layers[0].kernels[0].gaussians[0].sigma[0]: -2 must be > 0', 'validation error shown', err1);
+  await drop(page, 'broken.lcsn.json', '{"format": "lcsn",\n "version": 1,\n "layers": [,]}');
+  const err2 = await page.evaluate(() => window.lcsnEditor.error());
+  check(err2.startsWith('broken.lcsn.json: invalid JSON: parse error at line 3'), 'JSON syntax error shown with its line', err2);
+  const still = await screenshot(page, 'after-bad-drop');
+  check(compare(p4, still).max === 0 && (await page.evaluate(() => window.lcsnEditor.state().file)) === path.basename(saved),
+    'the asset and image stay after a bad drop', compare(p4, still));
+  await loadExampleViaUi(page, 'fig2b-three-gaussian-spot.lcsn.json');
+  const fig2b = await screenshot(page, 'after-bad-drop-load');
+  const cpu2b = cpuRender(path.join(EXAMPLES, 'fig2b-three-gaussian-spot.lcsn.json'), view3, 'after-bad-drop-load');
+  check(withinTolerance(compare(cpu2b, fig2b)) && (await page.evaluate(() => window.lcsnEditor.error())) === '',
+    'the page keeps working: next load renders and clears the error', compare(cpu2b, fig2b));
+
+  check(pageErrors.length === 0, 'no errors in the page console', pageErrors);
+
+  // 6. Frame time.
+  if (PERF) {
+    await loadExampleViaUi(page, 'fig6-fabric-weave.lcsn.json');
+    await setView(page, { w: 1200, h: 1200, scale: 1 / 48 });
+    const full = await page.evaluate(() => window.lcsnEditor.measure(2, 1));
+    const prev = await page.evaluate(() => window.lcsnEditor.measure(3, 4));
+    const renderer = await page.evaluate(() => {
+      const gl = document.createElement('canvas').getContext('webgl2');
+      const ext = gl.getExtension('WEBGL_debug_renderer_info');
+      return ext ? gl.getParameter(ext.UNMASKED_RENDERER_WEBGL) : gl.getParameter(gl.RENDERER);
+    });
+    console.log(`PERF ${JSON.stringify({ asset: 'fig6-fabric-weave', size: '1200x1200', full_ms: full, preview_ms: prev, preview_factor: 4, renderer })}`);
+  }
+} catch (e) {
+  check(false, `exception: ${e.stack || e}`);
+} finally {
+  await context.close();
+  server.kill('SIGINT');
+  fs.rmSync(profile, { recursive: true, force: true });
+}
+const serverExit = await new Promise((r) => (server.exitCode !== null ? r(server.exitCode) : server.on('exit', (code) => r(code))));
+check(serverExit === 0, 'lcsn serve stopped cleanly on SIGINT', { exit: serverExit });
+console.log(`${failures ? 'FAILED' : 'OK'}: ${failures} failure(s) in ${((Date.now() - t0) / 1000).toFixed(1)} s; images in ${OUT}`);
+process.exit(failures ? 1 : 0);
+
+// Clicks Save and returns the path of the downloaded file.
+async function saveAndRead(pg, tag) {
+  const [download] = await Promise.all([pg.waitForEvent('download'), pg.click('#save')]);
+  const file = path.join(OUT, `${tag}.lcsn.json`);
+  await download.saveAs(file);
+  return file;
+}
+
+// Drops a file with this text on the page, as a file manager would.
+async function drop(pg, name, text) {
+  const loads = await pg.evaluate(() => window.lcsnEditor.state().loads);
+  await pg.evaluate(([n, t]) => {
+    const dt = new DataTransfer();
+    dt.items.add(new File([t], n, { type: 'application/json' }));
+    document.getElementById('view').dispatchEvent(new DragEvent('drop', { dataTransfer: dt, bubbles: true, cancelable: true }));
+  }, [name, text]);
+  await pg.waitForFunction((n) => window.lcsnEditor.state().loads > n, loads);
+  await pg.evaluate(() => window.lcsnEditor.idle());
+}
