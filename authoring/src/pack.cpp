@@ -278,7 +278,9 @@ std::string godot_material_tres(const GpuData& gpu, const std::string& name) {
     code += "void fragment() {\n";
     code += "    vec3 e = lcsn_eval_uv(UV * lcsn_uv_scale);\n";
     code += "    ALBEDO = vec3(e.x);\n";
-    code += "    NORMAL_MAP = lcsn_normal(e, lcsn_bump) * 0.5 + 0.5;\n";
+    code += "    vec3 n = lcsn_normal(e, lcsn_bump);\n";
+    // lcsn's y runs down like UV.y; Godot's NORMAL_MAP is green-up (measured in Godot 4.6).
+    code += "    NORMAL_MAP = vec3(n.x, -n.y, n.z) * 0.5 + 0.5;\n";
     code += "}\n";
     std::string o;
     o += "[gd_resource type=\"ShaderMaterial\" load_steps=2 format=3]\n\n";

@@ -30,7 +30,8 @@
 //   void fragment() {
 //       vec3 e = lcsn_eval_uv(UV * 8.0);
 //       ALBEDO = vec3(e.x);
-//       NORMAL_MAP = lcsn_normal(e, 0.02) * 0.5 + 0.5;
+//       vec3 n = lcsn_normal(e, 0.02);                    // y down, like UV
+//       NORMAL_MAP = vec3(n.x, -n.y, n.z) * 0.5 + 0.5;   // NORMAL_MAP is green-up (Godot 4.6, tested)
 //   }
 // Data: an Image of FORMAT_RGBAF, 256 texels wide, holding the packed array, in an ImageTexture
 // set as lcsn_data_tex (it is declared filter_nearest, repeat_disable). Ship the array as raw

@@ -75,6 +75,7 @@ add_test(NAME integrations.godot.examples_as_glsl_es
                  ${godot_addon}/fabric_spatial.gdshader ${godot_addon}/canvas_item.gdshader ${godot_addon}/baked.gdshader)
 set_tests_properties(integrations.godot.examples_as_glsl_es PROPERTIES LABELS integrations TIMEOUT 60)
 
-# Real engine: Godot 3.2 (Debian's
+# Real engines: Godot 4.6 (its official web export in headless Chromium) and Godot 3.2 (Debian's
 # godot3 under Xvfb).
+add_subdirectory(godot4)
 add_subdirectory(godot3)

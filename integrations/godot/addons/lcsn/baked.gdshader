@@ -5,7 +5,8 @@
 //   lcsn render fig6-fabric-weave.lcsn.json -o fabric_normal.png --size 1024x1024 --scale 0.0078125 --channel normal --bump 0.02
 // Import fabric_value.png as a normal 2D texture, fabric_normal.png with "Normal Map" enabled.
 // The baked normal uses lcsn's convention (y down, n * 0.5 + 0.5); the shader flips green to
-// Godot's OpenGL-style NORMAL_MAP. Untested in a real Godot in this version of the addon.
+// Godot's OpenGL-style NORMAL_MAP (measured in Godot 4.6, docs/integrations/godot.md section 4).
+// Compiled and drawn (without textures) by Godot 4.6 in the tests.
 shader_type spatial;
 
 uniform sampler2D baked_value : filter_linear_mipmap, repeat_enable;   // linear values, as lcsn_eval gives them: no source_color

@@ -3,7 +3,7 @@
 // shader_parameter/lcsn_data), e.g. LcsnLoader.apply_array(material, "res://.../NAME.ubo.bin").
 // LCSN_DATA_SIZE must be >= the asset's vec4_count (the examples: 35 to 84) and stays small for
 // mobile GPUs (docs/integrations/godot.md, "Known limits").
-// Untested in a real Godot in this version of the addon.
+// Compiled by Godot 4.6 in the tests (ctest -R godot4); not drawn there (the test shows 3D meshes).
 shader_type canvas_item;
 
 #define LCSN_DATA_TEXTURE 0

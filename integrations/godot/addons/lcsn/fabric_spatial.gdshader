@@ -2,7 +2,8 @@
 // (the paper's Fig. 9: shading from the exact derivative, no finite differences, no normal map).
 // Data: texture path; LcsnLoader.apply_texture(material, "res://.../fig6-fabric-weave.tex.json")
 // or material.set_shader_parameter("lcsn_data_tex", load("res://.../fig6-fabric-weave.image.tres")).
-// Untested in a real Godot in this version of the addon (docs/integrations/godot.md).
+// Tested in Godot 4.6 (ctest -R godot4): compiles, draws, and its NORMAL_MAP y flip is measured
+// to match the same normal given in view space (docs/integrations/godot.md, section 4).
 shader_type spatial;
 
 #define LCSN_DATA_TEXTURE 1

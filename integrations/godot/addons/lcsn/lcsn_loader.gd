@@ -1,3 +1,4 @@
+@tool
 ## Loads the output of `lcsn pack` (docs/asset-format.md, "Packed layouts") into a ShaderMaterial
 ## whose shader includes res://addons/lcsn/lcsn.gdshaderinc.
 ##
@@ -7,17 +8,57 @@
 ##   array path (shader: #define LCSN_DATA_TEXTURE 0, #define LCSN_DATA_SIZE >= N):
 ##     NAME.ubo.bin (N vec4, little-endian float32) -> Array of Vector4 -> "lcsn_data"
 ##     NAME.material.tres                           -> its shader_parameter/lcsn_data
+##   an asset, NAME.lcsn.json:
+##     imported by the addon's import plugin (Godot 4.5+) -> its ImageTexture -> "lcsn_data_tex"
+##     not imported: packed on the spot by the lcsn executable (OS.execute; editor and desktop
+##     only), project setting lcsn/executable (default "lcsn", looked up on PATH)
 ##
 ## The floats go to the GPU as they are. Never let Godot import the data as an image (.exr, .png):
 ## the importers convert to half / 8 bit or compress, which destroys the packed integers.
-## An .lcsn.json asset cannot be loaded here: it needs the compiler; run `lcsn pack` first.
+## Packing needs lcsn's compiler: the loader never re-implements it, it runs `lcsn pack`.
 ##
-## Not yet tested in a real Godot (docs/integrations/godot.md); written for Godot 4.0+.
+## The shaders this feeds are tested in Godot 4.6 (docs/integrations/godot.md); this script is
+## not executed by the tests (the web export runs no project scripts); written for Godot 4.0+.
 class_name LcsnLoader
 extends RefCounted
 
 const TEXELS_PER_ROW := 256   # LCSN_DATA_WIDTH
 const LAYOUT_VERSION := 1     # header vec4 0 .x
+const EXECUTABLE_SETTING := "lcsn/executable"
+
+
+## The lcsn executable: the project setting lcsn/executable, or "lcsn" (found on PATH).
+static func executable() -> String:
+	return str(ProjectSettings.get_setting(EXECUTABLE_SETTING, "lcsn"))
+
+
+## Runs `lcsn pack ASSET -o OUT_DIR --format FORMAT --name NAME`; `asset_path` and `out_dir` may be
+## res:// / user:// paths. Returns "" on success, else the error (lcsn's message names the file,
+## the field and the value). Editor and desktop only: OS.execute does not exist on web / mobile.
+static func run_pack(asset_path: String, out_dir: String, format: String, name: String) -> String:
+	if OS.has_feature("web") or OS.has_feature("mobile"):
+		return "lcsn: packing %s needs the lcsn executable, which %s cannot run; pack it beforehand (lcsn pack --format godot) or let the editor import it" % [asset_path, OS.get_name()]
+	var out_abs := ProjectSettings.globalize_path(out_dir)
+	DirAccess.make_dir_recursive_absolute(out_abs)
+	var args := PackedStringArray(["pack", ProjectSettings.globalize_path(asset_path), "-o", out_abs, "--format", format, "--name", name])
+	var output: Array = []
+	var code := OS.execute(executable(), args, output, true)
+	if code == -1 or code == 127:   # 127: the shell found no such command
+		return "lcsn: cannot run '%s' (project setting %s): not found or not executable %s" % [executable(), EXECUTABLE_SETTING, "".join(PackedStringArray(output)).strip_edges()]
+	if code != 0:
+		return "lcsn: `%s %s` failed (exit %d): %s" % [executable(), " ".join(args), code, "".join(PackedStringArray(output)).strip_edges()]
+	return ""
+
+
+## The data texture of an asset NAME.lcsn.json: packed by the lcsn executable into a temporary
+## folder under user://, then read like NAME.tex.json. null (and push_error) on failure.
+static func texture_from_asset(asset_path: String) -> ImageTexture:
+	var dir := "user://lcsn_pack/%s" % asset_path.md5_text()
+	var err := run_pack(asset_path, dir, "texture", "asset")
+	if not err.is_empty():
+		push_error(err)
+		return null
+	return load_texture(dir.path_join("asset.tex.json"))
 
 
 ## The data texture from NAME.tex.json and the raw NAME.tex.f32 it names.
@@ -73,15 +114,22 @@ static func load_vectors(ubo_bin_path: String, data_size: int = 0) -> Array:
 	return v
 
 
-## Texture path: path is NAME.tex.json or NAME.image.tres. Returns false on failure.
+## Texture path: path is NAME.tex.json, NAME.image.tres or NAME.lcsn.json (imported, or packed
+## on the spot). Returns false on failure.
 static func apply_texture(material: ShaderMaterial, path: String) -> bool:
 	var tex: Texture2D = null
 	if path.ends_with(".tex.json"):
 		tex = load_texture(path)
+	elif path.ends_with(".lcsn.json"):
+		# Imported by the addon's import plugin: load() gives its ImageTexture (also in exports).
+		if ResourceLoader.exists(path, "Texture2D"):
+			tex = load(path) as Texture2D
+		else:
+			tex = texture_from_asset(path)
 	elif path.ends_with(".tres") or path.ends_with(".res"):
 		tex = load(path) as Texture2D
 	else:
-		push_error("lcsn: %s: expected NAME.tex.json or NAME.image.tres" % path)
+		push_error("lcsn: %s: expected NAME.tex.json, NAME.image.tres or NAME.lcsn.json" % path)
 	if tex == null:
 		return false
 	material.set_shader_parameter("lcsn_data_tex", tex)
@@ -108,12 +156,9 @@ static func apply_array(material: ShaderMaterial, path: String, data_size: int =
 	return true
 
 
-## Picks the path from the file name: .tex.json / .image.tres -> texture, .ubo.bin /
-## .material.tres -> array.
+## Picks the path from the file name: .lcsn.json / .tex.json / .image.tres -> texture,
+## .ubo.bin / .material.tres -> array.
 static func apply(material: ShaderMaterial, path: String, data_size: int = 0) -> bool:
-	if path.ends_with(".lcsn.json"):
-		push_error("lcsn: %s is an unpacked asset; run `lcsn pack` and load its output" % path)
-		return false
-	if path.ends_with(".tex.json") or path.ends_with(".image.tres"):
+	if path.ends_with(".lcsn.json") or path.ends_with(".tex.json") or path.ends_with(".image.tres"):
 		return apply_texture(material, path)
 	return apply_array(material, path, data_size)

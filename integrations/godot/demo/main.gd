@@ -1,0 +1,12 @@
+extends Node3D
+## Gives the fabric material its packed data (lcsn pack --format godot output, committed in
+## lcsn_data/). Any of LcsnLoader's inputs works here: NAME.tex.json, or the asset
+## res://.../NAME.lcsn.json itself when the addon's importer is enabled (Godot 4.5+).
+
+const DATA := "res://lcsn_data/fig6-fabric-weave.image.tres"
+
+
+func _ready() -> void:
+	var mat := $Plane.material_override as ShaderMaterial   # shared with $Sphere
+	if not LcsnLoader.apply(mat, DATA):
+		push_error("lcsn demo: could not load %s" % DATA)
