@@ -45,3 +45,5 @@ done
 
 cmake --preset release >/dev/null
 cmake --build --preset release
+# The web editor's static files, so that `lcsn serve` works right after setup.
+cmake --build --preset release --target lcsn_web >/dev/null
