@@ -1,7 +1,7 @@
 // The editor: the asset JSON is the state (what Save writes). Every edit POSTs the asset to
 // `lcsn serve` (validation and packing by the C++ core, latest-wins), and the packed texels go to the
-// shader's data texture. While a handle or slider is being dragged the main view renders at a
-// quarter of its resolution; it renders in full once the drag ends.
+// shader's data texture. The main view draws progressively (src/views.js); while a handle or slider
+// is being dragged it draws only its coarse image, sized so that one drag step takes ~50 ms.
 import './style.css';
 import * as edit from './asset-edit.js';
 import { AssetRejected, fetchExample, listExamples, packAsset } from './api.js';
@@ -10,7 +10,6 @@ import { createLatestWins } from './latest.js';
 import { buildGaussianFields, buildPanel } from './panel.js';
 import { MainView } from './views.js';
 
-const PREVIEW_FACTOR = 4;
 const $ = (id) => document.getElementById(id);
 
 const state = {
@@ -72,7 +71,7 @@ function commit(asset, { structural = false, dragging = false } = {}) {
   state.asset = asset;
   if (dragging && !state.dragging) {
     state.dragging = true;
-    mainView.setPreview(PREVIEW_FACTOR);
+    mainView.setPreview(true);
   }
   packer.submit(edit.serialise(asset));
   refreshEditors({ structural });
@@ -80,7 +79,7 @@ function commit(asset, { structural = false, dragging = false } = {}) {
 
 function endDrag() {
   state.dragging = false;
-  mainView.setPreview(1);
+  mainView.setPreview(false);
   refreshEditors({ structural: false });
 }
 
@@ -141,8 +140,8 @@ function readView() {
 }
 for (const id of ['view-w', 'view-h', 'view-ox', 'view-oy', 'view-scale']) $(id).addEventListener('input', readView);
 $('view-bump').addEventListener('input', () => {
-  mainView.material.uniforms.u_bump.value = Number.parseFloat($('view-bump').value) || 0;
-  mainView.requestRender();
+  mainView.meshMaterial.uniforms.u_bump.value = Number.parseFloat($('view-bump').value) || 0;
+  mainView.redrawMesh();
 });
 $('kernel-zoom').addEventListener('input', () => {
   kernelEditor.extent = Number.parseFloat($('kernel-zoom').value);
@@ -160,7 +159,7 @@ $('load-example').addEventListener('click', () => loadExample($('examples').valu
 document.addEventListener('pointerdown', (e) => {
   if (e.target.matches?.('input[type=range]')) {
     state.dragging = true;
-    mainView.setPreview(PREVIEW_FACTOR);
+    mainView.setPreview(true);
   }
 });
 document.addEventListener('pointerup', () => {
@@ -188,17 +187,19 @@ window.lcsnEditor = {
   state: () => state,
   error: () => ($('error').hidden ? '' : $('error').textContent),
   handle: (i, which) => kernelEditor.clientPosition(i, which),
-  // Resolves when no pack is pending and the views have drawn its result.
+  // Resolves when no pack is pending and the main view has drawn its final image (its coarse image
+  // while dragging), refinement included; then one more frame, so the image is on screen.
   async idle() {
     await packer.idle();
+    await mainView.idle();
     await new Promise((r) => requestAnimationFrame(() => requestAnimationFrame(r)));
   },
-  measure(frames, previewFactor = 1) {
-    mainView.setPreview(previewFactor);
-    const r = mainView.measure(frames);
-    mainView.setPreview(1);
-    return r;
-  },
+  // The main view's recent drawing jobs (coarse size and time, tiles, frame times; newest last).
+  jobs: () => mainView.history(),
+  // Overrides the time budgets of src/progressive.js (tests and measurements).
+  setBudget: (patch) => Object.assign(mainView.budget, patch),
+  setBakeResolution: (perUnit) => mainView.setBakeResolution(perUnit),
+  readBake: () => Array.from(mainView.readBake()),
 };
 
 window.lcsnEditor.ready = (async () => {

@@ -1,12 +1,15 @@
-// The one ShaderMaterial of the editor: the generated GLSL ES library (shaderlib/glsl/lcsn_es.glsl,
-// imported as it is at build time) with its data in an RGBA32F DataTexture (LCSN_DATA_TEXTURE 1).
-// One program draws all three views, chosen by u_view, so SwiftShader compiles the large library
-// once per WebGL context:
+// The editor's ShaderMaterials. The main one: the generated GLSL ES library
+// (shaderlib/glsl/lcsn_es.glsl, imported as it is at build time) with its data in an RGBA32F
+// DataTexture (LCSN_DATA_TEXTURE 1). One program draws all the noise views, chosen by u_view, so
+// SwiftShader compiles the large library once per WebGL context:
 //   0 plane  - exactly `lcsn render`'s pixels: pixel (i, j) (row 0 at the top) is the texture point
 //              origin + (i + 0.5, j + 0.5) * scale; the value is written unchanged, so the 8-bit
 //              framebuffer holds round(clamp(value, 0, 1) * 255) like lcsn render's PNG.
-//   1 mesh   - the texture on the mesh's UVs, lit with the analytic normal (lcsn_normal) as bump map.
+//   3 bake   - the plane's pixels with the whole lcsn_eval result (value, analytic gradient), into
+//              a half-float target: the mesh's texture (drawn by createMeshMaterial's small program,
+//              so the mesh costs one filtered fetch per fragment, never a noise evaluation).
 //   2 kernel - one kernel of one spot layer (lcsn_kernel), for the Gaussian editor.
+// Two small ones: the mesh (createMeshMaterial) and a copy of one texture onto a target (the blit).
 import * as THREE from 'three';
 import lcsnLibrary from '../../../shaderlib/glsl/lcsn_es.glsl?raw';
 
@@ -29,17 +32,48 @@ uniform ivec2 u_origin_cell;   // plane: integer part of the origin (texture uni
 uniform vec2 u_origin_frac;    // plane: fractional part of the origin
 uniform float u_pixel_scale;   // plane: texture units per framebuffer pixel (scale x preview factor)
 uniform float u_height;        // plane: framebuffer height in pixels (gl_FragCoord.y is bottom-up)
-uniform vec2 u_mesh_repeat;    // mesh: texture units across the UV square
-uniform float u_bump;          // mesh: bump strength (lcsn_normal)
-uniform vec3 u_light_dir;      // mesh: towards the light, view space
 uniform int u_kernel_layer;    // kernel view: layer index and kernel index
 uniform int u_kernel_index;
 uniform float u_kernel_extent; // kernel view: half width in layer cells
 uniform float u_kernel_gain;   // kernel view: 1 / (largest |amplitude|)
 in vec2 v_uv;
+out vec4 frag_color;
+
+void main() {
+  if (u_view == 0 || u_view == 3) {
+    // The pixel centre, in pixels from the top-left corner: exact half-integers.
+    vec2 pixel = vec2(gl_FragCoord.x, u_height - gl_FragCoord.y);
+    vec2 p = u_origin_frac + pixel * u_pixel_scale;
+    vec2 f = floor(p);
+    vec3 e = lcsn_eval(u_origin_cell + ivec2(f), p - f);
+    frag_color = u_view == 0 ? vec4(e.x, e.x, e.x, 1.0) : vec4(e, 1.0);
+  } else {
+    // Kernel coordinates: layer cells from the impulse, y down.
+    vec2 q = vec2(v_uv.x * 2.0 - 1.0, 1.0 - v_uv.y * 2.0) * u_kernel_extent;
+    float k = lcsn_kernel(u_kernel_layer, u_kernel_index, q).x * u_kernel_gain;
+    // Positive lobes warm, negative lobes cool, zero mid grey.
+    vec3 pos = vec3(1.0, 0.85, 0.55), neg = vec3(0.45, 0.7, 1.0);
+    vec3 c = vec3(0.18) + (k >= 0.0 ? pos : neg) * min(abs(k), 1.0) * 0.82;
+    frag_color = vec4(c, 1.0);
+  }
+}
+`;
+
+export const fragmentShader = lcsnLibrary + '\n' + fragmentMain;
+
+// lcsn_normal as the library defines it (one implementation), for the mesh's small program.
+const lcsnNormal = lcsnLibrary.match(/vec3 lcsn_normal\(vec3 e, float bump\) \{[^}]*\}/)?.[0];
+if (!lcsnNormal) throw new Error('lcsn_es.glsl: lcsn_normal not found');
+
+const meshFragment = /* glsl */ `
+uniform sampler2D u_baked;     // (value, d/dx, d/dy) over the texture region of the UV square
+uniform float u_bump;          // bump strength (lcsn_normal)
+uniform vec3 u_light_dir;      // towards the light, view space
+in vec2 v_uv;
 in vec3 v_view_pos;
 in vec3 v_normal;
 out vec4 frag_color;
+${lcsnNormal}
 
 // Tangent frame from screen-space derivatives (no tangent attribute needed on any mesh).
 mat3 uv_frame(vec3 n) {
@@ -54,36 +88,35 @@ mat3 uv_frame(vec3 n) {
 }
 
 void main() {
-  if (u_view == 0) {
-    // The pixel centre, in pixels from the top-left corner: exact half-integers.
-    vec2 pixel = vec2(gl_FragCoord.x, u_height - gl_FragCoord.y);
-    vec2 p = u_origin_frac + pixel * u_pixel_scale;
-    vec2 f = floor(p);
-    vec3 e = lcsn_eval(u_origin_cell + ivec2(f), p - f);
-    frag_color = vec4(e.x, e.x, e.x, 1.0);
-  } else if (u_view == 1) {
-    // Texture y grows downwards (as in renders) while v grows upwards.
-    vec3 e = lcsn_eval_uv(vec2(v_uv.x, 1.0 - v_uv.y) * u_mesh_repeat);
-    vec3 nt = lcsn_normal(e, u_bump);
-    vec3 n = normalize(v_normal);
-    if (!gl_FrontFacing) n = -n;
-    vec3 nv = normalize(uv_frame(n) * vec3(nt.x, -nt.y, nt.z));
-    float diffuse = max(dot(nv, normalize(u_light_dir)), 0.0);
-    float albedo = clamp(e.x, 0.0, 1.0);
-    frag_color = vec4(vec3(albedo * (0.25 + 0.75 * diffuse)), 1.0);
-  } else {
-    // Kernel coordinates: layer cells from the impulse, y down.
-    vec2 q = vec2(v_uv.x * 2.0 - 1.0, 1.0 - v_uv.y * 2.0) * u_kernel_extent;
-    float k = lcsn_kernel(u_kernel_layer, u_kernel_index, q).x * u_kernel_gain;
-    // Positive lobes warm, negative lobes cool, zero mid grey.
-    vec3 pos = vec3(1.0, 0.85, 0.55), neg = vec3(0.45, 0.7, 1.0);
-    vec3 c = vec3(0.18) + (k >= 0.0 ? pos : neg) * min(abs(k), 1.0) * 0.82;
-    frag_color = vec4(c, 1.0);
-  }
+  // The bake's row 0 (bottom, v = 0) is the region's last row: texture y grows downwards (as in
+  // renders) while v grows upwards, so the UVs sample it directly.
+  vec3 e = texture(u_baked, v_uv).xyz;
+  vec3 nt = lcsn_normal(e, u_bump);
+  vec3 n = normalize(v_normal);
+  if (!gl_FrontFacing) n = -n;
+  vec3 nv = normalize(uv_frame(n) * vec3(nt.x, -nt.y, nt.z));
+  float diffuse = max(dot(nv, normalize(u_light_dir)), 0.0);
+  float albedo = clamp(e.x, 0.0, 1.0);
+  frag_color = vec4(vec3(albedo * (0.25 + 0.75 * diffuse)), 1.0);
 }
 `;
 
-export const fragmentShader = lcsnLibrary + '\n' + fragmentMain;
+// The mesh view: the baked texture (value and analytic gradient, src/views.js) on the mesh's UVs,
+// lit with the gradient's normal as bump map. Its own small program: the noise is never evaluated
+// per fragment here (SwiftShader would pay for the big program's every branch).
+export function createMeshMaterial(baked) {
+  return new THREE.ShaderMaterial({
+    glslVersion: THREE.GLSL3,
+    vertexShader,
+    fragmentShader: meshFragment,
+    uniforms: {
+      u_baked: { value: baked },
+      u_bump: { value: 0.05 },
+      u_light_dir: { value: new THREE.Vector3(0.4, 0.6, 1.0) },
+    },
+    toneMapped: false,
+  });
+}
 
 // A 1 x 1 texture of zeros until the first pack arrives: lcsn_supported() is false and the value 0.
 export function emptyDataTexture() {
@@ -114,15 +147,37 @@ export function createMaterial() {
       u_origin_frac: { value: new THREE.Vector2(0, 0) },
       u_pixel_scale: { value: 1 / 64 },
       u_height: { value: 512 },
-      u_mesh_repeat: { value: new THREE.Vector2(8, 4) },
-      u_bump: { value: 0.05 },
-      u_light_dir: { value: new THREE.Vector3(0.4, 0.6, 1.0) },
       u_kernel_layer: { value: 0 },
       u_kernel_index: { value: 0 },
       u_kernel_extent: { value: 1 },
       u_kernel_gain: { value: 1 },
     },
     // Raw output: no tone mapping and no colour-space conversion touch the value.
+    toneMapped: false,
+  });
+}
+
+// Copies a texture onto the whole target, stretched (nearest texel): the coarse image onto the canvas
+// or the bake. Values are copied unchanged (no colour-space conversion).
+export function createBlitMaterial() {
+  return new THREE.ShaderMaterial({
+    glslVersion: THREE.GLSL3,
+    vertexShader: /* glsl */ `
+out vec2 v_uv;
+void main() {
+  v_uv = uv;
+  gl_Position = vec4(position.xy, 0.0, 1.0);
+}
+`,
+    fragmentShader: /* glsl */ `
+uniform sampler2D u_src;
+in vec2 v_uv;
+out vec4 frag_color;
+void main() { frag_color = texture(u_src, v_uv); }
+`,
+    uniforms: { u_src: { value: null } },
+    depthTest: false,
+    depthWrite: false,
     toneMapped: false,
   });
 }

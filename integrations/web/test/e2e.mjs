@@ -1,14 +1,19 @@
 // Browser test of the web editor: `lcsn serve` + Debian's chromium (SwiftShader) via playwright-core.
-//   node test/e2e.mjs --lcsn BUILD/tools/lcsn --dist BUILD/web/dist --out DIR [--perf]
+//   node test/e2e.mjs --lcsn BUILD/tools/lcsn --dist BUILD/web/dist --out DIR [--perf] [--screenshot FILE]
 // 1. every example asset of examples/gallery.txt: the plane view's screenshot equals `lcsn render` of
 //    the same region, to 1 step of 8 bits;
 // 2. dragging a Gaussian's centre translates the image by exactly the centre's shift (a one-Gaussian
-//    kernel without per-impulse rotation), and the view renders a reduced preview while dragging;
+//    kernel without per-impulse rotation), and the view draws only a coarse preview, sized by the
+//    preview time target, while dragging;
 // 3. changing the density period from 2 to 4 cells empties the cells the profile's shapes no longer
 //    cover (the texture is flat there) and keeps spots where they are;
 // 4. Save writes a file that `lcsn render` renders like the view, and loading it gives the same image;
 // 5. a malformed .lcsn.json dropped on the page shows the core's validation error; the page still works;
-// 6. --perf: frame time at 1200 x 1200, full resolution and drag preview.
+// 6. progressive drawing: the coarse image comes before the full-resolution tiles, and an edit made
+//    during refinement cancels it; the final image is the latest asset's `lcsn render`;
+// 7. the mesh view's baked texture (value, gradient) holds `lcsn render`'s values of the mesh region;
+// 8. --perf: fig6 at 1200 x 1200: time to the coarse and to the full image, longest frame, drag steps;
+//    --screenshot FILE: the editor with fig6 at a 1200 x 800 page, for docs/web-editor.png.
 // Exit status 0 when every check passes; every check prints its numbers.
 import { spawn, execFileSync } from 'node:child_process';
 import fs from 'node:fs';
@@ -29,6 +34,7 @@ const LCSN = opt('--lcsn');
 const DIST = opt('--dist');
 const OUT = opt('--out', fs.mkdtempSync(path.join(os.tmpdir(), 'lcsn-e2e-')));
 const PERF = args.includes('--perf');
+const SHOT = opt('--screenshot');
 const CHROMIUM = opt('--chromium', '/usr/bin/chromium');
 const EXAMPLES = path.join(repo, 'examples');
 const TOLERANCE = { max: 1, differingFraction: 0.01 };  // 8-bit rounding of values equal to ~1e-6
@@ -162,12 +168,17 @@ try {
   const before = await screenshot(page, 'drag-before');
   const c0 = await page.evaluate(() => window.lcsnEditor.state().asset.layers[0].kernels[0].gaussians[0].center);
   const start = await page.evaluate(() => window.lcsnEditor.handle(0, 'center'));
+  // A tiny preview target: whatever this machine's speed, the drag preview is the narrowest allowed.
+  await page.evaluate(() => window.lcsnEditor.setBudget({ previewMs: 0.01 }));
   await page.mouse.move(start.x, start.y);
   await page.mouse.down();
   for (let k = 1; k <= 6; ++k) await page.mouse.move(start.x + 6 * k, start.y + 3 * k);
   await page.evaluate(() => window.lcsnEditor.idle());
-  const preview = await page.evaluate(() => ({ w: document.getElementById('view').width, dragging: window.lcsnEditor.state().dragging }));
-  check(preview.dragging && preview.w === view1.w / 4, 'reduced-resolution preview while dragging', preview);
+  const dragJob = await page.evaluate(() => ({ ...window.lcsnEditor.jobs().at(-1), dragging: window.lcsnEditor.state().dragging }));
+  const preview = { dragging: dragJob.dragging, preview: dragJob.preview, coarse: dragJob.coarse, tiles: dragJob.tilesTotal, done: dragJob.doneAt !== null };
+  check(preview.dragging && preview.preview && preview.coarse.width === 32 && preview.coarse.height === 32 && preview.tiles === 0 && preview.done,
+    'while dragging: only a coarse preview, at the minimum width for a tiny time target', preview);
+  await page.evaluate(() => window.lcsnEditor.setBudget({ previewMs: 50 }));
   await page.mouse.up();
   const after = await screenshot(page, 'drag-after');
   const c1 = await page.evaluate(() => window.lcsnEditor.state().asset.layers[0].kernels[0].gaussians[0].center);
@@ -227,21 +238,60 @@ try {
   check(withinTolerance(compare(cpu2b, fig2b)) && (await page.evaluate(() => window.lcsnEditor.error())) === '',
     'the page keeps working: next load renders and clears the error', compare(cpu2b, fig2b));
 
+  // 6. Progressive drawing, and an edit cancelling the refinement in flight (fig6 at 256 x 256, a
+  //    full image dearer than the coarse image's target). Budget 0 ms per frame and 32 x 32 tiles:
+  //    one tile per frame, 64 frames (> 1 s) of refinement, so that the second edit's pack request
+  //    arrives while the first edit's refinement is under way, however fast this machine is.
+  const view6 = { w: 256, h: 256, scale: 1 / 48 };
+  const budget = await page.evaluate(() => ({ ...window.lcsnEditor.setBudget({}) }));
+  await setView(page, view6);
+  await loadExampleViaUi(page, 'fig6-fabric-weave.lcsn.json');
+  await page.evaluate(() => window.lcsnEditor.setBudget({ frameMs: 0, maxTile: 32 }));
+  const gen0 = await page.evaluate(() => window.lcsnEditor.jobs().at(-1).gen);
+  await page.fill('input[name="layer-0-weight"]', '0.5');
+  const cancelledGen = await (await page.waitForFunction((g) => {
+    const j = window.lcsnEditor.jobs().at(-1);
+    return j.gen > g && j.tilesDrawn >= 1 && j.doneAt === null && j.gen;
+  }, gen0)).jsonValue();
+  await page.fill('input[name="layer-0-weight"]', '0.8');
+  const final = await screenshot(page, 'progressive-final');
+  await page.evaluate((b) => window.lcsnEditor.setBudget(b), budget);
+  const jobs6 = await page.evaluate(() => window.lcsnEditor.jobs());
+  const a = jobs6.find((j) => j.gen === cancelledGen), b = jobs6.at(-1);
+  const summary = (j) => ({ gen: j.gen, coarse: j.coarse, tiles: `${j.tilesDrawn}/${j.tilesTotal}`, coarseMs: j.coarseAt - j.startedAt,
+    doneMs: j.doneAt && j.doneAt - j.startedAt, cancelled: j.cancelledAt !== null });
+  check(a.cancelledAt !== null && a.doneAt === null && a.tilesDrawn < a.tilesTotal && b.gen > a.gen,
+    'an edit during refinement cancels it', summary(a));
+  check(b.coarse.width < view6.w && b.coarseAt < b.doneAt && b.tilesTotal > 1 && b.tilesDrawn === b.tilesTotal && b.cancelledAt === null,
+    'the latest edit: coarse image first, then every full-resolution tile', summary(b));
+  const saved6 = await saveAndRead(page, 'fig6-weight');
+  const weight = JSON.parse(fs.readFileSync(saved6, 'utf8')).layers[0].weight;
+  const cpu6 = cpuRender(saved6, view6, 'progressive-final');
+  check(weight === 0.8 && withinTolerance(compare(cpu6, final)), 'the final image is the latest asset\'s lcsn render', { weight, ...compare(cpu6, final) });
+
+  // 7. The mesh view's baked texture (16 texels per unit here, to keep the bake short): its values
+  //    are lcsn render's over the mesh's 8 x 4 units, to half-float precision; the mesh is drawn.
+  await page.evaluate(() => window.lcsnEditor.setBakeResolution(16));
+  await page.click('input[name="mode"][value="mesh"]');
+  await page.evaluate(() => window.lcsnEditor.idle());
+  const bakeJob = await page.evaluate(() => window.lcsnEditor.jobs().at(-1));
+  const baked = await page.evaluate(() => window.lcsnEditor.readBake());
+  const bakeView = { w: 128, h: 64, scale: 1 / 16 };
+  const bakeBytes = { width: bakeView.w, height: bakeView.h, data: Uint8Array.from(baked, (v) => Math.round(Math.min(1, Math.max(0, v)) * 255)) };
+  const cpuBake = cpuRender(saved6, bakeView, 'bake');
+  const bakeDiff = compare(cpuBake, bakeBytes);
+  check(bakeJob.kind === 'bake' && bakeJob.doneAt !== null && bakeDiff.max <= 1 && bakeDiff.differing <= 0.05 * bakeDiff.pixels,
+    'mesh view: the baked texture is lcsn render of the mesh region', { tiles: bakeJob.tilesTotal, ...bakeDiff });
+  const meshShot = decodeGrey(await page.screenshot({ clip: await page.locator('#view').boundingBox() }));
+  const meshStats = stats(meshShot, () => true);
+  check(meshStats.std > 5, 'mesh view: the textured mesh is drawn', meshStats);
+  await page.click('input[name="mode"][value="plane"]');
+
   check(pageErrors.length === 0, 'no errors in the page console', pageErrors);
 
-  // 6. Frame time.
-  if (PERF) {
-    await loadExampleViaUi(page, 'fig6-fabric-weave.lcsn.json');
-    await setView(page, { w: 1200, h: 1200, scale: 1 / 48 });
-    const full = await page.evaluate(() => window.lcsnEditor.measure(2, 1));
-    const prev = await page.evaluate(() => window.lcsnEditor.measure(3, 4));
-    const renderer = await page.evaluate(() => {
-      const gl = document.createElement('canvas').getContext('webgl2');
-      const ext = gl.getExtension('WEBGL_debug_renderer_info');
-      return ext ? gl.getParameter(ext.UNMASKED_RENDERER_WEBGL) : gl.getParameter(gl.RENDERER);
-    });
-    console.log(`PERF ${JSON.stringify({ asset: 'fig6-fabric-weave', size: '1200x1200', full_ms: full, preview_ms: prev, preview_factor: 4, renderer })}`);
-  }
+  // 7. Time to the coarse and to the full image, the longest frame, drag steps (fig6, 1200 x 1200).
+  if (PERF) await perf(page);
+  if (SHOT) await docScreenshot(page, SHOT);
 } catch (e) {
   check(false, `exception: ${e.stack || e}`);
 } finally {
@@ -272,4 +322,58 @@ async function drop(pg, name, text) {
   }, [name, text]);
   await pg.waitForFunction((n) => window.lcsnEditor.state().loads > n, loads);
   await pg.evaluate(() => window.lcsnEditor.idle());
+}
+
+async function perf(pg) {
+  await loadExampleViaUi(pg, 'fig6-fabric-weave.lcsn.json');
+  // The page's own view of blocking: gaps between animation frames, and long tasks (> 50 ms).
+  await pg.evaluate(() => {
+    const m = window.lcsnPerf = { gaps: [], longTasks: [] };
+    new PerformanceObserver((l) => l.getEntries().forEach((e) => m.longTasks.push(e.duration))).observe({ type: 'longtask' });
+    let last = performance.now();
+    const tick = (t) => { m.gaps.push(t - last); last = t; requestAnimationFrame(tick); };
+    requestAnimationFrame(tick);
+  });
+  const tView = Date.now();
+  await setView(pg, { w: 1200, h: 1200, scale: 1 / 48 });
+  const wall = (Date.now() - tView) / 1000;
+  const job = await pg.evaluate(() => window.lcsnEditor.jobs().at(-1));
+  const blocking = await pg.evaluate(() => {
+    const m = window.lcsnPerf, g = [...m.gaps].sort((x, y) => x - y);
+    const r = { frames: g.length, median_gap_ms: g[g.length >> 1], max_gap_ms: g.at(-1), long_tasks: m.longTasks.length,
+      longest_task_ms: Math.max(0, ...m.longTasks) };
+    m.gaps.length = 0; m.longTasks.length = 0;
+    return r;
+  });
+  const full = { coarse: job.coarse, first_image_ms: job.coarseAt - job.startedAt, full_image_ms: job.doneAt - job.startedAt,
+    wall_s: wall, tile: job.tile, tiles: job.tilesTotal, frames: job.frames, tile_ms_total: job.tileMs, longest_frame_work_ms: job.maxFrameMs, ...blocking };
+  // Drag steps: mouse move on the kernel handle to the coarse preview on screen (pack request included).
+  const start = await pg.evaluate(() => window.lcsnEditor.handle(0, 'center'));
+  await pg.mouse.move(start.x, start.y);
+  await pg.mouse.down();
+  const steps = [];
+  for (let k = 1; k <= 8; ++k) {
+    const t = Date.now();
+    await pg.mouse.move(start.x + 3 * k, start.y + 2 * k);
+    await pg.evaluate(() => window.lcsnEditor.idle());
+    const j = await pg.evaluate(() => window.lcsnEditor.jobs().at(-1));
+    steps.push({ step_ms: Date.now() - t, coarse: `${j.coarse.width}x${j.coarse.height}`, draw_ms: +(j.coarseAt - j.startedAt).toFixed(1) });
+  }
+  await pg.mouse.up();  // starts a full refinement, which the test does not wait for
+  const renderer = await pg.evaluate(() => {
+    const gl = document.createElement('canvas').getContext('webgl2');
+    const ext = gl.getExtension('WEBGL_debug_renderer_info');
+    return ext ? gl.getParameter(ext.UNMASKED_RENDERER_WEBGL) : gl.getParameter(gl.RENDERER);
+  });
+  console.log(`PERF ${JSON.stringify({ asset: 'fig6-fabric-weave', size: '1200x1200', full, drag_steps: steps, renderer })}`);
+}
+
+// The editor as a user first sees it (fig6, the default 512 x 512 view) on a 1200 x 800 page.
+async function docScreenshot(pg, file) {
+  await pg.setViewportSize({ width: 1200, height: 800 });
+  await pg.goto(`${url}?example=fig6-fabric-weave.lcsn.json`);  // a fresh page: the asset as stored
+  await pg.evaluate(() => window.lcsnEditor.ready);
+  await pg.evaluate(() => window.lcsnEditor.idle());
+  await pg.screenshot({ path: file });
+  console.log(`screenshot ${file}`);
 }
