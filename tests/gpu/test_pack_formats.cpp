@@ -26,6 +26,7 @@
 #include "lcsn/image_io.hpp"
 #include "lcsn/pack.hpp"
 #include "textures.hpp"
+#include "../common/temp_dir.hpp"
 
 using namespace lcsn;
 using namespace lcsn::gputest;
@@ -37,20 +38,7 @@ const char* kAssets[] = {"fig6-fabric-weave", "fig8-two-kernels-density-field"};
 
 std::string example_path(const std::string& name) { return std::string(LCSN_SOURCE_DIR) + "/examples/" + name + ".lcsn.json"; }
 
-// A fresh, empty temporary folder (removed by the destructor).
-struct TempDir {
-    fs::path path;
-    explicit TempDir(const std::string& tag) {
-        path = fs::temp_directory_path() / ("lcsn-pack-test-" + std::to_string(::getpid()) + "-" + tag);
-        fs::remove_all(path);
-        fs::create_directories(path);
-    }
-    ~TempDir() {
-        std::error_code ec;
-        fs::remove_all(path, ec);
-    }
-    std::string str() const { return path.string(); }
-};
+using lcsn::test::TempDir;
 
 std::string read_file(const fs::path& p) {
     std::ifstream f(p, std::ios::binary);

@@ -19,6 +19,7 @@
 
 #include "lcsn/asset.hpp"
 #include "lcsn/compiled.hpp"
+#include "../common/temp_dir.hpp"
 
 using namespace lcsn;
 using nlohmann::json;
@@ -298,24 +299,7 @@ json profile(json shapes = json::array()) {
 }
 json many(size_t n, const json& v) { return json(std::vector<json>(n, v)); }
 
-// A scratch folder, removed at the end of the test.
-struct TempDir {
-    fs::path path;
-    explicit TempDir(const std::string& tag) {
-        path = fs::temp_directory_path() / ("lcsn_test_asset_" + tag + "_" + std::to_string(::getpid()));
-        fs::remove_all(path);
-        fs::create_directories(path);
-    }
-    ~TempDir() {
-        std::error_code ec;
-        fs::remove_all(path, ec);
-    }
-    std::vector<std::string> names() const {
-        std::vector<std::string> n;
-        for (const auto& e : fs::directory_iterator(path)) n.push_back(e.path().filename().string());
-        return n;
-    }
-};
+using lcsn::test::TempDir;
 
 void write_text(const fs::path& p, const std::string& text) {
     std::ofstream out(p, std::ios::binary);

@@ -23,6 +23,7 @@
 #include "lcsn/compiled.hpp"
 #include "lcsn/gpu_pack.hpp"
 #include "lcsn/pack.hpp"
+#include "../common/temp_dir.hpp"
 
 using namespace lcsn;
 namespace fs = std::filesystem;
@@ -41,19 +42,7 @@ std::string read_file(const fs::path& p) {
     return s.str();
 }
 
-// A fresh, empty temporary folder (removed by the destructor).
-struct TempDir {
-    fs::path path;
-    explicit TempDir(const std::string& tag) {
-        path = fs::temp_directory_path() / ("lcsn-pack-godot3-" + std::to_string(::getpid()) + "-" + tag);
-        fs::remove_all(path);
-        fs::create_directories(path);
-    }
-    ~TempDir() {
-        std::error_code ec;
-        fs::remove_all(path, ec);
-    }
-};
+using lcsn::test::TempDir;
 
 std::set<std::string> names_in(const fs::path& dir) {
     std::set<std::string> s;

@@ -11,6 +11,8 @@
 
 #include "lcsn/compiled.hpp"
 
+namespace CLI { class App; }
+
 namespace lcsn::cli {
 
 constexpr int kExitOk = 0;
@@ -72,6 +74,11 @@ glm::dvec2 parse_pair(const std::string& text, const std::string& option);
 int cells_visited_per_point(float support);
 // The `info --json` description of a compiled texture (without "command" and "asset").
 nlohmann::ordered_json texture_info(const CompiledTexture& tex);
+
+// Parses the arguments of a command that has its own CLI::App (fit, compare, pack, serve). Returns -1
+// to go on, else the exit code to return: 0 after printing --help, kExitUsage after printing
+// "lcsn NAME: error: ..." and the usage on stderr.
+int parse_command_line(CLI::App& app, int argc, char** argv, const std::string& name);
 
 // Checks a size with lcsn::check_render_size; InputError naming the option.
 void check_size(glm::ivec2 size, const std::string& option);

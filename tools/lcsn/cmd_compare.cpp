@@ -27,15 +27,7 @@ int cmd_compare(int argc, char** argv) {
     app.add_option("b", b, "Second image (e.g. a synthesis)")->required();
     app.add_flag("--json", json, "Print one JSON line on stdout");
     app.footer("Exit status: 0 success, 1 bad input (unreadable image, NaN/Inf pixels, sizes differ), 2 bad usage.");
-    try {
-        app.parse(argc, argv);
-    } catch (const CLI::CallForHelp&) {
-        std::cout << app.help();
-        return kExitOk;
-    } catch (const CLI::ParseError& e) {
-        std::cerr << "lcsn compare: error: " << e.what() << "\n\n" << app.help();
-        return kExitUsage;
-    }
+    if (const int exit_code = parse_command_line(app, argc, argv, "compare"); exit_code >= 0) return exit_code;
     try {
         const fit::Plane pa = fit::luminance_plane(fit::read_example(a), a);
         const fit::Plane pb = fit::luminance_plane(fit::read_example(b), b);

@@ -228,15 +228,7 @@ int cmd_fit(int argc, char** argv) {
     app.add_flag("--bench", bench, "")->group("");  // hidden: benchmark on the generated test set
     app.footer("Exit status: 0 success, 1 bad input (image, values out of range, unwritable output), 2 bad usage.");
 
-    try {
-        app.parse(argc, argv);
-    } catch (const CLI::CallForHelp&) {
-        std::cout << app.help();
-        return kExitOk;
-    } catch (const CLI::ParseError& e) {
-        std::cerr << "lcsn fit: error: " << e.what() << "\n\n" << app.help();
-        return kExitUsage;
-    }
+    if (const int exit_code = parse_command_line(app, argc, argv, "fit"); exit_code >= 0) return exit_code;
 
     Progress bar;
     try {

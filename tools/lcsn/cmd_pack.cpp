@@ -38,15 +38,7 @@ int cmd_pack(int argc, char** argv) {
     app.add_flag("--describe", describe, "Also print the packed array field by field on stdout (not with --json)");
     app.footer("Writes every file to a temporary file first, then renames; on any error nothing is left behind.\n"
                "Exit status: 0 success, 1 bad input (invalid asset, unwritable directory), 2 bad usage.");
-    try {
-        app.parse(argc, argv);
-    } catch (const CLI::CallForHelp&) {
-        std::cout << app.help();
-        return kExitOk;
-    } catch (const CLI::ParseError& e) {
-        std::cerr << "lcsn pack: error: " << e.what() << "\n\n" << app.help();
-        return kExitUsage;
-    }
+    if (const int exit_code = parse_command_line(app, argc, argv, "pack"); exit_code >= 0) return exit_code;
     try {
         if (name.empty()) name = pack_name_for(asset);
         if (name.find('/') != std::string::npos)

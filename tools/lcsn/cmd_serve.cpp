@@ -189,15 +189,7 @@ int cmd_serve(int argc, char** argv) {
     app.add_flag("--json", json, "Print one JSON line on stdout once listening: {\"url\", \"port\", ...}");
     app.footer("Stops on Ctrl-C (SIGINT) or SIGTERM.\n"
                "Exit status: 0 stopped by a signal, 1 bad input (missing folder, port in use), 2 bad usage.");
-    try {
-        app.parse(argc, argv);
-    } catch (const CLI::CallForHelp&) {
-        std::cout << app.help();
-        return kExitOk;
-    } catch (const CLI::ParseError& e) {
-        std::cerr << "lcsn serve: error: " << e.what() << "\n\n" << app.help();
-        return kExitUsage;
-    }
+    if (const int exit_code = parse_command_line(app, argc, argv, "serve"); exit_code >= 0) return exit_code;
     std::error_code ec;
     if (!fs::is_regular_file(fs::path(root) / "index.html", ec)) {
         std::cerr << "lcsn serve: error: --root " << root << ": no index.html there; build the editor with "
