@@ -265,6 +265,22 @@ std::string godot_image_tres(const GpuData& gpu) {
     return o;
 }
 
+// The example material of the Godot formats: the value as albedo, the analytic normal as the normal
+// map (normal_map: Godot 4's NORMAL_MAP or Godot 3's NORMALMAP). lcsn's y runs down like UV.y and
+// Godot's normal maps are green-up (measured in Godot 4.6), so y flips.
+std::string godot_example_fragment(const std::string& normal_map) {
+    std::string o;
+    o += "uniform float lcsn_uv_scale = 8.0;   // texture units per UV unit\n";
+    o += "uniform float lcsn_bump = 0.02;      // height per value unit, texture units\n";
+    o += "void fragment() {\n";
+    o += "    vec3 e = lcsn_eval_uv(UV * lcsn_uv_scale);\n";
+    o += "    ALBEDO = vec3(e.x);\n";
+    o += "    vec3 nrm = lcsn_normal(e, lcsn_bump);\n";
+    o += "    " + normal_map + " = vec3(nrm.x, -nrm.y, nrm.z) * 0.5 + 0.5;   // y down (lcsn) -> green up (Godot)\n";
+    o += "}\n";
+    return o;
+}
+
 std::string godot_material_tres(const GpuData& gpu, const std::string& name) {
     const int count = vec4_count(gpu);
     std::string code;
@@ -273,15 +289,7 @@ std::string godot_material_tres(const GpuData& gpu, const std::string& name) {
     code += "#define LCSN_DATA_TEXTURE 0\n";
     code += "#define LCSN_DATA_SIZE " + n(count) + "\n";
     code += "#include \"res://addons/lcsn/lcsn.gdshaderinc\"\n";
-    code += "uniform float lcsn_uv_scale = 8.0;\n";
-    code += "uniform float lcsn_bump = 0.02;\n";
-    code += "void fragment() {\n";
-    code += "    vec3 e = lcsn_eval_uv(UV * lcsn_uv_scale);\n";
-    code += "    ALBEDO = vec3(e.x);\n";
-    code += "    vec3 n = lcsn_normal(e, lcsn_bump);\n";
-    // lcsn's y runs down like UV.y; Godot's NORMAL_MAP is green-up (measured in Godot 4.6).
-    code += "    NORMAL_MAP = vec3(n.x, -n.y, n.z) * 0.5 + 0.5;\n";
-    code += "}\n";
+    code += godot_example_fragment("NORMAL_MAP");
     std::string o;
     o += "[gd_resource type=\"ShaderMaterial\" load_steps=2 format=3]\n\n";
     o += "[sub_resource type=\"Shader\" id=\"Shader_lcsn\"]\n";
@@ -315,14 +323,7 @@ std::string godot3_shader(const GpuData& gpu, const std::string& name) {
     o += "shader_type spatial;\n\n";
     o += godot3_library();
     o += "\n// ---- Example: value as albedo, analytic normal (docs/integrations/godot3.md) ----\n";
-    o += "uniform float lcsn_uv_scale = 8.0;   // texture units per UV unit\n";
-    o += "uniform float lcsn_bump = 0.02;      // height per value unit, texture units\n";
-    o += "void fragment() {\n";
-    o += "    vec3 e = lcsn_eval_uv(UV * lcsn_uv_scale);\n";
-    o += "    ALBEDO = vec3(e.x);\n";
-    o += "    vec3 nrm = lcsn_normal(e, lcsn_bump);\n";
-    o += "    NORMALMAP = vec3(nrm.x, -nrm.y, nrm.z) * 0.5 + 0.5;   // y down (lcsn) -> green up (Godot)\n";
-    o += "}\n";
+    o += godot_example_fragment("NORMALMAP");
     return o;
 }
 
