@@ -20,6 +20,7 @@ export class KernelEditor {
     this.gaussians = [];
     this.selected = 0;
     this.drag = null;
+    this.drawnKey = null;     // kernelKey() of the shader's image on the canvas
 
     container.classList.add('kernel-editor');
     container.style.width = container.style.height = `${size}px`;
@@ -59,11 +60,17 @@ export class KernelEditor {
     return { x: rect.left + x * (rect.width / this.size), y: rect.top + y * (rect.height / this.size) };
   }
 
+  // The handles follow the asset at once; the shader's image of the kernel is redrawn only when its
+  // inputs change: new packed data (setData), another kernel, zoom or gain. A drag step edits the
+  // asset before its packed data arrives; redrawing the shader image then (a 288 x 288 lcsn_kernel
+  // draw, ~100 ms on SwiftShader) would draw the old data again, in the GPU's queue ahead of the
+  // main view's preview.
   setKernel(layer, kernel, gaussians, selected) {
     this.target = { layer, kernel };
     this.gaussians = gaussians;
     this.selected = Math.min(selected, gaussians.length - 1);
-    this.draw();
+    if (this.kernelKey() !== this.drawnKey) this.draw();
+    else this.drawOverlay();
   }
 
   setData(texels, rows) {
@@ -71,9 +78,23 @@ export class KernelEditor {
     this.draw();
   }
 
+  // The kernel (shader) and the handles.
   draw() {
-    const gain = 1 / Math.max(1e-6, ...this.gaussians.map((g) => Math.abs(g.amplitude)));
-    this.view.render({ ...this.target, extent: this.extent, gain });
+    this.view.render({ ...this.target, extent: this.extent, gain: this.gain() });
+    this.drawnKey = this.kernelKey();
+    this.drawOverlay();
+  }
+
+  gain() {
+    return 1 / Math.max(1e-6, ...this.gaussians.map((g) => Math.abs(g.amplitude)));
+  }
+
+  // What the shader's image depends on besides the data.
+  kernelKey() {
+    return `${this.target.layer} ${this.target.kernel} ${this.extent} ${this.gain()}`;
+  }
+
+  drawOverlay() {
     const ctx = this.overlay.getContext('2d');
     ctx.clearRect(0, 0, this.size, this.size);
     // The impulse position and the cell grid.
@@ -134,7 +155,7 @@ export class KernelEditor {
     this.drag = { ...h, start: [px, py], center0: [...g.center] };
     this.selected = h.index;
     this.onSelect?.(h.index);
-    this.draw();
+    this.drawOverlay();
   }
 
   pointerMove(e) {

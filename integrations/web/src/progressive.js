@@ -45,6 +45,17 @@ export function previewSize(msPerPixel, width, height, { targetMs = BUDGET.previ
   return { width: w, height: h };
 }
 
+// A drag step's preview size: the previous step's (`current`, same view size) while its predicted
+// cost stays within `band` of targetMs, else previewSize's. The preview is drawn into a canvas of its
+// own size, and resizing a canvas costs about as much as the preview itself on SwiftShader (30 to
+// 60 ms), so the size does not follow every small change of the measured cost.
+export function dragPreviewSize(msPerPixel, width, height, current, { targetMs = BUDGET.previewMs, minWidth = BUDGET.minPreviewWidth, band = [0.75, 1.25] } = {}) {
+  const fresh = previewSize(msPerPixel, width, height, { targetMs, minWidth });
+  if (!current || current.viewWidth !== width || current.viewHeight !== height || msPerPixel === null) return fresh;
+  const ms = msPerPixel * current.width * current.height;
+  return ms >= band[0] * targetMs && ms <= band[1] * targetMs ? { width: current.width, height: current.height } : fresh;
+}
+
 // Tile side (a multiple of 8) whose predicted cost fits one frame's budget.
 export function tileSide(msPerPixel, { frameMs = BUDGET.frameMs, minTile = BUDGET.minTile, maxTile = BUDGET.maxTile } = {}) {
   if (msPerPixel === null || !(msPerPixel > 0)) return minTile;

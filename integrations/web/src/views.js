@@ -6,7 +6,7 @@
 // cancels the refinement in flight.
 import * as THREE from 'three';
 import { OrbitControls } from 'three/addons/controls/OrbitControls.js';
-import { BUDGET, CostModel, previewSize, runFrame, tileGrid, tileSide } from './progressive.js';
+import { BUDGET, CostModel, dragPreviewSize, previewSize, runFrame, tileGrid, tileSide } from './progressive.js';
 import { createBlitMaterial, createMaterial, createMeshMaterial, makeDataTexture } from './shader.js';
 
 // The mesh's texture: the region its UV square covers (8 x 4 texture units, v up), baked once per
@@ -49,6 +49,7 @@ export class MainView {
     this.preview = false;          // dragging: coarse images only, refined once the drag ends
     this.budget = { ...BUDGET };
     this.cost = new CostModel();   // ms per pixel of the noise shader, from every measured draw
+    this.dragSize = null;          // the last drag step's preview size (kept while it fits the budget)
 
     // Plane (and bake): a full-screen quad; its pixels come from gl_FragCoord, not from its UVs.
     this.quadCamera = new THREE.OrthographicCamera(-1, 1, 1, -1, 0, 1);
@@ -87,10 +88,13 @@ export class MainView {
     this.setView(this.view);
   }
 
+  // New packed data. While dragging, the preview is drawn at once, in the reply's task, rather than
+  // at the next animation frame, which on SwiftShader came 78 to 124 ms after the reply
+  // (docs/benchmarks.md); the next frame shows it either way.
   setData(texels, rows) {
     uploadData(this.material, texels, rows);
     this.dataVersion += 1;
-    this.restart();
+    this.restart({ now: this.preview && this.mode === 'plane' });
   }
 
   setMode(mode) {
@@ -114,6 +118,7 @@ export class MainView {
   setPreview(on) {
     if (on === this.preview) return;
     this.preview = on;
+    this.dragSize = null;
     this.restart();
   }
 
@@ -122,8 +127,9 @@ export class MainView {
     this.schedule();
   }
 
-  // Cancels the job in flight and starts the one the current state needs.
-  restart() {
+  // Cancels the job in flight and starts the one the current state needs (now: its first frame's
+  // work at once, not at the next animation frame).
+  restart({ now = false } = {}) {
     if (this.job && !this.job.doneAt) this.job.cancelledAt = performance.now();
     this.job = null;
     if (this.mode === 'plane') {
@@ -135,7 +141,8 @@ export class MainView {
       this.job = this.newJob('bake', this.bake, width, height, 0, 0, BAKE_UNITS[0] / width);
     }
     this.meshDirty = this.mode === 'mesh';
-    this.schedule();
+    if (now) this.frame();
+    else this.schedule();
   }
 
   newJob(kind, target, width, height, originX, originY, scale) {
@@ -182,8 +189,10 @@ export class MainView {
   // The coarse image: the whole region at the size predicted to draw within budget.previewMs, into
   // a small target, stretched onto the job's target. At full size it is the final image.
   drawCoarse(job) {
-    const size = previewSize(this.cost.msPerPixel, job.width, job.height,
-      { targetMs: this.budget.previewMs, minWidth: this.budget.minPreviewWidth });
+    const opts = { targetMs: this.budget.previewMs, minWidth: this.budget.minPreviewWidth };
+    const dragStep = job.preview && job.kind === 'plane';
+    const size = dragStep ? dragPreviewSize(this.cost.msPerPixel, job.width, job.height, this.dragSize, opts)
+      : previewSize(this.cost.msPerPixel, job.width, job.height, opts);
     job.coarse = size;
     if (size.width === job.width && size.height === job.height) {
       this.drawTile(job, { x: 0, y: 0, w: job.width, h: job.height });
@@ -191,9 +200,10 @@ export class MainView {
       this.finish(job);
       return;
     }
-    if (job.preview && job.kind === 'plane') {
+    if (dragStep) {
       // A drag step: the coarse image straight into a canvas of its size, stretched by CSS (a
       // small canvas is cheap to show; the full-size one would cost more than the image).
+      this.dragSize = { ...size, viewWidth: job.width, viewHeight: job.height };
       this.setRegion(job, size.width, size.height);
       this.setCanvasSize(size.width, size.height);
       const t = performance.now();

@@ -1,5 +1,22 @@
 import { describe, expect, it } from 'vitest';
-import { BUDGET, CostModel, previewSize, runFrame, tileGrid, tileSide } from '../src/progressive.js';
+import { BUDGET, CostModel, dragPreviewSize, previewSize, runFrame, tileGrid, tileSide } from '../src/progressive.js';
+
+describe('dragPreviewSize', () => {
+  const opts = { targetMs: 50, minWidth: 32 };
+  const current = { width: 46, height: 46, viewWidth: 1200, viewHeight: 1200 };
+  it('keeps the previous step\'s size while its predicted cost is within 25% of the target', () => {
+    // 46 x 46 at 0.02 ms per pixel: 42 ms (fresh size 50 x 50); at 0.028: 59 ms.
+    expect(dragPreviewSize(0.02, 1200, 1200, current, opts)).toEqual({ width: 46, height: 46 });
+    expect(dragPreviewSize(0.028, 1200, 1200, current, opts)).toEqual({ width: 46, height: 46 });
+  });
+  it('takes previewSize outside the band, for another view size, or with no previous step', () => {
+    expect(dragPreviewSize(0.01, 1200, 1200, current, opts)).toEqual(previewSize(0.01, 1200, 1200, opts));  // 21 ms
+    expect(dragPreviewSize(0.04, 1200, 1200, current, opts)).toEqual(previewSize(0.04, 1200, 1200, opts));  // 85 ms
+    expect(dragPreviewSize(0.02, 600, 600, current, opts)).toEqual(previewSize(0.02, 600, 600, opts));
+    expect(dragPreviewSize(0.02, 1200, 1200, null, opts)).toEqual({ width: 50, height: 50 });
+    expect(dragPreviewSize(null, 1200, 1200, current, opts)).toEqual({ width: 32, height: 32 });
+  });
+});
 
 describe('previewSize', () => {
   it('targets the time budget at the view aspect', () => {
