@@ -18,7 +18,6 @@
 #include <algorithm>
 #include <csignal>
 #include <cstdint>
-#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -35,6 +34,7 @@
 #include "lcsn/asset.hpp"
 #include "lcsn/compiled.hpp"
 #include "lcsn/gpu_pack.hpp"
+#include "lcsn/pack.hpp"
 
 // Defaults from the build (tools/CMakeLists.txt): the editor's build output and the repository's examples.
 #ifndef LCSN_WEB_DIST_DIR
@@ -66,18 +66,6 @@ std::string base64(const uint8_t* bytes, size_t n) {
         out += i + 2 < n ? kAlphabet[w & 63] : '=';
     }
     return out;
-}
-
-// Float32 texels as little-endian bytes whatever the host's byte order (the browser's Float32Array
-// view of an ArrayBuffer is little-endian on every platform WebGL runs on).
-std::vector<uint8_t> little_endian_bytes(const std::vector<float>& values) {
-    std::vector<uint8_t> bytes(values.size() * 4);
-    for (size_t i = 0; i < values.size(); ++i) {
-        uint32_t w;
-        std::memcpy(&w, &values[i], 4);
-        for (int k = 0; k < 4; ++k) bytes[4 * i + k] = static_cast<uint8_t>(w >> (8 * k));
-    }
-    return bytes;
 }
 
 // An asset file name the examples folder may serve: a plain name ending in .lcsn.json (no folder part,
@@ -159,12 +147,14 @@ void handle_pack(const httplib::Request& req, httplib::Response& res, const fs::
         send_json(res, 422, Json{{"error", display + ": " + e.what()}, {"path", ""}, {"message", e.what()}});
         return;
     }
-    const std::vector<uint8_t> bytes = little_endian_bytes(gpu_texture_texels(gpu));
+    // The bytes of `lcsn pack`'s NAME.tex.f32: little-endian float32 texels (a browser's Float32Array
+    // view is little-endian on every platform WebGL runs on).
+    const std::string bytes = texture_raw(gpu);
     Json body;
     body["rows"] = gpu.height;
     body["width"] = gpu.width;
     body["vec4_count"] = gpu.data.size();
-    body["texels"] = base64(bytes.data(), bytes.size());
+    body["texels"] = base64(reinterpret_cast<const uint8_t*>(bytes.data()), bytes.size());
     body["asset"] = Json::parse(to_json(model));
     body["info"] = texture_info(tex);
     send_json(res, 200, body);
