@@ -12,7 +12,7 @@ import path from 'node:path';
 import { fileURLToPath } from 'node:url';
 import { createRequire } from 'node:module';
 import { serve } from './server.mjs';
-import { decodePng } from './png.mjs';
+import { PNG } from 'pngjs';
 
 const here = path.dirname(fileURLToPath(import.meta.url));
 export const CHROMIUM = process.env.LCSN_CHROMIUM || '/usr/bin/chromium';
@@ -99,13 +99,14 @@ export class Godot {
     return this.page.evaluate((n) => window.lcsnErrors.slice(n), before[0]);
   }
 
-  // The canvas as { width, height, data: RGBA bytes }, read from a screenshot of the page.
+  // The canvas as { width, height, data: RGB bytes, 3 per pixel }, read from a screenshot of the page.
   async pixels(savePath) {
     const png = await this.page.screenshot({ clip: { x: 0, y: 0, width: this.size, height: this.size } });
     if (savePath) fs.writeFileSync(savePath, png);
-    const img = decodePng(png);
-    if (img.channels < 3) throw new Error('unexpected screenshot format');
-    return img;
+    const { width, height, data } = PNG.sync.read(png);   // always RGBA; the canvas is opaque
+    const rgb = new Uint8Array(width * height * 3);
+    for (let i = 0; i < width * height; i++) for (let c = 0; c < 3; c++) rgb[3 * i + c] = data[4 * i + c];
+    return { width, height, data: rgb };
   }
 
   async close() {
