@@ -26,7 +26,7 @@
 #include "lcsn/image_io.hpp"
 #include "lcsn/pack.hpp"
 #include "textures.hpp"
-#include "../common/temp_dir.hpp"
+#include "../common/test_files.hpp"
 
 using namespace lcsn;
 using namespace lcsn::gputest;
@@ -36,17 +36,11 @@ namespace {
 
 const char* kAssets[] = {"fig6-fabric-weave", "fig8-two-kernels-density-field"};
 
-std::string example_path(const std::string& name) { return std::string(LCSN_SOURCE_DIR) + "/examples/" + name + ".lcsn.json"; }
 
 using lcsn::test::TempDir;
+using lcsn::test::example_path;
+using lcsn::test::read_file;
 
-std::string read_file(const fs::path& p) {
-    std::ifstream f(p, std::ios::binary);
-    EXPECT_TRUE(f.good()) << "cannot read " << p;
-    std::ostringstream s;
-    s << f.rdbuf();
-    return s.str();
-}
 
 // Little-endian float32 bytes to floats (independent of the writer's code).
 std::vector<float> le_floats(const std::string& bytes) {

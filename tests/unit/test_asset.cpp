@@ -19,7 +19,7 @@
 
 #include "lcsn/asset.hpp"
 #include "lcsn/compiled.hpp"
-#include "../common/temp_dir.hpp"
+#include "../common/test_files.hpp"
 
 using namespace lcsn;
 using nlohmann::json;

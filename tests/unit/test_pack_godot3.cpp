@@ -23,26 +23,18 @@
 #include "lcsn/compiled.hpp"
 #include "lcsn/gpu_pack.hpp"
 #include "lcsn/pack.hpp"
-#include "../common/temp_dir.hpp"
+#include "../common/test_files.hpp"
 
 using namespace lcsn;
 namespace fs = std::filesystem;
 
 namespace {
 
-std::string example_path(const std::string& name) {
-    return std::string(LCSN_SOURCE_DIR) + "/examples/" + name + ".lcsn.json";
-}
 
-std::string read_file(const fs::path& p) {
-    std::ifstream f(p, std::ios::binary);
-    EXPECT_TRUE(f.good()) << "cannot read " << p;
-    std::ostringstream s;
-    s << f.rdbuf();
-    return s.str();
-}
 
 using lcsn::test::TempDir;
+using lcsn::test::example_path;
+using lcsn::test::read_file;
 
 std::set<std::string> names_in(const fs::path& dir) {
     std::set<std::string> s;

@@ -1,16 +1,35 @@
-// A scratch folder for one test, empty at the start and removed at the end (shared by the unit and
-// GPU test binaries). The process id keeps parallel ctest processes apart.
+// Files in tests, shared by the unit and GPU test binaries: scratch folders, reading a file whole,
+// the example assets (both binaries define LCSN_SOURCE_DIR).
 #pragma once
 
 #include <filesystem>
+#include <fstream>
+#include <sstream>
 #include <string>
 #include <system_error>
 #include <vector>
 
+#include <gtest/gtest.h>
 #include <unistd.h>
 
 namespace lcsn::test {
 
+// examples/NAME.lcsn.json of the source tree.
+inline std::string example_path(const std::string& name) {
+    return std::string(LCSN_SOURCE_DIR) + "/examples/" + name + ".lcsn.json";
+}
+
+// The whole file as bytes; a failed expectation (and "") when it cannot be read.
+inline std::string read_file(const std::filesystem::path& p) {
+    std::ifstream f(p, std::ios::binary);
+    EXPECT_TRUE(f.good()) << "cannot read " << p;
+    std::ostringstream s;
+    s << f.rdbuf();
+    return s.str();
+}
+
+// A scratch folder for one test, empty at the start and removed at the end. The process id keeps
+// parallel ctest processes apart.
 struct TempDir {
     std::filesystem::path path;
 
