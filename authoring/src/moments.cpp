@@ -8,30 +8,10 @@
 // and impulses are independent of each other (jittered: exactly one per sub-cell; Poisson: a
 // count per cell from the table, positions uniform in the cell, i.e. a Poisson process).
 //
-// Kernel. A compiled Gaussian is g(x) = amp G(m), m = (x - c)^T P (x - c), with the tapered profile
-//   G(m) = exp(-m/2) - alpha + beta m  for m < m_max,  0 beyond,
-//   m_max = 2 ln(1/eps), alpha = eps (1 + m_max/2), beta = eps/2  (eps = cutoff),
-// so that G(m_max) = G'(m_max) = 0 (the kernel is C1; G''(m_max) = eps/4), and amp = A / (1 - alpha)
-// (the peak is exactly A). With Sigma = P^-1 (from the float P the evaluator uses) and M = m_max:
-//   int g   = amp pi sqrt(det Sigma) h1,    h1 = 2 (1 - e^{-M/2}) - alpha M + beta M^2 / 2
-//   int g^2 = amp^2 pi sqrt(det Sigma) h2,  h2 = int_0^M G(m)^2 dm   (closed form, taper_integrals())
-//   g^(f)   = amp sqrt(det Sigma) Ghat(f^T Sigma f) e^{-2 pi i f.c}          (f in cycles per cell)
-//   Ghat(t) = 2 pi int_0^sqrt(M) G(r^2) J0(2 pi sqrt(t) r) r dr,   Ghat(0) = pi h1
-// (the radial Hankel transform of the tapered profile; without the taper it would be the Gaussian
-// 2 pi exp(-2 pi^2 t)). Ghat is tabulated once per (m_max, alpha, beta): 1025 values from a 64-node
-// Gauss-Legendre rule in r, refined 16x by 4-point Lagrange interpolation, read by linear
-// interpolation (relative error ~1e-7), and cut at t_cut beyond which |Ghat| <= 1e-3 Ghat(0) up to
-// t = 2 (t_cut = 0.35 for eps <= 1e-3; larger for large eps, whose taper has a slower tail).
-// A kernel k = sum_i g_i (the sum of its Gaussians):
-//   int k   = sum_i int g_i                                                   (exact)
-//   int k^2 = L^-2 sum_{f in Z^2/L} |k^(f)|^2,  L = 2 (support radius + 1e-3)
-// (Poisson summation: exact for L >= the extent of k, so the taper and every cross term are
-// included; a single Gaussian uses amp^2 pi sqrt(det Sigma) h2). Measured against a brute-force
-// quadrature: within 3e-5 relative. Past the work budget (sigma ~ 1e-3 and below) the cross terms
-// fall back to those of the untapered Gaussians, A_i A_j 2 pi / sqrt(det(P_i + P_j))
-// exp(-d^T (Sigma_i + Sigma_j)^-1 d / 2), an O(cutoff) error per overlapping pair.
-// Rotation leaves int k and int k^2 unchanged; scale s multiplies both by s^2, and
-// E[s^2] = (a^2 + ab + b^2) / 3 for s uniform in [a, b].
+// Kernel: the tapered Gaussian profile G(m), int k, int k^2 and the Fourier transform k^(f) =
+// sum_i amp_i sqrt(det Sigma_i) Ghat(f^T Sigma_i f) e^{-2 pi i f.c_i} are derived in
+// kernel_fourier.hpp. Rotation leaves int k and int k^2 unchanged; scale s multiplies both by s^2,
+// and E[s^2] = (a^2 + ab + b^2) / 3 for s uniform in [a, b].
 //
 // Weights: signed_uniform E[w] = 0, E[w^2] = 1/3; signed_binary 0, 1; absolute_uniform 1/2, 1/3;
 // constant 1, 1.
@@ -125,325 +105,34 @@
 #include <algorithm>
 #include <cmath>
 #include <complex>
-#include <cstring>
 #include <numeric>
 #include <utility>
 #include <vector>
 
 #include <opencv2/core.hpp>
 
+#include "kernel_fourier.hpp"
 #include "lcsn/evaluate.hpp"
 
 namespace lcsn {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
-constexpr double kTwoPi = 2.0 * kPi;
-using cplx = std::complex<double>;
+using namespace fourier;
 
-constexpr double kTailAmplitude = 1e-3;    // |Ghat| beyond t_cut, relative to Ghat(0)
-constexpr int kRadialTable = 1024;         // Ghat entries on [0, t_cut]
-constexpr int kRadialNodes = 64;           // Gauss-Legendre nodes in r
 constexpr long kMaxPixels = 1L << 20;      // period image
-constexpr double kMaxLatticeWork = 4e7;    // (Gaussian, frequency) terms per lattice sum
-constexpr double kMaxLatticePoints = 4e6;  // frequencies held by one lattice
 constexpr double kMaxFftWork = 1 << 23;    // channels x pixels of the period image (mean-field term)
 constexpr int kDensityPixelsPerCell = 32;  // resolution of a varying density
 constexpr int kRotationNodes = 12;
 constexpr int kScaleNodes = 3;
 
-// ---- Special functions ----
-
-// Bessel J0 (rational approximations of Hart, as in Numerical Recipes; absolute error < 1e-8).
-double bessel_j0(double x) {
-    const double ax = std::fabs(x);
-    if (ax < 8.0) {
-        const double y = x * x;
-        const double p = 57568490574.0 +
-                         y * (-13362590354.0 + y * (651619640.7 + y * (-11214424.18 + y * (77392.33017 + y * (-184.9052456)))));
-        const double q = 57568490411.0 +
-                         y * (1029532985.0 + y * (9494680.718 + y * (59272.64853 + y * (267.8532712 + y * 1.0))));
-        return p / q;
-    }
-    const double z = 8.0 / ax, y = z * z, xx = ax - 0.785398164;
-    const double p = 1.0 + y * (-0.1098628627e-2 + y * (0.2734510407e-4 + y * (-0.2073370639e-5 + y * 0.2093887211e-6)));
-    const double q = -0.1562499995e-1 +
-                     y * (0.1430488765e-3 + y * (-0.6911147651e-5 + y * (0.7621095161e-6 - y * 0.934935152e-7)));
-    return std::sqrt(0.636619772 / ax) * (std::cos(xx) * p - z * std::sin(xx) * q);
-}
-
-// Gauss-Legendre nodes and weights on [0, 1].
-void gauss_legendre01(int n, std::vector<double>& x, std::vector<double>& w) {
-    x.assign(static_cast<size_t>(n), 0.0);
-    w.assign(static_cast<size_t>(n), 0.0);
-    for (int i = 0; i < n; ++i) {
-        double z = std::cos(kPi * (i + 0.75) / (n + 0.5)), dp = 1.0;
-        for (int it = 0; it < 100; ++it) {
-            double p1 = 1.0, p2 = 0.0;
-            for (int j = 0; j < n; ++j) {
-                const double p3 = p2;
-                p2 = p1;
-                p1 = ((2.0 * j + 1.0) * z * p2 - j * p3) / (j + 1.0);
-            }
-            dp = n * (z * p1 - p2) / (z * z - 1.0);
-            const double z1 = z;
-            z = z1 - p1 / dp;
-            if (std::fabs(z - z1) < 1e-15) break;
-        }
-        x[static_cast<size_t>(i)] = 0.5 * (1.0 - z);
-        w[static_cast<size_t>(i)] = 1.0 / ((1.0 - z * z) * dp * dp);  // 2 / (...) on [-1, 1], halved
-    }
-}
-
-// Integral of G(m) = exp(-m/2) - alpha + beta m over m in [0, M] (h) and of its square (h2); the
-// area element of a Gaussian in m is pi sqrt(det Sigma) dm.
-void taper_integrals(double M, double alpha, double beta, double& h, double& h2) {
-    const double eM2 = std::exp(-0.5 * M);
-    h = 2.0 * (1.0 - eM2) - alpha * M + 0.5 * beta * M * M;
-    const double i_e = 1.0 - std::exp(-M);
-    const double i_a = 2.0 * (1.0 - eM2);
-    const double i_b = 4.0 - eM2 * (2.0 * M + 4.0);
-    const double i_lin = alpha * i_a - beta * i_b;  // integral of (alpha - beta m) e^{-m/2}
-    const double i_sq = alpha * alpha * M - alpha * beta * M * M + beta * beta * M * M * M / 3.0;
-    h2 = i_e - 2.0 * i_lin + i_sq;
-}
-
-// ---- Radial Fourier transform of the tapered profile: Ghat(t), t = f^T Sigma f ----
-struct RadialFT {
-    float m_max = -1.f, alpha = 0.f, beta = 0.f;
-    double t_cut = 0.0, inv_dt = 0.0;
-    std::vector<double> tab;  // Ghat(i / inv_dt), i = 0..kRadialTable
-    // Linear interpolation in a table refined 16x from the computed one by 4-point Lagrange
-    // interpolation (relative error ~1e-7).
-    double at(double t) const {
-        const double x = t * inv_dt;
-        const size_t i = static_cast<size_t>(x);
-        if (i + 1 >= tab.size()) return 0.0;
-        const double f = x - static_cast<double>(i);
-        return tab[i] + f * (tab[i + 1] - tab[i]);
-    }
-};
-
-constexpr int kRefine = 16;
-
-const RadialFT& radial_ft(const CSpot& sp) {
-    thread_local RadialFT cache;
-    if (cache.m_max == sp.m_max && cache.alpha == sp.alpha && cache.beta == sp.beta) return cache;
-    const double M = sp.m_max, alpha = sp.alpha, beta = sp.beta, R = std::sqrt(M);
-    std::vector<double> xs, ws;
-    gauss_legendre01(kRadialNodes, xs, ws);
-    std::vector<double> rr(xs.size()), wg(xs.size());
-    for (size_t q = 0; q < xs.size(); ++q) {
-        const double r = R * xs[q];
-        rr[q] = r;
-        wg[q] = kTwoPi * R * ws[q] * (std::exp(-0.5 * r * r) - alpha + beta * r * r) * r;
-    }
-    const auto ghat = [&](double t) {
-        const double k = kTwoPi * std::sqrt(t);
-        double s = 0.0;
-        for (size_t q = 0; q < rr.size(); ++q) s += wg[q] * bessel_j0(k * rr[q]);
-        return s;
-    };
-    // Pass 1: t_cut = where |Ghat| stays below kTailAmplitude x Ghat(0) up to t = 2 (coarse grid).
-    // (An amplitude bound, not an energy bound: the cross terms of two Gaussians are linear in
-    // each one's tail.)
-    constexpr int kCoarse = 256;
-    constexpr double kTMax = 2.0;
-    const double g0 = std::fabs(ghat(0.0));
-    int ic = kCoarse;
-    while (ic > 1 && std::fabs(ghat(kTMax * (ic - 1) / kCoarse)) <= kTailAmplitude * g0) --ic;
-    RadialFT r;
-    r.m_max = sp.m_max;
-    r.alpha = sp.alpha;
-    r.beta = sp.beta;
-    r.t_cut = kTMax * ic / kCoarse;
-    std::vector<double> y(kRadialTable + 1);
-    for (int i = 0; i <= kRadialTable; ++i) y[static_cast<size_t>(i)] = ghat(r.t_cut * i / kRadialTable);
-    r.inv_dt = double(kRadialTable) * kRefine / r.t_cut;
-    r.tab.resize(static_cast<size_t>(kRadialTable) * kRefine + 1);
-    for (size_t k = 0; k < r.tab.size(); ++k) {
-        const size_t i = k / kRefine;
-        const size_t j = std::min(i > 0 ? i - 1 : 0, y.size() - 4);
-        const double u = (static_cast<double>(k) / kRefine) - static_cast<double>(j);  // in [0, 3]
-        const double* q = y.data() + j;
-        const double a = u, b = u - 1.0, c = u - 2.0, d = u - 3.0;
-        r.tab[k] = -q[0] * b * c * d / 6.0 + q[1] * a * c * d / 2.0 - q[2] * a * b * d / 2.0 + q[3] * a * b * c / 6.0;
-    }
-    cache = std::move(r);
-    return cache;
-}
-
-// ---- Gaussians in the frequency domain ----
-
-// One (possibly rotated / scaled / mixture-weighted) Gaussian: FT = w Ghat(f^T S f) e^{-2 pi i f.c}.
-struct FGauss {
-    double w = 0.0;                    // mixture weight x amp x sqrt(det Sigma)
-    double sxx = 0.0, sxy = 0.0, syy = 0.0;
-    double cx = 0.0, cy = 0.0;
-    double ext_x = 0.0, ext_y = 0.0;   // half extents of the ellipse f^T S f < t_cut
-};
-
-// The float precision matrix of a very elongated, rotated Gaussian (condition number near 1 / float
-// epsilon) rounds to a nearly singular or indefinite one. The moments use it regularised (the
-// diagonal raised until det P >= 1e-7 pxx pyy) so that they stay finite, and flag such layers
-// inexact (well_conditioned()); the evaluator is inaccurate for them anyway.
-void precision(const CGaussian& g, double& a, double& b, double& c) {
-    a = g.pxx;
-    b = g.pxy;
-    c = g.pyy;
-    const double det = a * c - b * b, floor = 1e-7 * a * c;
-    if (det < floor) {
-        const double delta = 0.5 * (-(a + c) + std::sqrt((a + c) * (a + c) - 4.0 * (det - floor)));
-        a += delta;
-        c += delta;
-    }
-}
-bool well_conditioned(const CGaussian& g) {
-    return double(g.pxx) * g.pyy - double(g.pxy) * g.pxy >= 1e-5 * double(g.pxx) * g.pyy;
-}
-
-void covariance(const CGaussian& g, double& sxx, double& sxy, double& syy) {
-    double a, b, c;
-    precision(g, a, b, c);
-    const double det = a * c - b * b;
-    sxx = c / det;
-    sxy = -b / det;
-    syy = a / det;
-}
-
 struct Node {
     double value = 0.0, weight = 1.0;
 };
-
-// Adds kernel `kernel` (weight p) rotated by theta and scaled by s to `out`.
-void add_fgauss(const CSpot& sp, int kernel, double p, double theta, double s, double t_cut, std::vector<FGauss>& out) {
-    const CKernel& k = sp.kernels[static_cast<size_t>(kernel)];
-    const double cr = std::cos(theta), sr = std::sin(theta);
-    for (int i = k.first; i < k.first + k.count; ++i) {
-        const CGaussian& g = sp.gaussians[static_cast<size_t>(i)];
-        double axx, axy, ayy;
-        covariance(g, axx, axy, ayy);
-        // Sigma' = s^2 R Sigma R^T, c' = s R c.
-        const double bxx = cr * axx - sr * axy, bxy = cr * axy - sr * ayy;  // (R Sigma) row 0
-        const double byx = sr * axx + cr * axy, byy = sr * axy + cr * ayy;  // (R Sigma) row 1
-        FGauss f;
-        f.sxx = s * s * (bxx * cr - bxy * sr);
-        f.sxy = s * s * (bxx * sr + bxy * cr);
-        f.syy = s * s * (byx * sr + byy * cr);
-        f.cx = s * (cr * g.center.x - sr * g.center.y);
-        f.cy = s * (sr * g.center.x + cr * g.center.y);
-        const double det = f.sxx * f.syy - f.sxy * f.sxy;
-        f.w = p * double(g.amp) * std::sqrt(det);
-        // max f_x on f^T S f = t: sqrt(t (S^-1)_xx) = sqrt(t S_yy / det S).
-        f.ext_x = std::sqrt(t_cut * f.syy / det);
-        f.ext_y = std::sqrt(t_cut * f.sxx / det);
-        out.push_back(f);
-    }
-}
-
-// A rectangular piece of the lattice Z^2 / (1/dfx, 1/dfy): u in [-ux, ux], v in [-uy, uy].
-struct Lattice {
-    double dfx = 1.0, dfy = 1.0;
-    int ux = 0, uy = 0;
-    size_t size() const { return static_cast<size_t>(2 * ux + 1) * static_cast<size_t>(2 * uy + 1); }
-    size_t index(int u, int v) const {
-        return static_cast<size_t>(v + uy) * static_cast<size_t>(2 * ux + 1) + static_cast<size_t>(u + ux);
-    }
-};
-
-Lattice make_lattice(const std::vector<const std::vector<FGauss>*>& sets, double dfx, double dfy) {
-    Lattice lat;
-    lat.dfx = dfx;
-    lat.dfy = dfy;
-    double ex = 0.0, ey = 0.0;
-    for (const auto* set : sets)
-        for (const FGauss& g : *set) {
-            ex = std::max(ex, g.ext_x);
-            ey = std::max(ey, g.ext_y);
-        }
-    lat.ux = static_cast<int>(std::min(std::ceil(ex / dfx), 1e6));
-    lat.uy = static_cast<int>(std::min(std::ceil(ey / dfy), 1e6));
-    return lat;
-}
-
-// Number of lattice points inside the Gaussians' ellipses (area pi t_cut / sqrt(det S) each).
-double lattice_work(const std::vector<FGauss>& gs, double dfx, double dfy, double t_cut) {
-    double n = 0.0;
-    for (const FGauss& g : gs)
-        n += kPi * t_cut / (dfx * dfy * std::sqrt(g.sxx * g.syy - g.sxy * g.sxy)) + 2.0 * g.ext_y / dfy + 1.0;
-    return n;
-}
-
-// out[lattice index] += sum_g g^(f) over the lattice points inside each Gaussian's ellipse.
-void add_ft(const std::vector<FGauss>& gs, const RadialFT& G, const Lattice& lat, cplx* out) {
-    const double tc = G.t_cut;
-    for (const FGauss& g : gs) {
-        const int v0 = std::max(-lat.uy, static_cast<int>(std::ceil(-g.ext_y / lat.dfy)));
-        const int v1 = std::min(lat.uy, static_cast<int>(std::floor(g.ext_y / lat.dfy)));
-        const cplx step = std::polar(1.0, -kTwoPi * lat.dfx * g.cx);
-        for (int v = v0; v <= v1; ++v) {
-            const double fy = v * lat.dfy;
-            // sxx fx^2 + 2 sxy fy fx + (syy fy^2 - tc) < 0
-            const double b = g.sxy * fy, c = g.syy * fy * fy - tc;
-            const double disc = b * b - g.sxx * c;
-            if (disc <= 0.0) continue;
-            const double sq = std::sqrt(disc);
-            const int u0 = std::max(-lat.ux, static_cast<int>(std::ceil((-b - sq) / g.sxx / lat.dfx)));
-            const int u1 = std::min(lat.ux, static_cast<int>(std::floor((-b + sq) / g.sxx / lat.dfx)));
-            if (u0 > u1) continue;
-            cplx z = std::polar(g.w, -kTwoPi * (u0 * lat.dfx * g.cx + fy * g.cy));
-            cplx* row = out + lat.index(0, v);
-            const double fx0 = u0 * lat.dfx;
-            // t(u) = sxx fx^2 + 2 sxy fx fy + syy fy^2, stepped exactly in u (second difference constant).
-            double t = g.sxx * fx0 * fx0 + 2.0 * g.sxy * fx0 * fy + g.syy * fy * fy;
-            double dt = g.sxx * (2.0 * fx0 * lat.dfx + lat.dfx * lat.dfx) + 2.0 * g.sxy * lat.dfx * fy;
-            const double ddt = 2.0 * g.sxx * lat.dfx * lat.dfx;
-            for (int u = u0; u <= u1; ++u) {
-                row[u] += G.at(std::max(t, 0.0)) * z;
-                z *= step;
-                t += dt;
-                dt += ddt;
-            }
-        }
-    }
-}
 
 double sinc(double x) {
     if (x == 0.0) return 1.0;
     const double a = kPi * x;
     return std::sin(a) / a;
-}
-
-// Closed-form int k^2 with the cross terms of the untapered Gaussians (error O(cutoff) per
-// overlapping pair): the fallback when the lattice sum would be too expensive.
-double kernel_integral_sq_closed(const CSpot& spot, int kernel) {
-    const CKernel& k = spot.kernels[static_cast<size_t>(kernel)];
-    double h, h2;
-    taper_integrals(spot.m_max, spot.alpha, spot.beta, h, h2);
-    double sum = 0.0;
-    for (int i = k.first; i < k.first + k.count; ++i) {
-        const CGaussian& gi = spot.gaussians[static_cast<size_t>(i)];
-        double axx, axy, ayy;
-        covariance(gi, axx, axy, ayy);
-        sum += double(gi.amp) * gi.amp * kPi * std::sqrt(axx * ayy - axy * axy) * h2;
-        for (int j = i + 1; j < k.first + k.count; ++j) {
-            const CGaussian& gj = spot.gaussians[static_cast<size_t>(j)];
-            double bxx, bxy, byy;
-            covariance(gj, bxx, bxy, byy);
-            double ia, ib, ic, ja, jb, jc;
-            precision(gi, ia, ib, ic);
-            precision(gj, ja, jb, jc);
-            const double qxx = ia + ja, qxy = ib + jb, qyy = ic + jc;
-            const double sxx = axx + bxx, sxy = axy + bxy, syy = ayy + byy;
-            const double sdet = sxx * syy - sxy * sxy;
-            const double dx = double(gi.center.x) - gj.center.x, dy = double(gi.center.y) - gj.center.y;
-            const double md = (syy * dx * dx - 2.0 * sxy * dx * dy + sxx * dy * dy) / sdet;
-            const double a0 = 1.0 - spot.alpha;
-            sum += 2.0 * (double(gi.amp) * a0) * (double(gj.amp) * a0) * 2.0 * kPi /
-                   std::sqrt(qxx * qyy - qxy * qxy) * std::exp(-0.5 * md);
-        }
-    }
-    return sum;
 }
 
 double expected_scale_sq(const CParam& p) {
@@ -475,6 +164,7 @@ struct DensityView {
     int cell_size = 1;
     bool varying = false;
     double constant = 1.0;
+    DensityView() = default;
     DensityView(const CompiledTexture& t, const CDensity& dens, int cs, bool& exact) : tex(&t), d(&dens), cell_size(cs) {
         switch (dens.type) {
             case CDensity::None: constant = 1.0; break;
@@ -614,157 +304,54 @@ int pmod(int a, int n) {
     return r < 0 ? r + n : r;
 }
 
-LayerMoments spot_moments(const CompiledTexture& tex, const CSpot& sp) {
+// ---- The shared context of one spot layer's moments ----
+
+// What the terms of one spot layer share: the impulse model, the kernel channels, the density
+// sources and their period, and the pixel model of the intensity. Built in that order by
+// spot_moments(); each term reads it and adds to `res`.
+struct SpotContext {
+    const CompiledTexture& tex;
+    const CSpot& sp;
     LayerMoments res;
-    const bool jittered = sp.distribution == static_cast<int>(DistributionType::Jittered);
-    const int s = jittered ? sp.subdivisions : 1;
-    const double jit = jittered ? double(sp.jitter) : 1.0;
-    double lambda_box = 1.0;
-    if (!jittered) {
-        // Mean of the tabulated distribution (equals the Poisson mean to 2^-32).
-        const double two32 = 4294967296.0;
-        lambda_box = sp.poisson_lo;
-        for (uint32_t t : sp.poisson_table) lambda_box += 1.0 - t / two32;  // E[N] = lo + sum P(N > lo + k)
-    }
-    res.impulses_per_cell = jittered ? double(s) * s : lambda_box;
-    double ew = 0.0, ew2 = 0.0;
-    weight_moments(sp.weights, ew, ew2);
-    const double es2 = expected_scale_sq(sp.scale);
-    if (sp.scale.layer >= 0 || sp.rotation.layer >= 0) res.exact = false;
-    for (const CGaussian& g : sp.gaussians)
-        if (!well_conditioned(g)) res.exact = false;
-
-    // ---- Kernel channels ----
-    const int nk = static_cast<int>(sp.kernels.size());
-    const auto mode = static_cast<KernelSelectMode>(sp.select_mode);
+    // Impulses and weights.
+    bool jittered = false;
+    int s = 1;                        // sub-cells per cell per axis (1 for Poisson)
+    double jit = 1.0;                 // jitter (1 for Poisson)
+    double lambda_box = 1.0;          // impulses per box before the density test
+    double ew = 0.0, ew2 = 0.0;       // E[w], E[w^2]
+    double es2 = 1.0;                 // E[s^2]
+    // Kernel channels.
+    KernelSelectMode mode = KernelSelectMode::Cell;
+    int nk = 0;                       // kernels in the bank
     std::vector<Channel> ch;
-    if (mode == KernelSelectMode::Cell) {
-        const int nc = sp.grid.x * sp.grid.y;
-        for (int c = 0; c < nc; ++c) ch.push_back(Channel{{{std::min(c, nk - 1), 1.0}}});
-    } else if (mode == KernelSelectMode::Random) {
-        Channel c;
-        for (int k = 0; k < nk; ++k)
-            c.mix.emplace_back(k, rand_index_probability(static_cast<uint32_t>(k), static_cast<uint32_t>(nk)));
-        ch.push_back(c);
-    } else {
-        ch.push_back(Channel{{{0, 1.0}}});
-        ch.push_back(Channel{{{std::min(1, nk - 1), 1.0}}});
-    }
-    const int nch = static_cast<int>(ch.size());
-
-    // ---- Density sources and period ----
-    const bool sel_mode = mode == KernelSelectMode::Density;
-    bool unused_exact = true;
-    const DensityView dens(tex, sp.density, sp.cell_size, res.exact);
-    const DensityView sel(tex, sp.select_density, sp.cell_size, sel_mode ? res.exact : unused_exact);
-    const bool varying = dens.varying || (sel_mode && sel.varying);
-    bool overflow = false;
-    glm::ivec2 P(1, 1);
-    for (int a = 0; a < 2; ++a) {
-        P[a] = lcm_int(P[a], dens.period()[a], overflow);
-        if (sel_mode) P[a] = lcm_int(P[a], sel.period()[a], overflow);
-        if (mode == KernelSelectMode::Cell) P[a] = lcm_int(P[a], sp.grid[a], overflow);
-    }
-
-    // ---- Pixel model ----
+    int nch = 0;
+    // Density sources and period.
+    bool sel_mode = false;            // kernel selection by density: two channels split by d_sel
+    DensityView dens, sel;
+    bool varying = false;             // rho varies within a cell (profile or image density)
+    bool overflow = false;            // the period does not fit in 2^24 cells
+    glm::ivec2 P{1, 1};               // period, cells
+    // Pixel model.
     PixelModel pm;
-    pm.s = s;
-    pm.lambda_box = lambda_box;
-    int h_target = 1;
-    if (varying) {
-        h_target = kDensityPixelsPerCell;
-        for (const CDensity* d : {&sp.density, sel_mode ? &sp.select_density : &sp.density})
-            if (d->type == CDensity::Image)
-                for (int a = 0; a < 2; ++a)
-                    h_target = std::max(h_target, 4 * ((d->size[a] + d->period[a] - 1) / d->period[a]));
+    bool aligned = true;              // box edges on pixel edges (else pixel coverage: inexact)
+    int ncx = 0, ncy = 0;             // cells of the image per axis
+    double ncells = 0.0;
+    // Campbell term.
+    double rho_tot = 0.0;             // sum_kappa rho_bar_kappa
+    double A = 0.0;
+
+    SpotContext(const CompiledTexture& t, const CSpot& spot) : tex(t), sp(spot) {}
+
+    size_t pixel(int X, int Y) const {
+        return static_cast<size_t>(Y) * static_cast<size_t>(pm.Nx) + static_cast<size_t>(X);
     }
-    bool aligned = true;
-    if (jittered && jit == 0.0) {
-        pm.point = true;
-        pm.m = 1;
-    } else {
-        // Box edges on pixel edges: the smallest m >= m_min (up to 2 m_min for a varying density,
-        // whose pixel count dominates the cost, else up to 72) with m (1 - jitter) / 2 an integer;
-        // failing that, pixel coverage at m_min (at least 32 pixels per slot for a constant density).
-        const int m_min = std::max(1, (h_target + s - 1) / s);
-        int m = 0;
-        for (int c = m_min; c <= (varying ? 2 * m_min : 72) && m == 0; ++c) {
-            const double e0 = c * (1.0 - jit) * 0.5;
-            if (std::fabs(e0 - std::round(e0)) < 1e-4) m = c;
-        }
-        if (m == 0) {
-            aligned = false;
-            m = varying ? m_min : std::max(m_min, 32);
-        }
-        pm.m = m;
-    }
-    pm.H = pm.s * pm.m;
-    // Fit the image in the pixel budget: lower the resolution (keeping the box edges on pixel edges),
-    // else subsample the cells.
-    // (With non-zero-mean weights the mean-field term takes one DFT of the image per channel.)
-    const double pixel_budget = ew != 0.0 ? std::min<double>(kMaxPixels, kMaxFftWork / nch) : double(kMaxPixels);
-    while (double(P.x) * P.y * pm.H * pm.H > pixel_budget && pm.m > 1) {
-        int m = 0;
-        for (int c = pm.m - 1; c >= 1 && m == 0; --c) {
-            const double e0 = c * (1.0 - jit) * 0.5;
-            if (!aligned || std::fabs(e0 - std::round(e0)) < 1e-4) m = c;
-        }
-        if (m == 0 || pm.s * m < std::min(8, h_target)) break;
-        pm.m = m;
-        pm.H = pm.s * m;
-    }
-    if (overflow || double(P.x) * P.y * pm.H * pm.H > pixel_budget) {
-        pm.full = false;
-        res.exact = false;
-        const int nx = std::min(P.x, 64), ny = std::min(P.y, 64);
-        while (double(nx) * ny * pm.H * pm.H > pixel_budget && pm.m > 1) {
-            pm.m = std::max(1, pm.m / 2);
-            pm.H = pm.s * pm.m;
-            aligned = false;
-        }
-        for (int i = 0; i < nx; ++i) pm.cells_x.push_back(static_cast<int>(static_cast<long>(i) * P.x / nx));
-        for (int i = 0; i < ny; ++i) pm.cells_y.push_back(static_cast<int>(static_cast<long>(i) * P.y / ny));
-    } else {
-        for (int i = 0; i < P.x; ++i) pm.cells_x.push_back(i);
-        for (int i = 0; i < P.y; ++i) pm.cells_y.push_back(i);
-    }
-    pm.h = 1.0 / pm.H;
-    // Coverage of the jitter box [m (1 - jit) / 2, m (1 + jit) / 2] by the pixels of a slot.
-    pm.cov.assign(static_cast<size_t>(pm.m), 0.0);
-    pm.lo.assign(static_cast<size_t>(pm.m), 0.0);
-    pm.hi.assign(static_cast<size_t>(pm.m), 0.0);
-    if (pm.point) {
-        pm.cov[0] = 1.0;
-        pm.lo[0] = pm.hi[0] = 0.5;
-        pm.first = 0;
-        pm.nb = 1;
-    } else {
-        const double e0 = pm.m * (1.0 - jit) * 0.5, e1 = pm.m * (1.0 + jit) * 0.5;
-        double tot = 0.0;
-        pm.first = -1;
-        for (int j = 0; j < pm.m; ++j) {
-            const double lo = std::max<double>(j, e0), hi = std::min<double>(j + 1, e1);
-            const double c = std::max(0.0, hi - lo);
-            pm.cov[static_cast<size_t>(j)] = c < 1e-9 ? 0.0 : c;
-            pm.lo[static_cast<size_t>(j)] = lo / pm.m;
-            pm.hi[static_cast<size_t>(j)] = std::max(lo, hi) / pm.m;
-            if (pm.cov[static_cast<size_t>(j)] > 0.0) {
-                if (pm.first < 0) pm.first = j;
-                pm.nb = j - pm.first + 1;
-            }
-            tot += pm.cov[static_cast<size_t>(j)];
-        }
-        for (double& c : pm.cov) c /= tot;
-    }
-    sample_densities(pm, dens, sel_mode ? &sel : nullptr);
-    const int ncx = static_cast<int>(pm.cells_x.size()), ncy = static_cast<int>(pm.cells_y.size());
-    const double ncells = double(ncx) * ncy;
-    const auto channel_of_cell = [&](int ix, int iy) {
+    // Cell mode: the channel (kernel grid class) of image cell (ix, iy).
+    int channel_of_cell(int ix, int iy) const {
         return pmod(pm.cells_x[static_cast<size_t>(ix)], sp.grid.x) + sp.grid.x * pmod(pm.cells_y[static_cast<size_t>(iy)], sp.grid.y);
-    };
+    }
     // Pixel mass of channel c (impulses), from the density images.
-    const auto mass = [&](int X, int Y, int c) {
-        const size_t o = static_cast<size_t>(Y) * static_cast<size_t>(pm.Nx) + static_cast<size_t>(X);
+    double mass(int X, int Y, int c) const {
+        const size_t o = pixel(X, Y);
         const double w = pm.lambda_box * pm.cov[static_cast<size_t>((X % pm.H) % pm.m)] *
                          pm.cov[static_cast<size_t>((Y % pm.H) % pm.m)] * pm.d[o];
         if (w == 0.0) return 0.0;
@@ -774,9 +361,9 @@ LayerMoments spot_moments(const CompiledTexture& tex, const CSpot& sp) {
             case KernelSelectMode::Density: return c == 0 ? w * pm.dsel[o] : w * (1.0 - pm.dsel[o]);
         }
         return w;
-    };
+    }
     // Image of channel c's pixel masses; returns its sum.
-    const auto channel_image = [&](int c, std::vector<double>& img) {
+    double channel_image(int c, std::vector<double>& img) const {
         img.assign(static_cast<size_t>(pm.Nx) * static_cast<size_t>(pm.Ny), 0.0);
         double sum = 0.0;
         for (int iy = 0; iy < ncy; ++iy)
@@ -786,7 +373,7 @@ LayerMoments spot_moments(const CompiledTexture& tex, const CSpot& sp) {
                     const double cy = pm.lambda_box * pm.cov[static_cast<size_t>((Y % pm.H) % pm.m)];
                     if (cy == 0.0) continue;
                     for (int X = ix * pm.H; X < (ix + 1) * pm.H; ++X) {
-                        const size_t o = static_cast<size_t>(Y) * static_cast<size_t>(pm.Nx) + static_cast<size_t>(X);
+                        const size_t o = pixel(X, Y);
                         double v = cy * pm.cov[static_cast<size_t>((X % pm.H) % pm.m)] * pm.d[o];
                         if (mode == KernelSelectMode::Density) v *= c == 0 ? pm.dsel[o] : 1.0 - pm.dsel[o];
                         img[o] = v;
@@ -795,24 +382,199 @@ LayerMoments spot_moments(const CompiledTexture& tex, const CSpot& sp) {
                 }
             }
         return sum;
-    };
+    }
+};
 
-    // ---- rho_bar per channel, kernel integrals ----
+// ---- Impulses: count per box, weight and scale moments ----
+void impulse_model(SpotContext& x) {
+    const CSpot& sp = x.sp;
+    x.jittered = sp.distribution == static_cast<int>(DistributionType::Jittered);
+    x.s = x.jittered ? sp.subdivisions : 1;
+    x.jit = x.jittered ? double(sp.jitter) : 1.0;
+    x.lambda_box = 1.0;
+    if (!x.jittered) {
+        // Mean of the tabulated distribution (equals the Poisson mean to 2^-32).
+        const double two32 = 4294967296.0;
+        x.lambda_box = sp.poisson_lo;
+        for (uint32_t t : sp.poisson_table) x.lambda_box += 1.0 - t / two32;  // E[N] = lo + sum P(N > lo + k)
+    }
+    x.res.impulses_per_cell = x.jittered ? double(x.s) * x.s : x.lambda_box;
+    weight_moments(sp.weights, x.ew, x.ew2);
+    x.es2 = expected_scale_sq(sp.scale);
+    if (sp.scale.layer >= 0 || sp.rotation.layer >= 0) x.res.exact = false;
+    for (const CGaussian& g : sp.gaussians)
+        if (!well_conditioned(g)) x.res.exact = false;
+}
+
+// ---- Kernel channels ----
+void kernel_channels(SpotContext& x) {
+    const CSpot& sp = x.sp;
+    x.nk = static_cast<int>(sp.kernels.size());
+    x.mode = static_cast<KernelSelectMode>(sp.select_mode);
+    const int nk = x.nk;
+    std::vector<Channel>& ch = x.ch;
+    if (x.mode == KernelSelectMode::Cell) {
+        const int nc = sp.grid.x * sp.grid.y;
+        for (int c = 0; c < nc; ++c) ch.push_back(Channel{{{std::min(c, nk - 1), 1.0}}});
+    } else if (x.mode == KernelSelectMode::Random) {
+        Channel c;
+        for (int k = 0; k < nk; ++k)
+            c.mix.emplace_back(k, rand_index_probability(static_cast<uint32_t>(k), static_cast<uint32_t>(nk)));
+        ch.push_back(c);
+    } else {
+        ch.push_back(Channel{{{0, 1.0}}});
+        ch.push_back(Channel{{{std::min(1, nk - 1), 1.0}}});
+    }
+    x.nch = static_cast<int>(ch.size());
+}
+
+// ---- Density sources and period ----
+void density_and_period(SpotContext& x) {
+    const CSpot& sp = x.sp;
+    x.sel_mode = x.mode == KernelSelectMode::Density;
+    bool unused_exact = true;
+    x.dens = DensityView(x.tex, sp.density, sp.cell_size, x.res.exact);
+    x.sel = DensityView(x.tex, sp.select_density, sp.cell_size, x.sel_mode ? x.res.exact : unused_exact);
+    x.varying = x.dens.varying || (x.sel_mode && x.sel.varying);
+    x.overflow = false;
+    x.P = glm::ivec2(1, 1);
+    for (int a = 0; a < 2; ++a) {
+        x.P[a] = lcm_int(x.P[a], x.dens.period()[a], x.overflow);
+        if (x.sel_mode) x.P[a] = lcm_int(x.P[a], x.sel.period()[a], x.overflow);
+        if (x.mode == KernelSelectMode::Cell) x.P[a] = lcm_int(x.P[a], sp.grid[a], x.overflow);
+    }
+}
+
+// ---- Pixel model: resolution, cells covered, jitter-box coverage, densities ----
+
+// Pixels per cell and per slot, and the cells the image covers (a whole period, or a subsample).
+void pixel_resolution(SpotContext& x) {
+    const CSpot& sp = x.sp;
+    PixelModel& pm = x.pm;
+    const glm::ivec2 P = x.P;
+    const double jit = x.jit;
+    pm.s = x.s;
+    pm.lambda_box = x.lambda_box;
+    int h_target = 1;
+    if (x.varying) {
+        h_target = kDensityPixelsPerCell;
+        for (const CDensity* d : {&sp.density, x.sel_mode ? &sp.select_density : &sp.density})
+            if (d->type == CDensity::Image)
+                for (int a = 0; a < 2; ++a)
+                    h_target = std::max(h_target, 4 * ((d->size[a] + d->period[a] - 1) / d->period[a]));
+    }
+    x.aligned = true;
+    if (x.jittered && jit == 0.0) {
+        pm.point = true;
+        pm.m = 1;
+    } else {
+        // Box edges on pixel edges: the smallest m >= m_min (up to 2 m_min for a varying density,
+        // whose pixel count dominates the cost, else up to 72) with m (1 - jitter) / 2 an integer;
+        // failing that, pixel coverage at m_min (at least 32 pixels per slot for a constant density).
+        const int m_min = std::max(1, (h_target + x.s - 1) / x.s);
+        int m = 0;
+        for (int c = m_min; c <= (x.varying ? 2 * m_min : 72) && m == 0; ++c) {
+            const double e0 = c * (1.0 - jit) * 0.5;
+            if (std::fabs(e0 - std::round(e0)) < 1e-4) m = c;
+        }
+        if (m == 0) {
+            x.aligned = false;
+            m = x.varying ? m_min : std::max(m_min, 32);
+        }
+        pm.m = m;
+    }
+    pm.H = pm.s * pm.m;
+    // Fit the image in the pixel budget: lower the resolution (keeping the box edges on pixel edges),
+    // else subsample the cells.
+    // (With non-zero-mean weights the mean-field term takes one DFT of the image per channel.)
+    const double pixel_budget = x.ew != 0.0 ? std::min<double>(kMaxPixels, kMaxFftWork / x.nch) : double(kMaxPixels);
+    while (double(P.x) * P.y * pm.H * pm.H > pixel_budget && pm.m > 1) {
+        int m = 0;
+        for (int c = pm.m - 1; c >= 1 && m == 0; --c) {
+            const double e0 = c * (1.0 - jit) * 0.5;
+            if (!x.aligned || std::fabs(e0 - std::round(e0)) < 1e-4) m = c;
+        }
+        if (m == 0 || pm.s * m < std::min(8, h_target)) break;
+        pm.m = m;
+        pm.H = pm.s * m;
+    }
+    if (x.overflow || double(P.x) * P.y * pm.H * pm.H > pixel_budget) {
+        pm.full = false;
+        x.res.exact = false;
+        const int nx = std::min(P.x, 64), ny = std::min(P.y, 64);
+        while (double(nx) * ny * pm.H * pm.H > pixel_budget && pm.m > 1) {
+            pm.m = std::max(1, pm.m / 2);
+            pm.H = pm.s * pm.m;
+            x.aligned = false;
+        }
+        for (int i = 0; i < nx; ++i) pm.cells_x.push_back(static_cast<int>(static_cast<long>(i) * P.x / nx));
+        for (int i = 0; i < ny; ++i) pm.cells_y.push_back(static_cast<int>(static_cast<long>(i) * P.y / ny));
+    } else {
+        for (int i = 0; i < P.x; ++i) pm.cells_x.push_back(i);
+        for (int i = 0; i < P.y; ++i) pm.cells_y.push_back(i);
+    }
+    pm.h = 1.0 / pm.H;
+}
+
+// Coverage of the jitter box [m (1 - jit) / 2, m (1 + jit) / 2] by the pixels of a slot.
+void box_coverage(PixelModel& pm, double jit) {
+    pm.cov.assign(static_cast<size_t>(pm.m), 0.0);
+    pm.lo.assign(static_cast<size_t>(pm.m), 0.0);
+    pm.hi.assign(static_cast<size_t>(pm.m), 0.0);
+    if (pm.point) {
+        pm.cov[0] = 1.0;
+        pm.lo[0] = pm.hi[0] = 0.5;
+        pm.first = 0;
+        pm.nb = 1;
+        return;
+    }
+    const double e0 = pm.m * (1.0 - jit) * 0.5, e1 = pm.m * (1.0 + jit) * 0.5;
+    double tot = 0.0;
+    pm.first = -1;
+    for (int j = 0; j < pm.m; ++j) {
+        const double lo = std::max<double>(j, e0), hi = std::min<double>(j + 1, e1);
+        const double c = std::max(0.0, hi - lo);
+        pm.cov[static_cast<size_t>(j)] = c < 1e-9 ? 0.0 : c;
+        pm.lo[static_cast<size_t>(j)] = lo / pm.m;
+        pm.hi[static_cast<size_t>(j)] = std::max(lo, hi) / pm.m;
+        if (pm.cov[static_cast<size_t>(j)] > 0.0) {
+            if (pm.first < 0) pm.first = j;
+            pm.nb = j - pm.first + 1;
+        }
+        tot += pm.cov[static_cast<size_t>(j)];
+    }
+    for (double& c : pm.cov) c /= tot;
+}
+
+void pixel_model(SpotContext& x) {
+    pixel_resolution(x);
+    box_coverage(x.pm, x.jit);
+    sample_densities(x.pm, x.dens, x.sel_mode ? &x.sel : nullptr);
+    x.ncx = static_cast<int>(x.pm.cells_x.size());
+    x.ncy = static_cast<int>(x.pm.cells_y.size());
+    x.ncells = double(x.ncx) * x.ncy;
+}
+
+// ---- rho_bar per channel, kernel integrals: the mean and the Campbell term A ----
+void campbell_term(SpotContext& x) {
+    const CSpot& sp = x.sp;
+    const PixelModel& pm = x.pm;
+    const int nch = x.nch, nk = x.nk;
     std::vector<double> rho_bar(static_cast<size_t>(nch), 0.0);
     for (int Y = 0; Y < pm.Ny; ++Y)
         for (int X = 0; X < pm.Nx; ++X) {
-            if (mode == KernelSelectMode::Cell) {
-                const int c = channel_of_cell(X / pm.H, Y / pm.H);
-                rho_bar[static_cast<size_t>(c)] += mass(X, Y, c);
+            if (x.mode == KernelSelectMode::Cell) {
+                const int c = x.channel_of_cell(X / pm.H, Y / pm.H);
+                rho_bar[static_cast<size_t>(c)] += x.mass(X, Y, c);
             } else {
-                for (int c = 0; c < nch; ++c) rho_bar[static_cast<size_t>(c)] += mass(X, Y, c);
+                for (int c = 0; c < nch; ++c) rho_bar[static_cast<size_t>(c)] += x.mass(X, Y, c);
             }
         }
-    for (double& r : rho_bar) r /= ncells;
+    for (double& r : rho_bar) r /= x.ncells;
     std::vector<double> ik(static_cast<size_t>(nk), -1.0), ik2(static_cast<size_t>(nk), -1.0), evals(static_cast<size_t>(nk), 0.0);
     double rho_tot = 0.0, mean_k = 0.0, mean_k2 = 0.0, mean_evals = 0.0;
     for (int c = 0; c < nch; ++c) {
-        for (const auto& [k, p] : ch[static_cast<size_t>(c)].mix) {
+        for (const auto& [k, p] : x.ch[static_cast<size_t>(c)].mix) {
             if (ik[static_cast<size_t>(k)] < 0.0) {
                 ik[static_cast<size_t>(k)] = kernel_integral(sp, k);
                 ik2[static_cast<size_t>(k)] = kernel_integral_sq(sp, k);
@@ -830,55 +592,37 @@ LayerMoments spot_moments(const CompiledTexture& tex, const CSpot& sp) {
             mean_evals += r * evals[static_cast<size_t>(k)];
         }
     }
+    LayerMoments& res = x.res;
     res.keep_fraction = res.impulses_per_cell > 0.0 ? rho_tot / res.impulses_per_cell : 0.0;
     if (rho_tot > 0.0) {
-        res.kernel_integral = es2 * mean_k / rho_tot;
-        res.kernel_integral_sq = es2 * mean_k2 / rho_tot;
+        res.kernel_integral = x.es2 * mean_k / rho_tot;
+        res.kernel_integral_sq = x.es2 * mean_k2 / rho_tot;
     }
-    res.gaussian_evals = es2 * mean_evals;
-    res.mean = ew * es2 * mean_k;
-    const double A = ew2 * es2 * mean_k2;
-    res.variance = A;
-    if (ew == 0.0 || rho_tot == 0.0) return res;
-    if (!aligned) res.exact = false;  // box edges by pixel coverage
+    res.gaussian_evals = x.es2 * mean_evals;
+    res.mean = x.ew * x.es2 * mean_k;
+    x.A = x.ew2 * x.es2 * mean_k2;
+    x.rho_tot = rho_tot;
+}
 
-    // ---- Terms of non-zero-mean weights: B (mean field) and C (jittered) ----
-    const RadialFT& G = radial_ft(sp);
-    std::vector<Node> rot{{double(sp.rotation.min), 1.0}}, scl{{double(sp.scale.min), 1.0}};
-    if (sp.rotation.range != 0.f) {
-        res.exact = false;
-        rot.clear();
-        for (int j = 0; j < kRotationNodes; ++j)
-            rot.push_back({sp.rotation.min + sp.rotation.range * (j + 0.5) / kRotationNodes, 1.0 / kRotationNodes});
-    }
-    if (sp.scale.range != 0.f) {
-        res.exact = false;
-        std::vector<double> xs, ws;
-        gauss_legendre01(kScaleNodes, xs, ws);
-        scl.clear();
-        for (size_t j = 0; j < xs.size(); ++j) scl.push_back({sp.scale.min + sp.scale.range * xs[j], ws[j]});
-    }
-    // The kernel of channel c in the frequency domain: its Gaussians over the rotation / scale nodes.
-    const auto expand = [&](int c, std::vector<FGauss>& out) {
-        out.clear();
-        for (const auto& [k, p] : ch[static_cast<size_t>(c)].mix)
-            for (const Node& r : rot)
-                for (const Node& sc : scl) add_fgauss(sp, k, p * r.weight * sc.weight, r.value, sc.value, G.t_cut, out);
-    };
+// ---- Terms of non-zero-mean weights: B (mean field) and C (jittered) ----
+
+// The channels' kernels in the frequency domain, over the rotation / scale quadrature nodes.
+struct FrequencyModel {
+    const SpotContext& x;
+    const RadialFT& G;
+    std::vector<Node> rot, scl;
     // Extents and work sums over every channel (work on a lattice = area / (dfx dfy) + rows + count).
     double ext_x = 0.0, ext_y = 0.0, area_sum = 0.0, rows_sum = 0.0, count = 0.0;
-    std::vector<FGauss> gs;
-    for (int c = 0; c < nch; ++c) {
-        expand(c, gs);
-        for (const FGauss& g : gs) {
-            ext_x = std::max(ext_x, g.ext_x);
-            ext_y = std::max(ext_y, g.ext_y);
-            area_sum += kPi * G.t_cut / std::sqrt(g.sxx * g.syy - g.sxy * g.sxy);
-            rows_sum += 2.0 * g.ext_y;
-            count += 1.0;
-        }
+
+    // The kernel of channel c in the frequency domain: its Gaussians over the rotation / scale nodes.
+    void expand(int c, std::vector<FGauss>& out) const {
+        out.clear();
+        for (const auto& [k, p] : x.ch[static_cast<size_t>(c)].mix)
+            for (const Node& r : rot)
+                for (const Node& sc : scl) add_fgauss(x.sp, k, p * r.weight * sc.weight, r.value, sc.value, G.t_cut, out);
     }
-    const auto lattice_for = [&](double dfx, double dfy, Lattice& lat) {
+    // The lattice of spacing (dfx, dfy) holding every channel's ellipses; false past the work budget.
+    bool lattice_for(double dfx, double dfy, Lattice& lat) const {
         lat.dfx = dfx;
         lat.dfy = dfy;
         const double work = area_sum / (dfx * dfy) + rows_sum / dfy + count;
@@ -887,263 +631,318 @@ LayerMoments spot_moments(const CompiledTexture& tex, const CSpot& sp) {
         lat.ux = static_cast<int>(ux);
         lat.uy = static_cast<int>(uy);
         return true;
-    };
-    const auto S2 = [&](double fx, double fy) {
-        if (pm.point) return 1.0;
-        const double v = sinc(pm.h * fx) * sinc(pm.h * fy);
+    }
+    // S_h(f)^2: the pixel filter (1 for point samples).
+    double S2(double fx, double fy) const {
+        if (x.pm.point) return 1.0;
+        const double v = sinc(x.pm.h * fx) * sinc(x.pm.h * fy);
         return v * v;
-    };
+    }
+};
 
-    // B: spatial variance of the mean field over a period.
-    const bool rho_constant = !varying && nch == 1 && (!jittered || (jit == 1.0 && aligned));
+FrequencyModel frequency_model(SpotContext& x) {
+    const CSpot& sp = x.sp;
+    FrequencyModel fm{x, radial_ft(sp), {{double(sp.rotation.min), 1.0}}, {{double(sp.scale.min), 1.0}}};
+    if (sp.rotation.range != 0.f) {
+        x.res.exact = false;
+        fm.rot.clear();
+        for (int j = 0; j < kRotationNodes; ++j)
+            fm.rot.push_back({sp.rotation.min + sp.rotation.range * (j + 0.5) / kRotationNodes, 1.0 / kRotationNodes});
+    }
+    if (sp.scale.range != 0.f) {
+        x.res.exact = false;
+        std::vector<double> xs, ws;
+        gauss_legendre01(kScaleNodes, xs, ws);
+        fm.scl.clear();
+        for (size_t j = 0; j < xs.size(); ++j) fm.scl.push_back({sp.scale.min + sp.scale.range * xs[j], ws[j]});
+    }
+    std::vector<FGauss> gs;
+    for (int c = 0; c < x.nch; ++c) {
+        fm.expand(c, gs);
+        for (const FGauss& g : gs) {
+            fm.ext_x = std::max(fm.ext_x, g.ext_x);
+            fm.ext_y = std::max(fm.ext_y, g.ext_y);
+            fm.area_sum += kPi * fm.G.t_cut / std::sqrt(g.sxx * g.syy - g.sxy * g.sxy);
+            fm.rows_sum += 2.0 * g.ext_y;
+            fm.count += 1.0;
+        }
+    }
+    return fm;
+}
+
+// B: spatial variance of the mean field over a period.
+double mean_field_term(SpotContext& x, const FrequencyModel& fm) {
+    const PixelModel& pm = x.pm;
+    const glm::ivec2 P = x.P;
+    const int nch = x.nch;
+    const bool rho_constant = !x.varying && nch == 1 && (!x.jittered || (x.jit == 1.0 && x.aligned));
     double B = 0.0;
     Lattice lat;
-    if (rho_constant) {
-        // B = 0 exactly.
-    } else if (!pm.full || !lattice_for(1.0 / P.x, 1.0 / P.y, lat) || double(nch) * pm.Nx * pm.Ny > kMaxFftWork) {
-        res.exact = false;
-    } else {
-        std::vector<cplx> msum(lat.size(), 0.0), kbuf(lat.size());
-        std::vector<double> img;
-        std::vector<cplx> X;
-        for (int c = 0; c < nch; ++c) {
-            if (channel_image(c, img) == 0.0) continue;
-            dft_real(img, pm.Nx, pm.Ny, X);
-            expand(c, gs);
-            std::fill(kbuf.begin(), kbuf.end(), cplx(0.0));
-            add_ft(gs, G, lat, kbuf.data());
-            for (int v = -lat.uy; v <= lat.uy; ++v) {
-                const cplx* xrow = X.data() + static_cast<size_t>(pmod(v, pm.Ny)) * static_cast<size_t>(pm.Nx);
-                for (int u = -lat.ux; u <= lat.ux; ++u) {
-                    const size_t o = lat.index(u, v);
-                    if (kbuf[o] != 0.0) msum[o] += xrow[pmod(u, pm.Nx)] * kbuf[o];
-                }
+    if (rho_constant) return 0.0;  // exactly
+    if (!pm.full || !fm.lattice_for(1.0 / P.x, 1.0 / P.y, lat) || double(nch) * pm.Nx * pm.Ny > kMaxFftWork) {
+        x.res.exact = false;
+        return 0.0;
+    }
+    std::vector<cplx> msum(lat.size(), 0.0), kbuf(lat.size());
+    std::vector<double> img;
+    std::vector<cplx> X;
+    std::vector<FGauss> gs;
+    for (int c = 0; c < nch; ++c) {
+        if (x.channel_image(c, img) == 0.0) continue;
+        dft_real(img, pm.Nx, pm.Ny, X);
+        fm.expand(c, gs);
+        std::fill(kbuf.begin(), kbuf.end(), cplx(0.0));
+        add_ft(gs, fm.G, lat, kbuf.data());
+        for (int v = -lat.uy; v <= lat.uy; ++v) {
+            const cplx* xrow = X.data() + static_cast<size_t>(pmod(v, pm.Ny)) * static_cast<size_t>(pm.Nx);
+            for (int u = -lat.ux; u <= lat.ux; ++u) {
+                const size_t o = lat.index(u, v);
+                if (kbuf[o] != 0.0) msum[o] += xrow[pmod(u, pm.Nx)] * kbuf[o];
             }
         }
-        for (int v = -lat.uy; v <= lat.uy; ++v)
-            for (int u = -lat.ux; u <= lat.ux; ++u) {
-                if (u == 0 && v == 0) continue;
-                B += S2(u * lat.dfx, v * lat.dfy) * std::norm(msum[lat.index(u, v)]);
-            }
-        B *= ew * ew / (double(P.x) * P.y * double(P.x) * P.y);
     }
+    for (int v = -lat.uy; v <= lat.uy; ++v)
+        for (int u = -lat.ux; u <= lat.ux; ++u) {
+            if (u == 0 && v == 0) continue;
+            B += fm.S2(u * lat.dfx, v * lat.dfy) * std::norm(msum[lat.index(u, v)]);
+        }
+    B *= x.ew * x.ew / (double(P.x) * P.y * double(P.x) * P.y);
+    return B;
+}
 
-    // C: sum over the boxes of a period of the squared expected contribution of one impulse,
-    // channel by channel (the density mode's two channels together, with their cross term).
-    double C = 0.0;
-    const int need = pm.nb + static_cast<int>(std::ceil(2.0 * (double(sp.support) + 1e-3) / pm.h)) + 1;
-    const int N = jittered ? cv::getOptimalDFTSize(need) : 0;
-    const double L = N * pm.h;
-    if (!jittered) {
-        // Poisson: no C term.
-    } else if (!lattice_for(1.0 / L, 1.0 / L, lat) || double(N) * N > kMaxPixels) {
-        res.exact = false;
-    } else {
-        const size_t nn = static_cast<size_t>(N) * static_cast<size_t>(N);
-        // W_c(u) = sum over the lattice points f = u mod N of S_h(f)^2 |k~_c^(f)|^2 (W01: the cross term).
-        std::vector<cplx> K0(lat.size()), K1;
-        std::vector<double> W0(nn), W1;
-        std::vector<cplx> W01;
-        const auto fold = [&](int c, std::vector<cplx>& K, std::vector<double>& W) {
-            expand(c, gs);
-            std::fill(K.begin(), K.end(), cplx(0.0));
-            add_ft(gs, G, lat, K.data());
-            std::fill(W.begin(), W.end(), 0.0);
-            for (int v = -lat.uy; v <= lat.uy; ++v)
-                for (int u = -lat.ux; u <= lat.ux; ++u) {
-                    const size_t o = lat.index(u, v);
-                    if (K[o] == 0.0) continue;
-                    W[static_cast<size_t>(pmod(v, N)) * static_cast<size_t>(N) + static_cast<size_t>(pmod(u, N))] +=
-                        S2(u * lat.dfx, v * lat.dfy) * std::norm(K[o]);
-                }
-        };
-        // Canonical box: the coverage pattern with unit mass; Q = L^-2 sum |X|^2 W for it.
-        std::vector<double> b0(nn, 0.0), b1;
-        for (int y = 0; y < pm.nb; ++y)
-            for (int x = 0; x < pm.nb; ++x)
-                b0[static_cast<size_t>(y) * static_cast<size_t>(N) + static_cast<size_t>(x)] =
-                    pm.cov[static_cast<size_t>(pm.first + x)] * pm.cov[static_cast<size_t>(pm.first + y)];
-        std::vector<cplx> Xc, X0, X1;
-        dft_real(b0, N, N, Xc);
-        const auto dot = [&](const std::vector<cplx>& X, const std::vector<double>& W) {
-            double q = 0.0;
-            for (size_t o = 0; o < nn; ++o) q += std::norm(X[o]) * W[o];
-            return q;
-        };
-        // Box (ix, iy, kx, ky): first pixel, and whether its densities are uniform.
-        const auto box_origin = [&](int ix, int iy, int kx, int ky, size_t& o0) {
-            const int X0p = ix * pm.H + kx * pm.m + pm.first, Y0p = iy * pm.H + ky * pm.m + pm.first;
-            o0 = static_cast<size_t>(Y0p) * static_cast<size_t>(pm.Nx) + static_cast<size_t>(X0p);
-            for (int y = 0; y < pm.nb; ++y)
-                for (int x = 0; x < pm.nb; ++x) {
-                    const size_t o = o0 + static_cast<size_t>(y) * static_cast<size_t>(pm.Nx) + static_cast<size_t>(x);
-                    if (pm.d[o] != pm.d[o0] || (sel_mode && pm.dsel[o] != pm.dsel[o0])) return false;
-                }
-            return true;
-        };
-        // The box's pixel masses (times d_sel, or 1 - d_sel, for the density mode's channels).
-        const auto box_masses = [&](size_t o0, int which, std::vector<double>& b) {
-            std::fill(b.begin(), b.end(), 0.0);
-            for (int y = 0; y < pm.nb; ++y)
-                for (int x = 0; x < pm.nb; ++x) {
-                    const size_t o = o0 + static_cast<size_t>(y) * static_cast<size_t>(pm.Nx) + static_cast<size_t>(x);
-                    double w = pm.lambda_box * pm.cov[static_cast<size_t>(pm.first + x)] * pm.cov[static_cast<size_t>(pm.first + y)] * pm.d[o];
-                    if (which == 0) w *= pm.dsel[o];
-                    if (which == 1) w *= 1.0 - pm.dsel[o];
-                    b[static_cast<size_t>(y) * static_cast<size_t>(N) + static_cast<size_t>(x)] = w;
-                }
-        };
+// The jitter boxes of the C term on an N x N pixel lattice (period L = N h): the folded kernel
+// spectra W, the canonical box's DFT, and the per-box sums.
+struct BoxSums {
+    const SpotContext& x;
+    const FrequencyModel& fm;
+    int N = 0;
+    size_t nn = 0;
+    double L = 0.0;
+    Lattice lat;
+    std::vector<cplx> Xc;    // DFT of the canonical box (the coverage pattern, unit mass)
+    bool direct = false;     // small boxes: sums in space rather than by a DFT per box
+
+    BoxSums(const SpotContext& ctx, const FrequencyModel& f, int n, const Lattice& l)
+        : x(ctx), fm(f), N(n), nn(static_cast<size_t>(n) * static_cast<size_t>(n)), L(n * ctx.pm.h), lat(l) {
         // A box of varying density: sum_u |X|^2 W by its DFT, or, for small boxes, the same sum in
         // space, sum_{p,q} w_p w_q Re(DFT(W))(p - q) (nb^4 terms).
-        const bool direct = std::pow(double(pm.nb), 4.0) <= 2.0 * double(nn);
-        std::vector<double> A0, A1, A01;
-        const auto autocorr_table = [&](const std::vector<cplx>& Wc, std::vector<double>& A) {
-            cv::Mat src(N, N, CV_64FC2, const_cast<cplx*>(Wc.data()));
-            cv::Mat dst;
-            cv::dft(src, dst);
-            A.resize(nn);
-            for (int y = 0; y < N; ++y) {
-                const cv::Vec2d* row = dst.ptr<cv::Vec2d>(y);
-                for (int x = 0; x < N; ++x) A[static_cast<size_t>(y) * static_cast<size_t>(N) + static_cast<size_t>(x)] = row[x][0];
-            }
-        };
-        const auto real_table = [&](const std::vector<double>& W, std::vector<double>& A) {
-            std::vector<cplx> Wc(W.begin(), W.end());
-            autocorr_table(Wc, A);
-        };
-        // sum_{p,q} a_p b_q A(p - q) over the nb x nb box arrays a, b (row stride N).
-        const auto quad = [&](const std::vector<double>& a, const std::vector<double>& b, const std::vector<double>& A) {
-            double q = 0.0;
-            for (int py = 0; py < pm.nb; ++py)
-                for (int px = 0; px < pm.nb; ++px) {
-                    const double ap = a[static_cast<size_t>(py) * static_cast<size_t>(N) + static_cast<size_t>(px)];
-                    if (ap == 0.0) continue;
-                    double t = 0.0;
-                    for (int qy = 0; qy < pm.nb; ++qy) {
-                        const double* arow = A.data() + static_cast<size_t>(pmod(py - qy, N)) * static_cast<size_t>(N);
-                        const double* brow = b.data() + static_cast<size_t>(qy) * static_cast<size_t>(N);
-                        for (int qx = 0; qx < pm.nb; ++qx) t += brow[qx] * arow[px >= qx ? px - qx : px - qx + N];
-                    }
-                    q += ap * t;
-                }
-            return q;
-        };
-        double csum = 0.0;
-        if (!sel_mode) {
-            for (int c = 0; c < nch; ++c) {
-                bool any = false;
-                for (int iy = 0; iy < ncy && !any; ++iy)
-                    for (int ix = 0; ix < ncx && !any; ++ix) any = mode != KernelSelectMode::Cell || channel_of_cell(ix, iy) == c;
-                if (!any) continue;
-                fold(c, K0, W0);
-                const double qc = dot(Xc, W0);
-                bool have_table = false;
-                for (int iy = 0; iy < ncy; ++iy)
-                    for (int ix = 0; ix < ncx; ++ix) {
-                        if (mode == KernelSelectMode::Cell && channel_of_cell(ix, iy) != c) continue;
-                        for (int ky = 0; ky < s; ++ky)
-                            for (int kx = 0; kx < s; ++kx) {
-                                size_t o0;
-                                if (box_origin(ix, iy, kx, ky, o0)) {
-                                    const double w = pm.lambda_box * pm.d[o0];
-                                    csum += w * w * qc;
-                                    continue;
-                                }
-                                box_masses(o0, -1, b0);
-                                if (direct) {
-                                    if (!have_table) real_table(W0, A0);
-                                    have_table = true;
-                                    csum += quad(b0, b0, A0);
-                                } else {
-                                    dft_real(b0, N, N, X0);
-                                    csum += dot(X0, W0);
-                                }
-                            }
-                    }
-            }
-        } else {
-            K1.assign(lat.size(), cplx(0.0));
-            W1.assign(nn, 0.0);
-            fold(0, K0, W0);
-            fold(1, K1, W1);
-            W01.assign(nn, cplx(0.0));
-            for (int v = -lat.uy; v <= lat.uy; ++v)
-                for (int u = -lat.ux; u <= lat.ux; ++u) {
-                    const size_t o = lat.index(u, v);
-                    W01[static_cast<size_t>(pmod(v, N)) * static_cast<size_t>(N) + static_cast<size_t>(pmod(u, N))] +=
-                        S2(u * lat.dfx, v * lat.dfy) * K0[o] * std::conj(K1[o]);
-                }
-            const double q0 = dot(Xc, W0), q1 = dot(Xc, W1);
-            double q01 = 0.0;
-            for (size_t o = 0; o < nn; ++o) q01 += std::norm(Xc[o]) * W01[o].real();
-            if (direct) {
-                real_table(W0, A0);
-                real_table(W1, A1);
-                autocorr_table(W01, A01);
-            }
-            b1.assign(nn, 0.0);
-            for (int iy = 0; iy < ncy; ++iy)
-                for (int ix = 0; ix < ncx; ++ix)
-                    for (int ky = 0; ky < s; ++ky)
-                        for (int kx = 0; kx < s; ++kx) {
-                            size_t o0;
-                            if (box_origin(ix, iy, kx, ky, o0)) {
-                                const double w = pm.lambda_box * pm.d[o0], w0 = w * pm.dsel[o0], w1 = w * (1.0 - pm.dsel[o0]);
-                                csum += w0 * w0 * q0 + w1 * w1 * q1 + 2.0 * w0 * w1 * q01;
-                                continue;
-                            }
-                            box_masses(o0, 0, b0);
-                            box_masses(o0, 1, b1);
-                            if (direct) {
-                                csum += quad(b0, b0, A0) + quad(b1, b1, A1) + 2.0 * quad(b0, b1, A01);
-                            } else {
-                                dft_real(b0, N, N, X0);
-                                dft_real(b1, N, N, X1);
-                                double q = dot(X0, W0) + dot(X1, W1);
-                                for (size_t o = 0; o < nn; ++o) q += 2.0 * (X0[o] * std::conj(X1[o]) * W01[o]).real();
-                                csum += q;
-                            }
-                        }
-        }
-        C = ew * ew * csum / (L * L) / ncells;
+        direct = std::pow(double(x.pm.nb), 4.0) <= 2.0 * double(nn);
     }
-    res.variance = A + B - C;
-    return res;
+    size_t at(int u, int v) const { return static_cast<size_t>(v) * static_cast<size_t>(N) + static_cast<size_t>(u); }
+
+    // W_c(u) = sum over the lattice points f = u mod N of S_h(f)^2 |k~_c^(f)|^2; K = k~_c^ on the lattice.
+    void fold(int c, std::vector<cplx>& K, std::vector<double>& W) const {
+        std::vector<FGauss> gs;
+        fm.expand(c, gs);
+        std::fill(K.begin(), K.end(), cplx(0.0));
+        add_ft(gs, fm.G, lat, K.data());
+        std::fill(W.begin(), W.end(), 0.0);
+        for (int v = -lat.uy; v <= lat.uy; ++v)
+            for (int u = -lat.ux; u <= lat.ux; ++u) {
+                const size_t o = lat.index(u, v);
+                if (K[o] == 0.0) continue;
+                W[at(pmod(u, N), pmod(v, N))] += fm.S2(u * lat.dfx, v * lat.dfy) * std::norm(K[o]);
+            }
+    }
+    double dot(const std::vector<cplx>& X, const std::vector<double>& W) const {
+        double q = 0.0;
+        for (size_t o = 0; o < nn; ++o) q += std::norm(X[o]) * W[o];
+        return q;
+    }
+    // Box (ix, iy, kx, ky): first pixel, and whether its densities are uniform.
+    bool box_origin(int ix, int iy, int kx, int ky, size_t& o0) const {
+        const PixelModel& pm = x.pm;
+        const int X0p = ix * pm.H + kx * pm.m + pm.first, Y0p = iy * pm.H + ky * pm.m + pm.first;
+        o0 = static_cast<size_t>(Y0p) * static_cast<size_t>(pm.Nx) + static_cast<size_t>(X0p);
+        for (int y = 0; y < pm.nb; ++y)
+            for (int xx = 0; xx < pm.nb; ++xx) {
+                const size_t o = o0 + static_cast<size_t>(y) * static_cast<size_t>(pm.Nx) + static_cast<size_t>(xx);
+                if (pm.d[o] != pm.d[o0] || (x.sel_mode && pm.dsel[o] != pm.dsel[o0])) return false;
+            }
+        return true;
+    }
+    // The box's pixel masses (times d_sel, or 1 - d_sel, for the density mode's channels).
+    void box_masses(size_t o0, int which, std::vector<double>& b) const {
+        const PixelModel& pm = x.pm;
+        std::fill(b.begin(), b.end(), 0.0);
+        for (int y = 0; y < pm.nb; ++y)
+            for (int xx = 0; xx < pm.nb; ++xx) {
+                const size_t o = o0 + static_cast<size_t>(y) * static_cast<size_t>(pm.Nx) + static_cast<size_t>(xx);
+                double w = pm.lambda_box * pm.cov[static_cast<size_t>(pm.first + xx)] * pm.cov[static_cast<size_t>(pm.first + y)] * pm.d[o];
+                if (which == 0) w *= pm.dsel[o];
+                if (which == 1) w *= 1.0 - pm.dsel[o];
+                b[at(xx, y)] = w;
+            }
+    }
+    // A = Re(DFT(Wc)): the spatial autocorrelation table of the direct sums.
+    void autocorr_table(const std::vector<cplx>& Wc, std::vector<double>& A) const {
+        cv::Mat src(N, N, CV_64FC2, const_cast<cplx*>(Wc.data()));
+        cv::Mat dst;
+        cv::dft(src, dst);
+        A.resize(nn);
+        for (int y = 0; y < N; ++y) {
+            const cv::Vec2d* row = dst.ptr<cv::Vec2d>(y);
+            for (int xx = 0; xx < N; ++xx) A[at(xx, y)] = row[xx][0];
+        }
+    }
+    void real_table(const std::vector<double>& W, std::vector<double>& A) const {
+        std::vector<cplx> Wc(W.begin(), W.end());
+        autocorr_table(Wc, A);
+    }
+    // sum_{p,q} a_p b_q A(p - q) over the nb x nb box arrays a, b (row stride N).
+    double quad(const std::vector<double>& a, const std::vector<double>& b, const std::vector<double>& A) const {
+        const int nb = x.pm.nb;
+        double q = 0.0;
+        for (int py = 0; py < nb; ++py)
+            for (int px = 0; px < nb; ++px) {
+                const double ap = a[at(px, py)];
+                if (ap == 0.0) continue;
+                double t = 0.0;
+                for (int qy = 0; qy < nb; ++qy) {
+                    const double* arow = A.data() + static_cast<size_t>(pmod(py - qy, N)) * static_cast<size_t>(N);
+                    const double* brow = b.data() + static_cast<size_t>(qy) * static_cast<size_t>(N);
+                    for (int qx = 0; qx < nb; ++qx) t += brow[qx] * arow[px >= qx ? px - qx : px - qx + N];
+                }
+                q += ap * t;
+            }
+        return q;
+    }
+};
+
+// C, cell and random modes: channel by channel (sum over the boxes of int phi_i^2, before scaling).
+double box_sum_by_channel(const BoxSums& bs) {
+    const SpotContext& x = bs.x;
+    const PixelModel& pm = x.pm;
+    std::vector<cplx> K0(bs.lat.size()), X0;
+    std::vector<double> W0(bs.nn), A0, b0(bs.nn, 0.0);
+    double csum = 0.0;
+    for (int c = 0; c < x.nch; ++c) {
+        bool any = false;
+        for (int iy = 0; iy < x.ncy && !any; ++iy)
+            for (int ix = 0; ix < x.ncx && !any; ++ix) any = x.mode != KernelSelectMode::Cell || x.channel_of_cell(ix, iy) == c;
+        if (!any) continue;
+        bs.fold(c, K0, W0);
+        const double qc = bs.dot(bs.Xc, W0);
+        bool have_table = false;
+        for (int iy = 0; iy < x.ncy; ++iy)
+            for (int ix = 0; ix < x.ncx; ++ix) {
+                if (x.mode == KernelSelectMode::Cell && x.channel_of_cell(ix, iy) != c) continue;
+                for (int ky = 0; ky < x.s; ++ky)
+                    for (int kx = 0; kx < x.s; ++kx) {
+                        size_t o0;
+                        if (bs.box_origin(ix, iy, kx, ky, o0)) {
+                            const double w = pm.lambda_box * pm.d[o0];
+                            csum += w * w * qc;
+                            continue;
+                        }
+                        bs.box_masses(o0, -1, b0);
+                        if (bs.direct) {
+                            if (!have_table) bs.real_table(W0, A0);
+                            have_table = true;
+                            csum += bs.quad(b0, b0, A0);
+                        } else {
+                            dft_real(b0, bs.N, bs.N, X0);
+                            csum += bs.dot(X0, W0);
+                        }
+                    }
+            }
+    }
+    return csum;
+}
+
+// C, density mode: its two channels together, with their cross term.
+double box_sum_density_pair(const BoxSums& bs) {
+    const SpotContext& x = bs.x;
+    const PixelModel& pm = x.pm;
+    const Lattice& lat = bs.lat;
+    const size_t nn = bs.nn;
+    const int N = bs.N;
+    std::vector<cplx> K0(lat.size()), K1(lat.size(), cplx(0.0)), W01(nn, cplx(0.0)), X0, X1;
+    std::vector<double> W0(nn), W1(nn, 0.0), A0, A1, A01, b0(nn, 0.0), b1(nn, 0.0);
+    bs.fold(0, K0, W0);
+    bs.fold(1, K1, W1);
+    for (int v = -lat.uy; v <= lat.uy; ++v)
+        for (int u = -lat.ux; u <= lat.ux; ++u) {
+            const size_t o = lat.index(u, v);
+            W01[bs.at(pmod(u, N), pmod(v, N))] += bs.fm.S2(u * lat.dfx, v * lat.dfy) * K0[o] * std::conj(K1[o]);
+        }
+    const double q0 = bs.dot(bs.Xc, W0), q1 = bs.dot(bs.Xc, W1);
+    double q01 = 0.0;
+    for (size_t o = 0; o < nn; ++o) q01 += std::norm(bs.Xc[o]) * W01[o].real();
+    if (bs.direct) {
+        bs.real_table(W0, A0);
+        bs.real_table(W1, A1);
+        bs.autocorr_table(W01, A01);
+    }
+    double csum = 0.0;
+    for (int iy = 0; iy < x.ncy; ++iy)
+        for (int ix = 0; ix < x.ncx; ++ix)
+            for (int ky = 0; ky < x.s; ++ky)
+                for (int kx = 0; kx < x.s; ++kx) {
+                    size_t o0;
+                    if (bs.box_origin(ix, iy, kx, ky, o0)) {
+                        const double w = pm.lambda_box * pm.d[o0], w0 = w * pm.dsel[o0], w1 = w * (1.0 - pm.dsel[o0]);
+                        csum += w0 * w0 * q0 + w1 * w1 * q1 + 2.0 * w0 * w1 * q01;
+                        continue;
+                    }
+                    bs.box_masses(o0, 0, b0);
+                    bs.box_masses(o0, 1, b1);
+                    if (bs.direct) {
+                        csum += bs.quad(b0, b0, A0) + bs.quad(b1, b1, A1) + 2.0 * bs.quad(b0, b1, A01);
+                    } else {
+                        dft_real(b0, N, N, X0);
+                        dft_real(b1, N, N, X1);
+                        double q = bs.dot(X0, W0) + bs.dot(X1, W1);
+                        for (size_t o = 0; o < nn; ++o) q += 2.0 * (X0[o] * std::conj(X1[o]) * W01[o]).real();
+                        csum += q;
+                    }
+                }
+    return csum;
+}
+
+// C: sum over the boxes of a period of the squared expected contribution of one impulse,
+// channel by channel (the density mode's two channels together, with their cross term).
+double jitter_term(SpotContext& x, const FrequencyModel& fm) {
+    if (!x.jittered) return 0.0;  // Poisson: no C term
+    const PixelModel& pm = x.pm;
+    const int need = pm.nb + static_cast<int>(std::ceil(2.0 * (double(x.sp.support) + kLatticeMargin) / pm.h)) + 1;
+    const int N = cv::getOptimalDFTSize(need);
+    const double L = N * pm.h;
+    Lattice lat;
+    if (!fm.lattice_for(1.0 / L, 1.0 / L, lat) || double(N) * N > kMaxPixels) {
+        x.res.exact = false;
+        return 0.0;
+    }
+    BoxSums bs(x, fm, N, lat);
+    // Canonical box: the coverage pattern with unit mass; Q = L^-2 sum |X|^2 W for it.
+    std::vector<double> b0(bs.nn, 0.0);
+    for (int y = 0; y < pm.nb; ++y)
+        for (int xx = 0; xx < pm.nb; ++xx)
+            b0[bs.at(xx, y)] = pm.cov[static_cast<size_t>(pm.first + xx)] * pm.cov[static_cast<size_t>(pm.first + y)];
+    dft_real(b0, N, N, bs.Xc);
+    const double csum = x.sel_mode ? box_sum_density_pair(bs) : box_sum_by_channel(bs);
+    return x.ew * x.ew * csum / (L * L) / x.ncells;
+}
+
+// The moments of one spot layer, section by section (see the header comment).
+LayerMoments spot_moments(const CompiledTexture& tex, const CSpot& sp) {
+    SpotContext x(tex, sp);
+    impulse_model(x);
+    kernel_channels(x);
+    density_and_period(x);
+    pixel_model(x);
+    campbell_term(x);
+    x.res.variance = x.A;
+    if (x.ew == 0.0 || x.rho_tot == 0.0) return x.res;
+    if (!x.aligned) x.res.exact = false;  // box edges by pixel coverage
+    const FrequencyModel fm = frequency_model(x);
+    const double B = mean_field_term(x, fm);
+    const double C = jitter_term(x, fm);
+    x.res.variance = x.A + B - C;
+    return x.res;
 }
 
 }  // namespace
-
-double kernel_integral(const CSpot& spot, int kernel) {
-    const CKernel& k = spot.kernels[static_cast<size_t>(kernel)];
-    double h, h2;
-    taper_integrals(spot.m_max, spot.alpha, spot.beta, h, h2);
-    double sum = 0.0;
-    for (int i = k.first; i < k.first + k.count; ++i) {
-        const CGaussian& g = spot.gaussians[static_cast<size_t>(i)];
-        double sxx, sxy, syy;
-        covariance(g, sxx, sxy, syy);
-        sum += g.amp * kPi * std::sqrt(sxx * syy - sxy * sxy) * h;
-    }
-    return sum;
-}
-
-double kernel_integral_sq(const CSpot& spot, int kernel) {
-    const CKernel& k = spot.kernels[static_cast<size_t>(kernel)];
-    if (k.count <= 1) return kernel_integral_sq_closed(spot, kernel);
-    // int k^2 = L^-2 sum_{f in Z^2/L} |k^(f)|^2, exact for L >= 2 x support (taper included).
-    const RadialFT& G = radial_ft(spot);
-    std::vector<FGauss> gs;
-    add_fgauss(spot, kernel, 1.0, 0.0, 1.0, G.t_cut, gs);
-    const double L = 2.0 * (double(k.support) + 1e-3);
-    if (lattice_work(gs, 1.0 / L, 1.0 / L, G.t_cut) > kMaxLatticeWork) return kernel_integral_sq_closed(spot, kernel);
-    const Lattice lat = make_lattice({&gs}, 1.0 / L, 1.0 / L);
-    if (double(lat.size()) > kMaxLatticePoints) return kernel_integral_sq_closed(spot, kernel);
-    std::vector<cplx> K(lat.size(), cplx(0.0));
-    add_ft(gs, G, lat, K.data());
-    double sum = 0.0;
-    for (const cplx& z : K) sum += std::norm(z);
-    return sum / (L * L);
-}
 
 LayerMoments layer_moments(const CompiledTexture& tex, int index) {
     const CLayer& layer = tex.layers[static_cast<size_t>(index)];
