@@ -308,20 +308,37 @@ Image render_fitted(const Texture& texture, double render_scale, int width, int 
     return render(tex, rp);
 }
 
-FitResult fit_example(const Image& image, const FitOptions& o) {
-    const auto t0 = std::chrono::steady_clock::now();
-    check_options(o);
-    const auto progress = [&](const char* stage, double f) {
+namespace {
+
+// What the stages of fit_example share: the options, the block grid and the analysed crop.
+struct FitContext {
+    const FitOptions& o;
+    int GX = 1, GY = 1, J = 1;
+    int B = 0;                 // block size, pixels
+    int nb = 1;                // blocks
+    int w = 0, h = 0;          // analysed crop, pixels
+    int threads = 1;
+    BlockGeom geom;
+
+    explicit FitContext(const FitOptions& options) : o(options) {}
+    void progress(const char* stage, double f) const {
         if (o.progress) o.progress(stage, std::clamp(f, 0.0, 1.0));
-    };
-    progress("reading", 0.0);
-    FitResult res;
+    }
+};
+
+// ---- analyse: block grid, crop, spectrum and structure (luminance) ----
+StructureSplit analyse(const Image& image, FitContext& fc, FitResult& res) {
+    const FitOptions& o = fc.o;
+    fc.progress("reading", 0.0);
     res.options = o;
     Plane lum = luminance_plane(image, o.name);
     res.colour = image.channels >= 3;
     res.source_width = image.width;
     res.source_height = image.height;
-    const int GX = o.blocks_x, GY = o.blocks_y, J = o.gaussians;
+    fc.GX = o.blocks_x;
+    fc.GY = o.blocks_y;
+    fc.J = o.gaussians;
+    const int GX = fc.GX, GY = fc.GY;
     const int B = std::min(image.width / GX, image.height / GY);
     if (B < kMinBlockPixels)
         throw FitError(o.name + ": " + std::to_string(image.width) + "x" + std::to_string(image.height) +
@@ -329,17 +346,19 @@ FitResult fit_example(const Image& image, const FitOptions& o) {
                        std::to_string(B) + " pixels per block); expected at least " +
                        std::to_string(kMinBlockPixels) + " pixels per block, i.e. an image of at least " +
                        std::to_string(kMinBlockPixels * GX) + "x" + std::to_string(kMinBlockPixels * GY));
+    fc.B = B;
+    fc.nb = GX * GY;
     res.block_px = B;
     res.width = GX * B;
     res.height = GY * B;
     res.crop_x = (image.width - res.width) / 2;
     res.crop_y = (image.height - res.height) / 2;
     res.render_scale = double(kUnitsPerBlock) / B;
-    const int w = res.width, h = res.height;
-    res.example = crop(lum, res.crop_x, res.crop_y, w, h);
+    fc.w = res.width;
+    fc.h = res.height;
+    res.example = crop(lum, res.crop_x, res.crop_y, fc.w, fc.h);
 
-    // ---- spectrum and structure (luminance) ----
-    progress("spectrum", 0.01);
+    fc.progress("spectrum", 0.01);
     const PeriodicSmooth ps = periodic_smooth(res.example);
     StructureSplit split = split_structure(ps.periodic, o.ratio);
     {
@@ -356,34 +375,40 @@ FitResult fit_example(const Image& image, const FitOptions& o) {
     res.structure = split.structure;
     res.remainder_power = split.remainder_power;
     res.structure_fraction = split.fraction;
+    return split;
+}
 
-    // ---- per-block fits ----
-    const BlockGeom geom = block_geom(B);
-    const int nb = GX * GY;
-    const int pitch = fit_pitch(split.region, w, h, B);
+// ---- fit blocks: J Gaussians per block of the structure image, their reconstruction and PSNR ----
+void fit_blocks(FitContext& fc, const StructureSplit& split, FitResult& res) {
+    const FitOptions& o = fc.o;
+    const int GX = fc.GX, B = fc.B, nb = fc.nb;
+    fc.geom = block_geom(B);
+    const int pitch = fit_pitch(split.region, fc.w, fc.h, B);
     res.fit_pitch = o.method == Method::Lm ? pitch : 1;
     res.kernels.assign(nb, {});
-    const int threads = o.threads > 0 ? o.threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+    fc.threads = o.threads > 0 ? o.threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
     parallel_for(
-        nb, std::min(threads, nb),
+        nb, std::min(fc.threads, nb),
         [&](int b) {
             const int bx = b % GX, by = b / GX;
-            const BlockTarget bt = block_target(res.structure, bx, by, B, geom, o.method == Method::Lm ? pitch : 1);
-            res.kernels[b] = fit_gaussians(make_window(bt, B), J, o.method);
+            const BlockTarget bt = block_target(res.structure, bx, by, B, fc.geom, o.method == Method::Lm ? pitch : 1);
+            res.kernels[b] = fit_gaussians(make_window(bt, B), fc.J, o.method);
         },
-        [&](double f) { progress("fitting blocks", 0.03 + 0.72 * f); });
+        [&](double f) { fc.progress("fitting blocks", 0.03 + 0.72 * f); });
 
-    res.reconstruction = Plane(w, h);
+    res.reconstruction = Plane(fc.w, fc.h);
     for (const auto& k : res.kernels) draw_gaussians(k, res.reconstruction, true);
     res.block_psnr.resize(nb);
     for (int b = 0; b < nb; ++b)
         res.block_psnr[b] = block_psnr(res.structure, res.reconstruction, (b % GX) * B, (b / GX) * B, B, B);
     res.mean_block_psnr = std::accumulate(res.block_psnr.begin(), res.block_psnr.end(), 0.0) / nb;
     res.min_block_psnr = *std::min_element(res.block_psnr.begin(), res.block_psnr.end());
+}
 
-    // ---- channels: luminance, plus R, G, B for colour ----
-    progress("grain", 0.76);
-    const LrpPlan plan = plan_lrp(split.remainder_power, B);
+// ---- prepare channels: luminance, plus R, G, B for colour (structure on the luminance's R) ----
+std::vector<ChannelData> prepare_channels(const Image& image, const FitContext& fc, const StructureSplit& split,
+                                          FitResult& res) {
+    const int w = fc.w, h = fc.h;
     std::vector<ChannelData> chans;
     {
         ChannelData d;
@@ -414,129 +439,180 @@ FitResult fit_example(const Image& image, const FitOptions& o) {
             chans.push_back(std::move(d));
         }
     }
+    return chans;
+}
 
-    const std::string src = o.name;
+// The layers of one channel's texture, before measurement: indices -1 when absent.
+struct Assembled {
+    Texture t;
+    int ispot = -1, ilrp = -1;
+};
+
+// The structure layer: the channel's kernels (the luminance's; a colour channel refits the
+// amplitudes of the same shapes), one per block. amax: the largest |amplitude|.
+SpotLayer structure_layer(const FitContext& fc, const FitResult& res, const ChannelData& d, size_t c, double& amax) {
+    const FitOptions& o = fc.o;
+    const int GX = fc.GX, GY = fc.GY, B = fc.B, nb = fc.nb;
+    std::vector<std::vector<PixelGaussian>> kernels = res.kernels;
+    if (c > 0) {
+        parallel_for(
+            nb, std::min(fc.threads, nb),
+            [&](int b) {
+                const BlockTarget bt = block_target(d.structure, b % GX, b / GX, B, fc.geom, 1);
+                solve_amplitudes(make_window(bt, B), kernels[b]);
+            },
+            nullptr);
+    }
+
+    SpotLayer spot;
+    spot.name = "structure";
+    spot.seed = 1;
+    spot.cell_size = kUnitsPerBlock;
+    spot.cutoff = kFitCutoff;
+    spot.distribution.type = DistributionType::Jittered;
+    spot.distribution.subdivisions = 1;
+    spot.distribution.jitter = kJitter;
+    spot.weights = WeightMode::Constant;
+    spot.kernel_select.mode = o.kernel_select;
+    spot.kernel_select.grid = o.kernel_select == KernelSelectMode::Cell ? glm::ivec2(GX, GY) : glm::ivec2(1, 1);
+    amax = 0.0;
+    for (const auto& k : kernels)
+        for (const PixelGaussian& g : k) amax = std::max(amax, std::fabs(g.amplitude));
+    for (int b = 0; b < nb; ++b) {
+        Kernel k;
+        const double ox = ((b % GX) + 0.5) * B, oy = ((b / GX) + 0.5) * B;
+        for (const PixelGaussian& g : kernels[b])
+            if (std::fabs(g.amplitude) > 1e-9 * amax) k.gaussians.push_back(to_model(g, ox, oy, B));
+        if (k.gaussians.empty()) {
+            Gaussian z;
+            z.amplitude = 0.0;
+            z.sigma = glm::dvec2(0.1, 0.1);
+            k.gaussians.push_back(z);
+        }
+        spot.kernels.push_back(std::move(k));
+    }
+    return spot;
+}
+
+// ---- assemble: channel c's statistics, structure and grain layers, name and description ----
+Assembled assemble(const FitContext& fc, const FitResult& res, const LrpPlan& plan, const ChannelData& d, size_t c,
+                   ChannelFit& cf) {
+    const FitOptions& o = fc.o;
+    const std::string& src = o.name;
     const char* labels[] = {res.colour ? "luminance" : "grey", "R", "G", "B"};
+    cf.label = labels[c];
+    cf.mean = mean(d.example);
+    cf.variance = variance(d.example);
+    cf.structure_energy = d.structure_energy;
+    cf.remainder_energy = std::max(d.total_energy - d.structure_energy, 0.0);
+
+    double amax = 0.0;
+    const SpotLayer spot = structure_layer(fc, res, d, c, amax);
+    LrpLayer lrp;
+    const bool has_lrp = cf.remainder_energy > 0.0 && make_lrp(plan, d.remainder, fc.B, lrp);
+    const bool has_spot = amax > 0.0 && cf.structure_energy > 0.0;
+
+    Assembled a;
+    Texture& t = a.t;
+    t.name = src + (c == 0 ? "" : std::string(".") + cf.label);
+    {
+        std::ostringstream s;
+        s << "Fitted by lcsn fit from " << src << " (" << (c == 0 ? cf.label : std::string("channel ") + cf.label)
+          << "; " << fc.w << "x" << fc.h << " px analysed, " << fc.GX << "x" << fc.GY << " blocks of " << fc.B
+          << " px, J = " << fc.J << ", method " << method_name(o.method) << ", r = " << o.ratio
+          << "). One block = " << kUnitsPerBlock << " texture units: render with --scale " << res.render_scale
+          << " for the example's pixel size.";
+        t.description = s.str();
+    }
+    t.seed = 1;
+    if (!has_spot && !has_lrp)
+        throw FitError(src + ": nothing could be fitted (no structure and no grain energy); expected a texture "
+                             "with some contrast");
+    if (has_spot) t.layers.push_back(spot);
+    if (has_lrp) t.layers.push_back(lrp);
+    a.ispot = has_spot ? 0 : -1;
+    a.ilrp = has_lrp ? (has_spot ? 1 : 0) : -1;
+    return a;
+}
+
+void set_weight(Layer& l, double wgt) {
+    std::visit([&](auto& x) { x.weight = wgt; }, l);
+}
+
+// ---- measure: layer weights (Eq. 4 energies) and the output map from renders at the example's size ----
+void measure(const FitContext& fc, const FitResult& res, const ChannelData& d, Assembled& a, ChannelFit& cf) {
+    const std::string& src = fc.o.name;
+    const int w = fc.w, h = fc.h;
+    Texture& t = a.t;
+    const int ispot = a.ispot, ilrp = a.ilrp;
+    // Measure each layer alone (normalised: mid 0, amplitude 1; the other layer at weight 0, so that
+    // every layer keeps its index and so its seed) at the example's size.
+    const auto measure_layer = [&](int index, double& v) {
+        Texture one = t;
+        one.output = OutputMap{0.0, 1.0, false};
+        for (size_t i = 0; i < one.layers.size(); ++i) set_weight(one.layers[i], int(i) == index ? 1.0 : 0.0);
+        const Image im = render_fitted(one, res.render_scale, w, h, {0.0, 0.0}, fc.o.threads);
+        double m = 0.0;
+        image_stats(im, m, v);
+    };
+    double vs = 0.0, vl = 0.0;
+    if (ispot >= 0) measure_layer(ispot, vs);
+    if (ilrp >= 0) measure_layer(ilrp, vl);
+    const bool use_spot = ispot >= 0 && vs > 1e-12, use_lrp = ilrp >= 0 && vl > 1e-12;
+    if (!use_spot && !use_lrp)
+        throw FitError(src + ": nothing could be fitted (the fitted layers have no variance); expected a "
+                             "texture with some contrast");
+    const double es = use_spot ? cf.structure_energy : 0.0, el = use_lrp ? cf.remainder_energy : 0.0;
+    const double fs = es / (es + el), fl = el / (es + el);
+    const double Ws = use_spot ? std::sqrt(fs / vs) : 0.0, Wl = use_lrp ? std::sqrt(fl / vl) : 0.0;
+    if (ispot >= 0) set_weight(t.layers[ispot], Ws);
+    if (ilrp >= 0) set_weight(t.layers[ilrp], Wl);
+    // The output map from the combined render at the example's size: over a finite region the two
+    // layers are not exactly uncorrelated, so matching each alone would miss the mean and variance.
+    double mc = 0.0, vc = 0.0;
+    {
+        Texture both = t;
+        both.output = OutputMap{0.0, 1.0, false};
+        image_stats(render_fitted(both, res.render_scale, w, h, {0.0, 0.0}, fc.o.threads), mc, vc);
+    }
+    const double sd = std::sqrt(std::max(cf.variance, 0.0));
+    t.output.amplitude = sd / std::sqrt(std::max(vc, 1e-30));
+    t.output.mid = cf.mean - t.output.amplitude * mc;
+    bool in01 = true;
+    for (float v : d.example.v) in01 = in01 && v >= 0.f && v <= 1.f;
+    t.output.clamp = in01;
+    // A layer that measured no variance is dropped (its weight would be 0).
+    if (ilrp >= 0 && !use_lrp) t.layers.erase(t.layers.begin() + ilrp);
+    if (ispot >= 0 && !use_spot) t.layers.erase(t.layers.begin() + ispot);
+    validate(t, t.name);
+    cf.texture = std::move(t);
+}
+
+}  // namespace
+
+// The pipeline: analyse, fit blocks, prepare channels, then assemble and measure each channel.
+FitResult fit_example(const Image& image, const FitOptions& o) {
+    const auto t0 = std::chrono::steady_clock::now();
+    check_options(o);
+    FitContext fc(o);
+    FitResult res;
+    const StructureSplit split = analyse(image, fc, res);
+    fit_blocks(fc, split, res);
+
+    fc.progress("grain", 0.76);
+    const LrpPlan plan = plan_lrp(split.remainder_power, fc.B);
+    const std::vector<ChannelData> chans = prepare_channels(image, fc, split, res);
     for (size_t c = 0; c < chans.size(); ++c) {
-        ChannelData& d = chans[c];
-        progress("assembling", 0.78 + 0.2 * double(c) / chans.size());
+        fc.progress("assembling", 0.78 + 0.2 * double(c) / chans.size());
         ChannelFit cf;
-        cf.label = labels[c];
-        cf.mean = mean(d.example);
-        cf.variance = variance(d.example);
-        cf.structure_energy = d.structure_energy;
-        cf.remainder_energy = std::max(d.total_energy - d.structure_energy, 0.0);
-
-        // Kernels: the luminance's; a colour channel refits the amplitudes of the same shapes.
-        std::vector<std::vector<PixelGaussian>> kernels = res.kernels;
-        if (c > 0) {
-            parallel_for(
-                nb, std::min(threads, nb),
-                [&](int b) {
-                    const BlockTarget bt = block_target(d.structure, b % GX, b / GX, B, geom, 1);
-                    solve_amplitudes(make_window(bt, B), kernels[b]);
-                },
-                nullptr);
-        }
-
-        SpotLayer spot;
-        spot.name = "structure";
-        spot.seed = 1;
-        spot.cell_size = kUnitsPerBlock;
-        spot.cutoff = kFitCutoff;
-        spot.distribution.type = DistributionType::Jittered;
-        spot.distribution.subdivisions = 1;
-        spot.distribution.jitter = kJitter;
-        spot.weights = WeightMode::Constant;
-        spot.kernel_select.mode = o.kernel_select;
-        spot.kernel_select.grid = o.kernel_select == KernelSelectMode::Cell ? glm::ivec2(GX, GY) : glm::ivec2(1, 1);
-        double amax = 0.0;
-        for (const auto& k : kernels)
-            for (const PixelGaussian& g : k) amax = std::max(amax, std::fabs(g.amplitude));
-        for (int b = 0; b < nb; ++b) {
-            Kernel k;
-            const double ox = ((b % GX) + 0.5) * B, oy = ((b / GX) + 0.5) * B;
-            for (const PixelGaussian& g : kernels[b])
-                if (std::fabs(g.amplitude) > 1e-9 * amax) k.gaussians.push_back(to_model(g, ox, oy, B));
-            if (k.gaussians.empty()) {
-                Gaussian z;
-                z.amplitude = 0.0;
-                z.sigma = glm::dvec2(0.1, 0.1);
-                k.gaussians.push_back(z);
-            }
-            spot.kernels.push_back(std::move(k));
-        }
-        LrpLayer lrp;
-        const bool has_lrp = cf.remainder_energy > 0.0 && make_lrp(plan, d.remainder, B, lrp);
-        const bool has_spot = amax > 0.0 && cf.structure_energy > 0.0;
-
-        Texture t;
-        t.name = src + (c == 0 ? "" : std::string(".") + cf.label);
-        {
-            std::ostringstream s;
-            s << "Fitted by lcsn fit from " << src << " (" << (c == 0 ? cf.label : std::string("channel ") + cf.label)
-              << "; " << w << "x" << h << " px analysed, " << GX << "x" << GY << " blocks of " << B << " px, J = " << J
-              << ", method " << method_name(o.method) << ", r = " << o.ratio << "). One block = " << kUnitsPerBlock
-              << " texture units: render with --scale " << res.render_scale << " for the example's pixel size.";
-            t.description = s.str();
-        }
-        t.seed = 1;
-        // Measure each layer alone (normalised: mid 0, amplitude 1; the other layer at weight 0, so that
-        // every layer keeps its index and so its seed) at the example's size.
-        if (!has_spot && !has_lrp)
-            throw FitError(src + ": nothing could be fitted (no structure and no grain energy); expected a texture "
-                                 "with some contrast");
-        if (has_spot) t.layers.push_back(spot);
-        if (has_lrp) t.layers.push_back(lrp);
-        const int ispot = has_spot ? 0 : -1, ilrp = has_lrp ? (has_spot ? 1 : 0) : -1;
-        const auto set_weight = [](Layer& l, double wgt) {
-            std::visit([&](auto& x) { x.weight = wgt; }, l);
-        };
-        const auto measure = [&](int index, double& v) {
-            Texture one = t;
-            one.output = OutputMap{0.0, 1.0, false};
-            for (size_t i = 0; i < one.layers.size(); ++i) set_weight(one.layers[i], int(i) == index ? 1.0 : 0.0);
-            const Image im = render_fitted(one, res.render_scale, w, h, {0.0, 0.0}, o.threads);
-            double m = 0.0;
-            image_stats(im, m, v);
-        };
-        double vs = 0.0, vl = 0.0;
-        if (ispot >= 0) measure(ispot, vs);
-        if (ilrp >= 0) measure(ilrp, vl);
-        const bool use_spot = ispot >= 0 && vs > 1e-12, use_lrp = ilrp >= 0 && vl > 1e-12;
-        if (!use_spot && !use_lrp)
-            throw FitError(src + ": nothing could be fitted (the fitted layers have no variance); expected a "
-                                 "texture with some contrast");
-        const double es = use_spot ? cf.structure_energy : 0.0, el = use_lrp ? cf.remainder_energy : 0.0;
-        const double fs = es / (es + el), fl = el / (es + el);
-        const double Ws = use_spot ? std::sqrt(fs / vs) : 0.0, Wl = use_lrp ? std::sqrt(fl / vl) : 0.0;
-        if (ispot >= 0) set_weight(t.layers[ispot], Ws);
-        if (ilrp >= 0) set_weight(t.layers[ilrp], Wl);
-        // The output map from the combined render at the example's size: over a finite region the two
-        // layers are not exactly uncorrelated, so matching each alone would miss the mean and variance.
-        double mc = 0.0, vc = 0.0;
-        {
-            Texture both = t;
-            both.output = OutputMap{0.0, 1.0, false};
-            image_stats(render_fitted(both, res.render_scale, w, h, {0.0, 0.0}, o.threads), mc, vc);
-        }
-        const double sd = std::sqrt(std::max(cf.variance, 0.0));
-        t.output.amplitude = sd / std::sqrt(std::max(vc, 1e-30));
-        t.output.mid = cf.mean - t.output.amplitude * mc;
-        bool in01 = true;
-        for (float v : d.example.v) in01 = in01 && v >= 0.f && v <= 1.f;
-        t.output.clamp = in01;
-        // A layer that measured no variance is dropped (its weight would be 0).
-        if (ilrp >= 0 && !use_lrp) t.layers.erase(t.layers.begin() + ilrp);
-        if (ispot >= 0 && !use_spot) t.layers.erase(t.layers.begin() + ispot);
-        validate(t, t.name);
-        cf.texture = std::move(t);
+        Assembled a = assemble(fc, res, plan, chans[c], c, cf);
+        measure(fc, res, chans[c], a, cf);
         if (c == 0)
             res.main = std::move(cf);
         else
             res.channels.push_back(std::move(cf));
     }
-    progress("done", 1.0);
+    fc.progress("done", 1.0);
     res.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     return res;
 }
