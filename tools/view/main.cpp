@@ -172,10 +172,15 @@ bool parse_pair(const char* s, double& a, double& b, char sep) {
     return end && *end == '\0';
 }
 
-int run(int argc, char** argv) {
+// The command line (see kUsage). `help`: -h / --help was given (usage printed, exit 0).
+struct Options {
     std::string asset, screenshot;
     int frames = 0, width = 768, height = 768;
-    View v;
+    bool help = false;
+};
+
+Options parse_options(int argc, char** argv, View& v) {
+    Options o;
     v.rp.scale = 1.0 / 64.0;
     for (int i = 1; i < argc; ++i) {
         std::string a = argv[i], inline_value;
@@ -193,7 +198,7 @@ int run(int argc, char** argv) {
         double x = 0, y = 0;
         if (a == "--size") {
             if (!parse_pair(next(), x, y, 'x') || x < 1 || y < 1) throw std::invalid_argument("--size: WxH expected");
-            width = int(x), height = int(y);
+            o.width = int(x), o.height = int(y);
         } else if (a == "--origin") {
             if (!parse_pair(next(), x, y, ',')) throw std::invalid_argument("--origin: X,Y expected");
             v.rp.origin = {x, y};
@@ -206,32 +211,30 @@ int run(int argc, char** argv) {
             const std::string c = next();
             v.rp.channel = c == "gradient" ? lcsn::Channel::Gradient : c == "normal" ? lcsn::Channel::Normal : lcsn::Channel::Value;
         } else if (a == "--screenshot") {
-            screenshot = next();
+            o.screenshot = next();
         } else if (a == "--frames") {
-            frames = std::atoi(next());
-            if (frames < 1) throw std::invalid_argument("--frames: must be >= 1");
+            o.frames = std::atoi(next());
+            if (o.frames < 1) throw std::invalid_argument("--frames: must be >= 1");
         } else if (a == "-h" || a == "--help") {
-            std::fputs(kUsage, stdout);
-            return 0;
+            o.help = true;
+            return o;
         } else if (!a.empty() && a[0] == '-') {
             throw std::invalid_argument("unknown option " + a);
-        } else if (asset.empty()) {
-            asset = a;
+        } else if (o.asset.empty()) {
+            o.asset = a;
         } else {
             throw std::invalid_argument("one asset expected");
         }
     }
-    if (asset.empty()) throw std::invalid_argument("an asset is required");
-    if (!screenshot.empty() && frames == 0) frames = 1;
+    if (o.asset.empty()) throw std::invalid_argument("an asset is required");
+    if (!o.screenshot.empty() && o.frames == 0) o.frames = 1;
     v.origin0 = v.rp.origin;
     v.scale0 = v.rp.scale;
+    return o;
+}
 
-    // Validate the asset before any window or GPU work.
-    lcsn::CompiledTexture tex = lcsn::compile(lcsn::load_asset(asset));
-
-    // Bootstrap context: loads the GL entry points (eglGetProcAddress) that the window's EGL context uses.
-    std::unique_ptr<gl::Context> boot = gl::Context::create(gl::Api::Desktop);
-
+// ---- setup: the window (an EGL context through GLFW) and its input callbacks ----
+GLFWwindow* open_window(const Options& o, View& v) {
     glfwSetErrorCallback([](int code, const char* msg) { std::fprintf(stderr, "lcsn-view: GLFW error %d: %s\n", code, msg); });
     if (!glfwInit()) throw std::runtime_error("glfwInit failed (no display? run under xvfb-run -a)");
     glfwWindowHint(GLFW_CONTEXT_CREATION_API, GLFW_EGL_CONTEXT_API);
@@ -239,14 +242,14 @@ int run(int argc, char** argv) {
     glfwWindowHint(GLFW_CONTEXT_VERSION_MINOR, 3);
     glfwWindowHint(GLFW_OPENGL_PROFILE, GLFW_OPENGL_CORE_PROFILE);
     glfwWindowHint(GLFW_OPENGL_FORWARD_COMPAT, GLFW_TRUE);
-    glfwWindowHint(GLFW_RESIZABLE, screenshot.empty() ? GLFW_TRUE : GLFW_FALSE);
-    GLFWwindow* win = glfwCreateWindow(width, height, ("lcsn-view " + asset).c_str(), nullptr, nullptr);
+    glfwWindowHint(GLFW_RESIZABLE, o.screenshot.empty() ? GLFW_TRUE : GLFW_FALSE);
+    GLFWwindow* win = glfwCreateWindow(o.width, o.height, ("lcsn-view " + o.asset).c_str(), nullptr, nullptr);
     if (!win) {
         glfwTerminate();
         throw std::runtime_error("glfwCreateWindow failed (an OpenGL 3.3 core context through EGL is needed)");
     }
     glfwMakeContextCurrent(win);
-    glfwSwapInterval(screenshot.empty() ? 1 : 0);
+    glfwSwapInterval(o.screenshot.empty() ? 1 : 0);
     glfwSetWindowUserPointer(win, &v);
     glfwSetKeyCallback(win, key_cb);
     glfwSetMouseButtonCallback(win, button_cb);
@@ -256,96 +259,143 @@ int run(int argc, char** argv) {
     std::printf("lcsn-view: %s | %s\n", reinterpret_cast<const char*>(f.GetString(GL_RENDERER)),
                 reinterpret_cast<const char*>(f.GetString(GL_VERSION)));
     std::fflush(stdout);
+    return win;
+}
 
-    int rc = 0;
-    {
-        const std::string lib = gl::shaderlib_dir() + "/" + gl::library_file(gl::Dialect::Glsl);
-        double asset_t = mtime(asset), lib_t = mtime(lib);
-        auto renderer = std::make_unique<gl::GpuRenderer>(*boot);  // compiled on the window's context
-        renderer->set_texture(tex);
-        gl::Program display("GLSL 3.30 (viewer)", {gl::fullscreen_vertex_shader("330 core")},
-                            {gl::ShaderPart{"lcsn-view display", kDisplayMain, 1}});
-        GLuint vao = 0;
-        f.GenVertexArrays(1, &vao);
-        std::unique_ptr<gl::Texture2D> shown;
-        int shot = 0;
-        for (int frame = 0; !glfwWindowShouldClose(win) && !v.quit; ++frame) {
-            glfwPollEvents();
-            // Live reload: shader library, then the asset; errors keep the last good image.
-            const double lt = mtime(lib), at = mtime(asset);
-            if (lt != lib_t) {
-                lib_t = lt;
-                try {
-                    auto r = std::make_unique<gl::GpuRenderer>(*boot);
-                    r->set_texture(tex);
-                    renderer = std::move(r);
-                    v.dirty = true;
-                    std::fprintf(stderr, "lcsn-view: reloaded %s\n", lib.c_str());
-                } catch (const std::exception& e) {
-                    std::fprintf(stderr, "lcsn-view: %s\n", e.what());
-                }
-            }
-            if (at != asset_t) {
-                asset_t = at;
-                try {
-                    lcsn::CompiledTexture t = lcsn::compile(lcsn::load_asset(asset));
-                    renderer->set_texture(t);
-                    tex = std::move(t);
-                    v.dirty = true;
-                    std::fprintf(stderr, "lcsn-view: reloaded %s\n", asset.c_str());
-                } catch (const std::exception& e) {
-                    std::fprintf(stderr, "lcsn-view: %s\n", e.what());
-                }
-            }
-            int fw = 0, fh = 0;
-            glfwGetFramebufferSize(win, &fw, &fh);
-            if (fw < 1 || fh < 1) continue;
-            if (!shown || shown->width() != fw || shown->height() != fh) v.dirty = true;
-            if (v.dirty) {
-                v.rp.width = fw;
-                v.rp.height = fh;
-                try {
-                    const lcsn::Image img = renderer->render(v.rp);
-                    const std::vector<float> rgb = display_rgb(img);
-                    shown = std::make_unique<gl::Texture2D>(gl::Format::RGBA32F, fw, fh, rgb.data());
-                } catch (const std::exception& e) {
-                    std::fprintf(stderr, "lcsn-view: %s\n", e.what());
-                }
-                v.dirty = false;
-            }
-            f.BindFramebuffer(GL_FRAMEBUFFER, 0);
-            f.Viewport(0, 0, fw, fh);
-            if (shown) {
-                display.use();
-                shown->bind(0);
-                f.Uniform1i(display.uniform("lcsn_view_image"), 0);
-                f.Uniform1i(display.uniform("lcsn_view_height"), fh);
-                f.BindVertexArray(vao);
-                f.DrawArrays(GL_TRIANGLES, 0, 3);
-                gl::check_error("display");
-            }
-            if (!screenshot.empty() && frame + 1 >= frames) {
-                save_screenshot(screenshot, fw, fh);
-                break;
-            }
-            if (v.screenshot_key) {
-                v.screenshot_key = false;
-                char name[64];
-                std::snprintf(name, sizeof name, "lcsn-view-%03d.png", shot++);
-                try {
-                    save_screenshot(name, fw, fh);
-                } catch (const std::exception& e) {
-                    std::fprintf(stderr, "lcsn-view: %s\n", e.what());
-                }
-            }
-            glfwSwapBuffers(win);
-            if (screenshot.empty() && !v.dirty) glfwWaitEventsTimeout(0.25);  // keeps polling the files
+// A renderer compiled on the current (the window's) context, holding `tex`.
+std::unique_ptr<gl::GpuRenderer> make_renderer(gl::Context& boot, const lcsn::CompiledTexture& tex) {
+    auto r = std::make_unique<gl::GpuRenderer>(boot);
+    r->set_texture(tex);
+    return r;
+}
+
+// What the frame loop draws with: the renderer (the shader library on the window's context), the
+// watched files, the display program and the last good image.
+struct Scene {
+    gl::Context& boot;
+    std::string asset, lib;
+    lcsn::CompiledTexture tex;
+    double asset_t = 0.0, lib_t = 0.0;  // mtimes of the last load
+    std::unique_ptr<gl::GpuRenderer> renderer;
+    gl::Program display;
+    GLuint vao = 0;
+    std::unique_ptr<gl::Texture2D> shown;
+    int shot = 0;                       // next S-key screenshot number
+
+    Scene(gl::Context& b, const std::string& asset_path, lcsn::CompiledTexture t)
+        : boot(b), asset(asset_path), lib(gl::shaderlib_dir() + "/" + gl::library_file(gl::Dialect::Glsl)),
+          tex(std::move(t)), asset_t(mtime(asset)), lib_t(mtime(lib)),
+          renderer(make_renderer(boot, tex)),
+          display("GLSL 3.30 (viewer)", {gl::fullscreen_vertex_shader("330 core")},
+                  {gl::ShaderPart{"lcsn-view display", kDisplayMain, 1}}) {
+        gl::api().GenVertexArrays(1, &vao);
+    }
+    ~Scene() { gl::api().DeleteVertexArrays(1, &vao); }
+};
+
+// ---- reload: the shader library, then the asset, when their mtimes change; errors keep the last good image ----
+void reload_changed(Scene& sc, View& v) {
+    const double lt = mtime(sc.lib), at = mtime(sc.asset);
+    if (lt != sc.lib_t) {
+        sc.lib_t = lt;
+        try {
+            sc.renderer = make_renderer(sc.boot, sc.tex);
+            v.dirty = true;
+            std::fprintf(stderr, "lcsn-view: reloaded %s\n", sc.lib.c_str());
+        } catch (const std::exception& e) {
+            std::fprintf(stderr, "lcsn-view: %s\n", e.what());
         }
-        f.DeleteVertexArrays(1, &vao);
+    }
+    if (at != sc.asset_t) {
+        sc.asset_t = at;
+        try {
+            lcsn::CompiledTexture t = lcsn::compile(lcsn::load_asset(sc.asset));
+            sc.renderer->set_texture(t);
+            sc.tex = std::move(t);
+            v.dirty = true;
+            std::fprintf(stderr, "lcsn-view: reloaded %s\n", sc.asset.c_str());
+        } catch (const std::exception& e) {
+            std::fprintf(stderr, "lcsn-view: %s\n", e.what());
+        }
+    }
+}
+
+// Renders the view again if it changed, then draws the last good image one texel per pixel.
+void draw(Scene& sc, View& v, int fw, int fh) {
+    const gl::Functions& f = gl::api();
+    if (!sc.shown || sc.shown->width() != fw || sc.shown->height() != fh) v.dirty = true;
+    if (v.dirty) {
+        v.rp.width = fw;
+        v.rp.height = fh;
+        try {
+            const lcsn::Image img = sc.renderer->render(v.rp);
+            const std::vector<float> rgb = display_rgb(img);
+            sc.shown = std::make_unique<gl::Texture2D>(gl::Format::RGBA32F, fw, fh, rgb.data());
+        } catch (const std::exception& e) {
+            std::fprintf(stderr, "lcsn-view: %s\n", e.what());
+        }
+        v.dirty = false;
+    }
+    f.BindFramebuffer(GL_FRAMEBUFFER, 0);
+    f.Viewport(0, 0, fw, fh);
+    if (sc.shown) {
+        sc.display.use();
+        sc.shown->bind(0);
+        f.Uniform1i(sc.display.uniform("lcsn_view_image"), 0);
+        f.Uniform1i(sc.display.uniform("lcsn_view_height"), fh);
+        f.BindVertexArray(sc.vao);
+        f.DrawArrays(GL_TRIANGLES, 0, 3);
+        gl::check_error("display");
+    }
+}
+
+// ---- frame loop: events, reload, draw, screenshots; until the window closes, Q / Esc, or the test frames ----
+void frame_loop(GLFWwindow* win, Scene& sc, View& v, const Options& o) {
+    for (int frame = 0; !glfwWindowShouldClose(win) && !v.quit; ++frame) {
+        glfwPollEvents();
+        reload_changed(sc, v);
+        int fw = 0, fh = 0;
+        glfwGetFramebufferSize(win, &fw, &fh);
+        if (fw < 1 || fh < 1) continue;
+        draw(sc, v, fw, fh);
+        if (!o.screenshot.empty() && frame + 1 >= o.frames) {
+            save_screenshot(o.screenshot, fw, fh);
+            break;
+        }
+        if (v.screenshot_key) {
+            v.screenshot_key = false;
+            char name[64];
+            std::snprintf(name, sizeof name, "lcsn-view-%03d.png", sc.shot++);
+            try {
+                save_screenshot(name, fw, fh);
+            } catch (const std::exception& e) {
+                std::fprintf(stderr, "lcsn-view: %s\n", e.what());
+            }
+        }
+        glfwSwapBuffers(win);
+        if (o.screenshot.empty() && !v.dirty) glfwWaitEventsTimeout(0.25);  // keeps polling the files
+    }
+}
+
+int run(int argc, char** argv) {
+    View v;
+    const Options o = parse_options(argc, argv, v);
+    if (o.help) {
+        std::fputs(kUsage, stdout);
+        return 0;
+    }
+    // Validate the asset before any window or GPU work.
+    lcsn::CompiledTexture tex = lcsn::compile(lcsn::load_asset(o.asset));
+    // Bootstrap context: loads the GL entry points (eglGetProcAddress) that the window's EGL context uses.
+    std::unique_ptr<gl::Context> boot = gl::Context::create(gl::Api::Desktop);
+    GLFWwindow* win = open_window(o, v);
+    {
+        Scene sc(*boot, o.asset, std::move(tex));
+        frame_loop(win, sc, v, o);
     }
     glfwDestroyWindow(win);
     glfwTerminate();
-    return rc;
+    return 0;
 }
 
 }  // namespace
