@@ -1,10 +1,13 @@
-// The `lcsn` command line: shared declarations of the subcommands (main.cpp parses the arguments).
+// The `lcsn` command line: shared declarations of the subcommands (each parses its own arguments;
+// main.cpp dispatches by name).
 // Exit codes: 0 success, 1 bad input (asset errors, unreadable files, unwritable output, values out of
 // range), 2 bad usage (unknown subcommand or option, missing argument, malformed value).
 #pragma once
 
+#include <functional>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 #include <glm/vec2.hpp>
 #include <nlohmann/json.hpp>
@@ -19,51 +22,43 @@ constexpr int kExitOk = 0;
 constexpr int kExitInput = 1;
 constexpr int kExitUsage = 2;
 
-// Bad usage: main prints the message and the subcommand's usage on stderr, exit 2.
+// Bad usage: the subcommand prints the message and its usage on stderr, exit 2 (see run_command).
 struct UsageError : std::runtime_error {
     using std::runtime_error::runtime_error;
 };
 
-// Bad input: main prints the message on stderr, exit 1.
+// Bad input: the subcommand prints the message on stderr, exit 1.
 struct InputError : std::runtime_error {
     using std::runtime_error::runtime_error;
 };
 
-struct RenderArgs {
-    std::string asset;
-    std::string output;
-    std::string size;                // "WxH"; empty = RenderParams{} default
-    std::string origin;              // "X,Y"; empty = RenderParams{} default
-    double scale = 0.0;              // set only when scale_given (else RenderParams{} default)
-    bool scale_given = false;
-    std::string channel = "value";   // value | gradient | normal
-    double bump = 0.0;               // set only when bump_given
-    bool bump_given = false;
-    int bits = 0;                    // 0 = the format's default (see image_io.hpp)
-    double gradient_scale = 0.0;     // integer formats, gradient channel: 0 = 0.5 / max |g|
-    int threads = 0;                 // 0 = all hardware threads
-    bool json = false;
-    bool reference = false;          // per-pixel point evaluator instead of the splat renderer
-};
+// ---- The subcommands: one way in ----
+// Every subcommand is `int cmd_NAME(int argc, char** argv)` (argv[0] is the command's name): it builds
+// its own CLI::App, parses with parse_command_line, runs and returns the exit code. main() looks the
+// name up in commands() and calls it; `lcsn --help` lists commands() in this order.
+// Adding a subcommand: write cmd_NAME.cpp, declare it here, add it to commands() in main.cpp.
+int cmd_render(int argc, char** argv);   // cmd_render.cpp
+int cmd_info(int argc, char** argv);     // cmd_info.cpp
+int cmd_bench(int argc, char** argv);    // cmd_bench.cpp
+int cmd_fit(int argc, char** argv);      // cmd_fit.cpp
+int cmd_compare(int argc, char** argv);  // cmd_compare.cpp
+int cmd_pack(int argc, char** argv);     // cmd_pack.cpp
+int cmd_serve(int argc, char** argv);    // cmd_serve.cpp: returns when SIGINT or SIGTERM arrives
 
-struct InfoArgs {
-    std::string asset;
-    bool json = false;
+struct Command {
+    const char* name;
+    const char* summary;                 // the line `lcsn --help` shows
+    int (*run)(int argc, char** argv);
 };
+const std::vector<Command>& commands();  // main.cpp
+// The summary of a command of commands() (the description of its own --help for render, info, bench).
+std::string command_summary(const std::string& name);
+// The footer of `lcsn --help` (exit status, how to get a command's help); render, info and bench show it too.
+extern const char* const kMainFooter;
 
-struct BenchArgs {
-    std::string backend = "cpu";
-    std::string size;                // "WxH"; empty = 1024x1024
-    int threads = 0;
-    bool json = false;
-    int repeat = 3;
-};
-
-int cmd_render(const RenderArgs& args);
-int cmd_info(const InfoArgs& args);
-int cmd_bench(const BenchArgs& args);
-// `lcsn serve` (cmd_serve.cpp) parses its own arguments; it returns when SIGINT or SIGTERM arrives.
-int cmd_serve(int argc, char** argv);
+// Runs a command's body after parsing: UsageError -> "lcsn NAME: error: ..." and the usage on stderr,
+// kExitUsage; any other exception -> "lcsn NAME: error: ...", kExitInput.
+int run_command(CLI::App& app, const std::string& name, const std::function<int()>& body);
 
 // "WxH" (decimal, 'x' or 'X'). Malformed text: UsageError; a side over 2^31 - 1: InputError.
 glm::ivec2 parse_size(const std::string& text, const std::string& option);
@@ -75,7 +70,7 @@ int cells_visited_per_point(float support);
 // The `info --json` description of a compiled texture (without "command" and "asset").
 nlohmann::ordered_json texture_info(const CompiledTexture& tex);
 
-// Parses the arguments of a command that has its own CLI::App (fit, compare, pack, serve). Returns -1
+// Parses the arguments of a subcommand with its CLI::App (every subcommand calls it). Returns -1
 // to go on, else the exit code to return: 0 after printing --help, kExitUsage after printing
 // "lcsn NAME: error: ..." and the usage on stderr.
 int parse_command_line(CLI::App& app, int argc, char** argv, const std::string& name);

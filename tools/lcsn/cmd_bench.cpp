@@ -14,6 +14,7 @@
 #include <sstream>
 #include <string>
 
+#include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
 #include "bench_configs.hpp"
@@ -27,6 +28,14 @@
 
 namespace lcsn::cli {
 namespace {
+
+struct BenchArgs {
+    std::string backend = "cpu";
+    std::string size;                // "WxH"; empty = 1024x1024
+    int threads = 0;
+    bool json = false;
+    int repeat = 3;
+};
 
 struct Result {
     double seconds = 0.0;       // best of the runs
@@ -235,9 +244,8 @@ int bench_gl(const BenchArgs& a, int w, int h) {
     return kExitOk;
 }
 
-}  // namespace
 
-int cmd_bench(const BenchArgs& a) {
+int run_bench(const BenchArgs& a) {
     if (a.backend != "cpu" && a.backend != "gl") {
         if (a.backend == "opengl" || a.backend == "vulkan" || a.backend == "gpu")
             throw UsageError("backend " + a.backend + " is not built yet (this build has: cpu, gl)");
@@ -322,6 +330,23 @@ int cmd_bench(const BenchArgs& a) {
                          point_cfg.gaussians;
     report(point_cfg, "point", r, j8_evals_px, layer_moments(tex, 0).gaussian_evals, tests);
     return kExitOk;
+}
+
+}  // namespace
+
+int cmd_bench(int argc, char** argv) {
+    CLI::App app{command_summary("bench"), "lcsn bench"};
+    app.footer(kMainFooter);
+    BenchArgs ba;
+    app.add_option("--backend", ba.backend, "Backend to measure: cpu or gl")->required();
+    app.add_option("--size", ba.size, "Image size WxH in pixels (default 1024x1024)");
+    app.add_option("--threads", ba.threads, "Worker threads (default 0 = all hardware threads)")
+        ->check(CLI::Range(0, 4096));
+    app.add_option("--repeat", ba.repeat, "Runs per configuration; the best is reported (default 3)")
+        ->check(CLI::Range(1, 1000));
+    app.add_flag("--json", ba.json, "Print one JSON object per configuration, one per line, on stdout");
+    if (const int exit_code = parse_command_line(app, argc, argv, "bench"); exit_code >= 0) return exit_code;
+    return run_command(app, "bench", [&] { return run_bench(ba); });
 }
 
 }  // namespace lcsn::cli

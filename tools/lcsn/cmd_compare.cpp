@@ -15,8 +15,6 @@
 
 namespace lcsn::cli {
 
-int cmd_compare(int argc, char** argv);
-
 int cmd_compare(int argc, char** argv) {
     CLI::App app{"Compare two images of the same size by texture statistics (no PSNR: two realisations of a "
                  "texture differ pixel by pixel). Colour images are compared on their luminance.",

@@ -29,8 +29,6 @@ namespace fs = std::filesystem;
 
 namespace lcsn::cli {
 
-int cmd_fit(int argc, char** argv);
-
 namespace {
 
 using namespace lcsn::fit;

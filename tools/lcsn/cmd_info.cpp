@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
 #include "cli.hpp"
@@ -138,7 +139,14 @@ nlohmann::ordered_json texture_info(const CompiledTexture& tex) {
     return j;
 }
 
-int cmd_info(const InfoArgs& a) {
+namespace {
+
+struct InfoArgs {
+    std::string asset;
+    bool json = false;
+};
+
+int info(const InfoArgs& a) {
     const Texture texture = load_asset(a.asset);
     CompiledTexture tex;
     try {
@@ -228,6 +236,18 @@ int cmd_info(const InfoArgs& a) {
          "pairs covering a point, the splat renderer's cost per pixel.\n";
     std::cout << o.str();
     return kExitOk;
+}
+
+}  // namespace
+
+int cmd_info(int argc, char** argv) {
+    CLI::App app{command_summary("info"), "lcsn info"};
+    app.footer(kMainFooter);
+    InfoArgs ia;
+    app.add_option("asset", ia.asset, "The .lcsn.json asset")->required();
+    app.add_flag("--json", ia.json, "Print one JSON object on one line on stdout");
+    if (const int exit_code = parse_command_line(app, argc, argv, "info"); exit_code >= 0) return exit_code;
+    return run_command(app, "info", [&] { return info(ia); });
 }
 
 }  // namespace lcsn::cli

@@ -17,8 +17,6 @@
 
 namespace lcsn::cli {
 
-int cmd_pack(int argc, char** argv);
-
 int cmd_pack(int argc, char** argv) {
     CLI::App app{"Pack an asset's GPU data (the vec4 array the shader library reads through lcsn_fetch) into "
                  "files an engine loads as they are: a std140 uniform buffer, an RGBA32F data texture, Godot 4 "

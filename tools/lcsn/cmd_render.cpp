@@ -13,6 +13,7 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
 #include "cli.hpp"
@@ -25,6 +26,29 @@
 
 namespace lcsn::cli {
 namespace {
+
+struct RenderArgs {
+    std::string asset;
+    std::string output;
+    std::string size;                // "WxH"; empty = RenderParams{} default
+    std::string origin;              // "X,Y"; empty = RenderParams{} default
+    double scale = 0.0;              // set only when scale_given (else RenderParams{} default)
+    bool scale_given = false;
+    std::string channel = "value";   // value | gradient | normal
+    double bump = 0.0;               // set only when bump_given
+    bool bump_given = false;
+    int bits = 0;                    // 0 = the format's default (see image_io.hpp)
+    double gradient_scale = 0.0;     // integer formats, gradient channel: 0 = 0.5 / max |g|
+    int threads = 0;                 // 0 = all hardware threads
+    bool json = false;
+    bool reference = false;          // per-pixel point evaluator instead of the splat renderer
+};
+
+std::string fmt_double(double v) {
+    std::ostringstream s;
+    s << v;
+    return s.str();
+}
 
 const char* channel_name(Channel c) {
     switch (c) {
@@ -71,15 +95,11 @@ private:
     bool shown_ = false;
 };
 
-}  // namespace
-
-int cmd_render(const RenderArgs& a, const std::string& backend);  // declared in main.cpp too
-int cmd_render(const RenderArgs& a) { return cmd_render(a, "cpu"); }
 
 // `--backend cpu` (the splat renderer, or --reference: the point evaluator) or `--backend gl`
 // (GpuRenderer: the GLSL shader library on a headless EGL context). Every argument and the asset are
 // validated before a GL context is created, so a broken asset never reaches the GPU.
-int cmd_render(const RenderArgs& a, const std::string& backend) {
+int render(const RenderArgs& a, const std::string& backend) {
     if (backend != "cpu" && backend != "gl") throw UsageError("--backend " + backend + ": must be cpu or gl");
     const bool gl = backend == "gl";
     if (gl && a.reference) throw UsageError("--reference is a CPU renderer: use it with --backend cpu");
@@ -213,6 +233,48 @@ int cmd_render(const RenderArgs& a, const std::string& backend) {
         std::cout << s.str() << std::endl;
     }
     return kExitOk;
+}
+
+}  // namespace
+
+int cmd_render(int argc, char** argv) {
+    const RenderParams defaults;
+    CLI::App app{command_summary("render"), "lcsn render"};
+    app.footer(kMainFooter);
+    RenderArgs ra;
+    std::string backend = "cpu";
+    app.add_option("asset", ra.asset, "The .lcsn.json asset")->required();
+    app.add_option("-o,--output", ra.output, "Output image: .png, .exr, .tif or .tiff")->required();
+    app.add_option("--size", ra.size,
+                   "Image size WxH in pixels (default " + std::to_string(defaults.width) + "x" +
+                       std::to_string(defaults.height) + ")");
+    app.add_option("--origin", ra.origin,
+                   "Texture point X,Y at the image's top-left corner (default " + fmt_double(defaults.origin.x) +
+                       "," + fmt_double(defaults.origin.y) + "); negative values: --origin=-4,2");
+    app.add_option("--scale", ra.scale,
+                   "Texture units per pixel (default " + fmt_double(defaults.scale) + ")");
+    app.add_option("--channel", ra.channel, "value (1 channel), gradient (2) or normal (3); default value")
+        ->check(CLI::IsMember({"value", "gradient", "normal"}));
+    app.add_option("--bump", ra.bump, "Normal channel: bump strength (default " + fmt_double(defaults.bump) + ")");
+    app.add_option("--bits", ra.bits,
+                   "Bits per channel: PNG 8 (default) | 16; TIFF 8 (default) | 16 | 32 (float); "
+                   "EXR 16 (half) | 32 (float, default)")
+        ->check(CLI::IsMember({8, 16, 32}));
+    app.add_option("--gradient-scale", ra.gradient_scale,
+                   "Gradient channel in PNG/TIFF integer formats: stored as 0.5 + S * g; "
+                   "default 0 = 0.5 / max |g| of the image (reported)");
+    app.add_option("--threads", ra.threads, "Worker threads (default 0 = all hardware threads)")
+        ->check(CLI::Range(0, 4096));
+    app.add_flag("--json", ra.json, "Print one JSON line of results on stdout");
+    app.add_option("--backend", backend,
+                   "cpu (default: the splat renderer) or gl (the GLSL shader library on a headless EGL context)")
+        ->check(CLI::IsMember({"cpu", "gl"}));
+    app.add_flag("--reference", ra.reference,
+                 "Evaluate every pixel with the point evaluator (slow reference) instead of splatting");
+    if (const int exit_code = parse_command_line(app, argc, argv, "render"); exit_code >= 0) return exit_code;
+    ra.bump_given = app.count("--bump") > 0;
+    ra.scale_given = app.count("--scale") > 0;
+    return run_command(app, "render", [&] { return render(ra, backend); });
 }
 
 }  // namespace lcsn::cli
