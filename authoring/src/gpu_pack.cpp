@@ -96,6 +96,8 @@ private:
                     fail(layer_name(i) + "." + field, "a density-role layer cannot itself depend on a layer");
                 out_.features |= L::kFeatureDensityLayers;
             };
+            for (const CDensity* d : {&sp->density, &sp->select_density})
+                if (d->type == CDensity::Profile || d->type == CDensity::Image) out_.features |= L::kFeatureDensityMaps;
             if (sp->density.type == CDensity::Layer) check(sp->density.layer, "density.layer");
             if (sp->select_density.type == CDensity::Layer) check(sp->select_density.layer, "kernel_select.density.layer");
             check(sp->rotation.layer, "rotation.layer");

@@ -43,6 +43,7 @@
 //   LCSN_DATA_TEXTURE 1
 //   LCSN_DATA_WIDTH 256
 //   LCSN_ENABLE_DENSITY_LAYERS 1
+//   LCSN_ENABLE_DENSITY_MAPS 1
 //   LCSN_ENABLE_LRP 1
 //   LCSN_FETCH_CUSTOM 0
 //   LCSN_MAX_CELL_SPAN 19
@@ -114,6 +115,15 @@ uint lcsn_rng_next(inout uint state) {
     return (word >> uint(22)) ^ word;
 }
 
+// k LCG steps of the stream in one multiply-add: state_k = a^k state + c (a^(k-1) + ... + 1) mod 2^32
+// (a = 747796405, c = 2891336453), for the k = 1..7 draws of an impulse.
+
+// The output permutation of PCG-RXS-M-XS 32: the word lcsn_rng_next returns for a stream state.
+uint lcsn_impl_pcg_output(uint state) {
+    uint word = ((state >> ((state >> uint(28)) + uint(4))) ^ state) * uint(277803737);
+    return (word >> uint(22)) ^ word;
+}
+
 // lcsn_u01 -- uniform float in [0, 1) from a random word: the top 24 bits times 2^-24 (exact, never 1).
 //   word     a random word
 //   returns  float in [0, 1), a multiple of 2^-24
@@ -130,11 +140,16 @@ uint lcsn_rand_index(uint word, uint n) {
 
 // ==== Private implementation: integer lattice arithmetic =====================================
 
-// floor(a / k) for k > 0, defined for every int32 a (GLSL leaves / and % of negatives undefined).
+// floor(a / k) for k > 0, defined for every int32 a (GLSL leaves / and % of negatives undefined):
+// one division, of a non-negative operand.
 int lcsn_impl_floor_div(int a, int k) {
-    int q = a / k;
+    int n = a;
     if (a < 0) {
-        q = -1 - (-(a + 1)) / k;
+        n = -(a + 1);
+    }
+    int q = n / k;
+    if (a < 0) {
+        q = -1 - q;
     }
     return q;
 }
@@ -168,8 +183,9 @@ void lcsn_impl_to_layer(ivec2 pcell, vec2 poff, int cell_size, out ivec2 cell, o
     if (cell_size != 1) {
         float k = float(cell_size);
         cell = ivec2(lcsn_impl_floor_div(pcell.x, cell_size), lcsn_impl_floor_div(pcell.y, cell_size));
-        local = vec2((float(lcsn_impl_floor_mod(pcell.x, cell_size)) + poff.x) / k,
-                     (float(lcsn_impl_floor_mod(pcell.y, cell_size)) + poff.y) / k);
+        int rx = int(uint(pcell.x) - uint(cell.x) * uint(cell_size));   // floor_mod, from the quotient
+        int ry = int(uint(pcell.y) - uint(cell.y) * uint(cell_size));
+        local = vec2((float(rx) + poff.x) / k, (float(ry) + poff.y) / k);
     }
 }
 
@@ -246,8 +262,8 @@ int lcsn_impl_layer_record(int layer) {
 vec3 lcsn_impl_kernel(int block, int count, vec3 cut, vec2 q) {
     vec3 s = vec3(0.0, 0.0, 0.0);
     int n = min(count, 64);
+    int pair = block;                  // Gaussians i, i + 1 at pair .. pair + 2
     for (int i = 0; i < n; i += 2) {
-        int pair = block + 3 * (i / 2);
         vec4 ga = lcsn_fetch(pair);
         vec4 gp = lcsn_fetch(pair + 2);
         // Gaussian i: (amp, cx, cy, pxx) = ga, (pxy, pyy) = gp.xy
@@ -279,6 +295,7 @@ vec3 lcsn_impl_kernel(int block, int count, vec3 cut, vec2 q) {
                 s.z = s.z + gf2 * py2;
             }
         }
+        pair = pair + 3;
     }
     return s;
 }
@@ -402,7 +419,7 @@ float lcsn_impl_lrp_window(float t, out float dw) {
 
 // A spot layer record (pack_gpu), read once per layer and pixel.
 
-void lcsn_impl_load_spot(int rec, out int p_rec, out uint p_seed, out int p_cell_size, out ivec2 p_period, out float p_support, out vec3 p_cut, out int p_distribution, out int p_subdivisions, out float p_jitter, out int p_weights, out int p_poisson_lo, out int p_poisson_size, out int p_poisson_table, out int p_keep, out int p_keep_layer, out int p_select_mode, out int p_select_type, out int p_select_layer, out ivec2 p_grid, out int p_kernels, out int p_kernel_table, out vec3 p_rotation, out vec3 p_scale) {
+void lcsn_impl_load_spot(int rec, out int p_rec, out uint p_seed, out int p_cell_size, out ivec2 p_period, out float p_support, out vec3 p_cut, out int p_distribution, out int p_subdivisions, out float p_jitter, out int p_weights, out int p_poisson_lo, out int p_poisson_size, out int p_poisson_table, out int p_search_steps, out int p_keep, out int p_keep_layer, out int p_select_mode, out int p_select_type, out int p_select_layer, out ivec2 p_grid, out int p_kernels, out int p_kernel_table, out vec3 p_rotation, out vec3 p_scale, out vec2 p_rot0, out float p_inv_scale0) {
     vec4 kd = lcsn_fetch(rec);         // (type, role, summed, cell_size)
     vec4 sd = lcsn_fetch(rec + 1);     // (seed hi, seed lo, mean, stddev)
     vec4 nm = lcsn_fetch(rec + 2);     // (wnorm, mid, amplitude, support)
@@ -425,6 +442,12 @@ void lcsn_impl_load_spot(int rec, out int p_rec, out uint p_seed, out int p_cell
     p_poisson_lo = int(pt.y);
     p_poisson_size = int(pt.z);
     p_poisson_table = int(pt.w);
+    p_search_steps = 0;
+    for (int b = 0; b < 9; ++b) {
+        if (p_distribution != 0 && (p_poisson_size >> b) != 0) {
+            p_search_steps = b + 1;
+        }
+    }
     p_keep = int(lcsn_fetch(rec + 9).x);
     p_keep_layer = int(lcsn_fetch(rec + 11).y);
     p_select_type = int(lcsn_fetch(rec + 12).x);
@@ -435,10 +458,12 @@ void lcsn_impl_load_spot(int rec, out int p_rec, out uint p_seed, out int p_cell
     p_kernel_table = int(rp.x);
     p_rotation = rp.yzw;
     p_scale = sp.xyz;
+    p_rot0 = vec2(cos(rp.y), sin(rp.y));
+    p_inv_scale0 = 1.0 / sp.x;
 }
 
 // Impulses of a cell before the density test; Poisson layers draw one word from `rng`.
-int lcsn_impl_impulse_count(int p_rec, uint p_seed, int p_cell_size, ivec2 p_period, float p_support, vec3 p_cut, int p_distribution, int p_subdivisions, float p_jitter, int p_weights, int p_poisson_lo, int p_poisson_size, int p_poisson_table, int p_keep, int p_keep_layer, int p_select_mode, int p_select_type, int p_select_layer, ivec2 p_grid, int p_kernels, int p_kernel_table, vec3 p_rotation, vec3 p_scale, inout uint rng) {
+int lcsn_impl_impulse_count(int p_rec, uint p_seed, int p_cell_size, ivec2 p_period, float p_support, vec3 p_cut, int p_distribution, int p_subdivisions, float p_jitter, int p_weights, int p_poisson_lo, int p_poisson_size, int p_poisson_table, int p_search_steps, int p_keep, int p_keep_layer, int p_select_mode, int p_select_type, int p_select_layer, ivec2 p_grid, int p_kernels, int p_kernel_table, vec3 p_rotation, vec3 p_scale, vec2 p_rot0, float p_inv_scale0, inout uint rng) {
     int n = p_subdivisions * p_subdivisions;
     if (p_distribution != 0) {
         uint word = lcsn_rng_next(rng);
@@ -446,11 +471,11 @@ int lcsn_impl_impulse_count(int p_rec, uint p_seed, int p_cell_size, ivec2 p_per
         // (the table is non-decreasing).
         int lo = 0;
         int hi = p_poisson_size;
-        for (int it = 0; it < 9; ++it) {
-            int mid = min((lo + hi) / 2, max(p_poisson_size - 1, 0));
-            vec4 e = lcsn_fetch(p_poisson_table + mid / 2);
+        for (int it = 0; it < p_search_steps; ++it) {
+            int mid = min((lo + hi) >> 1, max(p_poisson_size - 1, 0));   // lo, hi >= 0
+            vec4 e = lcsn_fetch(p_poisson_table + (mid >> 1));
             vec2 hw = e.xy;
-            if (mid % 2 == 1) {
+            if ((mid & 1) == 1) {
                 hw = e.zw;
             }
             bool le = lcsn_impl_word(hw.x, hw.y) <= word;
@@ -468,12 +493,35 @@ int lcsn_impl_impulse_count(int p_rec, uint p_seed, int p_cell_size, ivec2 p_per
 
 // Gaussian block offset and count of kernel `kernel` (kernel table: 2 kernels per vec4).
 ivec2 lcsn_impl_kernel_range(int table, int kernel) {
-    vec4 kt = lcsn_fetch(table + kernel / 2);
+    vec4 kt = lcsn_fetch(table + (kernel >> 1));   // kernel >= 0
     ivec2 r = ivec2(int(kt.x), int(kt.y));
-    if (kernel % 2 == 1) {
+    if ((kernel & 1) == 1) {
         r = ivec2(int(kt.z), int(kt.w));
     }
     return r;
+}
+
+// Kernel of every impulse of lattice cell `cell` (unwrapped) in select mode 0 (cell): its place in
+// the period grid; 0 in the other modes (they choose per impulse).
+int lcsn_impl_cell_kernel(int p_rec, uint p_seed, int p_cell_size, ivec2 p_period, float p_support, vec3 p_cut, int p_distribution, int p_subdivisions, float p_jitter, int p_weights, int p_poisson_lo, int p_poisson_size, int p_poisson_table, int p_search_steps, int p_keep, int p_keep_layer, int p_select_mode, int p_select_type, int p_select_layer, ivec2 p_grid, int p_kernels, int p_kernel_table, vec3 p_rotation, vec3 p_scale, vec2 p_rot0, float p_inv_scale0, ivec2 cell) {
+    int kernel = 0;
+    if (p_select_mode == 0) {
+        kernel = lcsn_impl_floor_mod(cell.x, p_grid.x) + p_grid.x * lcsn_impl_floor_mod(cell.y, p_grid.y);
+    }
+    return kernel;
+}
+
+// Position in its cell of the impulse whose draws follow stream state s0 (words 1 and 2): jittered
+// in sub-cell (kx, ky) = (k % s, k / s), or uniform (Poisson).
+vec2 lcsn_impl_impulse_local(int p_rec, uint p_seed, int p_cell_size, ivec2 p_period, float p_support, vec3 p_cut, int p_distribution, int p_subdivisions, float p_jitter, int p_weights, int p_poisson_lo, int p_poisson_size, int p_poisson_table, int p_search_steps, int p_keep, int p_keep_layer, int p_select_mode, int p_select_type, int p_select_layer, ivec2 p_grid, int p_kernels, int p_kernel_table, vec3 p_rotation, vec3 p_scale, vec2 p_rot0, float p_inv_scale0, uint s0, int kx, int ky) {
+    float ux = lcsn_u01(lcsn_impl_pcg_output(s0 * uint(747796405) + uint(-1403630843)));
+    float uy = lcsn_u01(lcsn_impl_pcg_output(s0 * uint(-93469191) + uint(1192405134)));
+    vec2 local = vec2(ux, uy);
+    if (p_distribution == 0) {
+        float fs = float(p_subdivisions);
+        local = vec2((float(kx) + 0.5 + p_jitter * (ux - 0.5)) / fs, (float(ky) + 0.5 + p_jitter * (uy - 0.5)) / fs);
+    }
+    return local;
 }
 
 // ==== Private implementation: LRP layer ======================================================
@@ -555,181 +603,165 @@ float lcsn_impl_dlayer_0(int layer, ivec2 pcell, vec2 poff) {
 }
 
 // ---- template spot expanded with L=0 ----
-// Impulse k of lattice cell `cell` (unwrapped) of spot layer p; `rng` is the cell's stream,
-// advanced by exactly 7 draws (x, y, weight, keep, kernel, rotation, scale).
-// Outputs: local position in the cell, weight (0 = dropped by the density test), kernel index,
-// (cos, sin) of the rotation and 1 / scale.
+// Impulse k of lattice cell `cell` (unwrapped) of spot layer p, from the cell stream's state `s0`
+// before the impulse's 7 draws (x, y, weight, keep, kernel, rotation, scale) and its position
+// `local` (drawn by the caller from words 1 and 2: lcsn_impl_impulse_local). Word i is
+// lcsn_impl_pcg_output(a^i s0 + c_i) (LCSN_PCG_MUL_i, LCSN_PCG_ADD_i): only the words the layer
+// uses pay the output permutation, and the stream is bit for bit the reference's.
+// Outputs: weight (0 = dropped by the density test), kernel index, (cos, sin) of the rotation and
+// 1 / scale.
 // Density layers read by the impulse (keep test, kernel choice, rotation, scale: the 4 slots of
 // `layers`) are evaluated in one loop, once per distinct layer, through ONE call site of the
 // density-layer evaluator: the same field at the same point gives the same value as the
 // reference's separate evaluations, and the shader stays small (one inlined copy).
-void lcsn_impl_impulse_0(int p_rec, uint p_seed, int p_cell_size, ivec2 p_period, float p_support, vec3 p_cut, int p_distribution, int p_subdivisions, float p_jitter, int p_weights, int p_poisson_lo, int p_poisson_size, int p_poisson_table, int p_keep, int p_keep_layer, int p_select_mode, int p_select_type, int p_select_layer, ivec2 p_grid, int p_kernels, int p_kernel_table, vec3 p_rotation, vec3 p_scale, ivec2 cell, int k, inout uint rng, out vec2 local, out float weight,
+void lcsn_impl_impulse_0(int p_rec, uint p_seed, int p_cell_size, ivec2 p_period, float p_support, vec3 p_cut, int p_distribution, int p_subdivisions, float p_jitter, int p_weights, int p_poisson_lo, int p_poisson_size, int p_poisson_table, int p_search_steps, int p_keep, int p_keep_layer, int p_select_mode, int p_select_type, int p_select_layer, ivec2 p_grid, int p_kernels, int p_kernel_table, vec3 p_rotation, vec3 p_scale, vec2 p_rot0, float p_inv_scale0, ivec2 cell, int cell_kernel, uint s0, vec2 local, out float weight,
                           out int kernel, out vec2 rot, out float inv_scale) {
-    uint w_x = lcsn_rng_next(rng);
-    uint w_y = lcsn_rng_next(rng);
-    uint w_weight = lcsn_rng_next(rng);
-    uint w_keep = lcsn_rng_next(rng);
-    uint w_kernel = lcsn_rng_next(rng);
-    uint w_rot = lcsn_rng_next(rng);
-    uint w_scale = lcsn_rng_next(rng);
-    if (p_distribution == 0) {
-        int s = p_subdivisions;
-        float fs = float(s);
-        local = vec2((float(k % s) + 0.5 + p_jitter * (lcsn_u01(w_x) - 0.5)) / fs,
-                     (float(k / s) + 0.5 + p_jitter * (lcsn_u01(w_y) - 0.5)) / fs);
-    } else {
-        local = vec2(lcsn_u01(w_x), lcsn_u01(w_y));
-    }
     weight = 1.0;                                          // constant
-    if (p_weights == 0) {
-        weight = 2.0 * lcsn_u01(w_weight) - 1.0;          // signed uniform [-1, 1)
-    }
-    if (p_weights == 1) {
-        weight = -1.0;                                     // signed binary: top bit
-        if ((w_weight >> uint(31)) != uint(0)) {
-            weight = 1.0;
+    if (p_weights != 3) {
+        uint w_weight = lcsn_impl_pcg_output(s0 * uint(-895109107) + uint(568162667));
+        if (p_weights == 0) {
+            weight = 2.0 * lcsn_u01(w_weight) - 1.0;      // signed uniform [-1, 1)
         }
-    }
-    if (p_weights == 2) {
-        weight = lcsn_u01(w_weight);                       // absolute uniform [0, 1)
-    }
-    // Density layers: slot 0 keep test, 1 kernel choice, 2 rotation, 3 scale (-1 = none).
-    ivec4 layers = ivec4(-1, -1, -1, -1);
-    if (p_keep == 4) {
-        layers.x = p_keep_layer;
-    }
-    if (p_select_mode == 2 && p_select_type == 4) {
-        layers.y = p_select_layer;
-    }
-    if (p_rotation.y != 0.0 && p_rotation.z >= 0.0) {
-        layers.z = int(p_rotation.z);
-    }
-    if (p_scale.y != 0.0 && p_scale.z >= 0.0) {
-        layers.w = int(p_scale.z);
+        if (p_weights == 1) {
+            weight = -1.0;                                 // signed binary: top bit
+            if ((w_weight >> uint(31)) != uint(0)) {
+                weight = 1.0;
+            }
+        }
+        if (p_weights == 2) {
+            weight = lcsn_u01(w_weight);                   // absolute uniform [0, 1)
+        }
     }
     vec4 dl = vec4(1.0, 1.0, 1.0, 1.0);
-    if (layers.x >= 0 || layers.y >= 0 || layers.z >= 0 || layers.w >= 0) {
-        ivec2 pc;
-        vec2 po;
-        lcsn_impl_from_layer(cell, local, p_cell_size, pc, po);
-        for (int j = 0; j < 4; ++j) {
-            int layer = lcsn_impl_icomponent(layers, j);
-            float v = -1.0;
-            for (int i = 0; i < j; ++i) {
-                if (lcsn_impl_icomponent(layers, i) == layer) {
-                    v = lcsn_impl_component(dl, i);
-                }
-            }
-            if (layer >= 0 && v < 0.0) {
-                v = lcsn_impl_dlayer_0(layer, pc, po);    // the single call site
-            }
-            if (layer >= 0) {
-                dl = lcsn_impl_set_component(dl, j, v);
-            }
-        }
-    }
     if (p_keep != 0) {
         float d = dl.x;
         if (p_keep != 4) {
             d = lcsn_impl_density_local(p_rec + 9, cell, local);
         }
-        if (!(lcsn_u01(w_keep) < d)) {
+        if (!(lcsn_u01(lcsn_impl_pcg_output(s0 * uint(-2094846927) + uint(878960812))) < d)) {
             weight = 0.0;
         }
     }
-    if (p_select_mode == 0) {
-        kernel = lcsn_impl_floor_mod(cell.x, p_grid.x) + p_grid.x * lcsn_impl_floor_mod(cell.y, p_grid.y);
-    } else if (p_select_mode == 1) {
-        kernel = int(lcsn_rand_index(w_kernel, uint(p_kernels)));
-    } else {
+    kernel = cell_kernel;                                  // select_mode 0: per cell (lcsn_impl_cell_kernel)
+    if (p_select_mode == 1) {
+        kernel = int(lcsn_rand_index(lcsn_impl_pcg_output(s0 * uint(-1319434843) + uint(-696510303)), uint(p_kernels)));
+    }
+    if (p_select_mode == 2) {
         float ds = dl.y;
         if (p_select_type != 4) {
             ds = lcsn_impl_density_local(p_rec + 12, cell, local);
         }
         kernel = 1;
-        if (lcsn_u01(w_kernel) < ds) {
+        if (lcsn_u01(lcsn_impl_pcg_output(s0 * uint(-1319434843) + uint(-696510303))) < ds) {
             kernel = 0;
         }
     }
-    float theta = p_rotation.x;
+    rot = p_rot0;                                          // constant rotation: (cos, sin) of the layer
     if (p_rotation.y != 0.0) {
-        float tr = lcsn_u01(w_rot);
-        if (p_rotation.z >= 0.0) {
-            tr = dl.z;
+        float tr = dl.z;
+        if (p_rotation.z < 0.0) {
+            tr = lcsn_u01(lcsn_impl_pcg_output(s0 * uint(1226092713) + uint(-1185379366)));
         }
-        theta = p_rotation.x + p_rotation.y * tr;
+        float theta = p_rotation.x + p_rotation.y * tr;
+        rot = vec2(cos(theta), sin(theta));
     }
-    rot = vec2(cos(theta), sin(theta));
-    float scale = p_scale.x;
+    inv_scale = p_inv_scale0;                              // constant scale: 1 / scale of the layer
     if (p_scale.y != 0.0) {
-        float ts = lcsn_u01(w_scale);
-        if (p_scale.z >= 0.0) {
-            ts = dl.w;
+        float ts = dl.w;
+        if (p_scale.z < 0.0) {
+            ts = lcsn_u01(lcsn_impl_pcg_output(s0 * uint(371291773) + uint(457671207)));
         }
-        scale = p_scale.x + p_scale.y * ts;
+        inv_scale = 1.0 / (p_scale.x + p_scale.y * ts);
     }
-    inv_scale = 1.0 / scale;
 }
 
 // Raw value and gradient (per texture unit) of the spot layer at record `rec`.
+// Cells y0..y1 x x0..x1 row by row, each cell's impulses in order (the reference's loops). Per
+// impulse, only its position is drawn first; an impulse farther than the layer support (+ the
+// margin) from the point contributes exact zeros in the reference (every Gaussian is past its
+// cut), so it is skipped before its other words, its density fields, its rotation and its
+// Gaussians are touched. Its stream still advances by 7 draws (one multiply-add).
 vec3 lcsn_impl_spot_0(int rec, ivec2 pcell, vec2 poff) {
-    int p_rec; uint p_seed; int p_cell_size; ivec2 p_period; float p_support; vec3 p_cut; int p_distribution; int p_subdivisions; float p_jitter; int p_weights; int p_poisson_lo; int p_poisson_size; int p_poisson_table; int p_keep; int p_keep_layer; int p_select_mode; int p_select_type; int p_select_layer; ivec2 p_grid; int p_kernels; int p_kernel_table; vec3 p_rotation; vec3 p_scale; lcsn_impl_load_spot(rec, p_rec, p_seed, p_cell_size, p_period, p_support, p_cut, p_distribution, p_subdivisions, p_jitter, p_weights, p_poisson_lo, p_poisson_size, p_poisson_table, p_keep, p_keep_layer, p_select_mode, p_select_type, p_select_layer, p_grid, p_kernels, p_kernel_table, p_rotation, p_scale);
+    int p_rec; uint p_seed; int p_cell_size; ivec2 p_period; float p_support; vec3 p_cut; int p_distribution; int p_subdivisions; float p_jitter; int p_weights; int p_poisson_lo; int p_poisson_size; int p_poisson_table; int p_search_steps; int p_keep; int p_keep_layer; int p_select_mode; int p_select_type; int p_select_layer; ivec2 p_grid; int p_kernels; int p_kernel_table; vec3 p_rotation; vec3 p_scale; vec2 p_rot0; float p_inv_scale0; lcsn_impl_load_spot(rec, p_rec, p_seed, p_cell_size, p_period, p_support, p_cut, p_distribution, p_subdivisions, p_jitter, p_weights, p_poisson_lo, p_poisson_size, p_poisson_table, p_search_steps, p_keep, p_keep_layer, p_select_mode, p_select_type, p_select_layer, p_grid, p_kernels, p_kernel_table, p_rotation, p_scale, p_rot0, p_inv_scale0);
     ivec2 cell;
     vec2 g;
     lcsn_impl_to_layer(pcell, poff, p_cell_size, cell, g);
     float r = p_support + 0.0001;
+    float r2 = r * r;
     int x0 = int(floor(g.x - r));
     int x1 = int(floor(g.x + r));
     int y0 = int(floor(g.y - r));
     int y1 = int(floor(g.y + r));
-    vec3 s = vec3(0.0, 0.0, 0.0);
-    // Cells y0..y1 x x0..x1, row by row (the reference's order), at most LCSN_MAX_CELL_SPAN per axis,
-    // and their impulses, in ONE flat loop (a cell's impulses, then the next cell's): the same order
-    // as the reference's nested loops, with less loop nesting and better SIMD use when cells hold
-    // different impulse counts.
     int nx = min(x1 - x0 + 1, 19);
-    int ncells = nx * min(y1 - y0 + 1, 19);
-    int ci = -1;                       // current cell
-    int n = 0;                         // its impulse count
-    int k = 0;                         // next impulse
-    int dx = 0;
-    int dy = 0;
-    ivec2 c = cell;
-    uint rng = uint(0);
-    for (int it = 0; it < ncells * (512 + 1); ++it) {
-        if (k >= n) {                  // next cell (a cell may hold no impulse)
-            ci = ci + 1;
-            k = 0;
-            n = 0;
-            if (ci < ncells) {
-                dx = x0 + ci % nx;
-                dy = y0 + ci / nx;
-                c = ivec2(lcsn_impl_wrap_add(cell.x, dx), lcsn_impl_wrap_add(cell.y, dy));
-                rng = lcsn_cell_seed(lcsn_impl_wrap_cell(c, p_period), p_seed);
-                n = min(lcsn_impl_impulse_count(p_rec, p_seed, p_cell_size, p_period, p_support, p_cut, p_distribution, p_subdivisions, p_jitter, p_weights, p_poisson_lo, p_poisson_size, p_poisson_table, p_keep, p_keep_layer, p_select_mode, p_select_type, p_select_layer, p_grid, p_kernels, p_kernel_table, p_rotation, p_scale, rng), 512);
+    int ny = min(y1 - y0 + 1, 19);
+    vec3 s = vec3(0.0, 0.0, 0.0);
+    // The first visited cell's seeding cell (wrapped by the tile period) and place in the kernel
+    // grid (select mode cell); both are then stepped along rows and columns, so the integer
+    // divisions are per point, not per cell.
+    ivec2 first = ivec2(lcsn_impl_wrap_add(cell.x, x0), lcsn_impl_wrap_add(cell.y, y0));
+    ivec2 w0 = lcsn_impl_wrap_cell(first, p_period);
+    ivec2 grid = max(p_grid, ivec2(1, 1));
+    ivec2 k0 = ivec2(lcsn_impl_floor_mod(first.x, grid.x), lcsn_impl_floor_mod(first.y, grid.y));
+    int wy = w0.y;
+    int gy = k0.y;
+    for (int iy = 0; iy < ny; ++iy) {
+        int dy = y0 + iy;
+        int wx = w0.x;
+        int gx = k0.x;
+        for (int ix = 0; ix < nx; ++ix) {
+            int dx = x0 + ix;
+            ivec2 c = ivec2(lcsn_impl_wrap_add(cell.x, dx), lcsn_impl_wrap_add(cell.y, dy));
+            uint rng = lcsn_cell_seed(ivec2(wx, wy), p_seed);
+            int n = min(lcsn_impl_impulse_count(p_rec, p_seed, p_cell_size, p_period, p_support, p_cut, p_distribution, p_subdivisions, p_jitter, p_weights, p_poisson_lo, p_poisson_size, p_poisson_table, p_search_steps, p_keep, p_keep_layer, p_select_mode, p_select_type, p_select_layer, p_grid, p_kernels, p_kernel_table, p_rotation, p_scale, p_rot0, p_inv_scale0, rng), 512);
+            int cell_kernel = 0;
+            if (p_select_mode == 0) {
+                cell_kernel = gx + grid.x * gy;
             }
-        }
-        if (ci >= ncells) {
-            break;
-        }
-        if (k < n) {
-            vec2 local;
-            float weight;
-            int kernel;
-            vec2 rot;
-            float inv_scale;
-            lcsn_impl_impulse_0(p_rec, p_seed, p_cell_size, p_period, p_support, p_cut, p_distribution, p_subdivisions, p_jitter, p_weights, p_poisson_lo, p_poisson_size, p_poisson_table, p_keep, p_keep_layer, p_select_mode, p_select_type, p_select_layer, p_grid, p_kernels, p_kernel_table, p_rotation, p_scale, c, k, rng, local, weight, kernel, rot, inv_scale);
-            k = k + 1;
-            if (weight != 0.0) {
+            wx = lcsn_impl_wrap_add(wx, 1);
+            if (wx == p_period.x) {            // not tiled (period 0): wx is already 0 when this holds
+                wx = 0;
+            }
+            gx = gx + 1;
+            if (gx == grid.x) {
+                gx = 0;
+            }
+            // Jittered: impulse k sits in sub-cell (kx, ky) = (k % s, k / s), kept as two counters.
+            int kx = 0;
+            int ky = 0;
+            for (int k = 0; k < n; ++k) {
+                vec2 local = lcsn_impl_impulse_local(p_rec, p_seed, p_cell_size, p_period, p_support, p_cut, p_distribution, p_subdivisions, p_jitter, p_weights, p_poisson_lo, p_poisson_size, p_poisson_table, p_search_steps, p_keep, p_keep_layer, p_select_mode, p_select_type, p_select_layer, p_grid, p_kernels, p_kernel_table, p_rotation, p_scale, p_rot0, p_inv_scale0, rng, kx, ky);
                 float ddx = g.x - (float(dx) + local.x);
                 float ddy = g.y - (float(dy) + local.y);
-                vec2 q = vec2((rot.x * ddx + rot.y * ddy) * inv_scale, (rot.x * ddy - rot.y * ddx) * inv_scale);
-                ivec2 kr = lcsn_impl_kernel_range(p_kernel_table, kernel);
-                vec3 ks = lcsn_impl_kernel(kr.x, kr.y, p_cut, q);
-                s.x = s.x + weight * ks.x;
-                s.y = s.y + weight * (rot.x * ks.y - rot.y * ks.z) * inv_scale;
-                s.z = s.z + weight * (rot.y * ks.y + rot.x * ks.z) * inv_scale;
+                if (ddx * ddx + ddy * ddy < r2) {
+                    float weight;
+                    int kernel;
+                    vec2 rot;
+                    float inv_scale;
+                    lcsn_impl_impulse_0(p_rec, p_seed, p_cell_size, p_period, p_support, p_cut, p_distribution, p_subdivisions, p_jitter, p_weights, p_poisson_lo, p_poisson_size, p_poisson_table, p_search_steps, p_keep, p_keep_layer, p_select_mode, p_select_type, p_select_layer, p_grid, p_kernels, p_kernel_table, p_rotation, p_scale, p_rot0, p_inv_scale0, c, cell_kernel, rng, local, weight, kernel, rot, inv_scale);
+                    if (weight != 0.0) {
+                        vec2 q = vec2((rot.x * ddx + rot.y * ddy) * inv_scale, (rot.x * ddy - rot.y * ddx) * inv_scale);
+                        ivec2 kr = lcsn_impl_kernel_range(p_kernel_table, kernel);
+                        vec3 ks = lcsn_impl_kernel(kr.x, kr.y, p_cut, q);
+                        s.x = s.x + weight * ks.x;
+                        s.y = s.y + weight * (rot.x * ks.y - rot.y * ks.z) * inv_scale;
+                        s.z = s.z + weight * (rot.y * ks.y + rot.x * ks.z) * inv_scale;
+                    }
+                }
+                rng = rng * uint(371291773) + uint(457671207);    // the impulse's 7 draws in one step
+                kx = kx + 1;
+                if (kx == p_subdivisions) {
+                    kx = 0;
+                    ky = ky + 1;
+                }
             }
+        }
+        wy = lcsn_impl_wrap_add(wy, 1);
+        if (wy == p_period.y) {
+            wy = 0;
+        }
+        gy = gy + 1;
+        if (gy == grid.y) {
+            gy = 0;
         }
     }
     s.y = s.y / float(p_cell_size);
@@ -755,44 +787,36 @@ float lcsn_impl_dlayer_1(int layer, ivec2 pcell, vec2 poff) {
 }
 
 // ---- template spot expanded with L=1 ----
-// Impulse k of lattice cell `cell` (unwrapped) of spot layer p; `rng` is the cell's stream,
-// advanced by exactly 7 draws (x, y, weight, keep, kernel, rotation, scale).
-// Outputs: local position in the cell, weight (0 = dropped by the density test), kernel index,
-// (cos, sin) of the rotation and 1 / scale.
+// Impulse k of lattice cell `cell` (unwrapped) of spot layer p, from the cell stream's state `s0`
+// before the impulse's 7 draws (x, y, weight, keep, kernel, rotation, scale) and its position
+// `local` (drawn by the caller from words 1 and 2: lcsn_impl_impulse_local). Word i is
+// lcsn_impl_pcg_output(a^i s0 + c_i) (LCSN_PCG_MUL_i, LCSN_PCG_ADD_i): only the words the layer
+// uses pay the output permutation, and the stream is bit for bit the reference's.
+// Outputs: weight (0 = dropped by the density test), kernel index, (cos, sin) of the rotation and
+// 1 / scale.
 // Density layers read by the impulse (keep test, kernel choice, rotation, scale: the 4 slots of
 // `layers`) are evaluated in one loop, once per distinct layer, through ONE call site of the
 // density-layer evaluator: the same field at the same point gives the same value as the
 // reference's separate evaluations, and the shader stays small (one inlined copy).
-void lcsn_impl_impulse_1(int p_rec, uint p_seed, int p_cell_size, ivec2 p_period, float p_support, vec3 p_cut, int p_distribution, int p_subdivisions, float p_jitter, int p_weights, int p_poisson_lo, int p_poisson_size, int p_poisson_table, int p_keep, int p_keep_layer, int p_select_mode, int p_select_type, int p_select_layer, ivec2 p_grid, int p_kernels, int p_kernel_table, vec3 p_rotation, vec3 p_scale, ivec2 cell, int k, inout uint rng, out vec2 local, out float weight,
+void lcsn_impl_impulse_1(int p_rec, uint p_seed, int p_cell_size, ivec2 p_period, float p_support, vec3 p_cut, int p_distribution, int p_subdivisions, float p_jitter, int p_weights, int p_poisson_lo, int p_poisson_size, int p_poisson_table, int p_search_steps, int p_keep, int p_keep_layer, int p_select_mode, int p_select_type, int p_select_layer, ivec2 p_grid, int p_kernels, int p_kernel_table, vec3 p_rotation, vec3 p_scale, vec2 p_rot0, float p_inv_scale0, ivec2 cell, int cell_kernel, uint s0, vec2 local, out float weight,
                           out int kernel, out vec2 rot, out float inv_scale) {
-    uint w_x = lcsn_rng_next(rng);
-    uint w_y = lcsn_rng_next(rng);
-    uint w_weight = lcsn_rng_next(rng);
-    uint w_keep = lcsn_rng_next(rng);
-    uint w_kernel = lcsn_rng_next(rng);
-    uint w_rot = lcsn_rng_next(rng);
-    uint w_scale = lcsn_rng_next(rng);
-    if (p_distribution == 0) {
-        int s = p_subdivisions;
-        float fs = float(s);
-        local = vec2((float(k % s) + 0.5 + p_jitter * (lcsn_u01(w_x) - 0.5)) / fs,
-                     (float(k / s) + 0.5 + p_jitter * (lcsn_u01(w_y) - 0.5)) / fs);
-    } else {
-        local = vec2(lcsn_u01(w_x), lcsn_u01(w_y));
-    }
     weight = 1.0;                                          // constant
-    if (p_weights == 0) {
-        weight = 2.0 * lcsn_u01(w_weight) - 1.0;          // signed uniform [-1, 1)
-    }
-    if (p_weights == 1) {
-        weight = -1.0;                                     // signed binary: top bit
-        if ((w_weight >> uint(31)) != uint(0)) {
-            weight = 1.0;
+    if (p_weights != 3) {
+        uint w_weight = lcsn_impl_pcg_output(s0 * uint(-895109107) + uint(568162667));
+        if (p_weights == 0) {
+            weight = 2.0 * lcsn_u01(w_weight) - 1.0;      // signed uniform [-1, 1)
+        }
+        if (p_weights == 1) {
+            weight = -1.0;                                 // signed binary: top bit
+            if ((w_weight >> uint(31)) != uint(0)) {
+                weight = 1.0;
+            }
+        }
+        if (p_weights == 2) {
+            weight = lcsn_u01(w_weight);                   // absolute uniform [0, 1)
         }
     }
-    if (p_weights == 2) {
-        weight = lcsn_u01(w_weight);                       // absolute uniform [0, 1)
-    }
+    vec4 dl = vec4(1.0, 1.0, 1.0, 1.0);
     // Density layers: slot 0 keep test, 1 kernel choice, 2 rotation, 3 scale (-1 = none).
     ivec4 layers = ivec4(-1, -1, -1, -1);
     if (p_keep == 4) {
@@ -807,7 +831,6 @@ void lcsn_impl_impulse_1(int p_rec, uint p_seed, int p_cell_size, ivec2 p_period
     if (p_scale.y != 0.0 && p_scale.z >= 0.0) {
         layers.w = int(p_scale.z);
     }
-    vec4 dl = vec4(1.0, 1.0, 1.0, 1.0);
     if (layers.x >= 0 || layers.y >= 0 || layers.z >= 0 || layers.w >= 0) {
         ivec2 pc;
         vec2 po;
@@ -833,103 +856,130 @@ void lcsn_impl_impulse_1(int p_rec, uint p_seed, int p_cell_size, ivec2 p_period
         if (p_keep != 4) {
             d = lcsn_impl_density_local(p_rec + 9, cell, local);
         }
-        if (!(lcsn_u01(w_keep) < d)) {
+        if (!(lcsn_u01(lcsn_impl_pcg_output(s0 * uint(-2094846927) + uint(878960812))) < d)) {
             weight = 0.0;
         }
     }
-    if (p_select_mode == 0) {
-        kernel = lcsn_impl_floor_mod(cell.x, p_grid.x) + p_grid.x * lcsn_impl_floor_mod(cell.y, p_grid.y);
-    } else if (p_select_mode == 1) {
-        kernel = int(lcsn_rand_index(w_kernel, uint(p_kernels)));
-    } else {
+    kernel = cell_kernel;                                  // select_mode 0: per cell (lcsn_impl_cell_kernel)
+    if (p_select_mode == 1) {
+        kernel = int(lcsn_rand_index(lcsn_impl_pcg_output(s0 * uint(-1319434843) + uint(-696510303)), uint(p_kernels)));
+    }
+    if (p_select_mode == 2) {
         float ds = dl.y;
         if (p_select_type != 4) {
             ds = lcsn_impl_density_local(p_rec + 12, cell, local);
         }
         kernel = 1;
-        if (lcsn_u01(w_kernel) < ds) {
+        if (lcsn_u01(lcsn_impl_pcg_output(s0 * uint(-1319434843) + uint(-696510303))) < ds) {
             kernel = 0;
         }
     }
-    float theta = p_rotation.x;
+    rot = p_rot0;                                          // constant rotation: (cos, sin) of the layer
     if (p_rotation.y != 0.0) {
-        float tr = lcsn_u01(w_rot);
-        if (p_rotation.z >= 0.0) {
-            tr = dl.z;
+        float tr = dl.z;
+        if (p_rotation.z < 0.0) {
+            tr = lcsn_u01(lcsn_impl_pcg_output(s0 * uint(1226092713) + uint(-1185379366)));
         }
-        theta = p_rotation.x + p_rotation.y * tr;
+        float theta = p_rotation.x + p_rotation.y * tr;
+        rot = vec2(cos(theta), sin(theta));
     }
-    rot = vec2(cos(theta), sin(theta));
-    float scale = p_scale.x;
+    inv_scale = p_inv_scale0;                              // constant scale: 1 / scale of the layer
     if (p_scale.y != 0.0) {
-        float ts = lcsn_u01(w_scale);
-        if (p_scale.z >= 0.0) {
-            ts = dl.w;
+        float ts = dl.w;
+        if (p_scale.z < 0.0) {
+            ts = lcsn_u01(lcsn_impl_pcg_output(s0 * uint(371291773) + uint(457671207)));
         }
-        scale = p_scale.x + p_scale.y * ts;
+        inv_scale = 1.0 / (p_scale.x + p_scale.y * ts);
     }
-    inv_scale = 1.0 / scale;
 }
 
 // Raw value and gradient (per texture unit) of the spot layer at record `rec`.
+// Cells y0..y1 x x0..x1 row by row, each cell's impulses in order (the reference's loops). Per
+// impulse, only its position is drawn first; an impulse farther than the layer support (+ the
+// margin) from the point contributes exact zeros in the reference (every Gaussian is past its
+// cut), so it is skipped before its other words, its density fields, its rotation and its
+// Gaussians are touched. Its stream still advances by 7 draws (one multiply-add).
 vec3 lcsn_impl_spot_1(int rec, ivec2 pcell, vec2 poff) {
-    int p_rec; uint p_seed; int p_cell_size; ivec2 p_period; float p_support; vec3 p_cut; int p_distribution; int p_subdivisions; float p_jitter; int p_weights; int p_poisson_lo; int p_poisson_size; int p_poisson_table; int p_keep; int p_keep_layer; int p_select_mode; int p_select_type; int p_select_layer; ivec2 p_grid; int p_kernels; int p_kernel_table; vec3 p_rotation; vec3 p_scale; lcsn_impl_load_spot(rec, p_rec, p_seed, p_cell_size, p_period, p_support, p_cut, p_distribution, p_subdivisions, p_jitter, p_weights, p_poisson_lo, p_poisson_size, p_poisson_table, p_keep, p_keep_layer, p_select_mode, p_select_type, p_select_layer, p_grid, p_kernels, p_kernel_table, p_rotation, p_scale);
+    int p_rec; uint p_seed; int p_cell_size; ivec2 p_period; float p_support; vec3 p_cut; int p_distribution; int p_subdivisions; float p_jitter; int p_weights; int p_poisson_lo; int p_poisson_size; int p_poisson_table; int p_search_steps; int p_keep; int p_keep_layer; int p_select_mode; int p_select_type; int p_select_layer; ivec2 p_grid; int p_kernels; int p_kernel_table; vec3 p_rotation; vec3 p_scale; vec2 p_rot0; float p_inv_scale0; lcsn_impl_load_spot(rec, p_rec, p_seed, p_cell_size, p_period, p_support, p_cut, p_distribution, p_subdivisions, p_jitter, p_weights, p_poisson_lo, p_poisson_size, p_poisson_table, p_search_steps, p_keep, p_keep_layer, p_select_mode, p_select_type, p_select_layer, p_grid, p_kernels, p_kernel_table, p_rotation, p_scale, p_rot0, p_inv_scale0);
     ivec2 cell;
     vec2 g;
     lcsn_impl_to_layer(pcell, poff, p_cell_size, cell, g);
     float r = p_support + 0.0001;
+    float r2 = r * r;
     int x0 = int(floor(g.x - r));
     int x1 = int(floor(g.x + r));
     int y0 = int(floor(g.y - r));
     int y1 = int(floor(g.y + r));
-    vec3 s = vec3(0.0, 0.0, 0.0);
-    // Cells y0..y1 x x0..x1, row by row (the reference's order), at most LCSN_MAX_CELL_SPAN per axis,
-    // and their impulses, in ONE flat loop (a cell's impulses, then the next cell's): the same order
-    // as the reference's nested loops, with less loop nesting and better SIMD use when cells hold
-    // different impulse counts.
     int nx = min(x1 - x0 + 1, 19);
-    int ncells = nx * min(y1 - y0 + 1, 19);
-    int ci = -1;                       // current cell
-    int n = 0;                         // its impulse count
-    int k = 0;                         // next impulse
-    int dx = 0;
-    int dy = 0;
-    ivec2 c = cell;
-    uint rng = uint(0);
-    for (int it = 0; it < ncells * (512 + 1); ++it) {
-        if (k >= n) {                  // next cell (a cell may hold no impulse)
-            ci = ci + 1;
-            k = 0;
-            n = 0;
-            if (ci < ncells) {
-                dx = x0 + ci % nx;
-                dy = y0 + ci / nx;
-                c = ivec2(lcsn_impl_wrap_add(cell.x, dx), lcsn_impl_wrap_add(cell.y, dy));
-                rng = lcsn_cell_seed(lcsn_impl_wrap_cell(c, p_period), p_seed);
-                n = min(lcsn_impl_impulse_count(p_rec, p_seed, p_cell_size, p_period, p_support, p_cut, p_distribution, p_subdivisions, p_jitter, p_weights, p_poisson_lo, p_poisson_size, p_poisson_table, p_keep, p_keep_layer, p_select_mode, p_select_type, p_select_layer, p_grid, p_kernels, p_kernel_table, p_rotation, p_scale, rng), 512);
+    int ny = min(y1 - y0 + 1, 19);
+    vec3 s = vec3(0.0, 0.0, 0.0);
+    // The first visited cell's seeding cell (wrapped by the tile period) and place in the kernel
+    // grid (select mode cell); both are then stepped along rows and columns, so the integer
+    // divisions are per point, not per cell.
+    ivec2 first = ivec2(lcsn_impl_wrap_add(cell.x, x0), lcsn_impl_wrap_add(cell.y, y0));
+    ivec2 w0 = lcsn_impl_wrap_cell(first, p_period);
+    ivec2 grid = max(p_grid, ivec2(1, 1));
+    ivec2 k0 = ivec2(lcsn_impl_floor_mod(first.x, grid.x), lcsn_impl_floor_mod(first.y, grid.y));
+    int wy = w0.y;
+    int gy = k0.y;
+    for (int iy = 0; iy < ny; ++iy) {
+        int dy = y0 + iy;
+        int wx = w0.x;
+        int gx = k0.x;
+        for (int ix = 0; ix < nx; ++ix) {
+            int dx = x0 + ix;
+            ivec2 c = ivec2(lcsn_impl_wrap_add(cell.x, dx), lcsn_impl_wrap_add(cell.y, dy));
+            uint rng = lcsn_cell_seed(ivec2(wx, wy), p_seed);
+            int n = min(lcsn_impl_impulse_count(p_rec, p_seed, p_cell_size, p_period, p_support, p_cut, p_distribution, p_subdivisions, p_jitter, p_weights, p_poisson_lo, p_poisson_size, p_poisson_table, p_search_steps, p_keep, p_keep_layer, p_select_mode, p_select_type, p_select_layer, p_grid, p_kernels, p_kernel_table, p_rotation, p_scale, p_rot0, p_inv_scale0, rng), 512);
+            int cell_kernel = 0;
+            if (p_select_mode == 0) {
+                cell_kernel = gx + grid.x * gy;
             }
-        }
-        if (ci >= ncells) {
-            break;
-        }
-        if (k < n) {
-            vec2 local;
-            float weight;
-            int kernel;
-            vec2 rot;
-            float inv_scale;
-            lcsn_impl_impulse_1(p_rec, p_seed, p_cell_size, p_period, p_support, p_cut, p_distribution, p_subdivisions, p_jitter, p_weights, p_poisson_lo, p_poisson_size, p_poisson_table, p_keep, p_keep_layer, p_select_mode, p_select_type, p_select_layer, p_grid, p_kernels, p_kernel_table, p_rotation, p_scale, c, k, rng, local, weight, kernel, rot, inv_scale);
-            k = k + 1;
-            if (weight != 0.0) {
+            wx = lcsn_impl_wrap_add(wx, 1);
+            if (wx == p_period.x) {            // not tiled (period 0): wx is already 0 when this holds
+                wx = 0;
+            }
+            gx = gx + 1;
+            if (gx == grid.x) {
+                gx = 0;
+            }
+            // Jittered: impulse k sits in sub-cell (kx, ky) = (k % s, k / s), kept as two counters.
+            int kx = 0;
+            int ky = 0;
+            for (int k = 0; k < n; ++k) {
+                vec2 local = lcsn_impl_impulse_local(p_rec, p_seed, p_cell_size, p_period, p_support, p_cut, p_distribution, p_subdivisions, p_jitter, p_weights, p_poisson_lo, p_poisson_size, p_poisson_table, p_search_steps, p_keep, p_keep_layer, p_select_mode, p_select_type, p_select_layer, p_grid, p_kernels, p_kernel_table, p_rotation, p_scale, p_rot0, p_inv_scale0, rng, kx, ky);
                 float ddx = g.x - (float(dx) + local.x);
                 float ddy = g.y - (float(dy) + local.y);
-                vec2 q = vec2((rot.x * ddx + rot.y * ddy) * inv_scale, (rot.x * ddy - rot.y * ddx) * inv_scale);
-                ivec2 kr = lcsn_impl_kernel_range(p_kernel_table, kernel);
-                vec3 ks = lcsn_impl_kernel(kr.x, kr.y, p_cut, q);
-                s.x = s.x + weight * ks.x;
-                s.y = s.y + weight * (rot.x * ks.y - rot.y * ks.z) * inv_scale;
-                s.z = s.z + weight * (rot.y * ks.y + rot.x * ks.z) * inv_scale;
+                if (ddx * ddx + ddy * ddy < r2) {
+                    float weight;
+                    int kernel;
+                    vec2 rot;
+                    float inv_scale;
+                    lcsn_impl_impulse_1(p_rec, p_seed, p_cell_size, p_period, p_support, p_cut, p_distribution, p_subdivisions, p_jitter, p_weights, p_poisson_lo, p_poisson_size, p_poisson_table, p_search_steps, p_keep, p_keep_layer, p_select_mode, p_select_type, p_select_layer, p_grid, p_kernels, p_kernel_table, p_rotation, p_scale, p_rot0, p_inv_scale0, c, cell_kernel, rng, local, weight, kernel, rot, inv_scale);
+                    if (weight != 0.0) {
+                        vec2 q = vec2((rot.x * ddx + rot.y * ddy) * inv_scale, (rot.x * ddy - rot.y * ddx) * inv_scale);
+                        ivec2 kr = lcsn_impl_kernel_range(p_kernel_table, kernel);
+                        vec3 ks = lcsn_impl_kernel(kr.x, kr.y, p_cut, q);
+                        s.x = s.x + weight * ks.x;
+                        s.y = s.y + weight * (rot.x * ks.y - rot.y * ks.z) * inv_scale;
+                        s.z = s.z + weight * (rot.y * ks.y + rot.x * ks.z) * inv_scale;
+                    }
+                }
+                rng = rng * uint(371291773) + uint(457671207);    // the impulse's 7 draws in one step
+                kx = kx + 1;
+                if (kx == p_subdivisions) {
+                    kx = 0;
+                    ky = ky + 1;
+                }
             }
+        }
+        wy = lcsn_impl_wrap_add(wy, 1);
+        if (wy == p_period.y) {
+            wy = 0;
+        }
+        gy = gy + 1;
+        if (gy == grid.y) {
+            gy = 0;
         }
     }
     s.y = s.y / float(p_cell_size);
@@ -940,7 +990,7 @@ vec3 lcsn_impl_spot_1(int rec, ivec2 pcell, vec2 poff) {
 // ==== Public API: evaluation =================================================================
 
 // lcsn_supported -- whether the loaded data fits this build: layout version 1 and every feature it
-// uses compiled in (LCSN_ENABLE_LRP, LCSN_ENABLE_DENSITY_LAYERS).
+// uses compiled in (LCSN_ENABLE_LRP, LCSN_ENABLE_DENSITY_LAYERS, LCSN_ENABLE_DENSITY_MAPS).
 //   returns  true when lcsn_eval computes the texture exactly; show a debug colour otherwise
 //   cost     one fetch
 bool lcsn_supported() {
@@ -953,6 +1003,9 @@ bool lcsn_supported() {
         return false;
     }
     if (1 == 0 && ((features / 2) % 2) == 1) {
+        return false;
+    }
+    if (1 == 0 && ((features / 4) % 2) == 1) {
         return false;
     }
     return true;
@@ -1054,7 +1107,7 @@ vec3 lcsn_normal(vec3 e, float bump) {
 //   returns  vec3(value, d/dqx, d/dqy)
 //   cost     1.5 fetches and at most one exp per Gaussian
 vec3 lcsn_kernel(int layer, int kernel, vec2 q) {
-    int p_rec; uint p_seed; int p_cell_size; ivec2 p_period; float p_support; vec3 p_cut; int p_distribution; int p_subdivisions; float p_jitter; int p_weights; int p_poisson_lo; int p_poisson_size; int p_poisson_table; int p_keep; int p_keep_layer; int p_select_mode; int p_select_type; int p_select_layer; ivec2 p_grid; int p_kernels; int p_kernel_table; vec3 p_rotation; vec3 p_scale; lcsn_impl_load_spot(lcsn_impl_layer_record(layer), p_rec, p_seed, p_cell_size, p_period, p_support, p_cut, p_distribution, p_subdivisions, p_jitter, p_weights, p_poisson_lo, p_poisson_size, p_poisson_table, p_keep, p_keep_layer, p_select_mode, p_select_type, p_select_layer, p_grid, p_kernels, p_kernel_table, p_rotation, p_scale);
+    int p_rec; uint p_seed; int p_cell_size; ivec2 p_period; float p_support; vec3 p_cut; int p_distribution; int p_subdivisions; float p_jitter; int p_weights; int p_poisson_lo; int p_poisson_size; int p_poisson_table; int p_search_steps; int p_keep; int p_keep_layer; int p_select_mode; int p_select_type; int p_select_layer; ivec2 p_grid; int p_kernels; int p_kernel_table; vec3 p_rotation; vec3 p_scale; vec2 p_rot0; float p_inv_scale0; lcsn_impl_load_spot(lcsn_impl_layer_record(layer), p_rec, p_seed, p_cell_size, p_period, p_support, p_cut, p_distribution, p_subdivisions, p_jitter, p_weights, p_poisson_lo, p_poisson_size, p_poisson_table, p_search_steps, p_keep, p_keep_layer, p_select_mode, p_select_type, p_select_layer, p_grid, p_kernels, p_kernel_table, p_rotation, p_scale, p_rot0, p_inv_scale0);
     ivec2 kr = lcsn_impl_kernel_range(p_kernel_table, kernel);
     return lcsn_impl_kernel(kr.x, kr.y, p_cut, q);
 }
@@ -1064,29 +1117,30 @@ vec3 lcsn_kernel(int layer, int kernel, vec2 q) {
 //   returns  s*s (jittered) or the Poisson count drawn from the cell's stream
 //   cost     3 hashes, 1 PRNG step and <= 9 fetches
 int lcsn_impulse_count(int layer, ivec2 cell) {
-    int p_rec; uint p_seed; int p_cell_size; ivec2 p_period; float p_support; vec3 p_cut; int p_distribution; int p_subdivisions; float p_jitter; int p_weights; int p_poisson_lo; int p_poisson_size; int p_poisson_table; int p_keep; int p_keep_layer; int p_select_mode; int p_select_type; int p_select_layer; ivec2 p_grid; int p_kernels; int p_kernel_table; vec3 p_rotation; vec3 p_scale; lcsn_impl_load_spot(lcsn_impl_layer_record(layer), p_rec, p_seed, p_cell_size, p_period, p_support, p_cut, p_distribution, p_subdivisions, p_jitter, p_weights, p_poisson_lo, p_poisson_size, p_poisson_table, p_keep, p_keep_layer, p_select_mode, p_select_type, p_select_layer, p_grid, p_kernels, p_kernel_table, p_rotation, p_scale);
+    int p_rec; uint p_seed; int p_cell_size; ivec2 p_period; float p_support; vec3 p_cut; int p_distribution; int p_subdivisions; float p_jitter; int p_weights; int p_poisson_lo; int p_poisson_size; int p_poisson_table; int p_search_steps; int p_keep; int p_keep_layer; int p_select_mode; int p_select_type; int p_select_layer; ivec2 p_grid; int p_kernels; int p_kernel_table; vec3 p_rotation; vec3 p_scale; vec2 p_rot0; float p_inv_scale0; lcsn_impl_load_spot(lcsn_impl_layer_record(layer), p_rec, p_seed, p_cell_size, p_period, p_support, p_cut, p_distribution, p_subdivisions, p_jitter, p_weights, p_poisson_lo, p_poisson_size, p_poisson_table, p_search_steps, p_keep, p_keep_layer, p_select_mode, p_select_type, p_select_layer, p_grid, p_kernels, p_kernel_table, p_rotation, p_scale, p_rot0, p_inv_scale0);
     uint rng = lcsn_cell_seed(lcsn_impl_wrap_cell(cell, p_period), p_seed);
-    return lcsn_impl_impulse_count(p_rec, p_seed, p_cell_size, p_period, p_support, p_cut, p_distribution, p_subdivisions, p_jitter, p_weights, p_poisson_lo, p_poisson_size, p_poisson_table, p_keep, p_keep_layer, p_select_mode, p_select_type, p_select_layer, p_grid, p_kernels, p_kernel_table, p_rotation, p_scale, rng);
+    return lcsn_impl_impulse_count(p_rec, p_seed, p_cell_size, p_period, p_support, p_cut, p_distribution, p_subdivisions, p_jitter, p_weights, p_poisson_lo, p_poisson_size, p_poisson_table, p_search_steps, p_keep, p_keep_layer, p_select_mode, p_select_type, p_select_layer, p_grid, p_kernels, p_kernel_table, p_rotation, p_scale, p_rot0, p_inv_scale0, rng);
 }
 
 // lcsn_impulse -- impulse k of lattice cell `cell` of spot layer `layer` (debug views, tests).
 //   k          0 .. lcsn_impulse_count(layer, cell) - 1
 //   transform  out: (cos rotation, sin rotation, 1 / scale)
 //   returns    vec4(local.x, local.y, weight (0 when the density test drops it), kernel index)
-//   cost       7 (k + 1) PRNG steps plus one impulse's density evaluations
+//   cost       k + 7 stream steps plus one impulse's density evaluations
 vec4 lcsn_impulse(int layer, ivec2 cell, int k, out vec3 transform) {
-    int p_rec; uint p_seed; int p_cell_size; ivec2 p_period; float p_support; vec3 p_cut; int p_distribution; int p_subdivisions; float p_jitter; int p_weights; int p_poisson_lo; int p_poisson_size; int p_poisson_table; int p_keep; int p_keep_layer; int p_select_mode; int p_select_type; int p_select_layer; ivec2 p_grid; int p_kernels; int p_kernel_table; vec3 p_rotation; vec3 p_scale; lcsn_impl_load_spot(lcsn_impl_layer_record(layer), p_rec, p_seed, p_cell_size, p_period, p_support, p_cut, p_distribution, p_subdivisions, p_jitter, p_weights, p_poisson_lo, p_poisson_size, p_poisson_table, p_keep, p_keep_layer, p_select_mode, p_select_type, p_select_layer, p_grid, p_kernels, p_kernel_table, p_rotation, p_scale);
+    int p_rec; uint p_seed; int p_cell_size; ivec2 p_period; float p_support; vec3 p_cut; int p_distribution; int p_subdivisions; float p_jitter; int p_weights; int p_poisson_lo; int p_poisson_size; int p_poisson_table; int p_search_steps; int p_keep; int p_keep_layer; int p_select_mode; int p_select_type; int p_select_layer; ivec2 p_grid; int p_kernels; int p_kernel_table; vec3 p_rotation; vec3 p_scale; vec2 p_rot0; float p_inv_scale0; lcsn_impl_load_spot(lcsn_impl_layer_record(layer), p_rec, p_seed, p_cell_size, p_period, p_support, p_cut, p_distribution, p_subdivisions, p_jitter, p_weights, p_poisson_lo, p_poisson_size, p_poisson_table, p_search_steps, p_keep, p_keep_layer, p_select_mode, p_select_type, p_select_layer, p_grid, p_kernels, p_kernel_table, p_rotation, p_scale, p_rot0, p_inv_scale0);
     uint rng = lcsn_cell_seed(lcsn_impl_wrap_cell(cell, p_period), p_seed);
-    int n = lcsn_impl_impulse_count(p_rec, p_seed, p_cell_size, p_period, p_support, p_cut, p_distribution, p_subdivisions, p_jitter, p_weights, p_poisson_lo, p_poisson_size, p_poisson_table, p_keep, p_keep_layer, p_select_mode, p_select_type, p_select_layer, p_grid, p_kernels, p_kernel_table, p_rotation, p_scale, rng);
-    for (int j = 0; j < min(7 * k, 7 * 512); ++j) {
-        rng = rng * uint(747796405) + uint(-1403630843);   // skip one draw (the state step of lcsn_rng_next)
+    int n = lcsn_impl_impulse_count(p_rec, p_seed, p_cell_size, p_period, p_support, p_cut, p_distribution, p_subdivisions, p_jitter, p_weights, p_poisson_lo, p_poisson_size, p_poisson_table, p_search_steps, p_keep, p_keep_layer, p_select_mode, p_select_type, p_select_layer, p_grid, p_kernels, p_kernel_table, p_rotation, p_scale, p_rot0, p_inv_scale0, rng);
+    for (int j = 0; j < min(k, 512); ++j) {
+        rng = rng * uint(371291773) + uint(457671207);   // skip one impulse (its 7 draws)
     }
-    vec2 local;
+    int s = max(p_subdivisions, 1);
+    vec2 local = lcsn_impl_impulse_local(p_rec, p_seed, p_cell_size, p_period, p_support, p_cut, p_distribution, p_subdivisions, p_jitter, p_weights, p_poisson_lo, p_poisson_size, p_poisson_table, p_search_steps, p_keep, p_keep_layer, p_select_mode, p_select_type, p_select_layer, p_grid, p_kernels, p_kernel_table, p_rotation, p_scale, p_rot0, p_inv_scale0, rng, k % s, k / s);
     float weight;
     int kernel;
     vec2 rot;
     float inv_scale;
-    lcsn_impl_impulse_1(p_rec, p_seed, p_cell_size, p_period, p_support, p_cut, p_distribution, p_subdivisions, p_jitter, p_weights, p_poisson_lo, p_poisson_size, p_poisson_table, p_keep, p_keep_layer, p_select_mode, p_select_type, p_select_layer, p_grid, p_kernels, p_kernel_table, p_rotation, p_scale, cell, k, rng, local, weight, kernel, rot, inv_scale);
+    lcsn_impl_impulse_1(p_rec, p_seed, p_cell_size, p_period, p_support, p_cut, p_distribution, p_subdivisions, p_jitter, p_weights, p_poisson_lo, p_poisson_size, p_poisson_table, p_search_steps, p_keep, p_keep_layer, p_select_mode, p_select_type, p_select_layer, p_grid, p_kernels, p_kernel_table, p_rotation, p_scale, p_rot0, p_inv_scale0, cell, lcsn_impl_cell_kernel(p_rec, p_seed, p_cell_size, p_period, p_support, p_cut, p_distribution, p_subdivisions, p_jitter, p_weights, p_poisson_lo, p_poisson_size, p_poisson_table, p_search_steps, p_keep, p_keep_layer, p_select_mode, p_select_type, p_select_layer, p_grid, p_kernels, p_kernel_table, p_rotation, p_scale, p_rot0, p_inv_scale0, cell), rng, local, weight, kernel, rot, inv_scale);
     transform = vec3(rot.x, rot.y, inv_scale);
     return vec4(local.x, local.y, weight, float(kernel));
 }

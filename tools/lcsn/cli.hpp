@@ -5,6 +5,7 @@
 
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 #include <glm/vec2.hpp>
 #include <nlohmann/json.hpp>
@@ -57,6 +58,13 @@ struct BenchArgs {
     int threads = 0;
     bool json = false;
     int repeat = 3;
+    // Asset mode (`--asset`): one asset instead of the standard configurations.
+    std::string asset;
+    double scale = 0.0;              // set only when scale_given (else RenderParams{} default)
+    bool scale_given = false;
+    std::string shader = "generic";  // generic | specialized | all (backend gl)
+    std::vector<std::string> defines;  // NAME=VALUE library options (backend gl, --asset)
+    std::string features = "asset";  // backend gl: asset (options from the data's feature bits) | all
 };
 
 int cmd_render(const RenderArgs& args);

@@ -11,6 +11,7 @@
 #include <cstdio>
 #include <iostream>
 #include <limits>
+#include <map>
 #include <sstream>
 #include <string>
 
@@ -63,7 +64,7 @@ void main() {
 
 struct GlBench {
     std::unique_ptr<gl::Context> ctx;
-    std::unique_ptr<gl::Program> program;
+    gl::Program* program = nullptr;
     std::unique_ptr<gl::Target> target, probe;
     static constexpr int kDataSize = 2048;
     static constexpr int kProbe = 32;               // probe frame side, pixels
@@ -74,14 +75,27 @@ struct GlBench {
         return v > 0.0 ? v : 30.0;
     }
 
-    GlBench(int w, int h) {
+    bool asset_features = true;      // --features asset: a program per texture, without the features it does not use
+    std::map<std::string, std::unique_ptr<gl::Program>> programs;  // by feature options
+
+    GlBench(int w, int h, bool asset_features) : asset_features(asset_features) {
         ctx = gl::Context::create(gl::Api::Desktop);
-        const gl::Defines defines = gl::data_defines(gl::DataPath::Texture, kDataSize);
-        program = std::make_unique<gl::Program>(
-            "GLSL 3.30", std::vector<gl::ShaderPart>{gl::fullscreen_vertex_shader("330 core")},
-            gl::library_fragment(gl::Dialect::Glsl, "330 core", defines, gl::ShaderPart{"lcsn bench main", kBenchMain, 1}));
         target = std::make_unique<gl::Target>(gl::Format::RGBA32F, w, h);
         probe = std::make_unique<gl::Target>(gl::Format::RGBA32F, kProbe, kProbe);
+    }
+
+    void use_program_for(const GpuData& data) {
+        gl::Defines defines = gl::data_defines(gl::DataPath::Texture, kDataSize);
+        if (asset_features)
+            for (const auto& d : gl::feature_defines(data)) defines.push_back(d);
+        std::string key;
+        for (const auto& d : defines) key += d.first + "=" + d.second + ";";
+        auto& p = programs[key];
+        if (!p)
+            p = std::make_unique<gl::Program>(
+                "GLSL 3.30", std::vector<gl::ShaderPart>{gl::fullscreen_vertex_shader("330 core")},
+                gl::library_fragment(gl::Dialect::Glsl, "330 core", defines, gl::ShaderPart{"lcsn bench main", kBenchMain, 1}));
+        program = p.get();
     }
 
     // Seconds of one frame `t` (after the draw, to glFinish).
@@ -99,6 +113,7 @@ struct GlBench {
         const GpuData data = pack_gpu_data(tex);
         gl::DataBinding binding(data, gl::DataPath::Texture, kDataSize);
         const gl::Functions& f = gl::api();
+        use_program_for(data);
         program->use();
         binding.apply(*program, 0);
         f.Uniform2f(program->uniform("lcsn_bench_origin"), static_cast<float>(origin.x), static_cast<float>(origin.y));
@@ -162,13 +177,13 @@ std::vector<std::string> example_assets() {
 }
 
 int bench_gl(const BenchArgs& a, int w, int h) {
-    GlBench gb(w, h);
+    GlBench gb(w, h, a.features == "asset");
     const std::string rs = gb.ctx->info().renderer;
     const double pixels = static_cast<double>(w) * h;
     if (!a.json)
         std::printf("lcsn bench: backend gl (%s), %dx%d pixels, best of %d after a warm-up frame, glFinish timing\n"
-                    "standard configurations: %d pixels per cell; figure assets: their default scale\n",
-                    rs.c_str(), w, h, a.repeat, bench::kBenchPixelsPerCell);
+                    "standard configurations: %d pixels per cell; figure assets: their default scale; features: %s\n",
+                    rs.c_str(), w, h, a.repeat, bench::kBenchPixelsPerCell, a.features.c_str());
     bool header = false;
     const auto report = [&](const std::string& key, const std::string& name, const ShaderCost& c, double seconds) {
         if (seconds < 0.0) {
@@ -204,6 +219,7 @@ int bench_gl(const BenchArgs& a, int w, int h) {
             j["width"] = w;
             j["height"] = h;
             j["repeat"] = a.repeat;
+            j["features"] = a.features;
             j["seconds"] = seconds;
             j["fps"] = fps;
             j["mpix_per_s"] = mpix;
@@ -235,6 +251,142 @@ int bench_gl(const BenchArgs& a, int w, int h) {
     return kExitOk;
 }
 
+// ---- Asset mode: one asset, measured the way ../shared/peers/glbench.c measures a peer shader ----------
+// GL: the program is built (compile + link timed as compile_ms), two warm-up frames are drawn (the
+// first one timed as first_frame_ms: llvmpipe and most drivers finish compiling at the first draw),
+// then --repeat frames, each timed from the draw to glFinish; ms_per_frame is their mean, Mpix/s
+// follows from it. CPU: the splat renderer, --repeat runs, the mean reported the same way.
+
+// The fragment main of a shader path, or an InputError when this build cannot make it.
+void check_shader_path(const std::string& shader) {
+    if (shader == "specialized")
+        throw InputError("--shader specialized: this build has no per-asset specialised shader yet (lcsn pack "
+                         "--format glsl is not built); use --shader generic");
+}
+
+nlohmann::ordered_json asset_line(const BenchArgs& a, const std::string& backend, const std::string& shader, int w,
+                                  int h, double scale, const CompiledTexture& tex) {
+    nlohmann::ordered_json j;
+    j["command"] = "bench";
+    j["asset"] = a.asset;
+    j["backend"] = backend;
+    j["shader"] = shader;
+    j["width"] = w;
+    j["height"] = h;
+    j["scale"] = scale;
+    j["evals_per_pixel"] = texture_info(tex)["totals"]["gaussian_evals_per_pixel"];
+    return j;
+}
+
+void print_asset_line(const BenchArgs& a, const nlohmann::ordered_json& j) {
+    if (a.json) {
+        std::cout << j.dump() << std::endl;
+        return;
+    }
+    std::printf("%-9s %-8s %-11s %5dx%-5d scale %-10.6g %9.3f Mpix/s %11.2f ms/frame", j["asset"].get<std::string>().c_str(),
+                j["backend"].get<std::string>().c_str(), j["shader"].get<std::string>().c_str(), j["width"].get<int>(),
+                j["height"].get<int>(), j["scale"].get<double>(), j["mpix_per_s"].get<double>(),
+                j["ms_per_frame"].get<double>());
+    if (j.contains("compile_ms"))
+        std::printf("  compile %.1f ms, first frame %.1f ms", j["compile_ms"].get<double>(),
+                    j["first_frame_ms"].get<double>());
+    std::printf("  evals/px %.3f  %s\n", j["evals_per_pixel"].get<double>(), j["renderer_string"].get<std::string>().c_str());
+    std::fflush(stdout);
+}
+
+int bench_asset(const BenchArgs& a, int w, int h) {
+    const CompiledTexture tex = compile(load_asset(a.asset));
+    const RenderParams defaults;
+    const double scale = a.scale_given ? a.scale : defaults.scale;
+    const double pixels = static_cast<double>(w) * h;
+    if (a.backend == "cpu") {
+        RenderParams rp;
+        rp.width = w;
+        rp.height = h;
+        rp.scale = scale;
+        rp.origin = defaults.origin;
+        rp.channel = Channel::Value;
+        rp.threads = a.threads;
+        double total = 0.0, best = std::numeric_limits<double>::infinity();
+        int threads = 1;
+        for (int i = 0; i < a.repeat; ++i) {
+            RenderStats st;
+            render(tex, rp, &st);
+            total += st.seconds;
+            best = std::min(best, st.seconds);
+            threads = st.threads;
+        }
+        const double mean = total / a.repeat;
+        nlohmann::ordered_json j = asset_line(a, "cpu", "none", w, h, scale, tex);
+        j["renderer"] = "splat";
+        j["threads"] = threads;
+        j["frames"] = a.repeat;
+        j["mpix_per_s"] = pixels / 1e6 / mean;
+        j["ms_per_frame"] = mean * 1e3;
+        j["best_ms_per_frame"] = best * 1e3;
+        j["renderer_string"] = "lcsn CPU splat renderer";
+        print_asset_line(a, j);
+        return kExitOk;
+    }
+    std::vector<std::string> shaders;
+    if (a.shader == "all") shaders = {"generic", "specialized"};
+    else shaders = {a.shader};
+    for (const std::string& s : shaders) check_shader_path(s);  // before any output: all or nothing
+
+    auto ctx = gl::Context::create(gl::Api::Desktop);
+    const std::string rs = ctx->info().renderer;
+    const gl::Functions& f = gl::api();
+    gl::Target target(gl::Format::RGBA32F, w, h);
+    const GpuData data = pack_gpu_data(tex);
+    const auto ms_since = [](std::chrono::steady_clock::time_point t0) {
+        return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+    };
+    for (const std::string& shader : shaders) {
+        gl::Defines defines = gl::data_defines(gl::DataPath::Texture, GlBench::kDataSize);
+        if (a.features == "asset")
+            for (const auto& d : gl::feature_defines(data)) defines.push_back(d);
+        for (const std::string& d : a.defines) {
+            const size_t eq = d.find('=');
+            if (eq == std::string::npos || eq == 0 || d.compare(0, 5, "LCSN_") != 0)
+                throw UsageError("--define " + d + ": expected LCSN_NAME=VALUE");
+            defines.emplace_back(d.substr(0, eq), d.substr(eq + 1));
+        }
+        auto t0 = std::chrono::steady_clock::now();
+        gl::Program program("GLSL 3.30", std::vector<gl::ShaderPart>{gl::fullscreen_vertex_shader("330 core")},
+                            gl::library_fragment(gl::Dialect::Glsl, "330 core", defines,
+                                                 gl::ShaderPart{"lcsn bench main", kBenchMain, 1}));
+        const double compile_ms = ms_since(t0);
+        gl::DataBinding binding(data, gl::DataPath::Texture, GlBench::kDataSize);
+        program.use();
+        binding.apply(program, 0);
+        f.Uniform2f(program.uniform("lcsn_bench_origin"), static_cast<float>(defaults.origin.x),
+                    static_cast<float>(defaults.origin.y));
+        f.Uniform1f(program.uniform("lcsn_bench_scale"), static_cast<float>(scale));
+        const double first_ms = GlBench::frame(target) * 1e3;
+        GlBench::frame(target);
+        double total = 0.0, best = std::numeric_limits<double>::infinity();
+        for (int i = 0; i < a.repeat; ++i) {
+            const double sec = GlBench::frame(target);
+            total += sec;
+            best = std::min(best, sec);
+        }
+        gl::check_error("bench frame");
+        const double mean = total / a.repeat;
+        nlohmann::ordered_json j = asset_line(a, "gl", shader, w, h, scale, tex);
+        j["features"] = a.features;
+        j["frames"] = a.repeat;
+        j["mpix_per_s"] = pixels / 1e6 / mean;
+        j["ms_per_frame"] = mean * 1e3;
+        j["best_ms_per_frame"] = best * 1e3;
+        j["compile_ms"] = compile_ms;
+        j["first_frame_ms"] = first_ms;
+        j["renderer_string"] = rs;
+        if (!a.defines.empty()) j["defines"] = a.defines;
+        print_asset_line(a, j);
+    }
+    return kExitOk;
+}
+
 }  // namespace
 
 int cmd_bench(const BenchArgs& a) {
@@ -255,6 +407,9 @@ int cmd_bench(const BenchArgs& a) {
     base.channel = Channel::Value;
     base.threads = a.threads;
     const double pixels = static_cast<double>(base.width) * base.height;
+    if (!a.asset.empty()) return bench_asset(a, base.width, base.height);
+    if (a.scale_given || a.shader != "generic")
+        throw UsageError("--scale and --shader apply to --asset only (the standard configurations have fixed scales)");
     if (a.backend == "gl") return bench_gl(a, base.width, base.height);
 
     if (!a.json)

@@ -154,6 +154,19 @@ int main(int argc, char** argv) {
     bench->add_option("--repeat", ba.repeat, "Runs per configuration; the best is reported (default 3)")
         ->check(CLI::Range(1, 1000));
     bench->add_flag("--json", ba.json, "Print one JSON object per configuration, one per line, on stdout");
+    bench->add_option("--asset", ba.asset,
+                      "Measure this .lcsn.json asset instead of the standard configurations (timed frames: --repeat)");
+    bench->add_option("--scale", ba.scale, "With --asset: texture units per pixel (default: the render default, 1/64)")
+        ->check(CLI::PositiveNumber);
+    bench->add_option("--shader", ba.shader,
+                      "With --asset --backend gl: generic (the library), specialized (the asset's own shader) or all")
+        ->check(CLI::IsMember({"generic", "specialized", "all"}));
+    bench->add_option("--features", ba.features,
+                      "Backend gl, generic shader: asset (compile out the features the data does not use, "
+                      "gl::feature_defines; default) or all (every feature compiled in)")
+        ->check(CLI::IsMember({"asset", "all"}));
+    bench->add_option("--define", ba.defines,
+                      "With --asset --backend gl: a library option NAME=VALUE (e.g. LCSN_ENABLE_LRP=0), repeatable");
 
     // ---- fit, compare, pack, serve: listed for the help text; dispatched to their own parsers above ----
     app.add_subcommand("fit", "Fit an asset to an example image (by-example authoring)")->allow_extras();
@@ -242,6 +255,7 @@ int main(int argc, char** argv) {
             return cmd_render(ra, render_backend);
         }
         if (parsed == info) return cmd_info(ia);
+        ba.scale_given = bench->count("--scale") > 0;
         return cmd_bench(ba);
     } catch (const UsageError& e) {
         std::cerr << "lcsn " << parsed->get_name() << ": error: " << e.what() << "\n\n" << usage_of(parsed);

@@ -29,6 +29,7 @@ constexpr int kTexelsPerRow = 256;   // texture data path: index i is texel (i %
 // Feature bits of header[0].w: what a texture needs from the shader's compile-time options.
 constexpr int kFeatureLrp = 1;            // has an LRP layer (needs LCSN_ENABLE_LRP)
 constexpr int kFeatureDensityLayers = 2;  // references a density-role layer (needs LCSN_ENABLE_DENSITY_LAYERS)
+constexpr int kFeatureDensityMaps = 4;    // a profile or image density (keep test or kernel choice; needs LCSN_ENABLE_DENSITY_MAPS)
 
 // ---- Header (absolute indices) ----
 constexpr int kHeaderInfo = 0;       // (version, layer count, total vec4 count, feature bits)

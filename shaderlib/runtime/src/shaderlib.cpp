@@ -136,6 +136,15 @@ Defines data_defines(DataPath path, int data_size) {
     return d;
 }
 
+Defines feature_defines(const GpuData& data) {
+    namespace L = gpu_layout;
+    Defines d;
+    if (!(data.features & L::kFeatureLrp)) d.emplace_back("LCSN_ENABLE_LRP", "0");
+    if (!(data.features & L::kFeatureDensityLayers)) d.emplace_back("LCSN_ENABLE_DENSITY_LAYERS", "0");
+    if (!(data.features & L::kFeatureDensityMaps)) d.emplace_back("LCSN_ENABLE_DENSITY_MAPS", "0");
+    return d;
+}
+
 std::string library_file(Dialect d) {
     switch (d) {
         case Dialect::Glsl: return "glsl/lcsn.glsl";

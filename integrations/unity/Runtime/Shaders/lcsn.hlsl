@@ -59,6 +59,9 @@
 #ifndef LCSN_ENABLE_DENSITY_LAYERS
 #define LCSN_ENABLE_DENSITY_LAYERS 1  // 0: no global density fields from density-role layers (read as d = 1)
 #endif
+#ifndef LCSN_ENABLE_DENSITY_MAPS
+#define LCSN_ENABLE_DENSITY_MAPS 1    // 0: no periodic profile or image densities (keep test, kernel choice; read as d = 1)
+#endif
 // Loop bounds (compile-time, for GLSL ES / HLSL / Godot; the defaults are the model's limits, so
 // every valid texture is evaluated exactly; smaller values are faster but truncate silently:
 // compare with GpuData's max_* fields):
@@ -167,6 +170,29 @@ uint lcsn_rng_next(inout uint state) {
     return (word >> 22u) ^ word;
 }
 
+// k LCG steps of the stream in one multiply-add: state_k = a^k state + c (a^(k-1) + ... + 1) mod 2^32
+// (a = 747796405, c = 2891336453), for the k = 1..7 draws of an impulse.
+#define LCSN_PCG_MUL_1 0x2c9277b5u
+#define LCSN_PCG_ADD_1 0xac564b05u
+#define LCSN_PCG_MUL_2 0xfa6dc5f9u
+#define LCSN_PCG_ADD_2 0x4712a88eu
+#define LCSN_PCG_MUL_3 0xcaa5b80du
+#define LCSN_PCG_ADD_3 0x21dd796bu
+#define LCSN_PCG_MUL_4 0x83232c31u
+#define LCSN_PCG_ADD_4 0x3463e0acu
+#define LCSN_PCG_MUL_5 0xb15b05a5u
+#define LCSN_PCG_ADD_5 0xd67c18a1u
+#define LCSN_PCG_MUL_6 0x4914b0a9u
+#define LCSN_PCG_ADD_6 0xb9588bdau
+#define LCSN_PCG_MUL_7 0x1621767du
+#define LCSN_PCG_ADD_7 0x1b478227u
+
+// The output permutation of PCG-RXS-M-XS 32: the word lcsn_rng_next returns for a stream state.
+uint lcsn_impl_pcg_output(uint state) {
+    uint word = ((state >> ((state >> 28u) + 4u)) ^ state) * 277803737u;
+    return (word >> 22u) ^ word;
+}
+
 // lcsn_u01 -- uniform float in [0, 1) from a random word: the top 24 bits times 2^-24 (exact, never 1).
 //   word     a random word
 //   returns  float in [0, 1), a multiple of 2^-24
@@ -183,11 +209,16 @@ uint lcsn_rand_index(uint word, uint n) {
 
 // ==== Private implementation: integer lattice arithmetic =====================================
 
-// floor(a / k) for k > 0, defined for every int32 a (GLSL leaves / and % of negatives undefined).
+// floor(a / k) for k > 0, defined for every int32 a (GLSL leaves / and % of negatives undefined):
+// one division, of a non-negative operand.
 int lcsn_impl_floor_div(int a, int k) {
-    int q = a / k;
+    int n = a;
     if (a < 0) {
-        q = -1 - (-(a + 1)) / k;
+        n = -(a + 1);
+    }
+    int q = n / k;
+    if (a < 0) {
+        q = -1 - q;
     }
     return q;
 }
@@ -221,8 +252,9 @@ void lcsn_impl_to_layer(int2 pcell, float2 poff, int cell_size, out int2 cell, o
     if (cell_size != 1) {
         float k = float(cell_size);
         cell = int2(lcsn_impl_floor_div(pcell.x, cell_size), lcsn_impl_floor_div(pcell.y, cell_size));
-        local = float2((float(lcsn_impl_floor_mod(pcell.x, cell_size)) + poff.x) / k,
-                     (float(lcsn_impl_floor_mod(pcell.y, cell_size)) + poff.y) / k);
+        int rx = int(uint(pcell.x) - uint(cell.x) * uint(cell_size));   // floor_mod, from the quotient
+        int ry = int(uint(pcell.y) - uint(cell.y) * uint(cell_size));
+        local = float2((float(rx) + poff.x) / k, (float(ry) + poff.y) / k);
     }
 }
 
@@ -299,8 +331,8 @@ int lcsn_impl_layer_record(int layer) {
 float3 lcsn_impl_kernel(int block, int count, float3 cut, float2 q) {
     float3 s = float3(0.0, 0.0, 0.0);
     int n = min(count, LCSN_MAX_GAUSSIANS);
+    int pair = block;                  // Gaussians i, i + 1 at pair .. pair + 2
     [loop] for (int i = 0; i < n; i += 2) {
-        int pair = block + 3 * (i / 2);
         float4 ga = lcsn_fetch(pair);
         float4 gp = lcsn_fetch(pair + 2);
         // Gaussian i: (amp, cx, cy, pxx) = ga, (pxy, pyy) = gp.xy
@@ -332,6 +364,7 @@ float3 lcsn_impl_kernel(int block, int count, float3 cut, float2 q) {
                 s.z = s.z + gf2 * py2;
             }
         }
+        pair = pair + 3;
     }
     return s;
 }
@@ -428,12 +461,14 @@ float lcsn_impl_density_local(int src, int2 cell, float2 local) {
     if (type == 1) {
         d = h.y;
     }
+#if LCSN_ENABLE_DENSITY_MAPS
     if (type == 2) {
         d = lcsn_impl_density_profile(src, cell, local);
     }
     if (type == 3) {
         d = lcsn_impl_density_image(src, cell, local);
     }
+#endif
     return d;
 }
 
@@ -468,6 +503,7 @@ struct lcsn_impl_Spot {
     int poisson_lo;     // Poisson count = poisson_lo + #{k : word >= table[k]}
     int poisson_size;   // table entries
     int poisson_table;  // table offset
+    int search_steps;   // binary search steps over the table: its bit length (0 when jittered)
     int keep;           // density type of the keep test (0 none, 1 constant, 2 profile, 3 image, 4 layer)
     int keep_layer;     // keep = 4: the density layer
     int select_mode;    // 0 cell, 1 random, 2 density
@@ -478,6 +514,8 @@ struct lcsn_impl_Spot {
     int kernel_table;   // kernel table offset
     float3 rotation;      // (min, range, layer or -1)
     float3 scale;         // (min, range, layer or -1)
+    float2 rot0;          // (cos, sin) of rotation.min: the rotation when its range is 0
+    float inv_scale0;   // 1 / scale.min: the inverse scale when its range is 0
 };
 
 lcsn_impl_Spot lcsn_impl_load_spot(int rec) {
@@ -504,6 +542,12 @@ lcsn_impl_Spot lcsn_impl_load_spot(int rec) {
     p.poisson_lo = int(pt.y);
     p.poisson_size = int(pt.z);
     p.poisson_table = int(pt.w);
+    p.search_steps = 0;
+    [loop] for (int b = 0; b < LCSN_POISSON_SEARCH_STEPS; ++b) {
+        if (p.distribution != 0 && (p.poisson_size >> b) != 0) {
+            p.search_steps = b + 1;
+        }
+    }
     p.keep = int(lcsn_fetch(rec + 9).x);
     p.keep_layer = int(lcsn_fetch(rec + 11).y);
     p.select_type = int(lcsn_fetch(rec + 12).x);
@@ -514,6 +558,8 @@ lcsn_impl_Spot lcsn_impl_load_spot(int rec) {
     p.kernel_table = int(rp.x);
     p.rotation = rp.yzw;
     p.scale = sp.xyz;
+    p.rot0 = float2(cos(rp.y), sin(rp.y));
+    p.inv_scale0 = 1.0 / sp.x;
     return p;
 }
 
@@ -526,11 +572,11 @@ int lcsn_impl_impulse_count(lcsn_impl_Spot p, inout uint rng) {
         // (the table is non-decreasing).
         int lo = 0;
         int hi = p.poisson_size;
-        [loop] for (int it = 0; it < LCSN_POISSON_SEARCH_STEPS; ++it) {
-            int mid = min((lo + hi) / 2, max(p.poisson_size - 1, 0));
-            float4 e = lcsn_fetch(p.poisson_table + mid / 2);
+        [loop] for (int it = 0; it < p.search_steps; ++it) {
+            int mid = min((lo + hi) >> 1, max(p.poisson_size - 1, 0));   // lo, hi >= 0
+            float4 e = lcsn_fetch(p.poisson_table + (mid >> 1));
             float2 hw = e.xy;
-            if (mid % 2 == 1) {
+            if ((mid & 1) == 1) {
                 hw = e.zw;
             }
             bool le = lcsn_impl_word(hw.x, hw.y) <= word;
@@ -548,12 +594,35 @@ int lcsn_impl_impulse_count(lcsn_impl_Spot p, inout uint rng) {
 
 // Gaussian block offset and count of kernel `kernel` (kernel table: 2 kernels per float4).
 int2 lcsn_impl_kernel_range(int table, int kernel) {
-    float4 kt = lcsn_fetch(table + kernel / 2);
+    float4 kt = lcsn_fetch(table + (kernel >> 1));   // kernel >= 0
     int2 r = int2(int(kt.x), int(kt.y));
-    if (kernel % 2 == 1) {
+    if ((kernel & 1) == 1) {
         r = int2(int(kt.z), int(kt.w));
     }
     return r;
+}
+
+// Kernel of every impulse of lattice cell `cell` (unwrapped) in select mode 0 (cell): its place in
+// the period grid; 0 in the other modes (they choose per impulse).
+int lcsn_impl_cell_kernel(lcsn_impl_Spot p, int2 cell) {
+    int kernel = 0;
+    if (p.select_mode == 0) {
+        kernel = lcsn_impl_floor_mod(cell.x, p.grid.x) + p.grid.x * lcsn_impl_floor_mod(cell.y, p.grid.y);
+    }
+    return kernel;
+}
+
+// Position in its cell of the impulse whose draws follow stream state s0 (words 1 and 2): jittered
+// in sub-cell (kx, ky) = (k % s, k / s), or uniform (Poisson).
+float2 lcsn_impl_impulse_local(lcsn_impl_Spot p, uint s0, int kx, int ky) {
+    float ux = lcsn_u01(lcsn_impl_pcg_output(s0 * LCSN_PCG_MUL_1 + LCSN_PCG_ADD_1));
+    float uy = lcsn_u01(lcsn_impl_pcg_output(s0 * LCSN_PCG_MUL_2 + LCSN_PCG_ADD_2));
+    float2 local = float2(ux, uy);
+    if (p.distribution == 0) {
+        float fs = float(p.subdivisions);
+        local = float2((float(kx) + 0.5 + p.jitter * (ux - 0.5)) / fs, (float(ky) + 0.5 + p.jitter * (uy - 0.5)) / fs);
+    }
+    return local;
 }
 
 // ==== Private implementation: LRP layer ======================================================
@@ -637,44 +706,37 @@ float lcsn_impl_dlayer_0(int layer, int2 pcell, float2 poff) {
 }
 
 // ---- template spot expanded with L=0 ----
-// Impulse k of lattice cell `cell` (unwrapped) of spot layer p; `rng` is the cell's stream,
-// advanced by exactly 7 draws (x, y, weight, keep, kernel, rotation, scale).
-// Outputs: local position in the cell, weight (0 = dropped by the density test), kernel index,
-// (cos, sin) of the rotation and 1 / scale.
+// Impulse k of lattice cell `cell` (unwrapped) of spot layer p, from the cell stream's state `s0`
+// before the impulse's 7 draws (x, y, weight, keep, kernel, rotation, scale) and its position
+// `local` (drawn by the caller from words 1 and 2: lcsn_impl_impulse_local). Word i is
+// lcsn_impl_pcg_output(a^i s0 + c_i) (LCSN_PCG_MUL_i, LCSN_PCG_ADD_i): only the words the layer
+// uses pay the output permutation, and the stream is bit for bit the reference's.
+// Outputs: weight (0 = dropped by the density test), kernel index, (cos, sin) of the rotation and
+// 1 / scale.
 // Density layers read by the impulse (keep test, kernel choice, rotation, scale: the 4 slots of
 // `layers`) are evaluated in one loop, once per distinct layer, through ONE call site of the
 // density-layer evaluator: the same field at the same point gives the same value as the
 // reference's separate evaluations, and the shader stays small (one inlined copy).
-void lcsn_impl_impulse_0(lcsn_impl_Spot p, int2 cell, int k, inout uint rng, out float2 local, out float weight,
+void lcsn_impl_impulse_0(lcsn_impl_Spot p, int2 cell, int cell_kernel, uint s0, float2 local, out float weight,
                           out int kernel, out float2 rot, out float inv_scale) {
-    uint w_x = lcsn_rng_next(rng);
-    uint w_y = lcsn_rng_next(rng);
-    uint w_weight = lcsn_rng_next(rng);
-    uint w_keep = lcsn_rng_next(rng);
-    uint w_kernel = lcsn_rng_next(rng);
-    uint w_rot = lcsn_rng_next(rng);
-    uint w_scale = lcsn_rng_next(rng);
-    if (p.distribution == 0) {
-        int s = p.subdivisions;
-        float fs = float(s);
-        local = float2((float(k % s) + 0.5 + p.jitter * (lcsn_u01(w_x) - 0.5)) / fs,
-                     (float(k / s) + 0.5 + p.jitter * (lcsn_u01(w_y) - 0.5)) / fs);
-    } else {
-        local = float2(lcsn_u01(w_x), lcsn_u01(w_y));
-    }
     weight = 1.0;                                          // constant
-    if (p.weights == 0) {
-        weight = 2.0 * lcsn_u01(w_weight) - 1.0;          // signed uniform [-1, 1)
-    }
-    if (p.weights == 1) {
-        weight = -1.0;                                     // signed binary: top bit
-        if ((w_weight >> 31u) != 0u) {
-            weight = 1.0;
+    if (p.weights != 3) {
+        uint w_weight = lcsn_impl_pcg_output(s0 * LCSN_PCG_MUL_3 + LCSN_PCG_ADD_3);
+        if (p.weights == 0) {
+            weight = 2.0 * lcsn_u01(w_weight) - 1.0;      // signed uniform [-1, 1)
+        }
+        if (p.weights == 1) {
+            weight = -1.0;                                 // signed binary: top bit
+            if ((w_weight >> 31u) != 0u) {
+                weight = 1.0;
+            }
+        }
+        if (p.weights == 2) {
+            weight = lcsn_u01(w_weight);                   // absolute uniform [0, 1)
         }
     }
-    if (p.weights == 2) {
-        weight = lcsn_u01(w_weight);                       // absolute uniform [0, 1)
-    }
+    float4 dl = float4(1.0, 1.0, 1.0, 1.0);
+#if LCSN_ENABLE_DENSITY_LAYERS && 0 == 1
     // Density layers: slot 0 keep test, 1 kernel choice, 2 rotation, 3 scale (-1 = none).
     int4 layers = int4(-1, -1, -1, -1);
     if (p.keep == 4) {
@@ -689,7 +751,6 @@ void lcsn_impl_impulse_0(lcsn_impl_Spot p, int2 cell, int k, inout uint rng, out
     if (p.scale.y != 0.0 && p.scale.z >= 0.0) {
         layers.w = int(p.scale.z);
     }
-    float4 dl = float4(1.0, 1.0, 1.0, 1.0);
     if (layers.x >= 0 || layers.y >= 0 || layers.z >= 0 || layers.w >= 0) {
         int2 pc;
         float2 po;
@@ -710,108 +771,136 @@ void lcsn_impl_impulse_0(lcsn_impl_Spot p, int2 cell, int k, inout uint rng, out
             }
         }
     }
+#endif
     if (p.keep != 0) {
         float d = dl.x;
         if (p.keep != 4) {
             d = lcsn_impl_density_local(p.rec + 9, cell, local);
         }
-        if (!(lcsn_u01(w_keep) < d)) {
+        if (!(lcsn_u01(lcsn_impl_pcg_output(s0 * LCSN_PCG_MUL_4 + LCSN_PCG_ADD_4)) < d)) {
             weight = 0.0;
         }
     }
-    if (p.select_mode == 0) {
-        kernel = lcsn_impl_floor_mod(cell.x, p.grid.x) + p.grid.x * lcsn_impl_floor_mod(cell.y, p.grid.y);
-    } else if (p.select_mode == 1) {
-        kernel = int(lcsn_rand_index(w_kernel, uint(p.kernels)));
-    } else {
+    kernel = cell_kernel;                                  // select_mode 0: per cell (lcsn_impl_cell_kernel)
+    if (p.select_mode == 1) {
+        kernel = int(lcsn_rand_index(lcsn_impl_pcg_output(s0 * LCSN_PCG_MUL_5 + LCSN_PCG_ADD_5), uint(p.kernels)));
+    }
+    if (p.select_mode == 2) {
         float ds = dl.y;
         if (p.select_type != 4) {
             ds = lcsn_impl_density_local(p.rec + 12, cell, local);
         }
         kernel = 1;
-        if (lcsn_u01(w_kernel) < ds) {
+        if (lcsn_u01(lcsn_impl_pcg_output(s0 * LCSN_PCG_MUL_5 + LCSN_PCG_ADD_5)) < ds) {
             kernel = 0;
         }
     }
-    float theta = p.rotation.x;
+    rot = p.rot0;                                          // constant rotation: (cos, sin) of the layer
     if (p.rotation.y != 0.0) {
-        float tr = lcsn_u01(w_rot);
-        if (p.rotation.z >= 0.0) {
-            tr = dl.z;
+        float tr = dl.z;
+        if (p.rotation.z < 0.0) {
+            tr = lcsn_u01(lcsn_impl_pcg_output(s0 * LCSN_PCG_MUL_6 + LCSN_PCG_ADD_6));
         }
-        theta = p.rotation.x + p.rotation.y * tr;
+        float theta = p.rotation.x + p.rotation.y * tr;
+        rot = float2(cos(theta), sin(theta));
     }
-    rot = float2(cos(theta), sin(theta));
-    float scale = p.scale.x;
+    inv_scale = p.inv_scale0;                              // constant scale: 1 / scale of the layer
     if (p.scale.y != 0.0) {
-        float ts = lcsn_u01(w_scale);
-        if (p.scale.z >= 0.0) {
-            ts = dl.w;
+        float ts = dl.w;
+        if (p.scale.z < 0.0) {
+            ts = lcsn_u01(lcsn_impl_pcg_output(s0 * LCSN_PCG_MUL_7 + LCSN_PCG_ADD_7));
         }
-        scale = p.scale.x + p.scale.y * ts;
+        inv_scale = 1.0 / (p.scale.x + p.scale.y * ts);
     }
-    inv_scale = 1.0 / scale;
 }
 
 // Raw value and gradient (per texture unit) of the spot layer at record `rec`.
+// Cells y0..y1 x x0..x1 row by row, each cell's impulses in order (the reference's loops). Per
+// impulse, only its position is drawn first; an impulse farther than the layer support (+ the
+// margin) from the point contributes exact zeros in the reference (every Gaussian is past its
+// cut), so it is skipped before its other words, its density fields, its rotation and its
+// Gaussians are touched. Its stream still advances by 7 draws (one multiply-add).
 float3 lcsn_impl_spot_0(int rec, int2 pcell, float2 poff) {
     lcsn_impl_Spot p = lcsn_impl_load_spot(rec);
     int2 cell;
     float2 g;
     lcsn_impl_to_layer(pcell, poff, p.cell_size, cell, g);
     float r = p.support + LCSN_SUPPORT_MARGIN;
+    float r2 = r * r;
     int x0 = int(floor(g.x - r));
     int x1 = int(floor(g.x + r));
     int y0 = int(floor(g.y - r));
     int y1 = int(floor(g.y + r));
-    float3 s = float3(0.0, 0.0, 0.0);
-    // Cells y0..y1 x x0..x1, row by row (the reference's order), at most LCSN_MAX_CELL_SPAN per axis,
-    // and their impulses, in ONE flat loop (a cell's impulses, then the next cell's): the same order
-    // as the reference's nested loops, with less loop nesting and better SIMD use when cells hold
-    // different impulse counts.
     int nx = min(x1 - x0 + 1, LCSN_MAX_CELL_SPAN);
-    int ncells = nx * min(y1 - y0 + 1, LCSN_MAX_CELL_SPAN);
-    int ci = -1;                       // current cell
-    int n = 0;                         // its impulse count
-    int k = 0;                         // next impulse
-    int dx = 0;
-    int dy = 0;
-    int2 c = cell;
-    uint rng = 0u;
-    [loop] for (int it = 0; it < ncells * (LCSN_MAX_IMPULSES + 1); ++it) {
-        if (k >= n) {                  // next cell (a cell may hold no impulse)
-            ci = ci + 1;
-            k = 0;
-            n = 0;
-            if (ci < ncells) {
-                dx = x0 + ci % nx;
-                dy = y0 + ci / nx;
-                c = int2(lcsn_impl_wrap_add(cell.x, dx), lcsn_impl_wrap_add(cell.y, dy));
-                rng = lcsn_cell_seed(lcsn_impl_wrap_cell(c, p.period), p.seed);
-                n = min(lcsn_impl_impulse_count(p, rng), LCSN_MAX_IMPULSES);
+    int ny = min(y1 - y0 + 1, LCSN_MAX_CELL_SPAN);
+    float3 s = float3(0.0, 0.0, 0.0);
+    // The first visited cell's seeding cell (wrapped by the tile period) and place in the kernel
+    // grid (select mode cell); both are then stepped along rows and columns, so the integer
+    // divisions are per point, not per cell.
+    int2 first = int2(lcsn_impl_wrap_add(cell.x, x0), lcsn_impl_wrap_add(cell.y, y0));
+    int2 w0 = lcsn_impl_wrap_cell(first, p.period);
+    int2 grid = max(p.grid, int2(1, 1));
+    int2 k0 = int2(lcsn_impl_floor_mod(first.x, grid.x), lcsn_impl_floor_mod(first.y, grid.y));
+    int wy = w0.y;
+    int gy = k0.y;
+    [loop] for (int iy = 0; iy < ny; ++iy) {
+        int dy = y0 + iy;
+        int wx = w0.x;
+        int gx = k0.x;
+        [loop] for (int ix = 0; ix < nx; ++ix) {
+            int dx = x0 + ix;
+            int2 c = int2(lcsn_impl_wrap_add(cell.x, dx), lcsn_impl_wrap_add(cell.y, dy));
+            uint rng = lcsn_cell_seed(int2(wx, wy), p.seed);
+            int n = min(lcsn_impl_impulse_count(p, rng), LCSN_MAX_IMPULSES);
+            int cell_kernel = 0;
+            if (p.select_mode == 0) {
+                cell_kernel = gx + grid.x * gy;
             }
-        }
-        if (ci >= ncells) {
-            break;
-        }
-        if (k < n) {
-            float2 local;
-            float weight;
-            int kernel;
-            float2 rot;
-            float inv_scale;
-            lcsn_impl_impulse_0(p, c, k, rng, local, weight, kernel, rot, inv_scale);
-            k = k + 1;
-            if (weight != 0.0) {
+            wx = lcsn_impl_wrap_add(wx, 1);
+            if (wx == p.period.x) {            // not tiled (period 0): wx is already 0 when this holds
+                wx = 0;
+            }
+            gx = gx + 1;
+            if (gx == grid.x) {
+                gx = 0;
+            }
+            // Jittered: impulse k sits in sub-cell (kx, ky) = (k % s, k / s), kept as two counters.
+            int kx = 0;
+            int ky = 0;
+            [loop] for (int k = 0; k < n; ++k) {
+                float2 local = lcsn_impl_impulse_local(p, rng, kx, ky);
                 float ddx = g.x - (float(dx) + local.x);
                 float ddy = g.y - (float(dy) + local.y);
-                float2 q = float2((rot.x * ddx + rot.y * ddy) * inv_scale, (rot.x * ddy - rot.y * ddx) * inv_scale);
-                int2 kr = lcsn_impl_kernel_range(p.kernel_table, kernel);
-                float3 ks = lcsn_impl_kernel(kr.x, kr.y, p.cut, q);
-                s.x = s.x + weight * ks.x;
-                s.y = s.y + weight * (rot.x * ks.y - rot.y * ks.z) * inv_scale;
-                s.z = s.z + weight * (rot.y * ks.y + rot.x * ks.z) * inv_scale;
+                if (ddx * ddx + ddy * ddy < r2) {
+                    float weight;
+                    int kernel;
+                    float2 rot;
+                    float inv_scale;
+                    lcsn_impl_impulse_0(p, c, cell_kernel, rng, local, weight, kernel, rot, inv_scale);
+                    if (weight != 0.0) {
+                        float2 q = float2((rot.x * ddx + rot.y * ddy) * inv_scale, (rot.x * ddy - rot.y * ddx) * inv_scale);
+                        int2 kr = lcsn_impl_kernel_range(p.kernel_table, kernel);
+                        float3 ks = lcsn_impl_kernel(kr.x, kr.y, p.cut, q);
+                        s.x = s.x + weight * ks.x;
+                        s.y = s.y + weight * (rot.x * ks.y - rot.y * ks.z) * inv_scale;
+                        s.z = s.z + weight * (rot.y * ks.y + rot.x * ks.z) * inv_scale;
+                    }
+                }
+                rng = rng * LCSN_PCG_MUL_7 + LCSN_PCG_ADD_7;    // the impulse's 7 draws in one step
+                kx = kx + 1;
+                if (kx == p.subdivisions) {
+                    kx = 0;
+                    ky = ky + 1;
+                }
             }
+        }
+        wy = lcsn_impl_wrap_add(wy, 1);
+        if (wy == p.period.y) {
+            wy = 0;
+        }
+        gy = gy + 1;
+        if (gy == grid.y) {
+            gy = 0;
         }
     }
     s.y = s.y / float(p.cell_size);
@@ -845,44 +934,37 @@ float lcsn_impl_dlayer_1(int layer, int2 pcell, float2 poff) {
 #endif
 
 // ---- template spot expanded with L=1 ----
-// Impulse k of lattice cell `cell` (unwrapped) of spot layer p; `rng` is the cell's stream,
-// advanced by exactly 7 draws (x, y, weight, keep, kernel, rotation, scale).
-// Outputs: local position in the cell, weight (0 = dropped by the density test), kernel index,
-// (cos, sin) of the rotation and 1 / scale.
+// Impulse k of lattice cell `cell` (unwrapped) of spot layer p, from the cell stream's state `s0`
+// before the impulse's 7 draws (x, y, weight, keep, kernel, rotation, scale) and its position
+// `local` (drawn by the caller from words 1 and 2: lcsn_impl_impulse_local). Word i is
+// lcsn_impl_pcg_output(a^i s0 + c_i) (LCSN_PCG_MUL_i, LCSN_PCG_ADD_i): only the words the layer
+// uses pay the output permutation, and the stream is bit for bit the reference's.
+// Outputs: weight (0 = dropped by the density test), kernel index, (cos, sin) of the rotation and
+// 1 / scale.
 // Density layers read by the impulse (keep test, kernel choice, rotation, scale: the 4 slots of
 // `layers`) are evaluated in one loop, once per distinct layer, through ONE call site of the
 // density-layer evaluator: the same field at the same point gives the same value as the
 // reference's separate evaluations, and the shader stays small (one inlined copy).
-void lcsn_impl_impulse_1(lcsn_impl_Spot p, int2 cell, int k, inout uint rng, out float2 local, out float weight,
+void lcsn_impl_impulse_1(lcsn_impl_Spot p, int2 cell, int cell_kernel, uint s0, float2 local, out float weight,
                           out int kernel, out float2 rot, out float inv_scale) {
-    uint w_x = lcsn_rng_next(rng);
-    uint w_y = lcsn_rng_next(rng);
-    uint w_weight = lcsn_rng_next(rng);
-    uint w_keep = lcsn_rng_next(rng);
-    uint w_kernel = lcsn_rng_next(rng);
-    uint w_rot = lcsn_rng_next(rng);
-    uint w_scale = lcsn_rng_next(rng);
-    if (p.distribution == 0) {
-        int s = p.subdivisions;
-        float fs = float(s);
-        local = float2((float(k % s) + 0.5 + p.jitter * (lcsn_u01(w_x) - 0.5)) / fs,
-                     (float(k / s) + 0.5 + p.jitter * (lcsn_u01(w_y) - 0.5)) / fs);
-    } else {
-        local = float2(lcsn_u01(w_x), lcsn_u01(w_y));
-    }
     weight = 1.0;                                          // constant
-    if (p.weights == 0) {
-        weight = 2.0 * lcsn_u01(w_weight) - 1.0;          // signed uniform [-1, 1)
-    }
-    if (p.weights == 1) {
-        weight = -1.0;                                     // signed binary: top bit
-        if ((w_weight >> 31u) != 0u) {
-            weight = 1.0;
+    if (p.weights != 3) {
+        uint w_weight = lcsn_impl_pcg_output(s0 * LCSN_PCG_MUL_3 + LCSN_PCG_ADD_3);
+        if (p.weights == 0) {
+            weight = 2.0 * lcsn_u01(w_weight) - 1.0;      // signed uniform [-1, 1)
+        }
+        if (p.weights == 1) {
+            weight = -1.0;                                 // signed binary: top bit
+            if ((w_weight >> 31u) != 0u) {
+                weight = 1.0;
+            }
+        }
+        if (p.weights == 2) {
+            weight = lcsn_u01(w_weight);                   // absolute uniform [0, 1)
         }
     }
-    if (p.weights == 2) {
-        weight = lcsn_u01(w_weight);                       // absolute uniform [0, 1)
-    }
+    float4 dl = float4(1.0, 1.0, 1.0, 1.0);
+#if LCSN_ENABLE_DENSITY_LAYERS && 1 == 1
     // Density layers: slot 0 keep test, 1 kernel choice, 2 rotation, 3 scale (-1 = none).
     int4 layers = int4(-1, -1, -1, -1);
     if (p.keep == 4) {
@@ -897,7 +979,6 @@ void lcsn_impl_impulse_1(lcsn_impl_Spot p, int2 cell, int k, inout uint rng, out
     if (p.scale.y != 0.0 && p.scale.z >= 0.0) {
         layers.w = int(p.scale.z);
     }
-    float4 dl = float4(1.0, 1.0, 1.0, 1.0);
     if (layers.x >= 0 || layers.y >= 0 || layers.z >= 0 || layers.w >= 0) {
         int2 pc;
         float2 po;
@@ -918,108 +999,136 @@ void lcsn_impl_impulse_1(lcsn_impl_Spot p, int2 cell, int k, inout uint rng, out
             }
         }
     }
+#endif
     if (p.keep != 0) {
         float d = dl.x;
         if (p.keep != 4) {
             d = lcsn_impl_density_local(p.rec + 9, cell, local);
         }
-        if (!(lcsn_u01(w_keep) < d)) {
+        if (!(lcsn_u01(lcsn_impl_pcg_output(s0 * LCSN_PCG_MUL_4 + LCSN_PCG_ADD_4)) < d)) {
             weight = 0.0;
         }
     }
-    if (p.select_mode == 0) {
-        kernel = lcsn_impl_floor_mod(cell.x, p.grid.x) + p.grid.x * lcsn_impl_floor_mod(cell.y, p.grid.y);
-    } else if (p.select_mode == 1) {
-        kernel = int(lcsn_rand_index(w_kernel, uint(p.kernels)));
-    } else {
+    kernel = cell_kernel;                                  // select_mode 0: per cell (lcsn_impl_cell_kernel)
+    if (p.select_mode == 1) {
+        kernel = int(lcsn_rand_index(lcsn_impl_pcg_output(s0 * LCSN_PCG_MUL_5 + LCSN_PCG_ADD_5), uint(p.kernels)));
+    }
+    if (p.select_mode == 2) {
         float ds = dl.y;
         if (p.select_type != 4) {
             ds = lcsn_impl_density_local(p.rec + 12, cell, local);
         }
         kernel = 1;
-        if (lcsn_u01(w_kernel) < ds) {
+        if (lcsn_u01(lcsn_impl_pcg_output(s0 * LCSN_PCG_MUL_5 + LCSN_PCG_ADD_5)) < ds) {
             kernel = 0;
         }
     }
-    float theta = p.rotation.x;
+    rot = p.rot0;                                          // constant rotation: (cos, sin) of the layer
     if (p.rotation.y != 0.0) {
-        float tr = lcsn_u01(w_rot);
-        if (p.rotation.z >= 0.0) {
-            tr = dl.z;
+        float tr = dl.z;
+        if (p.rotation.z < 0.0) {
+            tr = lcsn_u01(lcsn_impl_pcg_output(s0 * LCSN_PCG_MUL_6 + LCSN_PCG_ADD_6));
         }
-        theta = p.rotation.x + p.rotation.y * tr;
+        float theta = p.rotation.x + p.rotation.y * tr;
+        rot = float2(cos(theta), sin(theta));
     }
-    rot = float2(cos(theta), sin(theta));
-    float scale = p.scale.x;
+    inv_scale = p.inv_scale0;                              // constant scale: 1 / scale of the layer
     if (p.scale.y != 0.0) {
-        float ts = lcsn_u01(w_scale);
-        if (p.scale.z >= 0.0) {
-            ts = dl.w;
+        float ts = dl.w;
+        if (p.scale.z < 0.0) {
+            ts = lcsn_u01(lcsn_impl_pcg_output(s0 * LCSN_PCG_MUL_7 + LCSN_PCG_ADD_7));
         }
-        scale = p.scale.x + p.scale.y * ts;
+        inv_scale = 1.0 / (p.scale.x + p.scale.y * ts);
     }
-    inv_scale = 1.0 / scale;
 }
 
 // Raw value and gradient (per texture unit) of the spot layer at record `rec`.
+// Cells y0..y1 x x0..x1 row by row, each cell's impulses in order (the reference's loops). Per
+// impulse, only its position is drawn first; an impulse farther than the layer support (+ the
+// margin) from the point contributes exact zeros in the reference (every Gaussian is past its
+// cut), so it is skipped before its other words, its density fields, its rotation and its
+// Gaussians are touched. Its stream still advances by 7 draws (one multiply-add).
 float3 lcsn_impl_spot_1(int rec, int2 pcell, float2 poff) {
     lcsn_impl_Spot p = lcsn_impl_load_spot(rec);
     int2 cell;
     float2 g;
     lcsn_impl_to_layer(pcell, poff, p.cell_size, cell, g);
     float r = p.support + LCSN_SUPPORT_MARGIN;
+    float r2 = r * r;
     int x0 = int(floor(g.x - r));
     int x1 = int(floor(g.x + r));
     int y0 = int(floor(g.y - r));
     int y1 = int(floor(g.y + r));
-    float3 s = float3(0.0, 0.0, 0.0);
-    // Cells y0..y1 x x0..x1, row by row (the reference's order), at most LCSN_MAX_CELL_SPAN per axis,
-    // and their impulses, in ONE flat loop (a cell's impulses, then the next cell's): the same order
-    // as the reference's nested loops, with less loop nesting and better SIMD use when cells hold
-    // different impulse counts.
     int nx = min(x1 - x0 + 1, LCSN_MAX_CELL_SPAN);
-    int ncells = nx * min(y1 - y0 + 1, LCSN_MAX_CELL_SPAN);
-    int ci = -1;                       // current cell
-    int n = 0;                         // its impulse count
-    int k = 0;                         // next impulse
-    int dx = 0;
-    int dy = 0;
-    int2 c = cell;
-    uint rng = 0u;
-    [loop] for (int it = 0; it < ncells * (LCSN_MAX_IMPULSES + 1); ++it) {
-        if (k >= n) {                  // next cell (a cell may hold no impulse)
-            ci = ci + 1;
-            k = 0;
-            n = 0;
-            if (ci < ncells) {
-                dx = x0 + ci % nx;
-                dy = y0 + ci / nx;
-                c = int2(lcsn_impl_wrap_add(cell.x, dx), lcsn_impl_wrap_add(cell.y, dy));
-                rng = lcsn_cell_seed(lcsn_impl_wrap_cell(c, p.period), p.seed);
-                n = min(lcsn_impl_impulse_count(p, rng), LCSN_MAX_IMPULSES);
+    int ny = min(y1 - y0 + 1, LCSN_MAX_CELL_SPAN);
+    float3 s = float3(0.0, 0.0, 0.0);
+    // The first visited cell's seeding cell (wrapped by the tile period) and place in the kernel
+    // grid (select mode cell); both are then stepped along rows and columns, so the integer
+    // divisions are per point, not per cell.
+    int2 first = int2(lcsn_impl_wrap_add(cell.x, x0), lcsn_impl_wrap_add(cell.y, y0));
+    int2 w0 = lcsn_impl_wrap_cell(first, p.period);
+    int2 grid = max(p.grid, int2(1, 1));
+    int2 k0 = int2(lcsn_impl_floor_mod(first.x, grid.x), lcsn_impl_floor_mod(first.y, grid.y));
+    int wy = w0.y;
+    int gy = k0.y;
+    [loop] for (int iy = 0; iy < ny; ++iy) {
+        int dy = y0 + iy;
+        int wx = w0.x;
+        int gx = k0.x;
+        [loop] for (int ix = 0; ix < nx; ++ix) {
+            int dx = x0 + ix;
+            int2 c = int2(lcsn_impl_wrap_add(cell.x, dx), lcsn_impl_wrap_add(cell.y, dy));
+            uint rng = lcsn_cell_seed(int2(wx, wy), p.seed);
+            int n = min(lcsn_impl_impulse_count(p, rng), LCSN_MAX_IMPULSES);
+            int cell_kernel = 0;
+            if (p.select_mode == 0) {
+                cell_kernel = gx + grid.x * gy;
             }
-        }
-        if (ci >= ncells) {
-            break;
-        }
-        if (k < n) {
-            float2 local;
-            float weight;
-            int kernel;
-            float2 rot;
-            float inv_scale;
-            lcsn_impl_impulse_1(p, c, k, rng, local, weight, kernel, rot, inv_scale);
-            k = k + 1;
-            if (weight != 0.0) {
+            wx = lcsn_impl_wrap_add(wx, 1);
+            if (wx == p.period.x) {            // not tiled (period 0): wx is already 0 when this holds
+                wx = 0;
+            }
+            gx = gx + 1;
+            if (gx == grid.x) {
+                gx = 0;
+            }
+            // Jittered: impulse k sits in sub-cell (kx, ky) = (k % s, k / s), kept as two counters.
+            int kx = 0;
+            int ky = 0;
+            [loop] for (int k = 0; k < n; ++k) {
+                float2 local = lcsn_impl_impulse_local(p, rng, kx, ky);
                 float ddx = g.x - (float(dx) + local.x);
                 float ddy = g.y - (float(dy) + local.y);
-                float2 q = float2((rot.x * ddx + rot.y * ddy) * inv_scale, (rot.x * ddy - rot.y * ddx) * inv_scale);
-                int2 kr = lcsn_impl_kernel_range(p.kernel_table, kernel);
-                float3 ks = lcsn_impl_kernel(kr.x, kr.y, p.cut, q);
-                s.x = s.x + weight * ks.x;
-                s.y = s.y + weight * (rot.x * ks.y - rot.y * ks.z) * inv_scale;
-                s.z = s.z + weight * (rot.y * ks.y + rot.x * ks.z) * inv_scale;
+                if (ddx * ddx + ddy * ddy < r2) {
+                    float weight;
+                    int kernel;
+                    float2 rot;
+                    float inv_scale;
+                    lcsn_impl_impulse_1(p, c, cell_kernel, rng, local, weight, kernel, rot, inv_scale);
+                    if (weight != 0.0) {
+                        float2 q = float2((rot.x * ddx + rot.y * ddy) * inv_scale, (rot.x * ddy - rot.y * ddx) * inv_scale);
+                        int2 kr = lcsn_impl_kernel_range(p.kernel_table, kernel);
+                        float3 ks = lcsn_impl_kernel(kr.x, kr.y, p.cut, q);
+                        s.x = s.x + weight * ks.x;
+                        s.y = s.y + weight * (rot.x * ks.y - rot.y * ks.z) * inv_scale;
+                        s.z = s.z + weight * (rot.y * ks.y + rot.x * ks.z) * inv_scale;
+                    }
+                }
+                rng = rng * LCSN_PCG_MUL_7 + LCSN_PCG_ADD_7;    // the impulse's 7 draws in one step
+                kx = kx + 1;
+                if (kx == p.subdivisions) {
+                    kx = 0;
+                    ky = ky + 1;
+                }
             }
+        }
+        wy = lcsn_impl_wrap_add(wy, 1);
+        if (wy == p.period.y) {
+            wy = 0;
+        }
+        gy = gy + 1;
+        if (gy == grid.y) {
+            gy = 0;
         }
     }
     s.y = s.y / float(p.cell_size);
@@ -1030,7 +1139,7 @@ float3 lcsn_impl_spot_1(int rec, int2 pcell, float2 poff) {
 // ==== Public API: evaluation =================================================================
 
 // lcsn_supported -- whether the loaded data fits this build: layout version 1 and every feature it
-// uses compiled in (LCSN_ENABLE_LRP, LCSN_ENABLE_DENSITY_LAYERS).
+// uses compiled in (LCSN_ENABLE_LRP, LCSN_ENABLE_DENSITY_LAYERS, LCSN_ENABLE_DENSITY_MAPS).
 //   returns  true when lcsn_eval computes the texture exactly; show a debug colour otherwise
 //   cost     one fetch
 bool lcsn_supported() {
@@ -1043,6 +1152,9 @@ bool lcsn_supported() {
         return false;
     }
     if (LCSN_ENABLE_DENSITY_LAYERS == 0 && ((features / 2) % 2) == 1) {
+        return false;
+    }
+    if (LCSN_ENABLE_DENSITY_MAPS == 0 && ((features / 4) % 2) == 1) {
         return false;
     }
     return true;
@@ -1169,20 +1281,21 @@ int lcsn_impulse_count(int layer, int2 cell) {
 //   k          0 .. lcsn_impulse_count(layer, cell) - 1
 //   transform  out: (cos rotation, sin rotation, 1 / scale)
 //   returns    float4(local.x, local.y, weight (0 when the density test drops it), kernel index)
-//   cost       7 (k + 1) PRNG steps plus one impulse's density evaluations
+//   cost       k + 7 stream steps plus one impulse's density evaluations
 float4 lcsn_impulse(int layer, int2 cell, int k, out float3 transform) {
     lcsn_impl_Spot p = lcsn_impl_load_spot(lcsn_impl_layer_record(layer));
     uint rng = lcsn_cell_seed(lcsn_impl_wrap_cell(cell, p.period), p.seed);
     int n = lcsn_impl_impulse_count(p, rng);
-    [loop] for (int j = 0; j < min(7 * k, 7 * LCSN_MAX_IMPULSES); ++j) {
-        rng = rng * 747796405u + 2891336453u;   // skip one draw (the state step of lcsn_rng_next)
+    [loop] for (int j = 0; j < min(k, LCSN_MAX_IMPULSES); ++j) {
+        rng = rng * LCSN_PCG_MUL_7 + LCSN_PCG_ADD_7;   // skip one impulse (its 7 draws)
     }
-    float2 local;
+    int s = max(p.subdivisions, 1);
+    float2 local = lcsn_impl_impulse_local(p, rng, k % s, k / s);
     float weight;
     int kernel;
     float2 rot;
     float inv_scale;
-    lcsn_impl_impulse_1(p, cell, k, rng, local, weight, kernel, rot, inv_scale);
+    lcsn_impl_impulse_1(p, cell, lcsn_impl_cell_kernel(p, cell), rng, local, weight, kernel, rot, inv_scale);
     transform = float3(rot.x, rot.y, inv_scale);
     return float4(local.x, local.y, weight, float(kernel));
 }

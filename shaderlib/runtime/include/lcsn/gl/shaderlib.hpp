@@ -33,6 +33,11 @@ const char* to_string(DataPath p);
 // The library's option macros for a data path (LCSN_DATA_TEXTURE, LCSN_DATA_BLOCK, LCSN_DATA_SIZE).
 using Defines = std::vector<std::pair<std::string, std::string>>;
 Defines data_defines(DataPath path, int data_size);
+// The feature options a packed texture does not need, switched off (LCSN_ENABLE_LRP,
+// LCSN_ENABLE_DENSITY_LAYERS, LCSN_ENABLE_DENSITY_MAPS = 0 where the data's feature bits are clear):
+// the same exact results with less code per impulse (a software rasteriser such as llvmpipe runs
+// every branch of the generic shader, taken or not).
+Defines feature_defines(const GpuData& data);
 
 // Source languages the runtime can put on a GL context.
 enum class Dialect {

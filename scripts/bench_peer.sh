@@ -1,0 +1,30 @@
+#!/usr/bin/env bash
+# Same work, side by side in one run: the peer shader (gn-perf, timed by PEERS/run-gnperf.sh) and lcsn
+# (`lcsn bench --backend gl --asset`) on PEERS/same-work/*.lcsn.json at 32 pixels per cell
+# (--scale 0.03125), SIZE x SIZE pixels, FRAMES timed frames each (docs/benchmarks.md, "Same work").
+# Not a test: the numbers go to docs/benchmarks.md.
+#   scripts/bench_peer.sh [PEERS (default ../shared/peers)] [SIZE (1200)] [FRAMES (3)] [SHADER (all)]
+#   env LCSN (default build/release/tools/lcsn)
+set -euo pipefail
+cd "$(dirname "$0")/.."
+peers=${1:-../shared/peers}
+size=${2:-1200}
+frames=${3:-3}
+shader=${4:-all}
+lcsn=${LCSN:-build/release/tools/lcsn}
+if [ ! -x "$lcsn" ]; then
+  echo "bench_peer.sh: $lcsn not found; build first (cmake --preset release && cmake --build --preset release)" >&2
+  exit 1
+fi
+if [ ! -x "$peers/run-gnperf.sh" ] || [ ! -d "$peers/same-work" ]; then
+  echo "bench_peer.sh: $peers has no run-gnperf.sh and same-work/ (the peer folder, see its README)" >&2
+  exit 1
+fi
+echo "# $(date -u +%Y-%m-%dT%H:%MZ), $(nproc) cores, ${size}x${size}, $frames frames"
+echo "# peer: $peers/run-gnperf.sh $size $frames"
+bash "$peers/run-gnperf.sh" "$size" "$frames"
+for asset in "$peers"/same-work/*.lcsn.json; do
+  echo "# lcsn: $lcsn bench --backend gl --asset $asset --scale 0.03125 --size ${size}x${size} --repeat $frames --shader $shader --json"
+  "$lcsn" bench --backend gl --asset "$asset" --scale 0.03125 --size "${size}x${size}" --repeat "$frames" \
+    --shader "$shader" --json
+done
