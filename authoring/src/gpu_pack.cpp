@@ -286,33 +286,60 @@ std::vector<float> gpu_texture_texels(const GpuData& gpu) {
 }
 
 std::string describe_gpu_data(const GpuData& gpu) {
+    // Driven by the schema's field table (gpu_layout::kFields, from shaderlib/src/layout.json): one line
+    // per vec4 of the header and of every layer record, named by its shader constant.
     namespace L = gpu_layout;
     std::ostringstream o;
     const auto& d = gpu.data;
-    const auto v = [&](int i) {
-        std::ostringstream s;
+    const auto line = [&](int i, const std::string& name, const char* const xyzw[4], const std::string& indent) {
+        if (i < 0 || static_cast<size_t>(i) >= d.size()) {
+            o << indent << "[" << i << "] outside the array (" << d.size() << " vec4)\n";
+            return;
+        }
         const glm::vec4& x = d[static_cast<size_t>(i)];
-        s << "[" << i << "] (" << x.x << ", " << x.y << ", " << x.z << ", " << x.w << ")";
-        return s.str();
+        o << indent << "[" << i << "] (" << x.x << ", " << x.y << ", " << x.z << ", " << x.w << ") " << name << ": "
+          << xyzw[0] << ", " << xyzw[1] << ", " << xyzw[2] << ", " << xyzw[3] << "\n";
+    };
+    // The fields of record `record` at `base`; sub-records (density sources) expanded.
+    const auto record = [&](const std::string& rec, int base, const std::string& indent, const auto& self) -> void {
+        for (const L::Field& f : L::kFields) {
+            if (rec != f.record) continue;
+            if (*f.sub) {
+                for (int k = 0; k < f.span; k += L::kDensitySize) self(f.sub, base + f.at + k, indent, self);
+                continue;
+            }
+            for (int k = 0; k < f.span; ++k)
+                line(base + f.at + k, f.span > 1 ? std::string(f.name) + " + " + std::to_string(k) : std::string(f.name), f.xyzw,
+                     indent);
+        }
     };
     const auto word = [](float hi, float lo) {
         return (static_cast<uint32_t>(hi) << 16u) | static_cast<uint32_t>(lo);
     };
     o << "lcsn GPU data: " << d.size() << " vec4 (" << d.size() * 16 << " bytes), texture " << gpu.width << "x"
       << gpu.height << "\n";
-    o << v(L::kHeaderInfo) << " version, layers, size, features\n";
-    o << v(L::kHeaderOutput) << " output mid, scale, clamp, summed layers\n";
-    o << v(L::kHeaderTile) << " tile period\n";
-    o << v(L::kHeaderNeeds) << " needs: impulses/cell, Gaussians/kernel, cells/axis, shapes\n";
-    o << v(L::kHeaderNeeds2) << " needs: cosines, strata, frequencies, Poisson table\n";
-    const int n = static_cast<int>(d[L::kHeaderInfo].y);
+    if (d.size() < static_cast<size_t>(L::kHeaderSize)) return o.str();
+    record("HDR", 0, "", record);
+    const int n = std::min(static_cast<int>(d[L::kHeaderInfo].y), limits::kMaxLayers);
     for (int i = 0; i < n; ++i) {
         const int rec = static_cast<int>(d[static_cast<size_t>(L::kHeaderLayers + i / 4)][i % 4]);
-        const bool spot = d[static_cast<size_t>(rec)].x == 0.f;
+        if (rec < 0 || static_cast<size_t>(rec + L::kLayerNorm) >= d.size()) {
+            o << "layer " << i << " at " << rec << ": outside the array\n";
+            continue;
+        }
+        const bool spot = static_cast<int>(d[static_cast<size_t>(rec + L::kLayerKind)].x) == L::kLayerSpot;
         const glm::vec4 s = d[static_cast<size_t>(rec + L::kLayerSeed)];
         o << "layer " << i << " at " << rec << ": " << (spot ? "spot" : "lrp") << ", seed " << word(s.x, s.y) << "\n";
-        const int count = spot ? L::kSpotSize : L::kLrpStrata + L::kLrpStratumSize * static_cast<int>(d[static_cast<size_t>(rec)].w);
-        for (int k = 0; k < count; ++k) o << "  " << v(rec + k) << "\n";
+        record("REC", rec, "  ", record);
+        if (spot) {
+            record("REC_SPOT", rec, "  ", record);
+            continue;
+        }
+        const int strata = std::min(static_cast<int>(d[static_cast<size_t>(rec + L::kLayerKind)].w), limits::kMaxStrata);
+        for (int st = 0; st < strata; ++st) {
+            o << "  stratum " << st << "\n";
+            record("REC_LRP", rec + L::kLrpStratumSize * st, "  ", record);
+        }
     }
     return o.str();
 }

@@ -52,7 +52,15 @@
 //   LCSN_MAX_LAYERS 16
 //   LCSN_MAX_SHAPES 32
 //   LCSN_MAX_STRATA 16
-//   LCSN_POISSON_SEARCH_STEPS 9
+//   LCSN_SPEC_DISTRIBUTION -1
+//   LCSN_SPEC_GAUSSIANS -1
+//   LCSN_SPEC_KEEP -1
+//   LCSN_SPEC_KERNELS -1
+//   LCSN_SPEC_LAYERS -1
+//   LCSN_SPEC_SELECT_MODE -1
+//   LCSN_SPEC_SELECT_TYPE -1
+//   LCSN_SPEC_SUBDIVISIONS -1
+//   LCSN_SPEC_WEIGHTS -1
 
 // ---- The data hook ---------------------------------------------------------------------------
 // lcsn_fetch -- vec4 number `index` of the packed texture data (pack_gpu(), docs/shaderlib.md).
@@ -233,7 +241,7 @@ uint lcsn_impl_word(float hi, float lo) {
     return (uint(hi) << uint(16)) | uint(lo);
 }
 
-// Record offset of layer `layer` (header vec4 5..8).
+// Record offset of layer `layer` (header vec4 LCSN_HDR_LAYERS + layer / 4).
 int lcsn_impl_layer_record(int layer) {
     return int(lcsn_impl_component(lcsn_fetch(5 + layer / 4), layer % 4));
 }
@@ -248,7 +256,7 @@ vec3 lcsn_impl_kernel(int block, int count, vec3 cut, vec2 q) {
     int n = min(count, 64);
     for (int i = 0; i < n; i += 2) {
         int pair = block + 3 * (i / 2);
-        vec4 ga = lcsn_fetch(pair);
+        vec4 ga = lcsn_fetch(pair + 0);
         vec4 gp = lcsn_fetch(pair + 2);
         // Gaussian i: (amp, cx, cy, pxx) = ga, (pxy, pyy) = gp.xy
         float ex = q.x - ga.y;
@@ -305,17 +313,18 @@ float lcsn_impl_shape_falloff(float t, float edge0) {
 // lattice cell `cell`; layer sources are handled by the callers (lcsn_impl_density_*).
 // (Single exit, flat branches: see "Control flow" in docs/shaderlib.md.)
 float lcsn_impl_density_profile(int src, ivec2 cell, vec2 local) {
-    vec4 h = lcsn_fetch(src);          // (type 2, value, period.x, period.y)
-    vec4 sh = lcsn_fetch(src + 1);     // (base, shape count, size.x, size.y)
+    vec4 h = lcsn_fetch(src + 0);     // (type profile, value, period.x, period.y)
+    vec4 sh = lcsn_fetch(src + 1);  // (base, shape count, size.x, size.y)
     int payload = int(lcsn_fetch(src + 2).x);
     vec2 per = vec2(h.z, h.w);
     vec2 pp = vec2(float(lcsn_impl_floor_mod(cell.x, int(h.z))) + local.x, float(lcsn_impl_floor_mod(cell.y, int(h.w))) + local.y);
     float d = sh.x;
     int count = min(int(sh.y), 32);
     for (int i = 0; i < count; ++i) {
-        vec4 s0 = lcsn_fetch(payload + 3 * i);      // (kind, center.x, center.y, amplitude)
-        vec4 s1 = lcsn_fetch(payload + 3 * i + 1);  // (inv_size.x, inv_size.y, cos_r, sin_r)
-        float edge0 = lcsn_fetch(payload + 3 * i + 2).x;
+        int shape = payload + 3 * i;
+        vec4 s0 = lcsn_fetch(shape + 0);  // (kind, center.x, center.y, amplitude)
+        vec4 s1 = lcsn_fetch(shape + 1);   // (inv_size.x, inv_size.y, cos_r, sin_r)
+        float edge0 = lcsn_fetch(shape + 2).x;
         float dx = pp.x - s0.y;
         float dy = pp.y - s0.z;
         dx = dx - per.x * floor(dx / per.x + 0.5);  // nearest periodic image
@@ -323,7 +332,7 @@ float lcsn_impl_density_profile(int src, ivec2 cell, vec2 local) {
         float rx = s1.z * dx + s1.w * dy;
         float ry = s1.z * dy - s1.w * dx;
         int kind = int(s0.x);
-        float t = abs(ry) * s1.x;                                          // stripe
+        float t = abs(ry) * s1.x;                                          // stripe (LCSN_SHAPE_STRIPE)
         if (kind == 0) {
             t = sqrt(rx * s1.x * rx * s1.x + ry * s1.y * ry * s1.y);      // ellipse
         }
@@ -337,8 +346,8 @@ float lcsn_impl_density_profile(int src, ivec2 cell, vec2 local) {
 
 // Image: bilinear, periodic, texel centres at (i + 0.5) / size of the period.
 float lcsn_impl_density_image(int src, ivec2 cell, vec2 local) {
-    vec4 h = lcsn_fetch(src);          // (type 3, value, period.x, period.y)
-    vec4 sh = lcsn_fetch(src + 1);     // (base, shape count, size.x, size.y)
+    vec4 h = lcsn_fetch(src + 0);     // (type image, value, period.x, period.y)
+    vec4 sh = lcsn_fetch(src + 1);  // (base, shape count, size.x, size.y)
     int payload = int(lcsn_fetch(src + 2).x);
     vec2 per = vec2(h.z, h.w);
     vec2 pp = vec2(float(lcsn_impl_floor_mod(cell.x, int(h.z))) + local.x, float(lcsn_impl_floor_mod(cell.y, int(h.w))) + local.y);
@@ -367,9 +376,9 @@ float lcsn_impl_density_image(int src, ivec2 cell, vec2 local) {
     return top + av * (bot - top);
 }
 
-// Constant (1), profile (2) or image (3) source; none (0) reads 1.
+// Constant, profile or image source (LCSN_DENSITY_*); none reads 1.
 float lcsn_impl_density_local(int src, ivec2 cell, vec2 local) {
-    vec4 h = lcsn_fetch(src);          // (type, value, period.x, period.y)
+    vec4 h = lcsn_fetch(src + 0);     // (type, value, period.x, period.y)
     int type = int(h.x);
     float d = 1.0;
     if (type == 1) {
@@ -403,15 +412,15 @@ float lcsn_impl_lrp_window(float t, out float dw) {
 // A spot layer record (pack_gpu), read once per layer and pixel.
 
 void lcsn_impl_load_spot(int rec, out int p_rec, out uint p_seed, out int p_cell_size, out ivec2 p_period, out float p_support, out vec3 p_cut, out int p_distribution, out int p_subdivisions, out float p_jitter, out int p_weights, out int p_poisson_lo, out int p_poisson_size, out int p_poisson_table, out int p_keep, out int p_keep_layer, out int p_select_mode, out int p_select_type, out int p_select_layer, out ivec2 p_grid, out int p_kernels, out int p_kernel_table, out vec3 p_rotation, out vec3 p_scale) {
-    vec4 kd = lcsn_fetch(rec);         // (type, role, summed, cell_size)
-    vec4 sd = lcsn_fetch(rec + 1);     // (seed hi, seed lo, mean, stddev)
-    vec4 nm = lcsn_fetch(rec + 2);     // (wnorm, mid, amplitude, support)
-    vec4 pc = lcsn_fetch(rec + 3);     // (period.x, period.y, m_max, alpha)
-    vec4 td = lcsn_fetch(rec + 4);     // (beta, weights, distribution, subdivisions)
+    vec4 kd = lcsn_fetch(rec + 0);             // (type, role, summed, cell_size)
+    vec4 sd = lcsn_fetch(rec + 1);             // (seed hi, seed lo, mean, stddev)
+    vec4 nm = lcsn_fetch(rec + 2);             // (wnorm, mid, amplitude, support)
+    vec4 pc = lcsn_fetch(rec + 3);  // (period.x, period.y, m_max, alpha)
+    vec4 td = lcsn_fetch(rec + 4);  // (beta, weights, distribution, subdivisions)
     vec4 pt = lcsn_fetch(rec + 5);     // (jitter, poisson_lo, table size, table offset)
-    vec4 sl = lcsn_fetch(rec + 6);     // (select mode, grid.x, grid.y, kernel count)
-    vec4 rp = lcsn_fetch(rec + 7);     // (kernel table, rotation min, range, layer)
-    vec4 sp = lcsn_fetch(rec + 8);     // (scale min, range, layer, 0)
+    vec4 sl = lcsn_fetch(rec + 6);      // (select mode, grid.x, grid.y, kernel count)
+    vec4 rp = lcsn_fetch(rec + 7);    // (kernel table, rotation min, range, layer)
+    vec4 sp = lcsn_fetch(rec + 8);       // (scale min, range, layer, 0)
     p_rec = rec;
     p_seed = lcsn_impl_word(sd.x, sd.y);
     p_cell_size = int(kd.w);
@@ -425,10 +434,10 @@ void lcsn_impl_load_spot(int rec, out int p_rec, out uint p_seed, out int p_cell
     p_poisson_lo = int(pt.y);
     p_poisson_size = int(pt.z);
     p_poisson_table = int(pt.w);
-    p_keep = int(lcsn_fetch(rec + 9).x);
-    p_keep_layer = int(lcsn_fetch(rec + 11).y);
-    p_select_type = int(lcsn_fetch(rec + 12).x);
-    p_select_layer = int(lcsn_fetch(rec + 14).y);
+    p_keep = int(lcsn_fetch(rec + 9 + 0).x);
+    p_keep_layer = int(lcsn_fetch(rec + 9 + 2).y);
+    p_select_type = int(lcsn_fetch(rec + 12 + 0).x);
+    p_select_layer = int(lcsn_fetch(rec + 12 + 2).y);
     p_select_mode = int(sl.x);
     p_grid = ivec2(int(sl.y), int(sl.z));
     p_kernels = int(sl.w);
@@ -480,15 +489,16 @@ ivec2 lcsn_impl_kernel_range(int table, int kernel) {
 // Raw value and gradient of the LRP layer at record `rec`.
 vec3 lcsn_impl_lrp(int rec, ivec2 pcell, vec2 poff) {
     vec3 s = vec3(0.0, 0.0, 0.0);
-    vec4 kind = lcsn_fetch(rec);
+    vec4 kind = lcsn_fetch(rec + 0);   // (type, role, summed, strata)
     vec4 sd = lcsn_fetch(rec + 1);
     uint seed = lcsn_impl_word(sd.x, sd.y);
     int nstrata = min(int(kind.w), 16);
     for (int si = 0; si < nstrata; ++si) {
         // Each stratum has its own stream (strata sharing a cell size must not get locked phases).
         uint stratum_seed = seed ^ (uint(si) * uint(-1640531527));
-        vec4 st = lcsn_fetch(rec + 3 + 2 * si);      // (cell_size, period.x, period.y, cosines)
-        vec4 sf = lcsn_fetch(rec + 3 + 2 * si + 1);  // (frequency offset, count, 0, 0)
+        int srec = rec + 2 * si;
+        vec4 st = lcsn_fetch(srec + 3);         // (cell_size, period.x, period.y, cosines)
+        vec4 sf = lcsn_fetch(srec + 4);  // (frequency offset, count, 0, 0)
         int cell_size = int(st.x);
         ivec2 period = ivec2(int(st.y), int(st.z));
         int cosines = min(int(st.w), 64);
@@ -740,7 +750,7 @@ vec3 lcsn_impl_spot_0(int rec, ivec2 pcell, vec2 poff) {
 // Level 1: density layer `layer` at a texture point, mapped to [0, 1] by its density_map.
 float lcsn_impl_dlayer_1(int layer, ivec2 pcell, vec2 poff) {
     int rec = lcsn_impl_layer_record(layer);
-    vec4 kd = lcsn_fetch(rec);         // (type, role, summed, ...)
+    vec4 kd = lcsn_fetch(rec + 0);     // (type, role, summed, ...)
     vec4 sd = lcsn_fetch(rec + 1);     // (seed hi, seed lo, mean, stddev)
     vec4 nm = lcsn_fetch(rec + 2);     // (wnorm, density_map.mid, density_map.amplitude, support)
     vec3 raw = vec3(0.0, 0.0, 0.0);
@@ -939,23 +949,34 @@ vec3 lcsn_impl_spot_1(int rec, ivec2 pcell, vec2 poff) {
 
 // ==== Public API: evaluation =================================================================
 
-// lcsn_supported -- whether the loaded data fits this build: layout version 1 and every feature it
-// uses compiled in (LCSN_ENABLE_LRP, LCSN_ENABLE_DENSITY_LAYERS).
+// lcsn_supported -- whether the loaded data fits this build: layout version LCSN_LAYOUT_VERSION,
+// every feature it uses compiled in (LCSN_ENABLE_LRP, LCSN_ENABLE_DENSITY_LAYERS) and every loop
+// bound it needs (header NEEDS, NEEDS2) within this build's LCSN_MAX_* (smaller bounds would
+// truncate silently).
 //   returns  true when lcsn_eval computes the texture exactly; show a debug colour otherwise
-//   cost     one fetch
+//   cost     three fetches
 bool lcsn_supported() {
-    vec4 h = lcsn_fetch(0);            // (version, layer count, size, feature bits)
+    vec4 h = lcsn_fetch(0);     // (version, layer count, size, feature bits)
+    vec4 nd = lcsn_fetch(3);   // (impulses per cell, Gaussians per kernel, cells per axis, shapes)
+    vec4 nd2 = lcsn_fetch(4); // (cosines per cell, strata, frequencies, Poisson table size)
     int features = int(h.w);
-    if (int(h.x) != 1) {
-        return false;
-    }
-    if (1 == 0 && (features % 2) == 1) {
-        return false;
+    bool ok = int(h.x) == 1;
+    if (1 == 0 && ((features / 1) % 2) == 1) {
+        ok = false;
     }
     if (1 == 0 && ((features / 2) % 2) == 1) {
-        return false;
+        ok = false;
     }
-    return true;
+    if (int(h.y) > 16 || int(nd.x) > 512 || int(nd.y) > 64) {
+        ok = false;
+    }
+    if (int(nd.z) > 19 || int(nd.w) > 32) {
+        ok = false;
+    }
+    if (int(nd2.x) > 64 || int(nd2.y) > 16) {
+        ok = false;
+    }
+    return ok;
 }
 
 // lcsn_layer_count -- number of layers of the loaded texture (1..16).
@@ -970,7 +991,7 @@ int lcsn_layer_count() {
 //   cost     that layer's share of lcsn_eval
 vec3 lcsn_layer_raw(int layer, ivec2 cell, vec2 offset) {
     int rec = lcsn_impl_layer_record(layer);
-    if (int(lcsn_fetch(rec).x) == 0) {
+    if (int(lcsn_fetch(rec + 0).x) == 0) {
         return lcsn_impl_spot_1(rec, cell, offset);
     }
     return lcsn_impl_lrp(rec, cell, offset);
@@ -996,17 +1017,16 @@ float lcsn_density_layer(int layer, ivec2 cell, vec2 offset) {
 //            (7 PRNG draws + Gaussians per kernel, one exp each inside the support); density
 //            layers add one layer evaluation per impulse; LRP: 4 cells x cosines x strata
 vec3 lcsn_eval(ivec2 cell, vec2 offset) {
-    vec4 info = lcsn_fetch(0);         // (version, layer count, size, features)
-    vec4 outp = lcsn_fetch(1);         // (mid, scale, clamp, summed layers)
-    int nlayers = int(info.y);
+    vec4 outp = lcsn_fetch(1);   // (mid, scale, clamp, summed layers)
+    int nlayers = lcsn_layer_count();
     float n = 0.0;
     vec2 grad = vec2(0.0, 0.0);
     for (int i = 0; i < min(nlayers, 16); ++i) {
         int rec = lcsn_impl_layer_record(i);
-        vec4 kd = lcsn_fetch(rec);     // (type, role, summed, ...)
+        vec4 kd = lcsn_fetch(rec + 0);     // (type, role, summed, ...)
         if (int(kd.z) != 0) {          // summed: an output layer with weight > 0
-            vec4 sd = lcsn_fetch(rec + 1);    // (seed hi, seed lo, mean, stddev)
-            float w = lcsn_fetch(rec + 2).x;  // weight / stddev (Eq. 4 energy normalisation)
+            vec4 sd = lcsn_fetch(rec + 1);     // (seed hi, seed lo, mean, stddev)
+            float w = lcsn_fetch(rec + 2).x;   // weight / stddev (Eq. 4 energy normalisation)
             vec3 raw = vec3(0.0, 0.0, 0.0);
             if (int(kd.x) == 0) {
                 raw = lcsn_impl_spot_1(rec, cell, offset);
@@ -1073,13 +1093,13 @@ int lcsn_impulse_count(int layer, ivec2 cell) {
 //   k          0 .. lcsn_impulse_count(layer, cell) - 1
 //   transform  out: (cos rotation, sin rotation, 1 / scale)
 //   returns    vec4(local.x, local.y, weight (0 when the density test drops it), kernel index)
-//   cost       7 (k + 1) PRNG steps plus one impulse's density evaluations
+//   cost       LCSN_IMPULSE_DRAWS (k + 1) PRNG steps plus one impulse's density evaluations
 vec4 lcsn_impulse(int layer, ivec2 cell, int k, out vec3 transform) {
     int p_rec; uint p_seed; int p_cell_size; ivec2 p_period; float p_support; vec3 p_cut; int p_distribution; int p_subdivisions; float p_jitter; int p_weights; int p_poisson_lo; int p_poisson_size; int p_poisson_table; int p_keep; int p_keep_layer; int p_select_mode; int p_select_type; int p_select_layer; ivec2 p_grid; int p_kernels; int p_kernel_table; vec3 p_rotation; vec3 p_scale; lcsn_impl_load_spot(lcsn_impl_layer_record(layer), p_rec, p_seed, p_cell_size, p_period, p_support, p_cut, p_distribution, p_subdivisions, p_jitter, p_weights, p_poisson_lo, p_poisson_size, p_poisson_table, p_keep, p_keep_layer, p_select_mode, p_select_type, p_select_layer, p_grid, p_kernels, p_kernel_table, p_rotation, p_scale);
     uint rng = lcsn_cell_seed(lcsn_impl_wrap_cell(cell, p_period), p_seed);
     int n = lcsn_impl_impulse_count(p_rec, p_seed, p_cell_size, p_period, p_support, p_cut, p_distribution, p_subdivisions, p_jitter, p_weights, p_poisson_lo, p_poisson_size, p_poisson_table, p_keep, p_keep_layer, p_select_mode, p_select_type, p_select_layer, p_grid, p_kernels, p_kernel_table, p_rotation, p_scale, rng);
     for (int j = 0; j < min(7 * k, 7 * 512); ++j) {
-        rng = rng * uint(747796405) + uint(-1403630843);   // skip one draw (the state step of lcsn_rng_next)
+        lcsn_rng_next(rng);                     // skip the draws of impulses 0 .. k - 1
     }
     vec2 local;
     float weight;

@@ -83,13 +83,103 @@
 #ifndef LCSN_MAX_COSINES
 #define LCSN_MAX_COSINES 64        // cosines per LRP cell
 #endif
+// Specialisation (docs/shaderlib.md): the structure of a specialised shader (-1: read from the data).
+#ifndef LCSN_SPEC_LAYERS
+#define LCSN_SPEC_LAYERS -1        // layer count (header INFO.y)
+#endif
+#ifndef LCSN_SPEC_DISTRIBUTION
+#define LCSN_SPEC_DISTRIBUTION -1  // distribution of every spot layer (LCSN_DIST_*)
+#endif
+#ifndef LCSN_SPEC_SUBDIVISIONS
+#define LCSN_SPEC_SUBDIVISIONS -1  // jittered subdivisions s of every spot layer
+#endif
+#ifndef LCSN_SPEC_WEIGHTS
+#define LCSN_SPEC_WEIGHTS -1       // weights mode of every spot layer (LCSN_WEIGHTS_*)
+#endif
+#ifndef LCSN_SPEC_SELECT_MODE
+#define LCSN_SPEC_SELECT_MODE -1   // kernel choice of every spot layer (LCSN_SELECT_*)
+#endif
+#ifndef LCSN_SPEC_KEEP
+#define LCSN_SPEC_KEEP -1          // keep-test density type of every spot layer (LCSN_DENSITY_*)
+#endif
+#ifndef LCSN_SPEC_SELECT_TYPE
+#define LCSN_SPEC_SELECT_TYPE -1   // kernel-choice density type of every spot layer (LCSN_DENSITY_*)
+#endif
+#ifndef LCSN_SPEC_KERNELS
+#define LCSN_SPEC_KERNELS -1       // kernel bank size of every spot layer
+#endif
+#ifndef LCSN_SPEC_GAUSSIANS
+#define LCSN_SPEC_GAUSSIANS -1     // Gaussian count of every kernel of every spot layer
+#endif
 #define LCSN_POISSON_SEARCH_STEPS 9  // binary search steps: ceil(log2(256 + 1)) for a 256-entry table
+
+// Packed layout and enum values: GENERATED from shaderlib/src/layout.json (docs/shaderlib.md
+// section 4), the one table the packer (gpu_layout.hpp) is generated from too.
+#define LCSN_LAYOUT_VERSION 1                // layout version (header INFO.x; lcsn_supported checks it)
+#define LCSN_FEATURE_LRP 1                   // feature bit (header INFO.w): has an LRP layer (needs LCSN_ENABLE_LRP)
+#define LCSN_FEATURE_DENSITY_LAYERS 2        // feature bit (header INFO.w): references a density-role layer (needs LCSN_ENABLE_DENSITY_LAYERS)
+#define LCSN_HDR_INFO 0                      // (layout version, layer count, total float4 count, feature bits)
+#define LCSN_HDR_OUTPUT 1                    // (output.mid, float(output_norm * output.amplitude), clamp (0/1), summed layer count)
+#define LCSN_HDR_TILE 2                      // (tile_period.x (texture units; informative), tile_period.y, 0, 0)
+#define LCSN_HDR_NEEDS 3                     // (max impulses per cell, max Gaussians per kernel, max lattice cells per axis, max profile shapes)
+#define LCSN_HDR_NEEDS2 4                    // (max cosines per LRP cell, max LRP strata, max frequencies per stratum, max Poisson table size)
+#define LCSN_HDR_LAYERS 5                    // float4 5 + k holds layers 4 k .. 4 k + 3
+#define LCSN_HDR_SIZE 9                      // float4 per header
+#define LCSN_REC_KIND 0                      // (type (LCSN_LAYER_*), role (LCSN_ROLE_*), summed (output with weight > 0), spot: cell_size; LRP: strata count)
+#define LCSN_REC_SEED 1                      // (seed hi16, seed lo16, float(mean), float(stddev))
+#define LCSN_REC_NORM 2                      // (float(weight / stddev) (Eq. 4; 0 if not summed), float(density_map.mid), float(density_map.amplitude), spot: support (cells))
+#define LCSN_REC_SPOT_PERIOD_CUT 3           // (period.x (layer cells, 0 = not tiled), period.y, m_max, alpha)
+#define LCSN_REC_SPOT_TAPER_DIST 4           // (beta, weights mode (LCSN_WEIGHTS_*), distribution (LCSN_DIST_*), subdivisions)
+#define LCSN_REC_SPOT_POISSON 5              // (jitter, poisson_lo, Poisson table size, Poisson table offset)
+#define LCSN_REC_SPOT_SELECT 6               // (kernel choice (LCSN_SELECT_*), grid.x, grid.y, kernel count)
+#define LCSN_REC_SPOT_ROTATION 7             // (kernel table offset, rotation.min, rotation.range, rotation.layer (-1: random))
+#define LCSN_REC_SPOT_SCALE 8                // (scale.min, scale.range, scale.layer (-1: random), 0)
+#define LCSN_REC_SPOT_DENSITY 9              // density source of the keep test
+#define LCSN_REC_SPOT_SELECT_DENSITY 12      // density source of kernel choice by density
+#define LCSN_REC_SPOT_SIZE 15                // float4 per spot record
+#define LCSN_DSRC_TYPE 0                     // (type (LCSN_DENSITY_*), constant value, period.x (profile, image; else 1), period.y)
+#define LCSN_DSRC_SHAPES 1                   // (profile base, shape count, image size.x, image size.y)
+#define LCSN_DSRC_DATA 2                     // (payload offset (shapes or texels), layer index (LCSN_DENSITY_LAYER) or -1, 0, 0)
+#define LCSN_DSRC_SIZE 3                     // float4 per density source
+#define LCSN_SHAPE_REC_CENTER 0              // (kind (LCSN_SHAPE_*), center.x, center.y, amplitude)
+#define LCSN_SHAPE_REC_FRAME 1               // (1 / size.x, 1 / size.y, cos rotation, sin rotation)
+#define LCSN_SHAPE_REC_EDGE 2                // (edge0 = 1 - softness, 0, 0, 0)
+#define LCSN_SHAPE_REC_SIZE 3                // float4 per profile shape
+#define LCSN_GAUSS_FIRST 0                   // (amp of 2 i (A / (1 - alpha)), center.x, center.y, pxx)
+#define LCSN_GAUSS_SECOND 1                  // (amp of 2 i + 1, center.x, center.y, pxx)
+#define LCSN_GAUSS_CROSS 2                   // (pxy of 2 i, pyy of 2 i, pxy of 2 i + 1, pyy of 2 i + 1)
+#define LCSN_GAUSS_SIZE 3                    // float4 per gaussian pair
+#define LCSN_REC_LRP_STRATA 3                // (stratum 0: cell_size, period.x, period.y, cosines)
+#define LCSN_REC_LRP_STRATUM_FREQS 4         // (stratum 0: frequency offset, frequency count, 0, 0)
+#define LCSN_REC_LRP_STRATUM_SIZE 2          // float4 per lrp record
+#define LCSN_LAYER_SPOT 0                    // layer type (record +0.x): spot noise
+#define LCSN_LAYER_LRP 1                     // layer type (record +0.x): cosine LRP
+#define LCSN_ROLE_OUTPUT 0                   // layer role (record +0.y): summed into the output
+#define LCSN_ROLE_DENSITY 1                  // layer role (record +0.y): a global density field
+#define LCSN_DIST_JITTERED 0                 // impulse distribution (spot +4.z): s x s jittered impulses
+#define LCSN_DIST_POISSON 1                  // impulse distribution (spot +4.z): Poisson count from the table
+#define LCSN_WEIGHTS_SIGNED_UNIFORM 0        // impulse weights (spot +4.y): uniform in [-1, 1)
+#define LCSN_WEIGHTS_SIGNED_BINARY 1         // impulse weights (spot +4.y): -1 or +1
+#define LCSN_WEIGHTS_ABSOLUTE_UNIFORM 2      // impulse weights (spot +4.y): uniform in [0, 1)
+#define LCSN_WEIGHTS_CONSTANT 3              // impulse weights (spot +4.y): 1
+#define LCSN_SELECT_CELL 0                   // kernel choice (spot +6.x): by the cell's place in the grid
+#define LCSN_SELECT_RANDOM 1                 // kernel choice (spot +6.x): at random
+#define LCSN_SELECT_DENSITY 2                // kernel choice (spot +6.x): kernel 0 where a draw is below the density, else 1
+#define LCSN_DENSITY_NONE 0                  // density source type (source +0.x): none (reads 1)
+#define LCSN_DENSITY_CONSTANT 1              // density source type (source +0.x): a constant
+#define LCSN_DENSITY_PROFILE 2               // density source type (source +0.x): a periodic profile of shapes
+#define LCSN_DENSITY_IMAGE 3                 // density source type (source +0.x): a periodic image, bilinear
+#define LCSN_DENSITY_LAYER 4                 // density source type (source +0.x): a density-role layer
+#define LCSN_SHAPE_ELLIPSE 0                 // profile shape kind (shape +0.x): ellipse
+#define LCSN_SHAPE_BOX 1                     // profile shape kind (shape +0.x): box
+#define LCSN_SHAPE_STRIPE 2                  // profile shape kind (shape +0.x): stripe
 
 // Constants (float32 values of the reference's constants).
 #define LCSN_TWO_PI 6.28318530717958647692        // 2 pi
 #define LCSN_HALF_PI 1.57079632679489661923       // pi / 2
 #define LCSN_INV_2_24 5.9604644775390625e-08      // 2^-24, exact: u01 = float(word >> 8) * 2^-24
 #define LCSN_SUPPORT_MARGIN 0.0001                 // cell ranges widened by this (reference: kSupportMargin)
+#define LCSN_IMPULSE_DRAWS 7                        // PRNG words one impulse draws (lcsn_impl_impulse_*)
 
 // ---- The data hook ---------------------------------------------------------------------------
 // lcsn_fetch -- float4 number `index` of the packed texture data (pack_gpu(), docs/shaderlib.md).
@@ -286,9 +376,9 @@ uint lcsn_impl_word(float hi, float lo) {
     return (uint(hi) << 16u) | uint(lo);
 }
 
-// Record offset of layer `layer` (header float4 5..8).
+// Record offset of layer `layer` (header float4 LCSN_HDR_LAYERS + layer / 4).
 int lcsn_impl_layer_record(int layer) {
-    return int(lcsn_impl_component(lcsn_fetch(5 + layer / 4), layer % 4));
+    return int(lcsn_impl_component(lcsn_fetch(LCSN_HDR_LAYERS + layer / 4), layer % 4));
 }
 
 // ==== Private implementation: kernels, profiles, windows =====================================
@@ -300,9 +390,9 @@ float3 lcsn_impl_kernel(int block, int count, float3 cut, float2 q) {
     float3 s = float3(0.0, 0.0, 0.0);
     int n = min(count, LCSN_MAX_GAUSSIANS);
     [loop] for (int i = 0; i < n; i += 2) {
-        int pair = block + 3 * (i / 2);
-        float4 ga = lcsn_fetch(pair);
-        float4 gp = lcsn_fetch(pair + 2);
+        int pair = block + LCSN_GAUSS_SIZE * (i / 2);
+        float4 ga = lcsn_fetch(pair + LCSN_GAUSS_FIRST);
+        float4 gp = lcsn_fetch(pair + LCSN_GAUSS_CROSS);
         // Gaussian i: (amp, cx, cy, pxx) = ga, (pxy, pyy) = gp.xy
         float ex = q.x - ga.y;
         float ey = q.y - ga.z;
@@ -317,7 +407,7 @@ float3 lcsn_impl_kernel(int block, int count, float3 cut, float2 q) {
             s.z = s.z + gf * py;
         }
         if (i + 1 < n) {
-            float4 gb = lcsn_fetch(pair + 1);
+            float4 gb = lcsn_fetch(pair + LCSN_GAUSS_SECOND);
             // Gaussian i + 1: (amp, cx, cy, pxx) = gb, (pxy, pyy) = gp.zw
             float ex2 = q.x - gb.y;
             float ey2 = q.y - gb.z;
@@ -358,17 +448,18 @@ float lcsn_impl_shape_falloff(float t, float edge0) {
 // lattice cell `cell`; layer sources are handled by the callers (lcsn_impl_density_*).
 // (Single exit, flat branches: see "Control flow" in docs/shaderlib.md.)
 float lcsn_impl_density_profile(int src, int2 cell, float2 local) {
-    float4 h = lcsn_fetch(src);          // (type 2, value, period.x, period.y)
-    float4 sh = lcsn_fetch(src + 1);     // (base, shape count, size.x, size.y)
-    int payload = int(lcsn_fetch(src + 2).x);
+    float4 h = lcsn_fetch(src + LCSN_DSRC_TYPE);     // (type profile, value, period.x, period.y)
+    float4 sh = lcsn_fetch(src + LCSN_DSRC_SHAPES);  // (base, shape count, size.x, size.y)
+    int payload = int(lcsn_fetch(src + LCSN_DSRC_DATA).x);
     float2 per = float2(h.z, h.w);
     float2 pp = float2(float(lcsn_impl_floor_mod(cell.x, int(h.z))) + local.x, float(lcsn_impl_floor_mod(cell.y, int(h.w))) + local.y);
     float d = sh.x;
     int count = min(int(sh.y), LCSN_MAX_SHAPES);
     [loop] for (int i = 0; i < count; ++i) {
-        float4 s0 = lcsn_fetch(payload + 3 * i);      // (kind, center.x, center.y, amplitude)
-        float4 s1 = lcsn_fetch(payload + 3 * i + 1);  // (inv_size.x, inv_size.y, cos_r, sin_r)
-        float edge0 = lcsn_fetch(payload + 3 * i + 2).x;
+        int shape = payload + LCSN_SHAPE_REC_SIZE * i;
+        float4 s0 = lcsn_fetch(shape + LCSN_SHAPE_REC_CENTER);  // (kind, center.x, center.y, amplitude)
+        float4 s1 = lcsn_fetch(shape + LCSN_SHAPE_REC_FRAME);   // (inv_size.x, inv_size.y, cos_r, sin_r)
+        float edge0 = lcsn_fetch(shape + LCSN_SHAPE_REC_EDGE).x;
         float dx = pp.x - s0.y;
         float dy = pp.y - s0.z;
         dx = dx - per.x * floor(dx / per.x + 0.5);  // nearest periodic image
@@ -376,11 +467,11 @@ float lcsn_impl_density_profile(int src, int2 cell, float2 local) {
         float rx = s1.z * dx + s1.w * dy;
         float ry = s1.z * dy - s1.w * dx;
         int kind = int(s0.x);
-        float t = abs(ry) * s1.x;                                          // stripe
-        if (kind == 0) {
+        float t = abs(ry) * s1.x;                                          // stripe (LCSN_SHAPE_STRIPE)
+        if (kind == LCSN_SHAPE_ELLIPSE) {
             t = sqrt(rx * s1.x * rx * s1.x + ry * s1.y * ry * s1.y);      // ellipse
         }
-        if (kind == 1) {
+        if (kind == LCSN_SHAPE_BOX) {
             t = max(abs(rx) * s1.x, abs(ry) * s1.y);                       // box
         }
         d = d + s0.w * lcsn_impl_shape_falloff(t, edge0);
@@ -390,9 +481,9 @@ float lcsn_impl_density_profile(int src, int2 cell, float2 local) {
 
 // Image: bilinear, periodic, texel centres at (i + 0.5) / size of the period.
 float lcsn_impl_density_image(int src, int2 cell, float2 local) {
-    float4 h = lcsn_fetch(src);          // (type 3, value, period.x, period.y)
-    float4 sh = lcsn_fetch(src + 1);     // (base, shape count, size.x, size.y)
-    int payload = int(lcsn_fetch(src + 2).x);
+    float4 h = lcsn_fetch(src + LCSN_DSRC_TYPE);     // (type image, value, period.x, period.y)
+    float4 sh = lcsn_fetch(src + LCSN_DSRC_SHAPES);  // (base, shape count, size.x, size.y)
+    int payload = int(lcsn_fetch(src + LCSN_DSRC_DATA).x);
     float2 per = float2(h.z, h.w);
     float2 pp = float2(float(lcsn_impl_floor_mod(cell.x, int(h.z))) + local.x, float(lcsn_impl_floor_mod(cell.y, int(h.w))) + local.y);
     int w = max(int(sh.z), 1);          // (max: no division by 0 in lanes that skip this function)
@@ -420,18 +511,18 @@ float lcsn_impl_density_image(int src, int2 cell, float2 local) {
     return top + av * (bot - top);
 }
 
-// Constant (1), profile (2) or image (3) source; none (0) reads 1.
+// Constant, profile or image source (LCSN_DENSITY_*); none reads 1.
 float lcsn_impl_density_local(int src, int2 cell, float2 local) {
-    float4 h = lcsn_fetch(src);          // (type, value, period.x, period.y)
+    float4 h = lcsn_fetch(src + LCSN_DSRC_TYPE);     // (type, value, period.x, period.y)
     int type = int(h.x);
     float d = 1.0;
-    if (type == 1) {
+    if (type == LCSN_DENSITY_CONSTANT) {
         d = h.y;
     }
-    if (type == 2) {
+    if (type == LCSN_DENSITY_PROFILE) {
         d = lcsn_impl_density_profile(src, cell, local);
     }
-    if (type == 3) {
+    if (type == LCSN_DENSITY_IMAGE) {
         d = lcsn_impl_density_image(src, cell, local);
     }
     return d;
@@ -461,18 +552,18 @@ struct lcsn_impl_Spot {
     int2 period;       // tile period in cells, 0 = not tiled
     float support;      // layer support radius, cells
     float3 cut;           // (m_max, alpha, beta) of the tapered cut-off
-    int distribution;   // 0 jittered, 1 Poisson
+    int distribution;   // LCSN_DIST_*
     int subdivisions;   // jittered: s
     float jitter;       // jittered: [0, 1]
-    int weights;        // 0 signed uniform, 1 signed binary, 2 absolute uniform, 3 constant
+    int weights;        // LCSN_WEIGHTS_*
     int poisson_lo;     // Poisson count = poisson_lo + #{k : word >= table[k]}
     int poisson_size;   // table entries
     int poisson_table;  // table offset
-    int keep;           // density type of the keep test (0 none, 1 constant, 2 profile, 3 image, 4 layer)
-    int keep_layer;     // keep = 4: the density layer
-    int select_mode;    // 0 cell, 1 random, 2 density
-    int select_type;    // select_mode = 2: density type of the kernel choice
-    int select_layer;   // select_type = 4: the density layer
+    int keep;           // density type of the keep test (LCSN_DENSITY_*)
+    int keep_layer;     // keep = LCSN_DENSITY_LAYER: the density layer
+    int select_mode;    // LCSN_SELECT_*
+    int select_type;    // select_mode = LCSN_SELECT_DENSITY: density type of the kernel choice
+    int select_layer;   // select_type = LCSN_DENSITY_LAYER: the density layer
     int2 grid;         // cell selection grid
     int kernels;        // bank size
     int kernel_table;   // kernel table offset
@@ -481,15 +572,15 @@ struct lcsn_impl_Spot {
 };
 
 lcsn_impl_Spot lcsn_impl_load_spot(int rec) {
-    float4 kd = lcsn_fetch(rec);         // (type, role, summed, cell_size)
-    float4 sd = lcsn_fetch(rec + 1);     // (seed hi, seed lo, mean, stddev)
-    float4 nm = lcsn_fetch(rec + 2);     // (wnorm, mid, amplitude, support)
-    float4 pc = lcsn_fetch(rec + 3);     // (period.x, period.y, m_max, alpha)
-    float4 td = lcsn_fetch(rec + 4);     // (beta, weights, distribution, subdivisions)
-    float4 pt = lcsn_fetch(rec + 5);     // (jitter, poisson_lo, table size, table offset)
-    float4 sl = lcsn_fetch(rec + 6);     // (select mode, grid.x, grid.y, kernel count)
-    float4 rp = lcsn_fetch(rec + 7);     // (kernel table, rotation min, range, layer)
-    float4 sp = lcsn_fetch(rec + 8);     // (scale min, range, layer, 0)
+    float4 kd = lcsn_fetch(rec + LCSN_REC_KIND);             // (type, role, summed, cell_size)
+    float4 sd = lcsn_fetch(rec + LCSN_REC_SEED);             // (seed hi, seed lo, mean, stddev)
+    float4 nm = lcsn_fetch(rec + LCSN_REC_NORM);             // (wnorm, mid, amplitude, support)
+    float4 pc = lcsn_fetch(rec + LCSN_REC_SPOT_PERIOD_CUT);  // (period.x, period.y, m_max, alpha)
+    float4 td = lcsn_fetch(rec + LCSN_REC_SPOT_TAPER_DIST);  // (beta, weights, distribution, subdivisions)
+    float4 pt = lcsn_fetch(rec + LCSN_REC_SPOT_POISSON);     // (jitter, poisson_lo, table size, table offset)
+    float4 sl = lcsn_fetch(rec + LCSN_REC_SPOT_SELECT);      // (select mode, grid.x, grid.y, kernel count)
+    float4 rp = lcsn_fetch(rec + LCSN_REC_SPOT_ROTATION);    // (kernel table, rotation min, range, layer)
+    float4 sp = lcsn_fetch(rec + LCSN_REC_SPOT_SCALE);       // (scale min, range, layer, 0)
     lcsn_impl_Spot p;
     p.rec = rec;
     p.seed = lcsn_impl_word(sd.x, sd.y);
@@ -504,10 +595,10 @@ lcsn_impl_Spot lcsn_impl_load_spot(int rec) {
     p.poisson_lo = int(pt.y);
     p.poisson_size = int(pt.z);
     p.poisson_table = int(pt.w);
-    p.keep = int(lcsn_fetch(rec + 9).x);
-    p.keep_layer = int(lcsn_fetch(rec + 11).y);
-    p.select_type = int(lcsn_fetch(rec + 12).x);
-    p.select_layer = int(lcsn_fetch(rec + 14).y);
+    p.keep = int(lcsn_fetch(rec + LCSN_REC_SPOT_DENSITY + LCSN_DSRC_TYPE).x);
+    p.keep_layer = int(lcsn_fetch(rec + LCSN_REC_SPOT_DENSITY + LCSN_DSRC_DATA).y);
+    p.select_type = int(lcsn_fetch(rec + LCSN_REC_SPOT_SELECT_DENSITY + LCSN_DSRC_TYPE).x);
+    p.select_layer = int(lcsn_fetch(rec + LCSN_REC_SPOT_SELECT_DENSITY + LCSN_DSRC_DATA).y);
     p.select_mode = int(sl.x);
     p.grid = int2(int(sl.y), int(sl.z));
     p.kernels = int(sl.w);
@@ -520,7 +611,7 @@ lcsn_impl_Spot lcsn_impl_load_spot(int rec) {
 // Impulses of a cell before the density test; Poisson layers draw one word from `rng`.
 int lcsn_impl_impulse_count(lcsn_impl_Spot p, inout uint rng) {
     int n = p.subdivisions * p.subdivisions;
-    if (p.distribution != 0) {
+    if (p.distribution != LCSN_DIST_JITTERED) {
         uint word = lcsn_rng_next(rng);
         // Binary search, a fixed number of steps without break: the number of table entries <= word
         // (the table is non-decreasing).
@@ -561,15 +652,16 @@ int2 lcsn_impl_kernel_range(int table, int kernel) {
 // Raw value and gradient of the LRP layer at record `rec`.
 float3 lcsn_impl_lrp(int rec, int2 pcell, float2 poff) {
     float3 s = float3(0.0, 0.0, 0.0);
-    float4 kind = lcsn_fetch(rec);
-    float4 sd = lcsn_fetch(rec + 1);
+    float4 kind = lcsn_fetch(rec + LCSN_REC_KIND);   // (type, role, summed, strata)
+    float4 sd = lcsn_fetch(rec + LCSN_REC_SEED);
     uint seed = lcsn_impl_word(sd.x, sd.y);
     int nstrata = min(int(kind.w), LCSN_MAX_STRATA);
     [loop] for (int si = 0; si < nstrata; ++si) {
         // Each stratum has its own stream (strata sharing a cell size must not get locked phases).
         uint stratum_seed = seed ^ (uint(si) * 0x9e3779b9u);
-        float4 st = lcsn_fetch(rec + 3 + 2 * si);      // (cell_size, period.x, period.y, cosines)
-        float4 sf = lcsn_fetch(rec + 3 + 2 * si + 1);  // (frequency offset, count, 0, 0)
+        int srec = rec + LCSN_REC_LRP_STRATUM_SIZE * si;
+        float4 st = lcsn_fetch(srec + LCSN_REC_LRP_STRATA);         // (cell_size, period.x, period.y, cosines)
+        float4 sf = lcsn_fetch(srec + LCSN_REC_LRP_STRATUM_FREQS);  // (frequency offset, count, 0, 0)
         int cell_size = int(st.x);
         int2 period = int2(int(st.y), int(st.z));
         int cosines = min(int(st.w), LCSN_MAX_COSINES);
@@ -654,7 +746,7 @@ void lcsn_impl_impulse_0(lcsn_impl_Spot p, int2 cell, int k, inout uint rng, out
     uint w_kernel = lcsn_rng_next(rng);
     uint w_rot = lcsn_rng_next(rng);
     uint w_scale = lcsn_rng_next(rng);
-    if (p.distribution == 0) {
+    if (p.distribution == LCSN_DIST_JITTERED) {
         int s = p.subdivisions;
         float fs = float(s);
         local = float2((float(k % s) + 0.5 + p.jitter * (lcsn_u01(w_x) - 0.5)) / fs,
@@ -663,24 +755,24 @@ void lcsn_impl_impulse_0(lcsn_impl_Spot p, int2 cell, int k, inout uint rng, out
         local = float2(lcsn_u01(w_x), lcsn_u01(w_y));
     }
     weight = 1.0;                                          // constant
-    if (p.weights == 0) {
+    if (p.weights == LCSN_WEIGHTS_SIGNED_UNIFORM) {
         weight = 2.0 * lcsn_u01(w_weight) - 1.0;          // signed uniform [-1, 1)
     }
-    if (p.weights == 1) {
+    if (p.weights == LCSN_WEIGHTS_SIGNED_BINARY) {
         weight = -1.0;                                     // signed binary: top bit
         if ((w_weight >> 31u) != 0u) {
             weight = 1.0;
         }
     }
-    if (p.weights == 2) {
+    if (p.weights == LCSN_WEIGHTS_ABSOLUTE_UNIFORM) {
         weight = lcsn_u01(w_weight);                       // absolute uniform [0, 1)
     }
     // Density layers: slot 0 keep test, 1 kernel choice, 2 rotation, 3 scale (-1 = none).
     int4 layers = int4(-1, -1, -1, -1);
-    if (p.keep == 4) {
+    if (p.keep == LCSN_DENSITY_LAYER) {
         layers.x = p.keep_layer;
     }
-    if (p.select_mode == 2 && p.select_type == 4) {
+    if (p.select_mode == LCSN_SELECT_DENSITY && p.select_type == LCSN_DENSITY_LAYER) {
         layers.y = p.select_layer;
     }
     if (p.rotation.y != 0.0 && p.rotation.z >= 0.0) {
@@ -710,23 +802,23 @@ void lcsn_impl_impulse_0(lcsn_impl_Spot p, int2 cell, int k, inout uint rng, out
             }
         }
     }
-    if (p.keep != 0) {
+    if (p.keep != LCSN_DENSITY_NONE) {
         float d = dl.x;
-        if (p.keep != 4) {
-            d = lcsn_impl_density_local(p.rec + 9, cell, local);
+        if (p.keep != LCSN_DENSITY_LAYER) {
+            d = lcsn_impl_density_local(p.rec + LCSN_REC_SPOT_DENSITY, cell, local);
         }
         if (!(lcsn_u01(w_keep) < d)) {
             weight = 0.0;
         }
     }
-    if (p.select_mode == 0) {
+    if (p.select_mode == LCSN_SELECT_CELL) {
         kernel = lcsn_impl_floor_mod(cell.x, p.grid.x) + p.grid.x * lcsn_impl_floor_mod(cell.y, p.grid.y);
-    } else if (p.select_mode == 1) {
+    } else if (p.select_mode == LCSN_SELECT_RANDOM) {
         kernel = int(lcsn_rand_index(w_kernel, uint(p.kernels)));
     } else {
         float ds = dl.y;
-        if (p.select_type != 4) {
-            ds = lcsn_impl_density_local(p.rec + 12, cell, local);
+        if (p.select_type != LCSN_DENSITY_LAYER) {
+            ds = lcsn_impl_density_local(p.rec + LCSN_REC_SPOT_SELECT_DENSITY, cell, local);
         }
         kernel = 1;
         if (lcsn_u01(w_kernel) < ds) {
@@ -823,11 +915,11 @@ float3 lcsn_impl_spot_0(int rec, int2 pcell, float2 poff) {
 // Level 1: density layer `layer` at a texture point, mapped to [0, 1] by its density_map.
 float lcsn_impl_dlayer_1(int layer, int2 pcell, float2 poff) {
     int rec = lcsn_impl_layer_record(layer);
-    float4 kd = lcsn_fetch(rec);         // (type, role, summed, ...)
-    float4 sd = lcsn_fetch(rec + 1);     // (seed hi, seed lo, mean, stddev)
-    float4 nm = lcsn_fetch(rec + 2);     // (wnorm, density_map.mid, density_map.amplitude, support)
+    float4 kd = lcsn_fetch(rec + LCSN_REC_KIND);     // (type, role, summed, ...)
+    float4 sd = lcsn_fetch(rec + LCSN_REC_SEED);     // (seed hi, seed lo, mean, stddev)
+    float4 nm = lcsn_fetch(rec + LCSN_REC_NORM);     // (wnorm, density_map.mid, density_map.amplitude, support)
     float3 raw = float3(0.0, 0.0, 0.0);
-    if (int(kd.x) == 0) {
+    if (int(kd.x) == LCSN_LAYER_SPOT) {
         raw = lcsn_impl_spot_0(rec, pcell, poff);
     } else {
 #if LCSN_ENABLE_LRP
@@ -862,7 +954,7 @@ void lcsn_impl_impulse_1(lcsn_impl_Spot p, int2 cell, int k, inout uint rng, out
     uint w_kernel = lcsn_rng_next(rng);
     uint w_rot = lcsn_rng_next(rng);
     uint w_scale = lcsn_rng_next(rng);
-    if (p.distribution == 0) {
+    if (p.distribution == LCSN_DIST_JITTERED) {
         int s = p.subdivisions;
         float fs = float(s);
         local = float2((float(k % s) + 0.5 + p.jitter * (lcsn_u01(w_x) - 0.5)) / fs,
@@ -871,24 +963,24 @@ void lcsn_impl_impulse_1(lcsn_impl_Spot p, int2 cell, int k, inout uint rng, out
         local = float2(lcsn_u01(w_x), lcsn_u01(w_y));
     }
     weight = 1.0;                                          // constant
-    if (p.weights == 0) {
+    if (p.weights == LCSN_WEIGHTS_SIGNED_UNIFORM) {
         weight = 2.0 * lcsn_u01(w_weight) - 1.0;          // signed uniform [-1, 1)
     }
-    if (p.weights == 1) {
+    if (p.weights == LCSN_WEIGHTS_SIGNED_BINARY) {
         weight = -1.0;                                     // signed binary: top bit
         if ((w_weight >> 31u) != 0u) {
             weight = 1.0;
         }
     }
-    if (p.weights == 2) {
+    if (p.weights == LCSN_WEIGHTS_ABSOLUTE_UNIFORM) {
         weight = lcsn_u01(w_weight);                       // absolute uniform [0, 1)
     }
     // Density layers: slot 0 keep test, 1 kernel choice, 2 rotation, 3 scale (-1 = none).
     int4 layers = int4(-1, -1, -1, -1);
-    if (p.keep == 4) {
+    if (p.keep == LCSN_DENSITY_LAYER) {
         layers.x = p.keep_layer;
     }
-    if (p.select_mode == 2 && p.select_type == 4) {
+    if (p.select_mode == LCSN_SELECT_DENSITY && p.select_type == LCSN_DENSITY_LAYER) {
         layers.y = p.select_layer;
     }
     if (p.rotation.y != 0.0 && p.rotation.z >= 0.0) {
@@ -918,23 +1010,23 @@ void lcsn_impl_impulse_1(lcsn_impl_Spot p, int2 cell, int k, inout uint rng, out
             }
         }
     }
-    if (p.keep != 0) {
+    if (p.keep != LCSN_DENSITY_NONE) {
         float d = dl.x;
-        if (p.keep != 4) {
-            d = lcsn_impl_density_local(p.rec + 9, cell, local);
+        if (p.keep != LCSN_DENSITY_LAYER) {
+            d = lcsn_impl_density_local(p.rec + LCSN_REC_SPOT_DENSITY, cell, local);
         }
         if (!(lcsn_u01(w_keep) < d)) {
             weight = 0.0;
         }
     }
-    if (p.select_mode == 0) {
+    if (p.select_mode == LCSN_SELECT_CELL) {
         kernel = lcsn_impl_floor_mod(cell.x, p.grid.x) + p.grid.x * lcsn_impl_floor_mod(cell.y, p.grid.y);
-    } else if (p.select_mode == 1) {
+    } else if (p.select_mode == LCSN_SELECT_RANDOM) {
         kernel = int(lcsn_rand_index(w_kernel, uint(p.kernels)));
     } else {
         float ds = dl.y;
-        if (p.select_type != 4) {
-            ds = lcsn_impl_density_local(p.rec + 12, cell, local);
+        if (p.select_type != LCSN_DENSITY_LAYER) {
+            ds = lcsn_impl_density_local(p.rec + LCSN_REC_SPOT_SELECT_DENSITY, cell, local);
         }
         kernel = 1;
         if (lcsn_u01(w_kernel) < ds) {
@@ -1029,28 +1121,39 @@ float3 lcsn_impl_spot_1(int rec, int2 pcell, float2 poff) {
 
 // ==== Public API: evaluation =================================================================
 
-// lcsn_supported -- whether the loaded data fits this build: layout version 1 and every feature it
-// uses compiled in (LCSN_ENABLE_LRP, LCSN_ENABLE_DENSITY_LAYERS).
+// lcsn_supported -- whether the loaded data fits this build: layout version LCSN_LAYOUT_VERSION,
+// every feature it uses compiled in (LCSN_ENABLE_LRP, LCSN_ENABLE_DENSITY_LAYERS) and every loop
+// bound it needs (header NEEDS, NEEDS2) within this build's LCSN_MAX_* (smaller bounds would
+// truncate silently).
 //   returns  true when lcsn_eval computes the texture exactly; show a debug colour otherwise
-//   cost     one fetch
+//   cost     three fetches
 bool lcsn_supported() {
-    float4 h = lcsn_fetch(0);            // (version, layer count, size, feature bits)
+    float4 h = lcsn_fetch(LCSN_HDR_INFO);     // (version, layer count, size, feature bits)
+    float4 nd = lcsn_fetch(LCSN_HDR_NEEDS);   // (impulses per cell, Gaussians per kernel, cells per axis, shapes)
+    float4 nd2 = lcsn_fetch(LCSN_HDR_NEEDS2); // (cosines per cell, strata, frequencies, Poisson table size)
     int features = int(h.w);
-    if (int(h.x) != 1) {
-        return false;
+    bool ok = int(h.x) == LCSN_LAYOUT_VERSION;
+    if (LCSN_ENABLE_LRP == 0 && ((features / LCSN_FEATURE_LRP) % 2) == 1) {
+        ok = false;
     }
-    if (LCSN_ENABLE_LRP == 0 && (features % 2) == 1) {
-        return false;
+    if (LCSN_ENABLE_DENSITY_LAYERS == 0 && ((features / LCSN_FEATURE_DENSITY_LAYERS) % 2) == 1) {
+        ok = false;
     }
-    if (LCSN_ENABLE_DENSITY_LAYERS == 0 && ((features / 2) % 2) == 1) {
-        return false;
+    if (int(h.y) > LCSN_MAX_LAYERS || int(nd.x) > LCSN_MAX_IMPULSES || int(nd.y) > LCSN_MAX_GAUSSIANS) {
+        ok = false;
     }
-    return true;
+    if (int(nd.z) > LCSN_MAX_CELL_SPAN || int(nd.w) > LCSN_MAX_SHAPES) {
+        ok = false;
+    }
+    if (int(nd2.x) > LCSN_MAX_COSINES || int(nd2.y) > LCSN_MAX_STRATA) {
+        ok = false;
+    }
+    return ok;
 }
 
 // lcsn_layer_count -- number of layers of the loaded texture (1..16).
 int lcsn_layer_count() {
-    return int(lcsn_fetch(0).y);
+    return int(lcsn_fetch(LCSN_HDR_INFO).y);
 }
 
 // lcsn_layer_raw -- raw (un-normalised) value and gradient of one layer, for debugging views.
@@ -1060,7 +1163,7 @@ int lcsn_layer_count() {
 //   cost     that layer's share of lcsn_eval
 float3 lcsn_layer_raw(int layer, int2 cell, float2 offset) {
     int rec = lcsn_impl_layer_record(layer);
-    if (int(lcsn_fetch(rec).x) == 0) {
+    if (int(lcsn_fetch(rec + LCSN_REC_KIND).x) == LCSN_LAYER_SPOT) {
         return lcsn_impl_spot_1(rec, cell, offset);
     }
 #if LCSN_ENABLE_LRP
@@ -1090,19 +1193,18 @@ float lcsn_density_layer(int layer, int2 cell, float2 offset) {
 //            (7 PRNG draws + Gaussians per kernel, one exp each inside the support); density
 //            layers add one layer evaluation per impulse; LRP: 4 cells x cosines x strata
 float3 lcsn_eval(int2 cell, float2 offset) {
-    float4 info = lcsn_fetch(0);         // (version, layer count, size, features)
-    float4 outp = lcsn_fetch(1);         // (mid, scale, clamp, summed layers)
-    int nlayers = int(info.y);
+    float4 outp = lcsn_fetch(LCSN_HDR_OUTPUT);   // (mid, scale, clamp, summed layers)
+    int nlayers = lcsn_layer_count();
     float n = 0.0;
     float2 grad = float2(0.0, 0.0);
     [loop] for (int i = 0; i < min(nlayers, LCSN_MAX_LAYERS); ++i) {
         int rec = lcsn_impl_layer_record(i);
-        float4 kd = lcsn_fetch(rec);     // (type, role, summed, ...)
+        float4 kd = lcsn_fetch(rec + LCSN_REC_KIND);     // (type, role, summed, ...)
         if (int(kd.z) != 0) {          // summed: an output layer with weight > 0
-            float4 sd = lcsn_fetch(rec + 1);    // (seed hi, seed lo, mean, stddev)
-            float w = lcsn_fetch(rec + 2).x;  // weight / stddev (Eq. 4 energy normalisation)
+            float4 sd = lcsn_fetch(rec + LCSN_REC_SEED);     // (seed hi, seed lo, mean, stddev)
+            float w = lcsn_fetch(rec + LCSN_REC_NORM).x;   // weight / stddev (Eq. 4 energy normalisation)
             float3 raw = float3(0.0, 0.0, 0.0);
-            if (int(kd.x) == 0) {
+            if (int(kd.x) == LCSN_LAYER_SPOT) {
                 raw = lcsn_impl_spot_1(rec, cell, offset);
             } else {
 #if LCSN_ENABLE_LRP
@@ -1169,13 +1271,13 @@ int lcsn_impulse_count(int layer, int2 cell) {
 //   k          0 .. lcsn_impulse_count(layer, cell) - 1
 //   transform  out: (cos rotation, sin rotation, 1 / scale)
 //   returns    float4(local.x, local.y, weight (0 when the density test drops it), kernel index)
-//   cost       7 (k + 1) PRNG steps plus one impulse's density evaluations
+//   cost       LCSN_IMPULSE_DRAWS (k + 1) PRNG steps plus one impulse's density evaluations
 float4 lcsn_impulse(int layer, int2 cell, int k, out float3 transform) {
     lcsn_impl_Spot p = lcsn_impl_load_spot(lcsn_impl_layer_record(layer));
     uint rng = lcsn_cell_seed(lcsn_impl_wrap_cell(cell, p.period), p.seed);
     int n = lcsn_impl_impulse_count(p, rng);
-    [loop] for (int j = 0; j < min(7 * k, 7 * LCSN_MAX_IMPULSES); ++j) {
-        rng = rng * 747796405u + 2891336453u;   // skip one draw (the state step of lcsn_rng_next)
+    [loop] for (int j = 0; j < min(LCSN_IMPULSE_DRAWS * k, LCSN_IMPULSE_DRAWS * LCSN_MAX_IMPULSES); ++j) {
+        lcsn_rng_next(rng);                     // skip the draws of impulses 0 .. k - 1
     }
     float2 local;
     float weight;

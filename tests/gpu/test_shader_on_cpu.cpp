@@ -11,13 +11,7 @@
 #include "textures.hpp"
 #include "harness.hpp"
 
-namespace {
-const std::vector<glm::vec4>* g_data = nullptr;
-}
-
 #include "lcsn_shader.hpp"  // generated into the build folder from shaderlib/src/lcsn.lcsl
-
-glm::vec4 lcsn_shader::lcsn_fetch(int index) { return (*g_data).at(static_cast<size_t>(index)); }
 
 using namespace lcsn;
 using namespace lcsn::gputest;
@@ -36,7 +30,7 @@ TEST(ShaderOnCpu, EvalIsBitExactOnEveryTexture) {
     for (TestTexture& t : driver_issue_textures()) textures.push_back(std::move(t));
     for (const TestTexture& t : textures) {
         const GpuData data = pack_gpu_data(t.compiled);
-        g_data = &data.data;
+        lcsn_shader::lcsn_test_data = &data.data;
         for (glm::dvec2 base : {glm::dvec2(0.0), glm::dvec2(10000.0, -10000.0), glm::dvec2(-1000000.0, 1000000.0)}) {
             int differ = 0;
             for (const Point& p : grid_points(base, t.step, kWidth * 16)) {
@@ -57,7 +51,7 @@ TEST(ShaderOnCpu, EvalIsBitExactOnEveryTexture) {
 TEST(ShaderOnCpu, EvalUvMatchesTheReferenceAtTheFloatPoint) {
     for (const TestTexture& t : all_textures()) {
         const GpuData data = pack_gpu_data(t.compiled);
-        g_data = &data.data;
+        lcsn_shader::lcsn_test_data = &data.data;
         for (const Point& p : grid_points({3.0, -5.0}, t.step, kWidth)) {
             const glm::vec2 fp(static_cast<float>(p.cell.x) + p.offset.x, static_cast<float>(p.cell.y) + p.offset.y);
             const glm::vec3 s = lcsn_shader::lcsn_eval_uv(fp);
@@ -71,7 +65,7 @@ TEST(ShaderOnCpu, EvalUvMatchesTheReferenceAtTheFloatPoint) {
 TEST(ShaderOnCpu, LayersDensityFieldsImpulsesKernelsAreBitExact) {
     for (const TestTexture& t : all_textures()) {
         const GpuData data = pack_gpu_data(t.compiled);
-        g_data = &data.data;
+        lcsn_shader::lcsn_test_data = &data.data;
         const std::vector<Point> pts = grid_points({-3.0, 7.0}, t.step, kWidth * 4);
         for (int li = 0; li < static_cast<int>(t.compiled.layers.size()); ++li) {
             for (const Point& p : pts) {

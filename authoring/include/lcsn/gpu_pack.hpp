@@ -1,7 +1,8 @@
 // lcsn GPU data: the compiled texture packed into one array of vec4 (float32) that the shader library
 // reads through its access hook `vec4 lcsn_fetch(int index)` (a uniform array / uniform block, or an
 // RGBA32F texture read with texelFetch, LCSN_DATA_WIDTH texels per row). docs/shaderlib.md documents the
-// layout field by field; the constants below are the same numbers the shader uses.
+// layout field by field; gpu_layout.hpp holds the constants (generated from the schema the shader's
+// constants come from).
 //
 // Encoding rules (so that data survives every upload path, texture uploads included):
 // - floats are stored as the float32 the CPU reference evaluator uses (same value, bit for bit);
@@ -19,62 +20,13 @@
 #include <glm/vec4.hpp>
 
 #include "lcsn/compiled.hpp"
+#include "lcsn/gpu_layout.hpp"
 
 namespace lcsn {
 
-namespace gpu_layout {
-constexpr int kVersion = 1;          // header[0].x; the shader checks it (lcsn_supported)
-constexpr int kTexelsPerRow = 256;   // texture data path: index i is texel (i % 256, i / 256)
-
-// Feature bits of header[0].w: what a texture needs from the shader's compile-time options.
-constexpr int kFeatureLrp = 1;            // has an LRP layer (needs LCSN_ENABLE_LRP)
-constexpr int kFeatureDensityLayers = 2;  // references a density-role layer (needs LCSN_ENABLE_DENSITY_LAYERS)
-
-// ---- Header (absolute indices) ----
-constexpr int kHeaderInfo = 0;       // (version, layer count, total vec4 count, feature bits)
-constexpr int kHeaderOutput = 1;     // (output.mid, scale = output_norm * output.amplitude, clamp 0/1, output layer count)
-constexpr int kHeaderTile = 2;       // (tile_period.x, tile_period.y, 0, 0), texture units; informative
-constexpr int kHeaderNeeds = 3;      // (max impulses per cell, max Gaussians per kernel, max cells per axis, max shapes)
-constexpr int kHeaderNeeds2 = 4;     // (max cosines per cell, max strata, max frequencies, max Poisson table size)
-constexpr int kHeaderLayers = 5;     // 4 vec4: record offset of layer i in component i % 4 of vec4 5 + i / 4
-constexpr int kHeaderSize = 9;
-
-// ---- Common to every layer record (relative to the record's offset) ----
-constexpr int kLayerKind = 0;        // (type 0 spot / 1 LRP, role 0 output / 1 density, is summed 0/1, spot: cell_size; LRP: strata count)
-constexpr int kLayerSeed = 1;        // (seed hi16, seed lo16, float(mean), float(stddev))
-constexpr int kLayerNorm = 2;        // (float(weight / stddev), float(density_map.mid), float(density_map.amplitude), spot: support)
-
-// ---- Spot record ----
-constexpr int kSpotPeriodCut = 3;    // (period.x, period.y, m_max, alpha)  period in layer cells, 0 = not tiled
-constexpr int kSpotTaperDist = 4;    // (beta, weights mode, distribution, subdivisions)
-constexpr int kSpotPoisson = 5;      // (jitter, poisson_lo, Poisson table size, table offset)
-constexpr int kSpotSelect = 6;       // (select mode, grid.x, grid.y, kernel count)
-constexpr int kSpotRotation = 7;     // (kernel table offset, rotation.min, rotation.range, rotation.layer or -1)
-constexpr int kSpotScale = 8;        // (scale.min, scale.range, scale.layer or -1, 0)
-constexpr int kSpotDensity = 9;      // density source record (3 vec4) of the keep test
-constexpr int kSpotSelectDensity = 12;  // density source record (3 vec4) of kernel_select.mode = density
-constexpr int kSpotSize = 15;
-
-// ---- Density source record (3 vec4, inside a spot record) ----
-constexpr int kDensityType = 0;      // (type 0 none / 1 constant / 2 profile / 3 image / 4 layer, constant value, period.x, period.y)
-constexpr int kDensityShape = 1;     // (profile base, shape count, image size.x, image size.y)
-constexpr int kDensityData = 2;      // (payload offset: shapes or texels, layer index or -1, 0, 0)
-constexpr int kDensitySize = 3;
-constexpr int kShapeSize = 3;        // per shape: (kind, center.x, center.y, amplitude), (inv_size.x, inv_size.y, cos_r, sin_r), (edge0, 0, 0, 0)
-// Image texels: 4 per vec4, row-major (texel t in component t % 4 of vec4 payload + t / 4).
-
-// ---- Spot payloads ----
-// Poisson table: 2 entries per vec4: (hi16, lo16, hi16, lo16); entry k in vec4 offset + k / 2.
-// Kernel table: 2 kernels per vec4: (gaussian block offset, gaussian count, offset, count).
-// Gaussian block of a kernel: ceil(count / 2) groups of 3 vec4, one group per pair (2i, 2i + 1):
-//   (amp, center.x, center.y, pxx) of 2i, (same) of 2i + 1, (pxy, pyy of 2i, pxy, pyy of 2i + 1).
-constexpr int kGaussianPairSize = 3;
-
-// ---- LRP record ----
-constexpr int kLrpStrata = 3;        // per stratum s, 2 vec4 at 3 + 2 s: (cell_size, period.x, period.y, cosines),
-constexpr int kLrpStratumSize = 2;   //   (frequency offset, frequency count, 0, 0)
-// Frequencies: one vec4 each: (fx, fy, amplitude, 0), cycles per texture unit.
-}  // namespace gpu_layout
+// The layout itself (offsets, enum values, the shader's default loop bounds, a field table) is
+// lcsn/gpu_layout.hpp, generated from shaderlib/src/layout.json together with the shader's LCSN_*
+// constants and docs/shaderlib.md section 4.
 
 // The packed data and a summary of it.
 struct GpuData {

@@ -1,0 +1,1260 @@
+// GENERATED FILE -- do not edit. Source: shaderlib/src/lcsn.lcsl; regenerate with
+// `python3 shaderlib/generate.py` (a test fails when this file differs from the source).
+// Dialect: Godot 3 SPECIALISATION TEMPLATE (not a shader: lcsn pack --format godot3 resolves its directives).
+// ============================================================================================
+// lcsn shader library: Locally Controlled Spot Noise (Pavie, Gilet, Dischler, Ghazanfarpour,
+// WSCG 2016), evaluated per pixel, bit-compatible with the CPU reference evaluator of lcsn
+// (authoring/src/evaluate.cpp): integer and PRNG results are identical, float results agree to
+// float rounding (docs/shaderlib.md states the tolerances the parity tests hold it to).
+//
+// Everything the model has: the PRNG and cell seeding, multi-Gaussian kernels with the tapered
+// cut-off (value and analytic gradient), spot layers with jittered or Poisson impulses, density
+// control by a constant, a periodic profile (analytic shapes or an image) or a global density
+// layer, kernel choice per cell / at random / by density, per-impulse rotation and scale, the
+// windowed cosine LRP layer, the normalised composite, normals, tileable mode, and the
+// integer-cell + offset entry point for large worlds.
+//
+// The texture itself is data: lcsn's pack_gpu() (authoring/include/lcsn/gpu_pack.hpp) turns a
+// compiled asset into an array of vec4 that this file reads through ONE hook, lcsn_fetch(index).
+// Two ready implementations (a uniform array and an RGBA32F texture), or bring your own.
+//
+// Naming: every public function and uniform starts with lcsn_, every macro with LCSN_;
+// lcsn_impl_* is the private implementation (do not call it, it may change). No overloading.
+// License: MIT (same as the lcsn repository).
+// ============================================================================================
+// Dialect: Godot 3 shading language (3.2 and later, GLES3), FLATTENED: Godot 3 has no preprocessor,
+// no #include, no structs and no uniform arrays, so the generator resolved every option below to
+// its default (the data texture path always), expanded the one struct into plain variables and
+// rewrote uint literals as uint(N). Paste this text after your shader_type line (lcsn pack
+// --format godot3 and integrations/godot3/ do it), then call the functions from fragment():
+//   shader_type canvas_item;
+//   <this file>
+//   void fragment() {
+//       vec3 e = lcsn_eval_uv(UV * 8.0);
+//       COLOR = vec4(vec3(e.x), 1.0);
+//   }
+// Data: an Image of FORMAT_RGBAF, 256 texels wide, holding the packed array, in an ImageTexture
+// created with flags 0 (no filter, no mipmaps, no repeat, no sRGB conversion) set as lcsn_data_tex.
+// ============================================================================================
+
+#ifndef LCSN_GODOT3
+#define LCSN_GODOT3
+
+// ---- Options: define any of these before including this file. Defaults shown. ----------------
+// Data access (the hook lcsn_fetch):
+#ifndef LCSN_FETCH_CUSTOM
+#define LCSN_FETCH_CUSTOM 0        // 1: you define vec4 lcsn_fetch(int index) before including this file
+#endif
+#ifndef LCSN_DATA_TEXTURE
+#define LCSN_DATA_TEXTURE 0        // 1: data in the RGBA32F texture lcsn_data_tex; 0: in the uniform array lcsn_data
+#endif
+#ifndef LCSN_DATA_SIZE
+#define LCSN_DATA_SIZE 1024        // vec4 in the uniform array; at least the packed size (GpuData::data.size())
+#endif
+#ifndef LCSN_DATA_WIDTH
+#define LCSN_DATA_WIDTH 256        // texels per row of lcsn_data_tex (gpu_layout::kTexelsPerRow)
+#endif
+// Features (compile out what a texture does not use; lcsn_supported() tells whether it fits):
+#ifndef LCSN_ENABLE_LRP
+#define LCSN_ENABLE_LRP 1          // 0: no cosine LRP layers (they evaluate to 0)
+#endif
+#ifndef LCSN_ENABLE_DENSITY_LAYERS
+#define LCSN_ENABLE_DENSITY_LAYERS 1  // 0: no global density fields from density-role layers (read as d = 1)
+#endif
+// Loop bounds (compile-time, for GLSL ES / HLSL / Godot; the defaults are the model's limits, so
+// every valid texture is evaluated exactly; smaller values are faster but truncate silently:
+// compare with GpuData's max_* fields):
+#ifndef LCSN_MAX_LAYERS
+#define LCSN_MAX_LAYERS 16         // layers of a texture
+#endif
+#ifndef LCSN_MAX_GAUSSIANS
+#define LCSN_MAX_GAUSSIANS 64      // Gaussians per kernel
+#endif
+#ifndef LCSN_MAX_IMPULSES
+#define LCSN_MAX_IMPULSES 512      // impulses per lattice cell (jittered: s*s <= 64; Poisson: lo + table <= 512)
+#endif
+#ifndef LCSN_MAX_CELL_SPAN
+#define LCSN_MAX_CELL_SPAN 19      // lattice cells visited per axis: ceil(2 * support) + 1, support <= 8
+#endif
+#ifndef LCSN_MAX_SHAPES
+#define LCSN_MAX_SHAPES 32         // shapes of a density profile
+#endif
+#ifndef LCSN_MAX_STRATA
+#define LCSN_MAX_STRATA 16         // strata of an LRP layer
+#endif
+#ifndef LCSN_MAX_COSINES
+#define LCSN_MAX_COSINES 64        // cosines per LRP cell
+#endif
+// Specialisation (docs/shaderlib.md): the structure of a specialised shader (-1: read from the data).
+#ifndef LCSN_SPEC_LAYERS
+#define LCSN_SPEC_LAYERS -1        // layer count (header INFO.y)
+#endif
+#ifndef LCSN_SPEC_DISTRIBUTION
+#define LCSN_SPEC_DISTRIBUTION -1  // distribution of every spot layer (LCSN_DIST_*)
+#endif
+#ifndef LCSN_SPEC_SUBDIVISIONS
+#define LCSN_SPEC_SUBDIVISIONS -1  // jittered subdivisions s of every spot layer
+#endif
+#ifndef LCSN_SPEC_WEIGHTS
+#define LCSN_SPEC_WEIGHTS -1       // weights mode of every spot layer (LCSN_WEIGHTS_*)
+#endif
+#ifndef LCSN_SPEC_SELECT_MODE
+#define LCSN_SPEC_SELECT_MODE -1   // kernel choice of every spot layer (LCSN_SELECT_*)
+#endif
+#ifndef LCSN_SPEC_KEEP
+#define LCSN_SPEC_KEEP -1          // keep-test density type of every spot layer (LCSN_DENSITY_*)
+#endif
+#ifndef LCSN_SPEC_SELECT_TYPE
+#define LCSN_SPEC_SELECT_TYPE -1   // kernel-choice density type of every spot layer (LCSN_DENSITY_*)
+#endif
+#ifndef LCSN_SPEC_KERNELS
+#define LCSN_SPEC_KERNELS -1       // kernel bank size of every spot layer
+#endif
+#ifndef LCSN_SPEC_GAUSSIANS
+#define LCSN_SPEC_GAUSSIANS -1     // Gaussian count of every kernel of every spot layer
+#endif
+#define LCSN_POISSON_SEARCH_STEPS 9  // binary search steps: ceil(log2(256 + 1)) for a 256-entry table
+
+// Packed layout and enum values: GENERATED from shaderlib/src/layout.json (docs/shaderlib.md
+// section 4), the one table the packer (gpu_layout.hpp) is generated from too.
+#define LCSN_LAYOUT_VERSION 1                // layout version (header INFO.x; lcsn_supported checks it)
+#define LCSN_FEATURE_LRP 1                   // feature bit (header INFO.w): has an LRP layer (needs LCSN_ENABLE_LRP)
+#define LCSN_FEATURE_DENSITY_LAYERS 2        // feature bit (header INFO.w): references a density-role layer (needs LCSN_ENABLE_DENSITY_LAYERS)
+#define LCSN_HDR_INFO 0                      // (layout version, layer count, total vec4 count, feature bits)
+#define LCSN_HDR_OUTPUT 1                    // (output.mid, float(output_norm * output.amplitude), clamp (0/1), summed layer count)
+#define LCSN_HDR_TILE 2                      // (tile_period.x (texture units; informative), tile_period.y, 0, 0)
+#define LCSN_HDR_NEEDS 3                     // (max impulses per cell, max Gaussians per kernel, max lattice cells per axis, max profile shapes)
+#define LCSN_HDR_NEEDS2 4                    // (max cosines per LRP cell, max LRP strata, max frequencies per stratum, max Poisson table size)
+#define LCSN_HDR_LAYERS 5                    // vec4 5 + k holds layers 4 k .. 4 k + 3
+#define LCSN_HDR_SIZE 9                      // vec4 per header
+#define LCSN_REC_KIND 0                      // (type (LCSN_LAYER_*), role (LCSN_ROLE_*), summed (output with weight > 0), spot: cell_size; LRP: strata count)
+#define LCSN_REC_SEED 1                      // (seed hi16, seed lo16, float(mean), float(stddev))
+#define LCSN_REC_NORM 2                      // (float(weight / stddev) (Eq. 4; 0 if not summed), float(density_map.mid), float(density_map.amplitude), spot: support (cells))
+#define LCSN_REC_SPOT_PERIOD_CUT 3           // (period.x (layer cells, 0 = not tiled), period.y, m_max, alpha)
+#define LCSN_REC_SPOT_TAPER_DIST 4           // (beta, weights mode (LCSN_WEIGHTS_*), distribution (LCSN_DIST_*), subdivisions)
+#define LCSN_REC_SPOT_POISSON 5              // (jitter, poisson_lo, Poisson table size, Poisson table offset)
+#define LCSN_REC_SPOT_SELECT 6               // (kernel choice (LCSN_SELECT_*), grid.x, grid.y, kernel count)
+#define LCSN_REC_SPOT_ROTATION 7             // (kernel table offset, rotation.min, rotation.range, rotation.layer (-1: random))
+#define LCSN_REC_SPOT_SCALE 8                // (scale.min, scale.range, scale.layer (-1: random), 0)
+#define LCSN_REC_SPOT_DENSITY 9              // density source of the keep test
+#define LCSN_REC_SPOT_SELECT_DENSITY 12      // density source of kernel choice by density
+#define LCSN_REC_SPOT_SIZE 15                // vec4 per spot record
+#define LCSN_DSRC_TYPE 0                     // (type (LCSN_DENSITY_*), constant value, period.x (profile, image; else 1), period.y)
+#define LCSN_DSRC_SHAPES 1                   // (profile base, shape count, image size.x, image size.y)
+#define LCSN_DSRC_DATA 2                     // (payload offset (shapes or texels), layer index (LCSN_DENSITY_LAYER) or -1, 0, 0)
+#define LCSN_DSRC_SIZE 3                     // vec4 per density source
+#define LCSN_SHAPE_REC_CENTER 0              // (kind (LCSN_SHAPE_*), center.x, center.y, amplitude)
+#define LCSN_SHAPE_REC_FRAME 1               // (1 / size.x, 1 / size.y, cos rotation, sin rotation)
+#define LCSN_SHAPE_REC_EDGE 2                // (edge0 = 1 - softness, 0, 0, 0)
+#define LCSN_SHAPE_REC_SIZE 3                // vec4 per profile shape
+#define LCSN_GAUSS_FIRST 0                   // (amp of 2 i (A / (1 - alpha)), center.x, center.y, pxx)
+#define LCSN_GAUSS_SECOND 1                  // (amp of 2 i + 1, center.x, center.y, pxx)
+#define LCSN_GAUSS_CROSS 2                   // (pxy of 2 i, pyy of 2 i, pxy of 2 i + 1, pyy of 2 i + 1)
+#define LCSN_GAUSS_SIZE 3                    // vec4 per gaussian pair
+#define LCSN_REC_LRP_STRATA 3                // (stratum 0: cell_size, period.x, period.y, cosines)
+#define LCSN_REC_LRP_STRATUM_FREQS 4         // (stratum 0: frequency offset, frequency count, 0, 0)
+#define LCSN_REC_LRP_STRATUM_SIZE 2          // vec4 per lrp record
+#define LCSN_LAYER_SPOT 0                    // layer type (record +0.x): spot noise
+#define LCSN_LAYER_LRP 1                     // layer type (record +0.x): cosine LRP
+#define LCSN_ROLE_OUTPUT 0                   // layer role (record +0.y): summed into the output
+#define LCSN_ROLE_DENSITY 1                  // layer role (record +0.y): a global density field
+#define LCSN_DIST_JITTERED 0                 // impulse distribution (spot +4.z): s x s jittered impulses
+#define LCSN_DIST_POISSON 1                  // impulse distribution (spot +4.z): Poisson count from the table
+#define LCSN_WEIGHTS_SIGNED_UNIFORM 0        // impulse weights (spot +4.y): uniform in [-1, 1)
+#define LCSN_WEIGHTS_SIGNED_BINARY 1         // impulse weights (spot +4.y): -1 or +1
+#define LCSN_WEIGHTS_ABSOLUTE_UNIFORM 2      // impulse weights (spot +4.y): uniform in [0, 1)
+#define LCSN_WEIGHTS_CONSTANT 3              // impulse weights (spot +4.y): 1
+#define LCSN_SELECT_CELL 0                   // kernel choice (spot +6.x): by the cell's place in the grid
+#define LCSN_SELECT_RANDOM 1                 // kernel choice (spot +6.x): at random
+#define LCSN_SELECT_DENSITY 2                // kernel choice (spot +6.x): kernel 0 where a draw is below the density, else 1
+#define LCSN_DENSITY_NONE 0                  // density source type (source +0.x): none (reads 1)
+#define LCSN_DENSITY_CONSTANT 1              // density source type (source +0.x): a constant
+#define LCSN_DENSITY_PROFILE 2               // density source type (source +0.x): a periodic profile of shapes
+#define LCSN_DENSITY_IMAGE 3                 // density source type (source +0.x): a periodic image, bilinear
+#define LCSN_DENSITY_LAYER 4                 // density source type (source +0.x): a density-role layer
+#define LCSN_SHAPE_ELLIPSE 0                 // profile shape kind (shape +0.x): ellipse
+#define LCSN_SHAPE_BOX 1                     // profile shape kind (shape +0.x): box
+#define LCSN_SHAPE_STRIPE 2                  // profile shape kind (shape +0.x): stripe
+
+// Constants (float32 values of the reference's constants).
+#define LCSN_TWO_PI 6.28318530717958647692        // 2 pi
+#define LCSN_HALF_PI 1.57079632679489661923       // pi / 2
+#define LCSN_INV_2_24 5.9604644775390625e-08      // 2^-24, exact: u01 = float(word >> 8) * 2^-24
+#define LCSN_SUPPORT_MARGIN 0.0001                 // cell ranges widened by this (reference: kSupportMargin)
+#define LCSN_IMPULSE_DRAWS 7                        // PRNG words one impulse draws (lcsn_impl_impulse_*)
+
+// ---- The data hook ---------------------------------------------------------------------------
+// lcsn_fetch -- vec4 number `index` of the packed texture data (pack_gpu(), docs/shaderlib.md).
+//   index   0 .. packed size - 1; the library never reads outside the packed array
+//   returns the vec4 exactly as packed (float32; integers as float values, 32-bit words as halves)
+//   cost    one uniform or texel read; the library reads ~15 per layer and pixel, then 1.5 per
+//           Gaussian tested, 1 per Poisson search step, 1 per LRP cosine
+// Implementations: LCSN_DATA_TEXTURE 1: texelFetch of lcsn_data_tex (RGBA32F, LCSN_DATA_WIDTH
+// texels per row, nearest, no mipmaps); LCSN_DATA_TEXTURE 0: the uniform array lcsn_data
+// (LCSN_DATA_SIZE vec4); LCSN_FETCH_CUSTOM 1: yours, defined before including this file.
+#if LCSN_FETCH_CUSTOM == 0
+#if LCSN_DATA_TEXTURE
+// Godot 3 has no sampler filter hints: the ImageTexture's flags (0) make it nearest, unrepeated.
+uniform sampler2D lcsn_data_tex;
+vec4 lcsn_fetch(int index) {
+    return texelFetch(lcsn_data_tex, ivec2(index % LCSN_DATA_WIDTH, index / LCSN_DATA_WIDTH), 0);
+}
+#else
+vec4 lcsn_fetch(int index) {
+    return lcsn_data[index];
+}
+#endif
+#endif
+
+// ==== Public API: PRNG (integer-only; identical to authoring/include/lcsn/prng.hpp) ==========
+
+// lcsn_hash -- Chris Wellons' "lowbias32" integer hash: a bijection with near-ideal avalanche.
+//   x        any 32-bit word
+//   returns  the hashed word
+//   cost     2 multiplies, 3 xor-shifts
+uint lcsn_hash(uint x) {
+    x = x ^ (x >> uint(16));
+    x = x * uint(2146121005);
+    x = x ^ (x >> uint(15));
+    x = x * uint(-2073254261);
+    x = x ^ (x >> uint(16));
+    return x;
+}
+
+// lcsn_cell_seed -- seed of lattice cell `cell` of a layer: the hash chained over x, y and the
+// layer seed (no repetition along an axis before 2^32 cells, unlike Lagae's Morton seed).
+//   cell        lattice cell (int32, reinterpreted as uint32: two's complement)
+//   layer_seed  the layer's seed (lcsn_layer_seed)
+//   returns     the first state of the cell's stream
+//   cost        3 hashes
+uint lcsn_cell_seed(ivec2 cell, uint layer_seed) {
+    uint h = lcsn_hash(uint(cell.x) ^ uint(-1640531527));
+    h = lcsn_hash(h ^ uint(cell.y));
+    return lcsn_hash(h ^ layer_seed);
+}
+
+// lcsn_layer_seed -- seed of layer `index` of a texture (the packed data already holds it).
+//   texture_seed  the asset's seed; index  0..15; layer_seed_value  the layer's own seed field
+//   returns       hash(hash(texture_seed ^ 0x85ebca6b) ^ index * 0x27d4eb2f ^ hash(layer_seed_value))
+//   cost          3 hashes
+uint lcsn_layer_seed(uint texture_seed, uint index, uint layer_seed_value) {
+    return lcsn_hash(lcsn_hash(texture_seed ^ uint(-2048144789)) ^ (index * uint(668265263)) ^ lcsn_hash(layer_seed_value));
+}
+
+// lcsn_rng_next -- one step of the cell stream, PCG-RXS-M-XS 32 (full period 2^32).
+//   state    the stream state (inout), advanced by one LCG step
+//   returns  a 32-bit random word
+//   cost     2 multiplies, 2 shifts
+uint lcsn_rng_next(inout uint state) {
+    state = state * uint(747796405) + uint(-1403630843);
+    uint word = ((state >> ((state >> uint(28)) + uint(4))) ^ state) * uint(277803737);
+    return (word >> uint(22)) ^ word;
+}
+
+// lcsn_u01 -- uniform float in [0, 1) from a random word: the top 24 bits times 2^-24 (exact, never 1).
+//   word     a random word
+//   returns  float in [0, 1), a multiple of 2^-24
+float lcsn_u01(uint word) {
+    return float(word >> uint(8)) * LCSN_INV_2_24;
+}
+
+// lcsn_rand_index -- uniform index in [0, n) from a random word, integer-only.
+//   word     a random word; n  1..65536
+//   returns  ((word >> 16) * n) >> 16
+uint lcsn_rand_index(uint word, uint n) {
+    return ((word >> uint(16)) * n) >> uint(16);
+}
+
+// ==== Private implementation: integer lattice arithmetic =====================================
+
+// floor(a / k) for k > 0, defined for every int32 a (GLSL leaves / and % of negatives undefined).
+int lcsn_impl_floor_div(int a, int k) {
+    int q = a / k;
+    if (a < 0) {
+        q = -1 - (-(a + 1)) / k;
+    }
+    return q;
+}
+
+// a mod k in [0, k) for k > 0 (wrapping arithmetic: exact for every int32 a).
+int lcsn_impl_floor_mod(int a, int k) {
+    return int(uint(a) - uint(lcsn_impl_floor_div(a, k)) * uint(k));
+}
+
+// a + b with 32-bit wrap-around (cells wrap at 2^32).
+int lcsn_impl_wrap_add(int a, int b) {
+    return int(uint(a) + uint(b));
+}
+
+// Cell taken modulo the tile period (per axis; 0 = not tiled) before seeding.
+ivec2 lcsn_impl_wrap_cell(ivec2 cell, ivec2 period) {
+    ivec2 c = cell;
+    if (period.x > 0) {
+        c.x = lcsn_impl_floor_mod(c.x, period.x);
+    }
+    if (period.y > 0) {
+        c.y = lcsn_impl_floor_mod(c.y, period.y);
+    }
+    return c;
+}
+
+// Texture point (integer cell + offset, texture units) -> lattice cell + local position of a layer.
+void lcsn_impl_to_layer(ivec2 pcell, vec2 poff, int cell_size, out ivec2 cell, out vec2 local) {
+    cell = pcell;
+    local = poff;
+    if (cell_size != 1) {
+        float k = float(cell_size);
+        cell = ivec2(lcsn_impl_floor_div(pcell.x, cell_size), lcsn_impl_floor_div(pcell.y, cell_size));
+        local = vec2((float(lcsn_impl_floor_mod(pcell.x, cell_size)) + poff.x) / k,
+                     (float(lcsn_impl_floor_mod(pcell.y, cell_size)) + poff.y) / k);
+    }
+}
+
+// Lattice cell + local position of a layer -> texture point (integer cell + offset).
+void lcsn_impl_from_layer(ivec2 cell, vec2 local, int cell_size, out ivec2 pcell, out vec2 poff) {
+    float k = float(cell_size);
+    float lkx = local.x * k;
+    float lky = local.y * k;
+    float wx = floor(lkx);
+    float wy = floor(lky);
+    pcell = ivec2(int(uint(cell.x) * uint(cell_size) + uint(int(wx))), int(uint(cell.y) * uint(cell_size) + uint(int(wy))));
+    poff = vec2(lkx - wx, lky - wy);
+}
+
+// Component i (0..3) of v, without dynamic vector indexing.
+float lcsn_impl_component(vec4 v, int i) {
+    vec2 h = v.zw;
+    if (i < 2) {
+        h = v.xy;
+    }
+    float c = h.y;
+    if (i % 2 == 0) {
+        c = h.x;
+    }
+    return c;
+}
+
+// Component i (0..3) of an ivec4.
+int lcsn_impl_icomponent(ivec4 v, int i) {
+    ivec2 h = v.zw;
+    if (i < 2) {
+        h = v.xy;
+    }
+    int c = h.y;
+    if (i % 2 == 0) {
+        c = h.x;
+    }
+    return c;
+}
+
+// v with component i (0..3) replaced by x.
+vec4 lcsn_impl_set_component(vec4 v, int i, float x) {
+    vec4 r = v;
+    if (i == 0) {
+        r.x = x;
+    }
+    if (i == 1) {
+        r.y = x;
+    }
+    if (i == 2) {
+        r.z = x;
+    }
+    if (i == 3) {
+        r.w = x;
+    }
+    return r;
+}
+
+// A 32-bit word stored as two 16-bit halves (hi, lo).
+uint lcsn_impl_word(float hi, float lo) {
+    return (uint(hi) << uint(16)) | uint(lo);
+}
+
+// Record offset of layer `layer` (header vec4 LCSN_HDR_LAYERS + layer / 4).
+int lcsn_impl_layer_record(int layer) {
+    return int(lcsn_impl_component(lcsn_fetch(LCSN_HDR_LAYERS + layer / 4), layer % 4));
+}
+
+// ==== Private implementation: kernels, profiles, windows =====================================
+
+// Kernel value and gradient at q (kernel coordinates, layer cells): a sum of tapered Gaussians,
+// value A (exp(-m/2) - alpha + beta m), m = e^T P e, e = q - center, for m < m_max.
+// block: offset of the kernel's Gaussian pairs; count: its Gaussians; cut = (m_max, alpha, beta).
+vec3 lcsn_impl_kernel(int block, int count, vec3 cut, vec2 q) {
+    vec3 s = vec3(0.0, 0.0, 0.0);
+    int n = min(count, LCSN_MAX_GAUSSIANS);
+    for (int i = 0; i < n; i += 2) {
+        int pair = block + LCSN_GAUSS_SIZE * (i / 2);
+        vec4 ga = lcsn_fetch(pair + LCSN_GAUSS_FIRST);
+        vec4 gp = lcsn_fetch(pair + LCSN_GAUSS_CROSS);
+        // Gaussian i: (amp, cx, cy, pxx) = ga, (pxy, pyy) = gp.xy
+        float ex = q.x - ga.y;
+        float ey = q.y - ga.z;
+        float px = ga.w * ex + gp.x * ey;
+        float py = gp.x * ex + gp.y * ey;
+        float m = ex * px + ey * py;
+        if (m < cut.x) {
+            float e = exp(-0.5 * m);
+            s.x = s.x + ga.x * (e - cut.y + cut.z * m);
+            float gf = ga.x * (2.0 * cut.z - e);
+            s.y = s.y + gf * px;
+            s.z = s.z + gf * py;
+        }
+        if (i + 1 < n) {
+            vec4 gb = lcsn_fetch(pair + LCSN_GAUSS_SECOND);
+            // Gaussian i + 1: (amp, cx, cy, pxx) = gb, (pxy, pyy) = gp.zw
+            float ex2 = q.x - gb.y;
+            float ey2 = q.y - gb.z;
+            float px2 = gb.w * ex2 + gp.z * ey2;
+            float py2 = gp.z * ex2 + gp.w * ey2;
+            float m2 = ex2 * px2 + ey2 * py2;
+            if (m2 < cut.x) {
+                float e2 = exp(-0.5 * m2);
+                s.x = s.x + gb.x * (e2 - cut.y + cut.z * m2);
+                float gf2 = gb.x * (2.0 * cut.z - e2);
+                s.y = s.y + gf2 * px2;
+                s.z = s.z + gf2 * py2;
+            }
+        }
+    }
+    return s;
+}
+
+float lcsn_impl_smoothstep01(float x) {
+    float c = min(max(x, 0.0), 1.0);
+    return c * c * (3.0 - 2.0 * c);
+}
+
+// Profile shape falloff of the normalised distance t: 1 inside, 0 outside, smooth over [edge0, 1].
+float lcsn_impl_shape_falloff(float t, float edge0) {
+    float f = 0.0;
+    if (edge0 >= 1.0) {
+        if (t < 1.0) {
+            f = 1.0;
+        }
+    } else {
+        f = 1.0 - lcsn_impl_smoothstep01((t - edge0) / (1.0 - edge0));
+    }
+    return f;
+}
+
+// Density of a constant, profile or image source (record `src`) at local position `local` of
+// lattice cell `cell`; layer sources are handled by the callers (lcsn_impl_density_*).
+// (Single exit, flat branches: see "Control flow" in docs/shaderlib.md.)
+float lcsn_impl_density_profile(int src, ivec2 cell, vec2 local) {
+    vec4 h = lcsn_fetch(src + LCSN_DSRC_TYPE);     // (type profile, value, period.x, period.y)
+    vec4 sh = lcsn_fetch(src + LCSN_DSRC_SHAPES);  // (base, shape count, size.x, size.y)
+    int payload = int(lcsn_fetch(src + LCSN_DSRC_DATA).x);
+    vec2 per = vec2(h.z, h.w);
+    vec2 pp = vec2(float(lcsn_impl_floor_mod(cell.x, int(h.z))) + local.x, float(lcsn_impl_floor_mod(cell.y, int(h.w))) + local.y);
+    float d = sh.x;
+    int count = min(int(sh.y), LCSN_MAX_SHAPES);
+    for (int i = 0; i < count; ++i) {
+        int shape = payload + LCSN_SHAPE_REC_SIZE * i;
+        vec4 s0 = lcsn_fetch(shape + LCSN_SHAPE_REC_CENTER);  // (kind, center.x, center.y, amplitude)
+        vec4 s1 = lcsn_fetch(shape + LCSN_SHAPE_REC_FRAME);   // (inv_size.x, inv_size.y, cos_r, sin_r)
+        float edge0 = lcsn_fetch(shape + LCSN_SHAPE_REC_EDGE).x;
+        float dx = pp.x - s0.y;
+        float dy = pp.y - s0.z;
+        dx = dx - per.x * floor(dx / per.x + 0.5);  // nearest periodic image
+        dy = dy - per.y * floor(dy / per.y + 0.5);
+        float rx = s1.z * dx + s1.w * dy;
+        float ry = s1.z * dy - s1.w * dx;
+        int kind = int(s0.x);
+        float t = abs(ry) * s1.x;                                          // stripe (LCSN_SHAPE_STRIPE)
+        if (kind == LCSN_SHAPE_ELLIPSE) {
+            t = sqrt(rx * s1.x * rx * s1.x + ry * s1.y * ry * s1.y);      // ellipse
+        }
+        if (kind == LCSN_SHAPE_BOX) {
+            t = max(abs(rx) * s1.x, abs(ry) * s1.y);                       // box
+        }
+        d = d + s0.w * lcsn_impl_shape_falloff(t, edge0);
+    }
+    return min(max(d, 0.0), 1.0);
+}
+
+// Image: bilinear, periodic, texel centres at (i + 0.5) / size of the period.
+float lcsn_impl_density_image(int src, ivec2 cell, vec2 local) {
+    vec4 h = lcsn_fetch(src + LCSN_DSRC_TYPE);     // (type image, value, period.x, period.y)
+    vec4 sh = lcsn_fetch(src + LCSN_DSRC_SHAPES);  // (base, shape count, size.x, size.y)
+    int payload = int(lcsn_fetch(src + LCSN_DSRC_DATA).x);
+    vec2 per = vec2(h.z, h.w);
+    vec2 pp = vec2(float(lcsn_impl_floor_mod(cell.x, int(h.z))) + local.x, float(lcsn_impl_floor_mod(cell.y, int(h.w))) + local.y);
+    int w = max(int(sh.z), 1);          // (max: no division by 0 in lanes that skip this function)
+    int hh = max(int(sh.w), 1);
+    float u = pp.x / per.x * float(w) - 0.5;
+    float v = pp.y / per.y * float(hh) - 0.5;
+    float fu = floor(u);
+    float fv = floor(v);
+    float au = u - fu;
+    float av = v - fv;
+    int i0 = lcsn_impl_floor_mod(int(fu), w);
+    int j0 = lcsn_impl_floor_mod(int(fv), hh);
+    int i1 = (i0 + 1) % w;
+    int j1 = (j0 + 1) % hh;
+    int t00 = j0 * w + i0;
+    int t10 = j0 * w + i1;
+    int t01 = j1 * w + i0;
+    int t11 = j1 * w + i1;
+    float v00 = lcsn_impl_component(lcsn_fetch(payload + t00 / 4), t00 % 4);
+    float v10 = lcsn_impl_component(lcsn_fetch(payload + t10 / 4), t10 % 4);
+    float v01 = lcsn_impl_component(lcsn_fetch(payload + t01 / 4), t01 % 4);
+    float v11 = lcsn_impl_component(lcsn_fetch(payload + t11 / 4), t11 % 4);
+    float top = v00 + au * (v10 - v00);
+    float bot = v01 + au * (v11 - v01);
+    return top + av * (bot - top);
+}
+
+// Constant, profile or image source (LCSN_DENSITY_*); none reads 1.
+float lcsn_impl_density_local(int src, ivec2 cell, vec2 local) {
+    vec4 h = lcsn_fetch(src + LCSN_DSRC_TYPE);     // (type, value, period.x, period.y)
+    int type = int(h.x);
+    float d = 1.0;
+    if (type == LCSN_DENSITY_CONSTANT) {
+        d = h.y;
+    }
+    if (type == LCSN_DENSITY_PROFILE) {
+        d = lcsn_impl_density_profile(src, cell, local);
+    }
+    if (type == LCSN_DENSITY_IMAGE) {
+        d = lcsn_impl_density_image(src, cell, local);
+    }
+    return d;
+}
+
+// LRP window along one axis: w(t) = cos(pi/2 smoothstep(|t|)), w(t)^2 + w(t - 1)^2 = 1 on [0, 1].
+float lcsn_impl_lrp_window(float t, out float dw) {
+    float a = min(abs(t), 1.0);
+    float phi = a * a * (3.0 - 2.0 * a);
+    float dphi = 6.0 * a * (1.0 - a);
+    float w = cos(LCSN_HALF_PI * phi);
+    float sgn = 1.0;
+    if (t < 0.0) {
+        sgn = -1.0;
+    }
+    dw = -sin(LCSN_HALF_PI * phi) * LCSN_HALF_PI * dphi * sgn;
+    return w;
+}
+
+// ==== Private implementation: spot layer parameters and impulse count ======================
+
+// A spot layer record (pack_gpu), read once per layer and pixel.
+
+void lcsn_impl_load_spot(int rec, out int p_rec, out uint p_seed, out int p_cell_size, out ivec2 p_period, out float p_support, out vec3 p_cut, out int p_distribution, out int p_subdivisions, out float p_jitter, out int p_weights, out int p_poisson_lo, out int p_poisson_size, out int p_poisson_table, out int p_keep, out int p_keep_layer, out int p_select_mode, out int p_select_type, out int p_select_layer, out ivec2 p_grid, out int p_kernels, out int p_kernel_table, out vec3 p_rotation, out vec3 p_scale) {
+    vec4 kd = lcsn_fetch(rec + LCSN_REC_KIND);             // (type, role, summed, cell_size)
+    vec4 sd = lcsn_fetch(rec + LCSN_REC_SEED);             // (seed hi, seed lo, mean, stddev)
+    vec4 nm = lcsn_fetch(rec + LCSN_REC_NORM);             // (wnorm, mid, amplitude, support)
+    vec4 pc = lcsn_fetch(rec + LCSN_REC_SPOT_PERIOD_CUT);  // (period.x, period.y, m_max, alpha)
+    vec4 td = lcsn_fetch(rec + LCSN_REC_SPOT_TAPER_DIST);  // (beta, weights, distribution, subdivisions)
+    vec4 pt = lcsn_fetch(rec + LCSN_REC_SPOT_POISSON);     // (jitter, poisson_lo, table size, table offset)
+    vec4 sl = lcsn_fetch(rec + LCSN_REC_SPOT_SELECT);      // (select mode, grid.x, grid.y, kernel count)
+    vec4 rp = lcsn_fetch(rec + LCSN_REC_SPOT_ROTATION);    // (kernel table, rotation min, range, layer)
+    vec4 sp = lcsn_fetch(rec + LCSN_REC_SPOT_SCALE);       // (scale min, range, layer, 0)
+    p_rec = rec;
+    p_seed = lcsn_impl_word(sd.x, sd.y);
+    p_cell_size = int(kd.w);
+    p_period = ivec2(int(pc.x), int(pc.y));
+    p_support = nm.w;
+    p_cut = vec3(pc.z, pc.w, td.x);
+    p_distribution = int(td.z);
+    p_subdivisions = int(td.w);
+    p_jitter = pt.x;
+    p_weights = int(td.y);
+    p_poisson_lo = int(pt.y);
+    p_poisson_size = int(pt.z);
+    p_poisson_table = int(pt.w);
+    p_keep = int(lcsn_fetch(rec + LCSN_REC_SPOT_DENSITY + LCSN_DSRC_TYPE).x);
+    p_keep_layer = int(lcsn_fetch(rec + LCSN_REC_SPOT_DENSITY + LCSN_DSRC_DATA).y);
+    p_select_type = int(lcsn_fetch(rec + LCSN_REC_SPOT_SELECT_DENSITY + LCSN_DSRC_TYPE).x);
+    p_select_layer = int(lcsn_fetch(rec + LCSN_REC_SPOT_SELECT_DENSITY + LCSN_DSRC_DATA).y);
+    p_select_mode = int(sl.x);
+    p_grid = ivec2(int(sl.y), int(sl.z));
+    p_kernels = int(sl.w);
+    p_kernel_table = int(rp.x);
+    p_rotation = rp.yzw;
+    p_scale = sp.xyz;
+}
+
+// Impulses of a cell before the density test; Poisson layers draw one word from `rng`.
+int lcsn_impl_impulse_count(int p_rec, uint p_seed, int p_cell_size, ivec2 p_period, float p_support, vec3 p_cut, int p_distribution, int p_subdivisions, float p_jitter, int p_weights, int p_poisson_lo, int p_poisson_size, int p_poisson_table, int p_keep, int p_keep_layer, int p_select_mode, int p_select_type, int p_select_layer, ivec2 p_grid, int p_kernels, int p_kernel_table, vec3 p_rotation, vec3 p_scale, inout uint rng) {
+    int n = p_subdivisions * p_subdivisions;
+    if (p_distribution != LCSN_DIST_JITTERED) {
+        uint word = lcsn_rng_next(rng);
+        // Binary search, a fixed number of steps without break: the number of table entries <= word
+        // (the table is non-decreasing).
+        int lo = 0;
+        int hi = p_poisson_size;
+        for (int it = 0; it < LCSN_POISSON_SEARCH_STEPS; ++it) {
+            int mid = min((lo + hi) / 2, max(p_poisson_size - 1, 0));
+            vec4 e = lcsn_fetch(p_poisson_table + mid / 2);
+            vec2 hw = e.xy;
+            if (mid % 2 == 1) {
+                hw = e.zw;
+            }
+            bool le = lcsn_impl_word(hw.x, hw.y) <= word;
+            if (lo < hi && le) {
+                lo = mid + 1;
+            }
+            if (lo < hi && !le) {
+                hi = mid;
+            }
+        }
+        n = p_poisson_lo + lo;
+    }
+    return n;
+}
+
+// Gaussian block offset and count of kernel `kernel` (kernel table: 2 kernels per vec4).
+ivec2 lcsn_impl_kernel_range(int table, int kernel) {
+    vec4 kt = lcsn_fetch(table + kernel / 2);
+    ivec2 r = ivec2(int(kt.x), int(kt.y));
+    if (kernel % 2 == 1) {
+        r = ivec2(int(kt.z), int(kt.w));
+    }
+    return r;
+}
+
+// ==== Private implementation: LRP layer ======================================================
+#if LCSN_ENABLE_LRP
+// Raw value and gradient of the LRP layer at record `rec`.
+vec3 lcsn_impl_lrp(int rec, ivec2 pcell, vec2 poff) {
+    vec3 s = vec3(0.0, 0.0, 0.0);
+    vec4 kind = lcsn_fetch(rec + LCSN_REC_KIND);   // (type, role, summed, strata)
+    vec4 sd = lcsn_fetch(rec + LCSN_REC_SEED);
+    uint seed = lcsn_impl_word(sd.x, sd.y);
+    int nstrata = min(int(kind.w), LCSN_MAX_STRATA);
+    for (int si = 0; si < nstrata; ++si) {
+        // Each stratum has its own stream (strata sharing a cell size must not get locked phases).
+        uint stratum_seed = seed ^ (uint(si) * uint(-1640531527));
+        int srec = rec + LCSN_REC_LRP_STRATUM_SIZE * si;
+        vec4 st = lcsn_fetch(srec + LCSN_REC_LRP_STRATA);         // (cell_size, period.x, period.y, cosines)
+        vec4 sf = lcsn_fetch(srec + LCSN_REC_LRP_STRATUM_FREQS);  // (frequency offset, count, 0, 0)
+        int cell_size = int(st.x);
+        ivec2 period = ivec2(int(st.y), int(st.z));
+        int cosines = min(int(st.w), LCSN_MAX_COSINES);
+        int freqs = int(sf.x);
+        uint nf = uint(int(sf.y));
+        ivec2 cell;
+        vec2 g;
+        lcsn_impl_to_layer(pcell, poff, cell_size, cell, g);
+        float k = float(cell_size);
+        int bx = 0;
+        int by = 0;
+        if (g.x < 0.5) {
+            bx = -1;
+        }
+        if (g.y < 0.5) {
+            by = -1;
+        }
+        // The 2 x 2 nearest cell centres, row by row as the reference visits them.
+        for (int ci = 0; ci < 4; ++ci) {
+            int dx = bx + ci % 2;
+            int dy = by + ci / 2;
+            float tx = g.x - (float(dx) + 0.5);
+            float ty = g.y - (float(dy) + 0.5);
+            float dwx;
+            float dwy;
+            float wx = lcsn_impl_lrp_window(tx, dwx);
+            float wy = lcsn_impl_lrp_window(ty, dwy);
+            float w = wx * wy;
+            if (w != 0.0) {
+                ivec2 wc = lcsn_impl_wrap_cell(ivec2(lcsn_impl_wrap_add(cell.x, dx), lcsn_impl_wrap_add(cell.y, dy)), period);
+                uint rng = lcsn_cell_seed(wc, stratum_seed);
+                float ox = tx * k;   // offset from the cell centre, texture units
+                float oy = ty * k;
+                float sum = 0.0;
+                float dsx = 0.0;
+                float dsy = 0.0;
+                for (int j = 0; j < cosines; ++j) {
+                    vec4 fr = lcsn_fetch(freqs + int(lcsn_rand_index(lcsn_rng_next(rng), nf)));
+                    float phase = LCSN_TWO_PI * lcsn_u01(lcsn_rng_next(rng));
+                    float arg = LCSN_TWO_PI * (fr.x * ox + fr.y * oy) + phase;
+                    float c = cos(arg);
+                    float sn = sin(arg);
+                    sum = sum + fr.z * c;
+                    dsx = dsx - fr.z * sn * LCSN_TWO_PI * fr.x;
+                    dsy = dsy - fr.z * sn * LCSN_TWO_PI * fr.y;
+                }
+                s.x = s.x + w * sum;
+                s.y = s.y + (w * dsx + sum * (dwx * wy) / k);
+                s.z = s.z + (w * dsy + sum * (wx * dwy) / k);
+            }
+        }
+    }
+    return s;
+}
+#endif
+
+// ==== Private implementation: spot layers ====================================================
+// The spot evaluator exists twice: level 0 never reads a density layer (density-role layers are
+// evaluated with it: they cannot depend on a layer, and GLSL has no recursion), level 1 reads
+// density layers through lcsn_impl_dlayer_1, which evaluates them at level 0.
+
+// Level 0: layer references are unreachable (rejected by pack_gpu for density-role layers).
+float lcsn_impl_dlayer_0(int layer, ivec2 pcell, vec2 poff) {
+    return 1.0;
+}
+
+// ---- template spot expanded with L=0 ----
+// Impulse k of lattice cell `cell` (unwrapped) of spot layer p; `rng` is the cell's stream,
+// advanced by exactly 7 draws (x, y, weight, keep, kernel, rotation, scale).
+// Outputs: local position in the cell, weight (0 = dropped by the density test), kernel index,
+// (cos, sin) of the rotation and 1 / scale.
+// Density layers read by the impulse (keep test, kernel choice, rotation, scale: the 4 slots of
+// `layers`) are evaluated in one loop, once per distinct layer, through ONE call site of the
+// density-layer evaluator: the same field at the same point gives the same value as the
+// reference's separate evaluations, and the shader stays small (one inlined copy).
+void lcsn_impl_impulse_0(int p_rec, uint p_seed, int p_cell_size, ivec2 p_period, float p_support, vec3 p_cut, int p_distribution, int p_subdivisions, float p_jitter, int p_weights, int p_poisson_lo, int p_poisson_size, int p_poisson_table, int p_keep, int p_keep_layer, int p_select_mode, int p_select_type, int p_select_layer, ivec2 p_grid, int p_kernels, int p_kernel_table, vec3 p_rotation, vec3 p_scale, ivec2 cell, int k, inout uint rng, out vec2 local, out float weight,
+                          out int kernel, out vec2 rot, out float inv_scale) {
+    uint w_x = lcsn_rng_next(rng);
+    uint w_y = lcsn_rng_next(rng);
+    uint w_weight = lcsn_rng_next(rng);
+    uint w_keep = lcsn_rng_next(rng);
+    uint w_kernel = lcsn_rng_next(rng);
+    uint w_rot = lcsn_rng_next(rng);
+    uint w_scale = lcsn_rng_next(rng);
+    if (p_distribution == LCSN_DIST_JITTERED) {
+        int s = p_subdivisions;
+        float fs = float(s);
+        local = vec2((float(k % s) + 0.5 + p_jitter * (lcsn_u01(w_x) - 0.5)) / fs,
+                     (float(k / s) + 0.5 + p_jitter * (lcsn_u01(w_y) - 0.5)) / fs);
+    } else {
+        local = vec2(lcsn_u01(w_x), lcsn_u01(w_y));
+    }
+    weight = 1.0;                                          // constant
+    if (p_weights == LCSN_WEIGHTS_SIGNED_UNIFORM) {
+        weight = 2.0 * lcsn_u01(w_weight) - 1.0;          // signed uniform [-1, 1)
+    }
+    if (p_weights == LCSN_WEIGHTS_SIGNED_BINARY) {
+        weight = -1.0;                                     // signed binary: top bit
+        if ((w_weight >> uint(31)) != uint(0)) {
+            weight = 1.0;
+        }
+    }
+    if (p_weights == LCSN_WEIGHTS_ABSOLUTE_UNIFORM) {
+        weight = lcsn_u01(w_weight);                       // absolute uniform [0, 1)
+    }
+    // Density layers: slot 0 keep test, 1 kernel choice, 2 rotation, 3 scale (-1 = none).
+    ivec4 layers = ivec4(-1, -1, -1, -1);
+    if (p_keep == LCSN_DENSITY_LAYER) {
+        layers.x = p_keep_layer;
+    }
+    if (p_select_mode == LCSN_SELECT_DENSITY && p_select_type == LCSN_DENSITY_LAYER) {
+        layers.y = p_select_layer;
+    }
+    if (p_rotation.y != 0.0 && p_rotation.z >= 0.0) {
+        layers.z = int(p_rotation.z);
+    }
+    if (p_scale.y != 0.0 && p_scale.z >= 0.0) {
+        layers.w = int(p_scale.z);
+    }
+    vec4 dl = vec4(1.0, 1.0, 1.0, 1.0);
+    if (layers.x >= 0 || layers.y >= 0 || layers.z >= 0 || layers.w >= 0) {
+        ivec2 pc;
+        vec2 po;
+        lcsn_impl_from_layer(cell, local, p_cell_size, pc, po);
+        for (int j = 0; j < 4; ++j) {
+            int layer = lcsn_impl_icomponent(layers, j);
+            float v = -1.0;
+            for (int i = 0; i < j; ++i) {
+                if (lcsn_impl_icomponent(layers, i) == layer) {
+                    v = lcsn_impl_component(dl, i);
+                }
+            }
+            if (layer >= 0 && v < 0.0) {
+                v = lcsn_impl_dlayer_0(layer, pc, po);    // the single call site
+            }
+            if (layer >= 0) {
+                dl = lcsn_impl_set_component(dl, j, v);
+            }
+        }
+    }
+    if (p_keep != LCSN_DENSITY_NONE) {
+        float d = dl.x;
+        if (p_keep != LCSN_DENSITY_LAYER) {
+            d = lcsn_impl_density_local(p_rec + LCSN_REC_SPOT_DENSITY, cell, local);
+        }
+        if (!(lcsn_u01(w_keep) < d)) {
+            weight = 0.0;
+        }
+    }
+    if (p_select_mode == LCSN_SELECT_CELL) {
+        kernel = lcsn_impl_floor_mod(cell.x, p_grid.x) + p_grid.x * lcsn_impl_floor_mod(cell.y, p_grid.y);
+    } else if (p_select_mode == LCSN_SELECT_RANDOM) {
+        kernel = int(lcsn_rand_index(w_kernel, uint(p_kernels)));
+    } else {
+        float ds = dl.y;
+        if (p_select_type != LCSN_DENSITY_LAYER) {
+            ds = lcsn_impl_density_local(p_rec + LCSN_REC_SPOT_SELECT_DENSITY, cell, local);
+        }
+        kernel = 1;
+        if (lcsn_u01(w_kernel) < ds) {
+            kernel = 0;
+        }
+    }
+    float theta = p_rotation.x;
+    if (p_rotation.y != 0.0) {
+        float tr = lcsn_u01(w_rot);
+        if (p_rotation.z >= 0.0) {
+            tr = dl.z;
+        }
+        theta = p_rotation.x + p_rotation.y * tr;
+    }
+    rot = vec2(cos(theta), sin(theta));
+    float scale = p_scale.x;
+    if (p_scale.y != 0.0) {
+        float ts = lcsn_u01(w_scale);
+        if (p_scale.z >= 0.0) {
+            ts = dl.w;
+        }
+        scale = p_scale.x + p_scale.y * ts;
+    }
+    inv_scale = 1.0 / scale;
+}
+
+// Raw value and gradient (per texture unit) of the spot layer at record `rec`.
+vec3 lcsn_impl_spot_0(int rec, ivec2 pcell, vec2 poff) {
+    int p_rec; uint p_seed; int p_cell_size; ivec2 p_period; float p_support; vec3 p_cut; int p_distribution; int p_subdivisions; float p_jitter; int p_weights; int p_poisson_lo; int p_poisson_size; int p_poisson_table; int p_keep; int p_keep_layer; int p_select_mode; int p_select_type; int p_select_layer; ivec2 p_grid; int p_kernels; int p_kernel_table; vec3 p_rotation; vec3 p_scale; lcsn_impl_load_spot(rec, p_rec, p_seed, p_cell_size, p_period, p_support, p_cut, p_distribution, p_subdivisions, p_jitter, p_weights, p_poisson_lo, p_poisson_size, p_poisson_table, p_keep, p_keep_layer, p_select_mode, p_select_type, p_select_layer, p_grid, p_kernels, p_kernel_table, p_rotation, p_scale);
+    ivec2 cell;
+    vec2 g;
+    lcsn_impl_to_layer(pcell, poff, p_cell_size, cell, g);
+    float r = p_support + LCSN_SUPPORT_MARGIN;
+    int x0 = int(floor(g.x - r));
+    int x1 = int(floor(g.x + r));
+    int y0 = int(floor(g.y - r));
+    int y1 = int(floor(g.y + r));
+    vec3 s = vec3(0.0, 0.0, 0.0);
+    // Cells y0..y1 x x0..x1, row by row (the reference's order), at most LCSN_MAX_CELL_SPAN per axis,
+    // and their impulses, in ONE flat loop (a cell's impulses, then the next cell's): the same order
+    // as the reference's nested loops, with less loop nesting and better SIMD use when cells hold
+    // different impulse counts.
+    int nx = min(x1 - x0 + 1, LCSN_MAX_CELL_SPAN);
+    int ncells = nx * min(y1 - y0 + 1, LCSN_MAX_CELL_SPAN);
+    int ci = -1;                       // current cell
+    int n = 0;                         // its impulse count
+    int k = 0;                         // next impulse
+    int dx = 0;
+    int dy = 0;
+    ivec2 c = cell;
+    uint rng = uint(0);
+    for (int it = 0; it < ncells * (LCSN_MAX_IMPULSES + 1); ++it) {
+        if (k >= n) {                  // next cell (a cell may hold no impulse)
+            ci = ci + 1;
+            k = 0;
+            n = 0;
+            if (ci < ncells) {
+                dx = x0 + ci % nx;
+                dy = y0 + ci / nx;
+                c = ivec2(lcsn_impl_wrap_add(cell.x, dx), lcsn_impl_wrap_add(cell.y, dy));
+                rng = lcsn_cell_seed(lcsn_impl_wrap_cell(c, p_period), p_seed);
+                n = min(lcsn_impl_impulse_count(p_rec, p_seed, p_cell_size, p_period, p_support, p_cut, p_distribution, p_subdivisions, p_jitter, p_weights, p_poisson_lo, p_poisson_size, p_poisson_table, p_keep, p_keep_layer, p_select_mode, p_select_type, p_select_layer, p_grid, p_kernels, p_kernel_table, p_rotation, p_scale, rng), LCSN_MAX_IMPULSES);
+            }
+        }
+        if (ci >= ncells) {
+            break;
+        }
+        if (k < n) {
+            vec2 local;
+            float weight;
+            int kernel;
+            vec2 rot;
+            float inv_scale;
+            lcsn_impl_impulse_0(p_rec, p_seed, p_cell_size, p_period, p_support, p_cut, p_distribution, p_subdivisions, p_jitter, p_weights, p_poisson_lo, p_poisson_size, p_poisson_table, p_keep, p_keep_layer, p_select_mode, p_select_type, p_select_layer, p_grid, p_kernels, p_kernel_table, p_rotation, p_scale, c, k, rng, local, weight, kernel, rot, inv_scale);
+            k = k + 1;
+            if (weight != 0.0) {
+                float ddx = g.x - (float(dx) + local.x);
+                float ddy = g.y - (float(dy) + local.y);
+                vec2 q = vec2((rot.x * ddx + rot.y * ddy) * inv_scale, (rot.x * ddy - rot.y * ddx) * inv_scale);
+                ivec2 kr = lcsn_impl_kernel_range(p_kernel_table, kernel);
+                vec3 ks = lcsn_impl_kernel(kr.x, kr.y, p_cut, q);
+                s.x = s.x + weight * ks.x;
+                s.y = s.y + weight * (rot.x * ks.y - rot.y * ks.z) * inv_scale;
+                s.z = s.z + weight * (rot.y * ks.y + rot.x * ks.z) * inv_scale;
+            }
+        }
+    }
+    s.y = s.y / float(p_cell_size);
+    s.z = s.z / float(p_cell_size);
+    return s;
+}
+
+#if LCSN_ENABLE_DENSITY_LAYERS
+// Level 1: density layer `layer` at a texture point, mapped to [0, 1] by its density_map.
+float lcsn_impl_dlayer_1(int layer, ivec2 pcell, vec2 poff) {
+    int rec = lcsn_impl_layer_record(layer);
+    vec4 kd = lcsn_fetch(rec + LCSN_REC_KIND);     // (type, role, summed, ...)
+    vec4 sd = lcsn_fetch(rec + LCSN_REC_SEED);     // (seed hi, seed lo, mean, stddev)
+    vec4 nm = lcsn_fetch(rec + LCSN_REC_NORM);     // (wnorm, density_map.mid, density_map.amplitude, support)
+    vec3 raw = vec3(0.0, 0.0, 0.0);
+    if (int(kd.x) == LCSN_LAYER_SPOT) {
+        raw = lcsn_impl_spot_0(rec, pcell, poff);
+    } else {
+#if LCSN_ENABLE_LRP
+        raw = lcsn_impl_lrp(rec, pcell, poff);
+#endif
+    }
+    float n = (raw.x - sd.z) / sd.w;
+    float d = nm.y + nm.z * n;
+    return min(max(d, 0.0), 1.0);
+}
+#else
+float lcsn_impl_dlayer_1(int layer, ivec2 pcell, vec2 poff) {
+    return 1.0;
+}
+#endif
+
+// ---- template spot expanded with L=1 ----
+// Impulse k of lattice cell `cell` (unwrapped) of spot layer p; `rng` is the cell's stream,
+// advanced by exactly 7 draws (x, y, weight, keep, kernel, rotation, scale).
+// Outputs: local position in the cell, weight (0 = dropped by the density test), kernel index,
+// (cos, sin) of the rotation and 1 / scale.
+// Density layers read by the impulse (keep test, kernel choice, rotation, scale: the 4 slots of
+// `layers`) are evaluated in one loop, once per distinct layer, through ONE call site of the
+// density-layer evaluator: the same field at the same point gives the same value as the
+// reference's separate evaluations, and the shader stays small (one inlined copy).
+void lcsn_impl_impulse_1(int p_rec, uint p_seed, int p_cell_size, ivec2 p_period, float p_support, vec3 p_cut, int p_distribution, int p_subdivisions, float p_jitter, int p_weights, int p_poisson_lo, int p_poisson_size, int p_poisson_table, int p_keep, int p_keep_layer, int p_select_mode, int p_select_type, int p_select_layer, ivec2 p_grid, int p_kernels, int p_kernel_table, vec3 p_rotation, vec3 p_scale, ivec2 cell, int k, inout uint rng, out vec2 local, out float weight,
+                          out int kernel, out vec2 rot, out float inv_scale) {
+    uint w_x = lcsn_rng_next(rng);
+    uint w_y = lcsn_rng_next(rng);
+    uint w_weight = lcsn_rng_next(rng);
+    uint w_keep = lcsn_rng_next(rng);
+    uint w_kernel = lcsn_rng_next(rng);
+    uint w_rot = lcsn_rng_next(rng);
+    uint w_scale = lcsn_rng_next(rng);
+    if (p_distribution == LCSN_DIST_JITTERED) {
+        int s = p_subdivisions;
+        float fs = float(s);
+        local = vec2((float(k % s) + 0.5 + p_jitter * (lcsn_u01(w_x) - 0.5)) / fs,
+                     (float(k / s) + 0.5 + p_jitter * (lcsn_u01(w_y) - 0.5)) / fs);
+    } else {
+        local = vec2(lcsn_u01(w_x), lcsn_u01(w_y));
+    }
+    weight = 1.0;                                          // constant
+    if (p_weights == LCSN_WEIGHTS_SIGNED_UNIFORM) {
+        weight = 2.0 * lcsn_u01(w_weight) - 1.0;          // signed uniform [-1, 1)
+    }
+    if (p_weights == LCSN_WEIGHTS_SIGNED_BINARY) {
+        weight = -1.0;                                     // signed binary: top bit
+        if ((w_weight >> uint(31)) != uint(0)) {
+            weight = 1.0;
+        }
+    }
+    if (p_weights == LCSN_WEIGHTS_ABSOLUTE_UNIFORM) {
+        weight = lcsn_u01(w_weight);                       // absolute uniform [0, 1)
+    }
+    // Density layers: slot 0 keep test, 1 kernel choice, 2 rotation, 3 scale (-1 = none).
+    ivec4 layers = ivec4(-1, -1, -1, -1);
+    if (p_keep == LCSN_DENSITY_LAYER) {
+        layers.x = p_keep_layer;
+    }
+    if (p_select_mode == LCSN_SELECT_DENSITY && p_select_type == LCSN_DENSITY_LAYER) {
+        layers.y = p_select_layer;
+    }
+    if (p_rotation.y != 0.0 && p_rotation.z >= 0.0) {
+        layers.z = int(p_rotation.z);
+    }
+    if (p_scale.y != 0.0 && p_scale.z >= 0.0) {
+        layers.w = int(p_scale.z);
+    }
+    vec4 dl = vec4(1.0, 1.0, 1.0, 1.0);
+    if (layers.x >= 0 || layers.y >= 0 || layers.z >= 0 || layers.w >= 0) {
+        ivec2 pc;
+        vec2 po;
+        lcsn_impl_from_layer(cell, local, p_cell_size, pc, po);
+        for (int j = 0; j < 4; ++j) {
+            int layer = lcsn_impl_icomponent(layers, j);
+            float v = -1.0;
+            for (int i = 0; i < j; ++i) {
+                if (lcsn_impl_icomponent(layers, i) == layer) {
+                    v = lcsn_impl_component(dl, i);
+                }
+            }
+            if (layer >= 0 && v < 0.0) {
+                v = lcsn_impl_dlayer_1(layer, pc, po);    // the single call site
+            }
+            if (layer >= 0) {
+                dl = lcsn_impl_set_component(dl, j, v);
+            }
+        }
+    }
+    if (p_keep != LCSN_DENSITY_NONE) {
+        float d = dl.x;
+        if (p_keep != LCSN_DENSITY_LAYER) {
+            d = lcsn_impl_density_local(p_rec + LCSN_REC_SPOT_DENSITY, cell, local);
+        }
+        if (!(lcsn_u01(w_keep) < d)) {
+            weight = 0.0;
+        }
+    }
+    if (p_select_mode == LCSN_SELECT_CELL) {
+        kernel = lcsn_impl_floor_mod(cell.x, p_grid.x) + p_grid.x * lcsn_impl_floor_mod(cell.y, p_grid.y);
+    } else if (p_select_mode == LCSN_SELECT_RANDOM) {
+        kernel = int(lcsn_rand_index(w_kernel, uint(p_kernels)));
+    } else {
+        float ds = dl.y;
+        if (p_select_type != LCSN_DENSITY_LAYER) {
+            ds = lcsn_impl_density_local(p_rec + LCSN_REC_SPOT_SELECT_DENSITY, cell, local);
+        }
+        kernel = 1;
+        if (lcsn_u01(w_kernel) < ds) {
+            kernel = 0;
+        }
+    }
+    float theta = p_rotation.x;
+    if (p_rotation.y != 0.0) {
+        float tr = lcsn_u01(w_rot);
+        if (p_rotation.z >= 0.0) {
+            tr = dl.z;
+        }
+        theta = p_rotation.x + p_rotation.y * tr;
+    }
+    rot = vec2(cos(theta), sin(theta));
+    float scale = p_scale.x;
+    if (p_scale.y != 0.0) {
+        float ts = lcsn_u01(w_scale);
+        if (p_scale.z >= 0.0) {
+            ts = dl.w;
+        }
+        scale = p_scale.x + p_scale.y * ts;
+    }
+    inv_scale = 1.0 / scale;
+}
+
+// Raw value and gradient (per texture unit) of the spot layer at record `rec`.
+vec3 lcsn_impl_spot_1(int rec, ivec2 pcell, vec2 poff) {
+    int p_rec; uint p_seed; int p_cell_size; ivec2 p_period; float p_support; vec3 p_cut; int p_distribution; int p_subdivisions; float p_jitter; int p_weights; int p_poisson_lo; int p_poisson_size; int p_poisson_table; int p_keep; int p_keep_layer; int p_select_mode; int p_select_type; int p_select_layer; ivec2 p_grid; int p_kernels; int p_kernel_table; vec3 p_rotation; vec3 p_scale; lcsn_impl_load_spot(rec, p_rec, p_seed, p_cell_size, p_period, p_support, p_cut, p_distribution, p_subdivisions, p_jitter, p_weights, p_poisson_lo, p_poisson_size, p_poisson_table, p_keep, p_keep_layer, p_select_mode, p_select_type, p_select_layer, p_grid, p_kernels, p_kernel_table, p_rotation, p_scale);
+    ivec2 cell;
+    vec2 g;
+    lcsn_impl_to_layer(pcell, poff, p_cell_size, cell, g);
+    float r = p_support + LCSN_SUPPORT_MARGIN;
+    int x0 = int(floor(g.x - r));
+    int x1 = int(floor(g.x + r));
+    int y0 = int(floor(g.y - r));
+    int y1 = int(floor(g.y + r));
+    vec3 s = vec3(0.0, 0.0, 0.0);
+    // Cells y0..y1 x x0..x1, row by row (the reference's order), at most LCSN_MAX_CELL_SPAN per axis,
+    // and their impulses, in ONE flat loop (a cell's impulses, then the next cell's): the same order
+    // as the reference's nested loops, with less loop nesting and better SIMD use when cells hold
+    // different impulse counts.
+    int nx = min(x1 - x0 + 1, LCSN_MAX_CELL_SPAN);
+    int ncells = nx * min(y1 - y0 + 1, LCSN_MAX_CELL_SPAN);
+    int ci = -1;                       // current cell
+    int n = 0;                         // its impulse count
+    int k = 0;                         // next impulse
+    int dx = 0;
+    int dy = 0;
+    ivec2 c = cell;
+    uint rng = uint(0);
+    for (int it = 0; it < ncells * (LCSN_MAX_IMPULSES + 1); ++it) {
+        if (k >= n) {                  // next cell (a cell may hold no impulse)
+            ci = ci + 1;
+            k = 0;
+            n = 0;
+            if (ci < ncells) {
+                dx = x0 + ci % nx;
+                dy = y0 + ci / nx;
+                c = ivec2(lcsn_impl_wrap_add(cell.x, dx), lcsn_impl_wrap_add(cell.y, dy));
+                rng = lcsn_cell_seed(lcsn_impl_wrap_cell(c, p_period), p_seed);
+                n = min(lcsn_impl_impulse_count(p_rec, p_seed, p_cell_size, p_period, p_support, p_cut, p_distribution, p_subdivisions, p_jitter, p_weights, p_poisson_lo, p_poisson_size, p_poisson_table, p_keep, p_keep_layer, p_select_mode, p_select_type, p_select_layer, p_grid, p_kernels, p_kernel_table, p_rotation, p_scale, rng), LCSN_MAX_IMPULSES);
+            }
+        }
+        if (ci >= ncells) {
+            break;
+        }
+        if (k < n) {
+            vec2 local;
+            float weight;
+            int kernel;
+            vec2 rot;
+            float inv_scale;
+            lcsn_impl_impulse_1(p_rec, p_seed, p_cell_size, p_period, p_support, p_cut, p_distribution, p_subdivisions, p_jitter, p_weights, p_poisson_lo, p_poisson_size, p_poisson_table, p_keep, p_keep_layer, p_select_mode, p_select_type, p_select_layer, p_grid, p_kernels, p_kernel_table, p_rotation, p_scale, c, k, rng, local, weight, kernel, rot, inv_scale);
+            k = k + 1;
+            if (weight != 0.0) {
+                float ddx = g.x - (float(dx) + local.x);
+                float ddy = g.y - (float(dy) + local.y);
+                vec2 q = vec2((rot.x * ddx + rot.y * ddy) * inv_scale, (rot.x * ddy - rot.y * ddx) * inv_scale);
+                ivec2 kr = lcsn_impl_kernel_range(p_kernel_table, kernel);
+                vec3 ks = lcsn_impl_kernel(kr.x, kr.y, p_cut, q);
+                s.x = s.x + weight * ks.x;
+                s.y = s.y + weight * (rot.x * ks.y - rot.y * ks.z) * inv_scale;
+                s.z = s.z + weight * (rot.y * ks.y + rot.x * ks.z) * inv_scale;
+            }
+        }
+    }
+    s.y = s.y / float(p_cell_size);
+    s.z = s.z / float(p_cell_size);
+    return s;
+}
+
+// ==== Public API: evaluation =================================================================
+
+// lcsn_supported -- whether the loaded data fits this build: layout version LCSN_LAYOUT_VERSION,
+// every feature it uses compiled in (LCSN_ENABLE_LRP, LCSN_ENABLE_DENSITY_LAYERS) and every loop
+// bound it needs (header NEEDS, NEEDS2) within this build's LCSN_MAX_* (smaller bounds would
+// truncate silently).
+//   returns  true when lcsn_eval computes the texture exactly; show a debug colour otherwise
+//   cost     three fetches
+bool lcsn_supported() {
+    vec4 h = lcsn_fetch(LCSN_HDR_INFO);     // (version, layer count, size, feature bits)
+    vec4 nd = lcsn_fetch(LCSN_HDR_NEEDS);   // (impulses per cell, Gaussians per kernel, cells per axis, shapes)
+    vec4 nd2 = lcsn_fetch(LCSN_HDR_NEEDS2); // (cosines per cell, strata, frequencies, Poisson table size)
+    int features = int(h.w);
+    bool ok = int(h.x) == LCSN_LAYOUT_VERSION;
+    if (LCSN_ENABLE_LRP == 0 && ((features / LCSN_FEATURE_LRP) % 2) == 1) {
+        ok = false;
+    }
+    if (LCSN_ENABLE_DENSITY_LAYERS == 0 && ((features / LCSN_FEATURE_DENSITY_LAYERS) % 2) == 1) {
+        ok = false;
+    }
+    if (int(h.y) > LCSN_MAX_LAYERS || int(nd.x) > LCSN_MAX_IMPULSES || int(nd.y) > LCSN_MAX_GAUSSIANS) {
+        ok = false;
+    }
+    if (int(nd.z) > LCSN_MAX_CELL_SPAN || int(nd.w) > LCSN_MAX_SHAPES) {
+        ok = false;
+    }
+    if (int(nd2.x) > LCSN_MAX_COSINES || int(nd2.y) > LCSN_MAX_STRATA) {
+        ok = false;
+    }
+    return ok;
+}
+
+// lcsn_layer_count -- number of layers of the loaded texture (1..16).
+int lcsn_layer_count() {
+    return int(lcsn_fetch(LCSN_HDR_INFO).y);
+}
+
+// lcsn_layer_raw -- raw (un-normalised) value and gradient of one layer, for debugging views.
+//   layer    0 .. lcsn_layer_count() - 1 (output or density role)
+//   cell     integer part of the point, texture units; offset  fractional part, [0, 1)
+//   returns  vec3(value, d/dx, d/dy), gradient per texture unit
+//   cost     that layer's share of lcsn_eval
+vec3 lcsn_layer_raw(int layer, ivec2 cell, vec2 offset) {
+    int rec = lcsn_impl_layer_record(layer);
+    if (int(lcsn_fetch(rec + LCSN_REC_KIND).x) == LCSN_LAYER_SPOT) {
+        return lcsn_impl_spot_1(rec, cell, offset);
+    }
+#if LCSN_ENABLE_LRP
+    return lcsn_impl_lrp(rec, cell, offset);
+#else
+    return vec3(0.0, 0.0, 0.0);
+#endif
+}
+
+// lcsn_density_layer -- the density field d in [0, 1] of a density-role layer at a point (the
+// value impulses are tested against, Eq. 5).
+//   layer    index of a density-role layer; cell, offset  the point as in lcsn_eval
+//   returns  clamp(mid + amplitude * (raw - mean) / stddev, 0, 1); 1 when density layers are compiled out
+//   cost     one spot or LRP layer evaluation
+float lcsn_density_layer(int layer, ivec2 cell, vec2 offset) {
+    return lcsn_impl_dlayer_1(layer, cell, offset);
+}
+
+// lcsn_eval -- the texture's output value and gradient at a point given as integer cell + offset.
+//   cell     integer part of the point, texture units; any int32 (cells wrap at 2^32): pass the
+//            integer part of a large-world coordinate here and results keep full precision
+//   offset   fractional part, [0, 1) per axis
+//   returns  vec3(value, d value/dx, d value/dy), gradient per texture unit. value = mid +
+//            amplitude * n with n of zero mean and unit variance (+-3 sigma spans [0, 1] by
+//            default); clamped to [0, 1] (gradient 0 where clamped) when the asset asks for it
+//   cost     per output spot layer: (cells visited, ~(2 support + 1)^2) x (impulses per cell) x
+//            (7 PRNG draws + Gaussians per kernel, one exp each inside the support); density
+//            layers add one layer evaluation per impulse; LRP: 4 cells x cosines x strata
+vec3 lcsn_eval(ivec2 cell, vec2 offset) {
+    vec4 outp = lcsn_fetch(LCSN_HDR_OUTPUT);   // (mid, scale, clamp, summed layers)
+    int nlayers = lcsn_layer_count();
+    float n = 0.0;
+    vec2 grad = vec2(0.0, 0.0);
+    for (int i = 0; i < min(nlayers, LCSN_MAX_LAYERS); ++i) {
+        int rec = lcsn_impl_layer_record(i);
+        vec4 kd = lcsn_fetch(rec + LCSN_REC_KIND);     // (type, role, summed, ...)
+        if (int(kd.z) != 0) {          // summed: an output layer with weight > 0
+            vec4 sd = lcsn_fetch(rec + LCSN_REC_SEED);     // (seed hi, seed lo, mean, stddev)
+            float w = lcsn_fetch(rec + LCSN_REC_NORM).x;   // weight / stddev (Eq. 4 energy normalisation)
+            vec3 raw = vec3(0.0, 0.0, 0.0);
+            if (int(kd.x) == LCSN_LAYER_SPOT) {
+                raw = lcsn_impl_spot_1(rec, cell, offset);
+            } else {
+#if LCSN_ENABLE_LRP
+                raw = lcsn_impl_lrp(rec, cell, offset);
+#endif
+            }
+            n = n + w * (raw.x - sd.z);
+            grad = grad + vec2(w * raw.y, w * raw.z);
+        }
+    }
+    float value = outp.x + outp.y * n;
+    grad = vec2(outp.y * grad.x, outp.y * grad.y);
+    if (outp.z != 0.0) {
+        if (value <= 0.0 || value >= 1.0) {
+            grad = vec2(0.0, 0.0);
+        }
+        value = min(max(value, 0.0), 1.0);
+    }
+    return vec3(value, grad.x, grad.y);
+}
+
+// lcsn_eval_uv -- lcsn_eval at a float point p (texture units), split into floor(p) + fract(p).
+//   p        texture units; precision degrades with |p| (float32: 0.06 units at 10^6), so for
+//            large worlds call lcsn_eval with the integer part kept separately
+//   returns  as lcsn_eval
+vec3 lcsn_eval_uv(vec2 p) {
+    vec2 f = floor(p);
+    return lcsn_eval(ivec2(int(f.x), int(f.y)), p - f);
+}
+
+// lcsn_normal -- unit normal of the height field bump * value, from an lcsn_eval result.
+//   e        lcsn_eval's vec3(value, d/dx, d/dy); bump  height per value unit, texture units (any)
+//   returns  normalize(-bump d/dx, -bump d/dy, 1) (x right, y down as in lcsn renders; flip y for
+//            a y-up tangent space); components in [-1, 1] (encode with * 0.5 + 0.5)
+//   cost     one square root
+vec3 lcsn_normal(vec3 e, float bump) {
+    float nx = -bump * e.y;
+    float ny = -bump * e.z;
+    float inv = 1.0 / sqrt(nx * nx + ny * ny + 1.0);
+    return vec3(nx * inv, ny * inv, inv);
+}
+
+// lcsn_kernel -- value and gradient of kernel `kernel` of spot layer `layer` at q (kernel coordinates).
+//   layer    a spot layer; kernel  0 .. its bank size - 1; q  layer cells from the impulse
+//   returns  vec3(value, d/dqx, d/dqy)
+//   cost     1.5 fetches and at most one exp per Gaussian
+vec3 lcsn_kernel(int layer, int kernel, vec2 q) {
+    int p_rec; uint p_seed; int p_cell_size; ivec2 p_period; float p_support; vec3 p_cut; int p_distribution; int p_subdivisions; float p_jitter; int p_weights; int p_poisson_lo; int p_poisson_size; int p_poisson_table; int p_keep; int p_keep_layer; int p_select_mode; int p_select_type; int p_select_layer; ivec2 p_grid; int p_kernels; int p_kernel_table; vec3 p_rotation; vec3 p_scale; lcsn_impl_load_spot(lcsn_impl_layer_record(layer), p_rec, p_seed, p_cell_size, p_period, p_support, p_cut, p_distribution, p_subdivisions, p_jitter, p_weights, p_poisson_lo, p_poisson_size, p_poisson_table, p_keep, p_keep_layer, p_select_mode, p_select_type, p_select_layer, p_grid, p_kernels, p_kernel_table, p_rotation, p_scale);
+    ivec2 kr = lcsn_impl_kernel_range(p_kernel_table, kernel);
+    return lcsn_impl_kernel(kr.x, kr.y, p_cut, q);
+}
+
+// lcsn_impulse_count -- impulses of lattice cell `cell` of spot layer `layer`, before the density test.
+//   cell     the layer's lattice cell (texture cell / cell_size), unwrapped (the tile period applies)
+//   returns  s*s (jittered) or the Poisson count drawn from the cell's stream
+//   cost     3 hashes, 1 PRNG step and <= 9 fetches
+int lcsn_impulse_count(int layer, ivec2 cell) {
+    int p_rec; uint p_seed; int p_cell_size; ivec2 p_period; float p_support; vec3 p_cut; int p_distribution; int p_subdivisions; float p_jitter; int p_weights; int p_poisson_lo; int p_poisson_size; int p_poisson_table; int p_keep; int p_keep_layer; int p_select_mode; int p_select_type; int p_select_layer; ivec2 p_grid; int p_kernels; int p_kernel_table; vec3 p_rotation; vec3 p_scale; lcsn_impl_load_spot(lcsn_impl_layer_record(layer), p_rec, p_seed, p_cell_size, p_period, p_support, p_cut, p_distribution, p_subdivisions, p_jitter, p_weights, p_poisson_lo, p_poisson_size, p_poisson_table, p_keep, p_keep_layer, p_select_mode, p_select_type, p_select_layer, p_grid, p_kernels, p_kernel_table, p_rotation, p_scale);
+    uint rng = lcsn_cell_seed(lcsn_impl_wrap_cell(cell, p_period), p_seed);
+    return lcsn_impl_impulse_count(p_rec, p_seed, p_cell_size, p_period, p_support, p_cut, p_distribution, p_subdivisions, p_jitter, p_weights, p_poisson_lo, p_poisson_size, p_poisson_table, p_keep, p_keep_layer, p_select_mode, p_select_type, p_select_layer, p_grid, p_kernels, p_kernel_table, p_rotation, p_scale, rng);
+}
+
+// lcsn_impulse -- impulse k of lattice cell `cell` of spot layer `layer` (debug views, tests).
+//   k          0 .. lcsn_impulse_count(layer, cell) - 1
+//   transform  out: (cos rotation, sin rotation, 1 / scale)
+//   returns    vec4(local.x, local.y, weight (0 when the density test drops it), kernel index)
+//   cost       LCSN_IMPULSE_DRAWS (k + 1) PRNG steps plus one impulse's density evaluations
+vec4 lcsn_impulse(int layer, ivec2 cell, int k, out vec3 transform) {
+    int p_rec; uint p_seed; int p_cell_size; ivec2 p_period; float p_support; vec3 p_cut; int p_distribution; int p_subdivisions; float p_jitter; int p_weights; int p_poisson_lo; int p_poisson_size; int p_poisson_table; int p_keep; int p_keep_layer; int p_select_mode; int p_select_type; int p_select_layer; ivec2 p_grid; int p_kernels; int p_kernel_table; vec3 p_rotation; vec3 p_scale; lcsn_impl_load_spot(lcsn_impl_layer_record(layer), p_rec, p_seed, p_cell_size, p_period, p_support, p_cut, p_distribution, p_subdivisions, p_jitter, p_weights, p_poisson_lo, p_poisson_size, p_poisson_table, p_keep, p_keep_layer, p_select_mode, p_select_type, p_select_layer, p_grid, p_kernels, p_kernel_table, p_rotation, p_scale);
+    uint rng = lcsn_cell_seed(lcsn_impl_wrap_cell(cell, p_period), p_seed);
+    int n = lcsn_impl_impulse_count(p_rec, p_seed, p_cell_size, p_period, p_support, p_cut, p_distribution, p_subdivisions, p_jitter, p_weights, p_poisson_lo, p_poisson_size, p_poisson_table, p_keep, p_keep_layer, p_select_mode, p_select_type, p_select_layer, p_grid, p_kernels, p_kernel_table, p_rotation, p_scale, rng);
+    for (int j = 0; j < min(LCSN_IMPULSE_DRAWS * k, LCSN_IMPULSE_DRAWS * LCSN_MAX_IMPULSES); ++j) {
+        lcsn_rng_next(rng);                     // skip the draws of impulses 0 .. k - 1
+    }
+    vec2 local;
+    float weight;
+    int kernel;
+    vec2 rot;
+    float inv_scale;
+    lcsn_impl_impulse_1(p_rec, p_seed, p_cell_size, p_period, p_support, p_cut, p_distribution, p_subdivisions, p_jitter, p_weights, p_poisson_lo, p_poisson_size, p_poisson_table, p_keep, p_keep_layer, p_select_mode, p_select_type, p_select_layer, p_grid, p_kernels, p_kernel_table, p_rotation, p_scale, cell, k, rng, local, weight, kernel, rot, inv_scale);
+    transform = vec3(rot.x, rot.y, inv_scale);
+    return vec4(local.x, local.y, weight, float(kernel));
+}
+
+#endif
+
