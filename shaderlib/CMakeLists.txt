@@ -12,17 +12,33 @@ if(NOT TARGET lcsn_gl)
   target_compile_options(lcsn_gl PRIVATE ${LCSN_STRICT_FP} -Wall -Wextra)
 endif()
 
-# The flattened Godot 3 library (generated, committed) embedded in lcsn_core as a string for
-# `lcsn pack --format godot3`: the tool writes exactly shaderlib/godot3/lcsn.godot3.glsl.
+# The generated library files embedded in lcsn_core as strings: the flattened Godot 3 library for
+# `lcsn pack --format godot3` (the tool writes exactly shaderlib/godot3/lcsn.godot3.glsl), and every
+# dialect's file plus the Godot 3 specialisation template for the specialised shaders of
+# authoring/src/specialize.cpp (lcsn pack --format glsl|glsl-es|hlsl|godot|godot3). No Python at build
+# or run time: the files are the committed, generated ones.
 if(TARGET lcsn_core AND NOT TARGET lcsn_godot3_library)
-  set(lcsn_godot3_glsl ${CMAKE_CURRENT_LIST_DIR}/godot3/lcsn.godot3.glsl)
-  set(lcsn_godot3_inc ${CMAKE_CURRENT_BINARY_DIR}/generated/lcsn/godot3_library.inc)
-  add_custom_command(OUTPUT ${lcsn_godot3_inc}
-                     COMMAND ${CMAKE_COMMAND} -DIN=${lcsn_godot3_glsl} -DOUT=${lcsn_godot3_inc}
-                             -P ${CMAKE_CURRENT_LIST_DIR}/godot3/embed.cmake
-                     DEPENDS ${lcsn_godot3_glsl} ${CMAKE_CURRENT_LIST_DIR}/godot3/embed.cmake
-                     COMMENT "Embedding the Godot 3 shader library")
-  add_custom_target(lcsn_godot3_library DEPENDS ${lcsn_godot3_inc})
+  set(lcsn_embedded
+    "godot3/lcsn.godot3.glsl|godot3_library"
+    "glsl/lcsn.glsl|library_glsl"
+    "glsl/lcsn_es.glsl|library_es"
+    "hlsl/lcsn.hlsl|library_hlsl"
+    "godot/lcsn.gdshaderinc|library_godot"
+    "godot3/lcsn.godot3.template.glsl|library_godot3_template")
+  set(lcsn_embedded_outputs "")
+  foreach(entry ${lcsn_embedded})
+    string(REPLACE "|" ";" parts "${entry}")
+    list(GET parts 0 src)
+    list(GET parts 1 inc)
+    set(in ${CMAKE_CURRENT_LIST_DIR}/${src})
+    set(out ${CMAKE_CURRENT_BINARY_DIR}/generated/lcsn/${inc}.inc)
+    add_custom_command(OUTPUT ${out}
+                       COMMAND ${CMAKE_COMMAND} -DIN=${in} -DOUT=${out} -P ${CMAKE_CURRENT_LIST_DIR}/godot3/embed.cmake
+                       DEPENDS ${in} ${CMAKE_CURRENT_LIST_DIR}/godot3/embed.cmake
+                       COMMENT "Embedding shaderlib/${src}")
+    list(APPEND lcsn_embedded_outputs ${out})
+  endforeach()
+  add_custom_target(lcsn_godot3_library DEPENDS ${lcsn_embedded_outputs})
   add_dependencies(lcsn_core lcsn_godot3_library)
   target_include_directories(lcsn_core PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
 endif()

@@ -16,6 +16,8 @@
 #include <stdexcept>
 
 #include <OpenImageIO/imageio.h>
+
+#include "lcsn/specialize.hpp"
 #include <nlohmann/json.hpp>
 
 namespace lcsn {
@@ -162,8 +164,13 @@ std::vector<PackFormat> parse_pack_formats(const std::string& text) {
     if (text == "texture") return {PackFormat::Texture};
     if (text == "godot") return {PackFormat::Godot};
     if (text == "godot3") return {PackFormat::Godot3};
-    if (text == "all") return {PackFormat::Ubo, PackFormat::Texture, PackFormat::Godot, PackFormat::Godot3};
-    throw std::invalid_argument("--format " + text + ": expected ubo, texture, godot, godot3 or all");
+    if (text == "glsl") return {PackFormat::Glsl};
+    if (text == "glsl-es") return {PackFormat::GlslEs};
+    if (text == "hlsl") return {PackFormat::Hlsl};
+    if (text == "all")
+        return {PackFormat::Ubo, PackFormat::Texture, PackFormat::Godot, PackFormat::Godot3, PackFormat::Glsl, PackFormat::GlslEs,
+                PackFormat::Hlsl};
+    throw std::invalid_argument("--format " + text + ": expected ubo, texture, godot, godot3, glsl, glsl-es, hlsl or all");
 }
 
 const char* to_string(PackFormat f) {
@@ -172,6 +179,9 @@ const char* to_string(PackFormat f) {
         case PackFormat::Texture: return "texture";
         case PackFormat::Godot: return "godot";
         case PackFormat::Godot3: return "godot3";
+        case PackFormat::Glsl: return "glsl";
+        case PackFormat::GlslEs: return "glsl-es";
+        case PackFormat::Hlsl: return "hlsl";
     }
     return "?";
 }
@@ -376,8 +386,26 @@ std::vector<PackedFile> write_pack(const GpuData& gpu, const std::string& dir, c
         p.exr = exr;
         files.push_back(std::move(p));
     };
+    // The specialised shader of a format, when it has one (file kind, dialect).
+    const auto specialized = [&](const std::string& kind, ShaderDialect d) {
+        try {
+            add(kind, specialized_library(gpu, d, name));
+        } catch (const std::invalid_argument& e) {
+            if (created) {
+                std::error_code ec;
+                fs::remove(fs::path(dir), ec);  // only removes an empty directory
+            }
+            throw std::runtime_error("cannot write " + prefix + "." + kind + ": " + e.what());
+        }
+    };
     for (PackFormat f : formats) {
-        if (f == PackFormat::Ubo) {
+        if (f == PackFormat::Glsl) {
+            specialized("glsl", ShaderDialect::Glsl);
+        } else if (f == PackFormat::GlslEs) {
+            specialized("es.glsl", ShaderDialect::GlslEs);
+        } else if (f == PackFormat::Hlsl) {
+            specialized("hlsl", ShaderDialect::Hlsl);
+        } else if (f == PackFormat::Ubo) {
             add("ubo.bin", ubo_binary(gpu));
             add("ubo.json", ubo_json(gpu, name));
         } else if (f == PackFormat::Texture) {
@@ -387,9 +415,11 @@ std::vector<PackedFile> write_pack(const GpuData& gpu, const std::string& dir, c
         } else if (f == PackFormat::Godot) {
             add("image.tres", godot_image_tres(gpu));
             add("material.tres", godot_material_tres(gpu, name));
+            specialized("gdshaderinc", ShaderDialect::Godot);
         } else {
             add("tex.f32", texture_raw(gpu));
             add("godot3.shader", godot3_shader(gpu, name));
+            specialized("godot3.glsl", ShaderDialect::Godot3);
         }
     }
 

@@ -1,6 +1,7 @@
-# cmake -DIN=lcsn.godot3.glsl -DOUT=godot3_library.inc -P embed.cmake: the Godot 3 library text as a
-# C++ raw string literal, #included by authoring/src/pack.cpp (lcsn pack --format godot3), so the
-# tool always writes the committed, generated file and nothing else.
+# cmake -DIN=lcsn.godot3.glsl -DOUT=godot3_library.inc -P embed.cmake: a generated library file's text
+# as a C++ raw string literal, #included by authoring/src/pack.cpp (lcsn pack --format godot3) and
+# authoring/src/specialize.cpp (the specialised shaders), so the tool always writes the committed,
+# generated files and nothing else (shaderlib/CMakeLists.txt lists them).
 file(READ "${IN}" text)
 set(delim "lcsn_godot3")
 string(FIND "${text}" ")${delim}\"" clash)

@@ -85,7 +85,9 @@
 #ifndef LCSN_MAX_COSINES
 #define LCSN_MAX_COSINES 64        // cosines per LRP cell
 #endif
-// Specialisation (docs/shaderlib.md): the structure of a specialised shader (-1: read from the data).
+// Specialisation (docs/shaderlib.md section 9): lcsn pack --format glsl|glsl-es|hlsl|godot|godot3 sets
+// these to an asset's structure (the value every spot layer has; -1: read from the data). Read only at
+// the seam: lcsn_layer_count, lcsn_impl_load_spot, lcsn_impl_kernel_range.
 #ifndef LCSN_SPEC_LAYERS
 #define LCSN_SPEC_LAYERS -1        // layer count (header INFO.y)
 #endif
@@ -573,6 +575,30 @@ void lcsn_impl_load_spot(int rec, out int p_rec, out uint p_seed, out int p_cell
     p_kernel_table = int(rp.x);
     p_rotation = rp.yzw;
     p_scale = sp.xyz;
+    // The specialisation seam: in a specialised shader each LCSN_SPEC_* >= 0 is a compile-time
+    // constant that replaces the data's value, so the compiler folds it and drops the other modes'
+    // branches; the generic library (-1) keeps the data's value (the tests cover both).
+    if (LCSN_SPEC_DISTRIBUTION >= 0) {
+        p_distribution = LCSN_SPEC_DISTRIBUTION;
+    }
+    if (LCSN_SPEC_SUBDIVISIONS >= 0) {
+        p_subdivisions = LCSN_SPEC_SUBDIVISIONS;
+    }
+    if (LCSN_SPEC_WEIGHTS >= 0) {
+        p_weights = LCSN_SPEC_WEIGHTS;
+    }
+    if (LCSN_SPEC_SELECT_MODE >= 0) {
+        p_select_mode = LCSN_SPEC_SELECT_MODE;
+    }
+    if (LCSN_SPEC_KEEP >= 0) {
+        p_keep = LCSN_SPEC_KEEP;
+    }
+    if (LCSN_SPEC_SELECT_TYPE >= 0) {
+        p_select_type = LCSN_SPEC_SELECT_TYPE;
+    }
+    if (LCSN_SPEC_KERNELS >= 0) {
+        p_kernels = LCSN_SPEC_KERNELS;
+    }
 }
 
 // Impulses of a cell before the density test; Poisson layers draw one word from `rng`.
@@ -610,6 +636,9 @@ ivec2 lcsn_impl_kernel_range(int table, int kernel) {
     ivec2 r = ivec2(int(kt.x), int(kt.y));
     if (kernel % 2 == 1) {
         r = ivec2(int(kt.z), int(kt.w));
+    }
+    if (LCSN_SPEC_GAUSSIANS >= 0) {    // the specialisation seam (see lcsn_impl_load_spot)
+        r.y = LCSN_SPEC_GAUSSIANS;
     }
     return r;
 }
@@ -1120,7 +1149,11 @@ bool lcsn_supported() {
 
 // lcsn_layer_count -- number of layers of the loaded texture (1..16).
 int lcsn_layer_count() {
-    return int(lcsn_fetch(LCSN_HDR_INFO).y);
+    int n = int(lcsn_fetch(LCSN_HDR_INFO).y);
+    if (LCSN_SPEC_LAYERS >= 0) {       // the specialisation seam (see lcsn_impl_load_spot)
+        n = LCSN_SPEC_LAYERS;
+    }
+    return n;
 }
 
 // lcsn_layer_raw -- raw (un-normalised) value and gradient of one layer, for debugging views.

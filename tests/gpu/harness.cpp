@@ -1,5 +1,7 @@
 #include "harness.hpp"
 
+#include "lcsn/specialize.hpp"
+
 #include <cmath>
 #include <cstdio>
 #include <cstring>
@@ -266,6 +268,74 @@ std::unique_ptr<gl::Program> build_test_program(const DialectSpec& d, const gl::
     }
     gl::ShaderPart main_part{"tests/gpu test main", glsl_test_main(uint_out), 0};
     return std::make_unique<gl::Program>(d.name, vs, gl::library_fragment(d.dialect, d.version, defines, main_part));
+}
+
+std::unique_ptr<gl::Program> build_specialized_program(const DialectSpec& d, const GpuData& data) {
+    context(d.api);
+    const gl::Defines defs = {{"LCSN_TEST_DEBUG", "0"}};
+    if (d.dialect == Dialect::Hlsl) {
+        const std::string lib = specialized_library(data, ShaderDialect::Hlsl, "test");
+        // The specialised text first; the harness's #include "lcsn.hlsl" after it is then empty (include guard).
+        const std::string glsl = gl::hlsl_to_glsl(hlsl_test_main(false), defs, 450, lib);
+        return std::make_unique<gl::Program>(d.name + " (specialised)", std::vector<gl::ShaderPart>{gl::fullscreen_vertex_shader("330 core")},
+                                             std::vector<gl::ShaderPart>{{"HLSL via SPIRV-Cross (generated GLSL)", glsl, 1}});
+    }
+    const ShaderDialect sd = d.dialect == Dialect::Es ? ShaderDialect::GlslEs
+                             : d.dialect == Dialect::GodotShim ? ShaderDialect::Godot : ShaderDialect::Glsl;
+    std::string lib = specialized_library(data, sd, "test");
+    if (d.dialect == Dialect::GodotShim) lib = gl::godot_as_glsl_es(lib);
+    std::string prelude = "#version " + d.version + "\n";
+    for (const auto& [k, v] : defs) prelude += "#define " + k + " " + v + "\n";
+    if (d.dialect == Dialect::GodotShim) prelude += "precision highp float;\nprecision highp int;\n";
+    const std::string vs_version = d.api == Api::ES ? "300 es" : "330 core";
+    return std::make_unique<gl::Program>(
+        d.name + " (specialised)", std::vector<gl::ShaderPart>{gl::fullscreen_vertex_shader(vs_version)},
+        std::vector<gl::ShaderPart>{{"prelude", prelude, 1}, {std::string("specialised ") + to_string(sd), lib, 1},
+                                    {"tests/gpu test main", glsl_test_main(false), 0}});
+}
+
+std::vector<float> run_program(gl::Program& program, const GpuData* data, gl::DataPath path, int mode, int arg,
+                               const std::vector<Point>& points) {
+    struct {
+        GLint mode_location = -1;
+        bool mode_block = false;
+    } tp;
+    tp.mode_location = program.uniform("lcsn_test_mode");
+    if (tp.mode_location < 0) {
+        if (program.bind_block("lcsn_test", 1) <= 0) throw std::runtime_error("the test program has no lcsn_test_mode");
+        tp.mode_block = true;
+    }
+    const int n = static_cast<int>(points.size());
+    const int h = (n + kWidth - 1) / kWidth;
+    std::vector<int32_t> in(static_cast<size_t>(kWidth) * h * 4u, 0);
+    for (int i = 0; i < n; ++i) {
+        int32_t* t = in.data() + static_cast<size_t>(i) * 4u;
+        t[0] = points[static_cast<size_t>(i)].cell.x;
+        t[1] = points[static_cast<size_t>(i)].cell.y;
+        std::memcpy(&t[2], &points[static_cast<size_t>(i)].offset.x, 4);
+        std::memcpy(&t[3], &points[static_cast<size_t>(i)].offset.y, 4);
+    }
+    std::unique_ptr<gl::DataBinding> binding;
+    if (data) binding = std::make_unique<gl::DataBinding>(*data, path, kDataSize);
+    gl::Texture2D input(gl::Format::RGBA32I, kWidth, h, in.data());
+    gl::Target target(gl::Format::RGBA32F, kWidth, h);
+    program.use();
+    if (binding) binding->apply(program, 0);
+    program.bind_sampler("lcsn_test_in", 1);
+    input.bind(1);
+    std::unique_ptr<gl::UniformBuffer> mode_buffer;
+    if (!tp.mode_block) {
+        gl::api().Uniform4i(tp.mode_location, mode, arg, 0, 0);
+        gl::check_error("glUniform4i(lcsn_test_mode)");
+    } else {
+        const int32_t v[4] = {mode, arg, 0, 0};
+        mode_buffer = std::make_unique<gl::UniformBuffer>(v, sizeof v);
+        mode_buffer->bind(1);
+    }
+    target.draw();
+    std::vector<float> out = target.read_float();
+    out.resize(static_cast<size_t>(n) * 4u);
+    return out;
 }
 
 std::vector<Point> grid_points(glm::dvec2 base, double step, int count) {

@@ -67,6 +67,17 @@ std::string hlsl_test_main(bool uint_out);
 // gl::ShaderError with the mapped log.
 std::unique_ptr<gl::Program> build_test_program(const DialectSpec& d, const gl::Defines& defines, bool uint_out);
 
+// Runs a program the caller built (a specialised shader, non-default options): the float test main's
+// inputs as in run_points; the data through `path` when `data` is not null (a specialised shader has its
+// own), mode (and arg) in lcsn_test_mode. Returns 4 floats per input.
+std::vector<float> run_program(gl::Program& program, const GpuData* data, gl::DataPath path, int mode, int arg,
+                               const std::vector<Point>& points);
+
+// The specialised library of `data` (lcsn::specialized_library, what `lcsn pack --format glsl|glsl-es|hlsl|
+// godot` writes) in the dialect of `d` (GLSL 3.30 / 4.50: glsl; ES: glsl-es; HLSL: hlsl through glslang and
+// SPIRV-Cross; godot: the Godot 4 file as GLSL ES) with the float test main (LCSN_TEST_DEBUG 0).
+std::unique_ptr<gl::Program> build_specialized_program(const DialectSpec& d, const GpuData& data);
+
 // Max absolute difference and where.
 struct ErrorStat {
     double max_abs = 0.0;

@@ -304,7 +304,8 @@ TEST(PackFormats, GodotResourcesParseBackExactly) {
     print_report("lcsn pack: godot");
 }
 
-// The CLI: --format all writes the eight files (godot3 shares NAME.tex.f32); --json lists them with their sizes.
+// The CLI: --format all writes the 13 files (godot3 shares NAME.tex.f32; 5 are specialised shaders); --json
+// lists them with their sizes.
 TEST(PackFormats, CliWritesEveryFormatAndReportsJson) {
     TempDir tmp("cli");
     const fs::path out = tmp.path / "out" / "nested";
@@ -314,7 +315,7 @@ TEST(PackFormats, CliWritesEveryFormatAndReportsJson) {
     EXPECT_EQ(r.out.find('\n'), r.out.size() - 1) << "one line";
     EXPECT_EQ(j.at("command"), "pack");
     EXPECT_EQ(j.at("name"), "fig6-fabric-weave");
-    ASSERT_EQ(j.at("files").size(), 8u);
+    ASSERT_EQ(j.at("files").size(), 13u);
     uint64_t total = 0;
     for (const auto& f : j.at("files")) {
         const fs::path p = f.at("path").get<std::string>();
@@ -323,19 +324,20 @@ TEST(PackFormats, CliWritesEveryFormatAndReportsJson) {
         total += f.at("bytes").get<uint64_t>();
     }
     EXPECT_EQ(j.at("total_bytes").get<uint64_t>(), total);
-    EXPECT_EQ(files_in(out), 8u) << "no temporary files left";
+    EXPECT_EQ(files_in(out), 13u) << "no temporary files left";
     // The CLI's files are the library's.
     const GpuData packed = pack_gpu_data(compile(load_asset(example_path("fig6-fabric-weave"))));
     EXPECT_EQ(read_file(out / "fig6-fabric-weave.ubo.bin"), ubo_binary(packed));
     EXPECT_EQ(read_file(out / "fig6-fabric-weave.tex.f32"), texture_raw(packed));
     // One format at a time.
-    for (const char* f : {"ubo", "texture", "godot"}) {
+    for (const char* f : {"ubo", "texture", "godot", "glsl", "glsl-es", "hlsl"}) {
         const fs::path o = tmp.path / f;
         const CliResult rf = run_cli(std::string("pack '") + example_path("fig6-fabric-weave") + "' -o '" + o.string() +
                                          "' --format " + f + " --name tex",
                                      tmp.path);
         ASSERT_EQ(rf.rc, 0) << rf.err;
-        EXPECT_EQ(files_in(o), std::string(f) == "texture" ? 3u : 2u) << f;
+        const std::string fs_ = f;
+        EXPECT_EQ(files_in(o), fs_ == "texture" || fs_ == "godot" ? 3u : fs_ == "ubo" ? 2u : 1u) << f;
     }
     EXPECT_TRUE(fs::exists(tmp.path / "texture" / "tex.tex.exr"));
     // Bad usage: exit 2.

@@ -6,8 +6,11 @@
 #include <gtest/gtest.h>
 
 #include <cstring>
+#include <iterator>
+#include <stdexcept>
 
 #include "lcsn/prng.hpp"
+#include "lcsn/specialize.hpp"
 #include "textures.hpp"
 #include "harness.hpp"
 
@@ -108,6 +111,85 @@ TEST(ShaderOnCpu, LayersDensityFieldsImpulsesKernelsAreBitExact) {
                     ASSERT_EQ(bits(s.z), bits(r.gradient.y));
                 }
         }
+    }
+}
+
+}  // namespace
+
+// The specialisation seam (lcsn_layer_count, lcsn_impl_load_spot, lcsn_impl_kernel_range) with every
+// texture's specialised values (specialization_defines, what lcsn pack writes as LCSN_SPEC_*): still
+// bit-identical to the reference. The C++ rendition makes LCSN_SPEC_* variables, so one build runs them all.
+namespace {
+
+struct SpecScope {  // sets the LCSN_SPEC_* of a texture, restores -1 at the end
+    std::vector<int*> set;
+    explicit SpecScope(const GpuData& data) {
+        for (const auto& [k, v] : specialization_defines(data)) {
+            if (k.rfind("LCSN_SPEC_", 0) != 0) continue;
+            int* var = lcsn_shader::lcsn_spec_variable(k.c_str());
+            if (!var) throw std::runtime_error("the shader has no " + k);
+            *var = std::stoi(v);
+            set.push_back(var);
+        }
+    }
+    ~SpecScope() {
+        for (int* v : set) *v = -1;
+    }
+};
+
+TEST(ShaderOnCpu, SpecializedStructureIsBitExactOnEveryTexture) {
+    int checked = 0, specialised = 0, textures = 0;
+    std::vector<TestTexture> all = all_textures();
+    for (TestTexture& t : driver_issue_textures()) all.push_back(std::move(t));
+    for (const TestTexture& t : all) {
+        const GpuData data = pack_gpu_data(t.compiled);
+        lcsn_shader::lcsn_test_data = &data.data;
+        const SpecScope scope(data);
+        ASSERT_EQ(scope.set.size(), std::size(gpu_layout::kSpecFields)) << "every schema LCSN_SPEC_* is set";
+        ++textures;
+        for (int* v : scope.set) specialised += *v >= 0;
+        for (const Point& p : grid_points({-1000000.0, 1000000.0}, t.step, kWidth * 4)) {
+            const glm::vec3 s = lcsn_shader::lcsn_eval(p.cell, p.offset);
+            const Sample r = evaluate(t.compiled, p);
+            ASSERT_EQ(bits(s.x), bits(r.value)) << t.name;
+            ASSERT_EQ(bits(s.y), bits(r.gradient.x)) << t.name;
+            ASSERT_EQ(bits(s.z), bits(r.gradient.y)) << t.name;
+            ++checked;
+        }
+        for (int li = 0; li < static_cast<int>(t.compiled.layers.size()); ++li)
+            for (const Point& p : grid_points({3.0, -7.0}, t.step, kWidth)) {
+                const glm::vec3 s = lcsn_shader::lcsn_layer_raw(li, p.cell, p.offset);
+                ASSERT_EQ(bits(s.x), bits(eval_layer_raw(t.compiled, li, p).value)) << t.name << " layer " << li;
+            }
+    }
+    EXPECT_GE(textures, 20);
+    // Most fields of most textures are compile-time (a single spot layer has every field uniform).
+    EXPECT_GE(specialised, textures * 6) << "specialised fields in all";
+    std::printf("ShaderOnCpu (specialised): %d textures, %d fields made compile-time, %d points bit-identical\n", textures,
+                specialised, checked);
+}
+
+// The seam is live: a wrong specialised value changes the result (so the test above checks something).
+TEST(ShaderOnCpu, SpecializedValuesReachTheEvaluator) {
+    const TestTexture t = all_textures().front();
+    const GpuData data = pack_gpu_data(t.compiled);
+    lcsn_shader::lcsn_test_data = &data.data;
+    const std::vector<Point> pts = grid_points({0.0, 0.0}, t.step, kWidth);
+    std::vector<glm::vec3> plain;
+    for (const Point& p : pts) plain.push_back(lcsn_shader::lcsn_eval(p.cell, p.offset));
+    // (GAUSSIANS only 0: a larger count would read past the kernel's block.)
+    const std::vector<std::pair<const char*, std::vector<int>>> cases = {
+        {"LCSN_SPEC_WEIGHTS", {0, 1, 2, 3}}, {"LCSN_SPEC_DISTRIBUTION", {0, 1}}, {"LCSN_SPEC_GAUSSIANS", {0}}};
+    for (const auto& [name, values] : cases) {
+        int* v = lcsn_shader::lcsn_spec_variable(name);
+        ASSERT_NE(v, nullptr) << name;
+        int differ = 0;
+        for (int wrong : values) {
+            *v = wrong;
+            for (size_t i = 0; i < pts.size(); ++i) differ += bits(lcsn_shader::lcsn_eval(pts[i].cell, pts[i].offset).x) != bits(plain[i].x);
+        }
+        *v = -1;
+        EXPECT_GT(differ, 0) << name << " never changed " << t.name;
     }
 }
 

@@ -23,6 +23,7 @@
 #include "lcsn/compiled.hpp"
 #include "lcsn/gpu_pack.hpp"
 #include "lcsn/pack.hpp"
+#include "lcsn/specialize.hpp"
 #include "../common/test_files.hpp"
 
 using namespace lcsn;
@@ -126,10 +127,13 @@ TEST(PackGodot3, WritesTexelsAndShader) {
     TempDir tmp("files");
     const GpuData gpu = packed("fig8-two-kernels-density-field");
     const std::vector<PackedFile> files = write_pack(gpu, tmp.path.string(), "dens", {PackFormat::Godot3});
-    ASSERT_EQ(files.size(), 2u);
+    ASSERT_EQ(files.size(), 3u);
     EXPECT_EQ(files[0].kind, "tex.f32");
     EXPECT_EQ(files[1].kind, "godot3.shader");
-    EXPECT_EQ(names_in(tmp.path), (std::set<std::string>{"dens.tex.f32", "dens.godot3.shader"})) << "no temporary files";
+    EXPECT_EQ(files[2].kind, "godot3.glsl");
+    EXPECT_EQ(names_in(tmp.path), (std::set<std::string>{"dens.tex.f32", "dens.godot3.shader", "dens.godot3.glsl"}))
+        << "no temporary files";
+    EXPECT_EQ(read_file(tmp.path / "dens.godot3.glsl"), specialized_library(gpu, ShaderDialect::Godot3, "dens"));
     EXPECT_EQ(read_file(tmp.path / "dens.tex.f32"), texture_raw(gpu));
     EXPECT_EQ(read_file(tmp.path / "dens.tex.f32").size(), static_cast<size_t>(gpu.width) * gpu.height * 16);
     EXPECT_EQ(read_file(tmp.path / "dens.godot3.shader"), godot3_shader(gpu, "dens"));
@@ -143,8 +147,8 @@ TEST(PackGodot3, SharedTexelFileWrittenOnce) {
     const std::vector<PackedFile> files = write_pack(gpu, tmp.path.string(), "f", parse_pack_formats("all"));
     std::set<std::string> paths;
     for (const PackedFile& f : files) EXPECT_TRUE(paths.insert(f.path).second) << "twice: " << f.path;
-    EXPECT_EQ(files.size(), 8u);
-    EXPECT_EQ(names_in(tmp.path).size(), 8u);
+    EXPECT_EQ(files.size(), 13u);  // 8 data and generic files + 5 specialised shaders
+    EXPECT_EQ(names_in(tmp.path).size(), 13u);
 }
 
 // All or nothing: the shader cannot be renamed into place (a folder of that name), so the texel
@@ -168,9 +172,9 @@ TEST(PackGodot3, Cli) {
     ASSERT_EQ(ok.rc, 0) << ok.out;
     const nlohmann::json j = nlohmann::json::parse(ok.out);
     EXPECT_EQ(j.at("format"), "godot3");
-    ASSERT_EQ(j.at("files").size(), 2u);
+    ASSERT_EQ(j.at("files").size(), 3u);
     EXPECT_EQ(names_in(tmp.path / "out" / "g3"),
-              (std::set<std::string>{"fig3a-irregular.tex.f32", "fig3a-irregular.godot3.shader"}));
+              (std::set<std::string>{"fig3a-irregular.tex.f32", "fig3a-irregular.godot3.shader", "fig3a-irregular.godot3.glsl"}));
 
     // A broken asset: exit 1, the validator's message naming file and field, no folder created.
     std::ofstream(tmp.path / "bad.lcsn.json")

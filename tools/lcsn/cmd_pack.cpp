@@ -1,4 +1,4 @@
-// `lcsn pack ASSET -o DIR --format ubo|texture|godot|godot3|all`: the asset's GPU data (docs/shaderlib.md §4)
+// `lcsn pack ASSET -o DIR --format ubo|texture|godot|godot3|glsl|glsl-es|hlsl|all`: the asset's GPU data (docs/shaderlib.md §4)
 // written as files an engine loads as they are (docs/asset-format.md, "Packed layouts";
 // authoring/include/lcsn/pack.hpp). Parses its own arguments. Exit status: 0 success, 1 bad input
 // (invalid asset, data the shader cannot evaluate, unwritable DIR), 2 bad usage.
@@ -22,7 +22,8 @@ int cmd_pack(int argc, char** argv);
 int cmd_pack(int argc, char** argv) {
     CLI::App app{"Pack an asset's GPU data (the vec4 array the shader library reads through lcsn_fetch) into "
                  "files an engine loads as they are: a std140 uniform buffer, an RGBA32F data texture, Godot 4 "
-                 "resources, a flattened Godot 3 shader. Layouts: docs/asset-format.md, \"Packed layouts\".",
+                 "resources, a flattened Godot 3 shader, or a shader specialised to the asset (GLSL, GLSL ES, HLSL, Godot 4, "
+                 "Godot 3). Layouts: docs/asset-format.md, \"Packed layouts\".",
                  "lcsn pack"};
     std::string asset, dir, format = "all", name;
     bool json = false, describe = false;
@@ -30,9 +31,12 @@ int cmd_pack(int argc, char** argv) {
     app.add_option("-o,--output", dir, "Output directory (created when missing)")->required();
     app.add_option("--format", format,
                    "ubo (NAME.ubo.bin + NAME.ubo.json), texture (NAME.tex.f32 + NAME.tex.json + NAME.tex.exr), "
-                   "godot (NAME.image.tres + NAME.material.tres), godot3 (NAME.tex.f32 + NAME.godot3.shader) "
-                   "or all (default: every file, NAME.tex.f32 once)")
-        ->check(CLI::IsMember({"ubo", "texture", "godot", "godot3", "all"}));
+                   "godot (NAME.image.tres + NAME.material.tres + the specialised NAME.gdshaderinc), godot3 "
+                   "(NAME.tex.f32 + NAME.godot3.shader + the specialised NAME.godot3.glsl), the specialised shader "
+                   "alone: glsl (NAME.glsl), glsl-es (NAME.es.glsl), hlsl (NAME.hlsl); or all (default: every "
+                   "file, NAME.tex.f32 once). A specialised shader holds the asset's data and structure as "
+                   "constants (docs/shaderlib.md section 9)")
+        ->check(CLI::IsMember({"ubo", "texture", "godot", "godot3", "glsl", "glsl-es", "hlsl", "all"}));
     app.add_option("--name", name, "Base name NAME of the files (default: the asset's file name without .lcsn.json)");
     app.add_flag("--json", json, "Print one JSON line on stdout: the files written and their sizes");
     app.add_flag("--describe", describe, "Also print the packed array field by field on stdout (not with --json)");

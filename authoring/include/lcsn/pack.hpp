@@ -10,9 +10,17 @@
 //   godot    NAME.image.tres    Godot 4 ImageTexture with an embedded FORMAT_RGBAF Image
 //            NAME.material.tres Godot 4 ShaderMaterial (embedded Shader) with shader_parameter/lcsn_data
 //                               = the vec4 array as an Array of Vector4
+//            NAME.gdshaderinc   the SPECIALISED Godot 4 library of this asset (specialize.hpp): #include it
 //   godot3   NAME.tex.f32       the texture format's raw texels (Godot 3 loads them with Image.create_from_data)
 //            NAME.godot3.shader Godot 3 spatial shader: the flattened library (shaderlib/godot3/lcsn.godot3.glsl,
 //                               embedded at build time) and an example fragment(); no # directive
+//            NAME.godot3.glsl   the SPECIALISED Godot 3 library of this asset, no # directive: paste it
+//   glsl     NAME.glsl          the SPECIALISED desktop GLSL (3.30+) library of this asset: after #version
+//   glsl-es  NAME.es.glsl       the same in GLSL ES 3.00 (WebGL 2)
+//   hlsl     NAME.hlsl          the same in HLSL (SM 5+, Unity, Unreal): #include it
+// A specialised library holds the data as a constant array (no data file) and the asset's structure as
+// compile-time constants (docs/shaderlib.md section 9); an asset of more than kMaxSpecializedVec4 vec4
+// cannot be specialised: write_pack throws (exit 1 in lcsn pack) and writes nothing.
 //
 // Writing is all or nothing: every file goes to a temporary file in DIR first (the real extension
 // kept last), then all are renamed; on any failure the temporary files are removed and no file of
@@ -27,9 +35,10 @@
 
 namespace lcsn {
 
-enum class PackFormat { Ubo, Texture, Godot, Godot3 };
+enum class PackFormat { Ubo, Texture, Godot, Godot3, Glsl, GlslEs, Hlsl };
 
-// "ubo", "texture", "godot", "godot3" or "all" (every format; a file two formats share is written once).
+// "ubo", "texture", "godot", "godot3", "glsl", "glsl-es", "hlsl" or "all" (every format; a file two formats
+// share is written once).
 // Throws std::invalid_argument naming the value.
 std::vector<PackFormat> parse_pack_formats(const std::string& text);
 const char* to_string(PackFormat f);
@@ -38,7 +47,7 @@ const char* to_string(PackFormat f);
 struct PackedFile {
     std::string path;      // DIR/NAME.<suffix>
     std::string kind;      // "ubo.bin", "ubo.json", "tex.f32", "tex.json", "tex.exr", "image.tres", "material.tres",
-                           // "godot3.shader"
+                           // "godot3.shader", "gdshaderinc", "godot3.glsl", "glsl", "es.glsl", "hlsl"
     uint64_t bytes = 0;
 };
 

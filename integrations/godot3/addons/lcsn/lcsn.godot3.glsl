@@ -444,6 +444,30 @@ void lcsn_impl_load_spot(int rec, out int p_rec, out uint p_seed, out int p_cell
     p_kernel_table = int(rp.x);
     p_rotation = rp.yzw;
     p_scale = sp.xyz;
+    // The specialisation seam: in a specialised shader each LCSN_SPEC_* >= 0 is a compile-time
+    // constant that replaces the data's value, so the compiler folds it and drops the other modes'
+    // branches; the generic library (-1) keeps the data's value (the tests cover both).
+    if (-1 >= 0) {
+        p_distribution = -1;
+    }
+    if (-1 >= 0) {
+        p_subdivisions = -1;
+    }
+    if (-1 >= 0) {
+        p_weights = -1;
+    }
+    if (-1 >= 0) {
+        p_select_mode = -1;
+    }
+    if (-1 >= 0) {
+        p_keep = -1;
+    }
+    if (-1 >= 0) {
+        p_select_type = -1;
+    }
+    if (-1 >= 0) {
+        p_kernels = -1;
+    }
 }
 
 // Impulses of a cell before the density test; Poisson layers draw one word from `rng`.
@@ -481,6 +505,9 @@ ivec2 lcsn_impl_kernel_range(int table, int kernel) {
     ivec2 r = ivec2(int(kt.x), int(kt.y));
     if (kernel % 2 == 1) {
         r = ivec2(int(kt.z), int(kt.w));
+    }
+    if (-1 >= 0) {    // the specialisation seam (see lcsn_impl_load_spot)
+        r.y = -1;
     }
     return r;
 }
@@ -981,7 +1008,11 @@ bool lcsn_supported() {
 
 // lcsn_layer_count -- number of layers of the loaded texture (1..16).
 int lcsn_layer_count() {
-    return int(lcsn_fetch(0).y);
+    int n = int(lcsn_fetch(0).y);
+    if (-1 >= 0) {       // the specialisation seam (see lcsn_impl_load_spot)
+        n = -1;
+    }
+    return n;
 }
 
 // lcsn_layer_raw -- raw (un-normalised) value and gradient of one layer, for debugging views.
