@@ -342,7 +342,8 @@ std::string specialized_library(const GpuData& gpu, ShaderDialect d, const std::
         o << "// Godot 3 (3.2+, GLES3): paste after your shader_type line. Options resolved here (no preprocessor):\n";
         for (const auto& [k, v] : defs) o << "//   " << k << " " << v << "\n";
         o << "\n";
-        // Godot 3.2 has no global arrays: the constant array lives in lcsn_fetch.
+        // Godot 3.2 has no global constant arrays ("Expected initialization of constant"): the array is
+        // local to lcsn_fetch.
         o << "vec4 lcsn_fetch(int index) {\n" << data_array(gpu, d, "    ") << "    return lcsn_spec_data[index];\n}\n\n";
         o << resolve_directives(from_guard(embedded_library(d)), defs);
         return o.str();

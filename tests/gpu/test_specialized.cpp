@@ -67,8 +67,15 @@ TEST_P(SpecializedParity, EveryTextureMatchesTheReference) {
     const bool godot3 = key == "godot3";
     const DialectSpec& d = dialect(godot3 ? "es300" : key);
     int cases = 0, textures = 0;
+    const bool both_locations = key == "glsl450" || key == "es300";  // the others: the far location
     double worst_v = 0, worst_g = 0;
-    for (const TestTexture& t : all_textures()) {
+    // Godot 3's file holds the data in a local array of lcsn_fetch (Godot 3.2 has no global constant
+    // arrays), which llvmpipe compiles slowly: its first kGodot3Textures textures here; the real Godot 3.2
+    // runs it in integrations.godot3.specialized_*.
+    constexpr int kGodot3Textures = 4;
+    const std::vector<TestTexture> catalogue = all_textures();
+    for (const TestTexture& t : catalogue) {
+        if (godot3 && textures == kGodot3Textures) break;
         const GpuData data = pack_gpu_data(t.compiled);
         SCOPED_TRACE(key + " " + t.name);
         std::unique_ptr<gl::Program> prog;
@@ -89,15 +96,16 @@ TEST_P(SpecializedParity, EveryTextureMatchesTheReference) {
         EXPECT_EQ(info[0], 1.f) << "lcsn_supported()";
         EXPECT_EQ(static_cast<size_t>(info[1]), t.compiled.layers.size()) << "lcsn_layer_count()";
         for (const Location& loc : {kFar, kNear}) {
-            if (&loc != &kFar && key != "glsl450" && key != "es300") continue;
+            if (std::string(loc.name) != kFar.name && !both_locations) continue;
             const auto [v, g] = compare(*prog, t, loc, key + " specialised");
             worst_v = std::max(worst_v, v);
             worst_g = std::max(worst_g, g);
             ++cases;
         }
     }
-    EXPECT_EQ(textures, static_cast<int>(all_textures().size()));
-    EXPECT_GE(textures, 20) << "the catalogue was walked";
+    EXPECT_EQ(textures, godot3 ? kGodot3Textures : static_cast<int>(catalogue.size()));
+    EXPECT_EQ(cases, textures * (both_locations ? 2 : 1)) << "every texture compared";
+    if (!godot3) EXPECT_GE(textures, 20) << "the catalogue was walked";
     report(key + " specialised: " + std::to_string(textures) + " textures, " + std::to_string(cases) +
            " cases, worst value error " + fmt(worst_v) + " of the tolerance, gradient " + fmt(worst_g));
     print_report("specialised shaders, " + key);

@@ -20,6 +20,9 @@ endfunction()
 lcsn_godot3_test(fabric_weave fig6-fabric-weave.lcsn.json --origin=-4,-2 --scale 0.125 --pack-shader --also-wrong-seed)
 lcsn_godot3_test(density_field fig8-two-kernels-density-field.lcsn.json --origin=-8,4 --scale 0.5 --size 32x32)
 lcsn_godot3_test(poisson_irregular fig3a-irregular.lcsn.json --origin=-2.5,1.25 --scale 0.0625)
+# The specialised shaders of lcsn pack (NAME.godot3.glsl: structure and data as constants), same checks.
+lcsn_godot3_test(specialized_fabric_weave fig6-fabric-weave.lcsn.json --origin=-4,-2 --scale 0.125 --specialized --also-wrong-seed)
+lcsn_godot3_test(specialized_density_field fig8-two-kernels-density-field.lcsn.json --origin=-8,4 --scale 0.5 --size 32x32 --specialized)
 
 # Without Godot the test fails, and says why (here: $LCSN_GODOT3 names no program).
 lcsn_godot3_test(missing_godot3_fails fig6-fabric-weave.lcsn.json)

@@ -12,7 +12,8 @@ sees Godot's float results exactly and holds them to the GPU parity tolerances o
 section 6: value 1e-4 x (6 x output.amplitude), gradient 1e-4 x (max - min of the reference
 gradient). Any Godot error in the log (shader parse or GLSL compile errors included) fails.
 --also-wrong-seed also compares Godot's render with the asset at seed + 1, which must fail the
-tolerance: the check can fail. --pack-shader also runs lcsn pack's NAME.godot3.shader on a lit 3D
+tolerance: the check can fail. --specialized renders through the asset's specialised library
+(lcsn pack's NAME.godot3.glsl, data as constants) spliced by the same loader. --pack-shader also runs lcsn pack's NAME.godot3.shader on a lit 3D
 quad, and the addon's example_spatial.shader.in through LcsnLoader.make_shader (each must compile,
 run and show a pattern). A missing godot3 or xvfb-run is a failure
 ($LCSN_GODOT3, $LCSN_XVFB_RUN override the programs). Standard library only.
@@ -158,6 +159,8 @@ def main(argv):
     ap.add_argument("--origin", default="0,0")
     ap.add_argument("--scale", type=float, default=0.125)
     ap.add_argument("--pack-shader", action="store_true", help="also run lcsn pack's NAME.godot3.shader on a 3D quad")
+    ap.add_argument("--specialized", action="store_true",
+                    help="render through lcsn pack's specialised NAME.godot3.glsl instead of the addon's generic library")
     ap.add_argument("--also-wrong-seed", action="store_true",
                     help="also compare with the asset at seed + 1, which must FAIL the tolerance")
     a = ap.parse_args(argv)
@@ -177,6 +180,8 @@ def main(argv):
                 '[rendering]\nquality/driver/driver_name="GLES3"\nquality/driver/fallback_to_gles2=false\n')
 
     run([a.lcsn, "pack", a.asset, "-o", os.path.join(proj, "lcsn_data"), "--format", "godot3"], "lcsn pack")
+    if a.specialized:  # the asset's specialised library in place of the addon's generic copy
+        shutil.copy(os.path.join(proj, "lcsn_data", name + ".godot3.glsl"), os.path.join(proj, "addons", "lcsn", "lcsn.godot3.glsl"))
     with open(os.path.join(proj, "lcsn_test.json"), "w") as f:
         json.dump({"width": w, "height": h, "origin": [float(x) for x in a.origin.split(",")], "scale": a.scale,
                    "data": "res://lcsn_data/%s.tex.f32" % name,
