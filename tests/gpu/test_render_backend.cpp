@@ -12,6 +12,7 @@
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <vector>
 
 #include <unistd.h>
 
@@ -148,3 +149,33 @@ TEST_F(RenderBackend, ShaderErrorsNameDialectFileAndLine) {
 }
 
 }  // namespace
+
+// `lcsn bench --asset`: one JSON line per shader path with the fields of issue 10 (no timing is
+// asserted: speed belongs to docs/benchmarks.md), the CPU backend on the same asset, and usage errors.
+TEST_F(RenderBackend, BenchAssetPrintsOneLinePerShaderPath) {
+    const std::string a = LCSN_SOURCE_DIR "/examples/fig3a-irregular.lcsn.json";
+    const CliRun r = run_cli(dir_, "bench --backend gl --asset '" + a + "' --size 24x16 --scale 0.05 --repeat 1 --shader all --json");
+    ASSERT_EQ(r.rc, 0) << r.err;
+    std::istringstream lines(r.out);
+    std::string line;
+    std::vector<std::string> shaders;
+    while (std::getline(lines, line)) {
+        SCOPED_TRACE(line);
+        for (const char* k : {"\"asset\":", "\"backend\":\"gl\"", "\"width\":24", "\"height\":16", "\"scale\":0.05",
+                              "\"mpix_per_s\":", "\"ms_per_frame\":", "\"compile_ms\":", "\"evals_per_pixel\":",
+                              "\"renderer_string\":"})
+            EXPECT_NE(line.find(k), std::string::npos) << k;
+        for (const char* s : {"generic", "specialized"})
+            if (line.find(std::string("\"shader\":\"") + s + "\"") != std::string::npos) shaders.push_back(s);
+    }
+    EXPECT_EQ(shaders, (std::vector<std::string>{"generic", "specialized"}));
+    const CliRun c = run_cli(dir_, "bench --backend cpu --asset '" + a + "' --size 24x16 --repeat 1 --json");
+    ASSERT_EQ(c.rc, 0) << c.err;
+    EXPECT_NE(c.out.find("\"backend\":\"cpu\""), std::string::npos) << c.out;
+    EXPECT_NE(c.out.find("\"mpix_per_s\":"), std::string::npos) << c.out;
+    // --scale and --shader need --asset; --define needs LCSN_NAME=VALUE.
+    EXPECT_EQ(run_cli(dir_, "bench --backend gl --scale 0.1").rc, 2);
+    const CliRun d = run_cli(dir_, "bench --backend gl --asset '" + a + "' --size 8x8 --define FOO");
+    EXPECT_EQ(d.rc, 2) << d.err;
+    EXPECT_NE(d.err.find("LCSN_NAME=VALUE"), std::string::npos) << d.err;
+}

@@ -23,6 +23,7 @@
 #include "lcsn/compiled.hpp"
 #include "lcsn/moments.hpp"
 #include "lcsn/render.hpp"
+#include "lcsn/specialize.hpp"
 #include "lcsn/gl/gl.hpp"
 #include "lcsn/gl/shaderlib.hpp"
 
@@ -258,11 +259,8 @@ int bench_gl(const BenchArgs& a, int w, int h) {
 // follows from it. CPU: the splat renderer, --repeat runs, the mean reported the same way.
 
 // The fragment main of a shader path, or an InputError when this build cannot make it.
-void check_shader_path(const std::string& shader) {
-    if (shader == "specialized")
-        throw InputError("--shader specialized: this build has no per-asset specialised shader yet (lcsn pack "
-                         "--format glsl is not built); use --shader generic");
-}
+// (Both paths exist; an asset too large to specialise fails in specialized_library, before any output.)
+void check_shader_path(const std::string&) {}
 
 nlohmann::ordered_json asset_line(const BenchArgs& a, const std::string& backend, const std::string& shader, int w,
                                   int h, double scale, const CompiledTexture& tex) {
@@ -331,13 +329,22 @@ int bench_asset(const BenchArgs& a, int w, int h) {
     std::vector<std::string> shaders;
     if (a.shader == "all") shaders = {"generic", "specialized"};
     else shaders = {a.shader};
-    for (const std::string& s : shaders) check_shader_path(s);  // before any output: all or nothing
+    for (const std::string& s : shaders) check_shader_path(s);
+    const GpuData packed = pack_gpu_data(tex);
+    std::string specialized;  // the asset's own library (lcsn pack --format glsl), before any output
+    if (std::find(shaders.begin(), shaders.end(), "specialized") != shaders.end()) {
+        try {
+            specialized = specialized_library(packed, ShaderDialect::Glsl, a.asset);
+        } catch (const std::invalid_argument& e) {
+            throw InputError(a.asset + ": --shader specialized: " + e.what());
+        }
+    }
 
     auto ctx = gl::Context::create(gl::Api::Desktop);
     const std::string rs = ctx->info().renderer;
     const gl::Functions& f = gl::api();
     gl::Target target(gl::Format::RGBA32F, w, h);
-    const GpuData data = pack_gpu_data(tex);
+    const GpuData& data = packed;
     const auto ms_since = [](std::chrono::steady_clock::time_point t0) {
         return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
     };
@@ -351,14 +358,27 @@ int bench_asset(const BenchArgs& a, int w, int h) {
                 throw UsageError("--define " + d + ": expected LCSN_NAME=VALUE");
             defines.emplace_back(d.substr(0, eq), d.substr(eq + 1));
         }
+        std::vector<gl::ShaderPart> fragment;
+        if (shader == "specialized") {
+            // The specialised library holds its data and options; only --define applies on top.
+            std::string prelude = "#version 330 core\n";
+            for (const std::string& d : a.defines) {
+                const size_t eq = d.find('=');
+                prelude += "#define " + d.substr(0, eq) + " " + d.substr(eq + 1) + "\n";
+            }
+            fragment = {{"prelude", prelude, 1}, {"specialised " + a.asset, specialized, 1},
+                        {"lcsn bench main", kBenchMain, 1}};
+        } else {
+            fragment = gl::library_fragment(gl::Dialect::Glsl, "330 core", defines,
+                                            gl::ShaderPart{"lcsn bench main", kBenchMain, 1});
+        }
         auto t0 = std::chrono::steady_clock::now();
-        gl::Program program("GLSL 3.30", std::vector<gl::ShaderPart>{gl::fullscreen_vertex_shader("330 core")},
-                            gl::library_fragment(gl::Dialect::Glsl, "330 core", defines,
-                                                 gl::ShaderPart{"lcsn bench main", kBenchMain, 1}));
+        gl::Program program("GLSL 3.30 " + shader, std::vector<gl::ShaderPart>{gl::fullscreen_vertex_shader("330 core")},
+                            fragment);
         const double compile_ms = ms_since(t0);
         gl::DataBinding binding(data, gl::DataPath::Texture, GlBench::kDataSize);
         program.use();
-        binding.apply(program, 0);
+        if (shader != "specialized") binding.apply(program, 0);
         f.Uniform2f(program.uniform("lcsn_bench_origin"), static_cast<float>(defaults.origin.x),
                     static_cast<float>(defaults.origin.y));
         f.Uniform1f(program.uniform("lcsn_bench_scale"), static_cast<float>(scale));
@@ -373,7 +393,7 @@ int bench_asset(const BenchArgs& a, int w, int h) {
         gl::check_error("bench frame");
         const double mean = total / a.repeat;
         nlohmann::ordered_json j = asset_line(a, "gl", shader, w, h, scale, tex);
-        j["features"] = a.features;
+        j["features"] = shader == "specialized" ? "asset" : a.features;
         j["frames"] = a.repeat;
         j["mpix_per_s"] = pixels / 1e6 / mean;
         j["ms_per_frame"] = mean * 1e3;

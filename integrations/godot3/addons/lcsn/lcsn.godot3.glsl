@@ -451,12 +451,6 @@ void lcsn_impl_load_spot(int rec, out int p_rec, out uint p_seed, out int p_cell
     p_poisson_lo = int(pt.y);
     p_poisson_size = int(pt.z);
     p_poisson_table = int(pt.w);
-    p_search_steps = 0;
-    for (int b = 0; b < 9; ++b) {
-        if (p_distribution != 0 && (p_poisson_size >> b) != 0) {
-            p_search_steps = b + 1;
-        }
-    }
     p_keep = int(lcsn_fetch(rec + 9 + 0).x);
     p_keep_layer = int(lcsn_fetch(rec + 9 + 2).y);
     p_select_type = int(lcsn_fetch(rec + 12 + 0).x);
@@ -467,6 +461,36 @@ void lcsn_impl_load_spot(int rec, out int p_rec, out uint p_seed, out int p_cell
     p_kernel_table = int(rp.x);
     p_rotation = rp.yzw;
     p_scale = sp.xyz;
+    // The specialisation seam: in a specialised shader each LCSN_SPEC_* >= 0 is a compile-time
+    // constant that replaces the data's value, so the compiler folds it and drops the other modes'
+    // branches; the generic library (-1) keeps the data's value (the tests cover both).
+    if (-1 >= 0) {
+        p_distribution = -1;
+    }
+    if (-1 >= 0) {
+        p_subdivisions = -1;
+    }
+    if (-1 >= 0) {
+        p_weights = -1;
+    }
+    if (-1 >= 0) {
+        p_select_mode = -1;
+    }
+    if (-1 >= 0) {
+        p_keep = -1;
+    }
+    if (-1 >= 0) {
+        p_select_type = -1;
+    }
+    if (-1 >= 0) {
+        p_kernels = -1;
+    }
+    p_search_steps = 0;
+    for (int b = 0; b < 9; ++b) {
+        if (p_distribution != 0 && (p_poisson_size >> b) != 0) {
+            p_search_steps = b + 1;
+        }
+    }
     p_rot0 = vec2(cos(rp.y), sin(rp.y));
     p_inv_scale0 = 1.0 / sp.x;
 }
@@ -506,6 +530,9 @@ ivec2 lcsn_impl_kernel_range(int table, int kernel) {
     ivec2 r = ivec2(int(kt.x), int(kt.y));
     if ((kernel & 1) == 1) {
         r = ivec2(int(kt.z), int(kt.w));
+    }
+    if (-1 >= 0) {    // the specialisation seam (see lcsn_impl_load_spot)
+        r.y = -1;
     }
     return r;
 }
@@ -1034,7 +1061,11 @@ bool lcsn_supported() {
 
 // lcsn_layer_count -- number of layers of the loaded texture (1..16).
 int lcsn_layer_count() {
-    return int(lcsn_fetch(0).y);
+    int n = int(lcsn_fetch(0).y);
+    if (-1 >= 0) {       // the specialisation seam (see lcsn_impl_load_spot)
+        n = -1;
+    }
+    return n;
 }
 
 // lcsn_layer_raw -- raw (un-normalised) value and gradient of one layer, for debugging views.

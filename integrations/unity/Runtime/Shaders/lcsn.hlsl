@@ -86,7 +86,9 @@
 #ifndef LCSN_MAX_COSINES
 #define LCSN_MAX_COSINES 64        // cosines per LRP cell
 #endif
-// Specialisation (docs/shaderlib.md): the structure of a specialised shader (-1: read from the data).
+// Specialisation (docs/shaderlib.md section 9): lcsn pack --format glsl|glsl-es|hlsl|godot|godot3 sets
+// these to an asset's structure (the value every spot layer has; -1: read from the data). Read only at
+// the seam: lcsn_layer_count, lcsn_impl_load_spot, lcsn_impl_kernel_range.
 #ifndef LCSN_SPEC_LAYERS
 #define LCSN_SPEC_LAYERS -1        // layer count (header INFO.y)
 #endif
@@ -634,12 +636,6 @@ lcsn_impl_Spot lcsn_impl_load_spot(int rec) {
     p.poisson_lo = int(pt.y);
     p.poisson_size = int(pt.z);
     p.poisson_table = int(pt.w);
-    p.search_steps = 0;
-    [loop] for (int b = 0; b < LCSN_POISSON_SEARCH_STEPS; ++b) {
-        if (p.distribution != LCSN_DIST_JITTERED && (p.poisson_size >> b) != 0) {
-            p.search_steps = b + 1;
-        }
-    }
     p.keep = int(lcsn_fetch(rec + LCSN_REC_SPOT_DENSITY + LCSN_DSRC_TYPE).x);
     p.keep_layer = int(lcsn_fetch(rec + LCSN_REC_SPOT_DENSITY + LCSN_DSRC_DATA).y);
     p.select_type = int(lcsn_fetch(rec + LCSN_REC_SPOT_SELECT_DENSITY + LCSN_DSRC_TYPE).x);
@@ -650,6 +646,36 @@ lcsn_impl_Spot lcsn_impl_load_spot(int rec) {
     p.kernel_table = int(rp.x);
     p.rotation = rp.yzw;
     p.scale = sp.xyz;
+    // The specialisation seam: in a specialised shader each LCSN_SPEC_* >= 0 is a compile-time
+    // constant that replaces the data's value, so the compiler folds it and drops the other modes'
+    // branches; the generic library (-1) keeps the data's value (the tests cover both).
+    if (LCSN_SPEC_DISTRIBUTION >= 0) {
+        p.distribution = LCSN_SPEC_DISTRIBUTION;
+    }
+    if (LCSN_SPEC_SUBDIVISIONS >= 0) {
+        p.subdivisions = LCSN_SPEC_SUBDIVISIONS;
+    }
+    if (LCSN_SPEC_WEIGHTS >= 0) {
+        p.weights = LCSN_SPEC_WEIGHTS;
+    }
+    if (LCSN_SPEC_SELECT_MODE >= 0) {
+        p.select_mode = LCSN_SPEC_SELECT_MODE;
+    }
+    if (LCSN_SPEC_KEEP >= 0) {
+        p.keep = LCSN_SPEC_KEEP;
+    }
+    if (LCSN_SPEC_SELECT_TYPE >= 0) {
+        p.select_type = LCSN_SPEC_SELECT_TYPE;
+    }
+    if (LCSN_SPEC_KERNELS >= 0) {
+        p.kernels = LCSN_SPEC_KERNELS;
+    }
+    p.search_steps = 0;
+    [loop] for (int b = 0; b < LCSN_POISSON_SEARCH_STEPS; ++b) {
+        if (p.distribution != LCSN_DIST_JITTERED && (p.poisson_size >> b) != 0) {
+            p.search_steps = b + 1;
+        }
+    }
     p.rot0 = float2(cos(rp.y), sin(rp.y));
     p.inv_scale0 = 1.0 / sp.x;
     return p;
@@ -690,6 +716,9 @@ int2 lcsn_impl_kernel_range(int table, int kernel) {
     int2 r = int2(int(kt.x), int(kt.y));
     if ((kernel & 1) == 1) {
         r = int2(int(kt.z), int(kt.w));
+    }
+    if (LCSN_SPEC_GAUSSIANS >= 0) {    // the specialisation seam (see lcsn_impl_load_spot)
+        r.y = LCSN_SPEC_GAUSSIANS;
     }
     return r;
 }
@@ -1266,7 +1295,11 @@ bool lcsn_supported() {
 
 // lcsn_layer_count -- number of layers of the loaded texture (1..16).
 int lcsn_layer_count() {
-    return int(lcsn_fetch(LCSN_HDR_INFO).y);
+    int n = int(lcsn_fetch(LCSN_HDR_INFO).y);
+    if (LCSN_SPEC_LAYERS >= 0) {       // the specialisation seam (see lcsn_impl_load_spot)
+        n = LCSN_SPEC_LAYERS;
+    }
+    return n;
 }
 
 // lcsn_layer_raw -- raw (un-normalised) value and gradient of one layer, for debugging views.
