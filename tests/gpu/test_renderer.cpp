@@ -3,6 +3,9 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <map>
+#include <string>
+#include <vector>
 
 #include "harness.hpp"
 #include "lcsn/render.hpp"
@@ -47,6 +50,47 @@ TEST(GpuRenderer, MatchesCpuRenderInEveryChannel) {
                                         << static_cast<int>(ch);
                 }
             }
+        }
+    }
+}
+
+// gl::feature_defines compiles out the features a texture does not use (LRP, density layers,
+// profile / image densities): every texture, rendered by a program built with its own feature
+// options, matches the CPU point evaluator as the full program does. One program per distinct set.
+TEST(GpuRenderer, FeatureDefinesKeepEveryTextureExact) {
+    gl::Context& ctx = context(gl::Api::Desktop);
+    std::map<std::string, std::vector<const TestTexture*>> by_defines;
+    std::map<std::string, gl::Defines> defines_of;
+    const std::vector<TestTexture> all = all_textures();
+    for (const TestTexture& t : all) {
+        const gl::Defines d = gl::feature_defines(pack_gpu_data(t.compiled));
+        std::string key;
+        for (const auto& [n, v] : d) key += n + "=" + v + " ";
+        by_defines[key].push_back(&t);
+        defines_of[key] = d;
+    }
+    EXPECT_GE(by_defines.size(), 3u);  // the texture set covers several feature combinations
+    for (const auto& [key, textures] : by_defines) {
+        gl::GpuRenderer::Options o;
+        o.extra_defines = defines_of[key];
+        gl::GpuRenderer r(ctx, o);
+        for (const TestTexture* t : textures) {
+            r.set_texture(t->compiled);
+            RenderParams rp;
+            rp.width = 24;
+            rp.height = 16;
+            rp.origin = {-3.25, 20.5};
+            rp.scale = 1.0 / 5.0;
+            rp.channel = Channel::Value;
+            rp.splat = false;
+            rp.threads = 1;
+            const Image cpu = render(t->compiled, rp);
+            const Image gpu = r.render(rp);
+            ASSERT_EQ(gpu.pixels.size(), cpu.pixels.size());
+            double err = 0.0;
+            for (size_t i = 0; i < cpu.pixels.size(); ++i)
+                err = std::max(err, static_cast<double>(std::fabs(gpu.pixels[i] - cpu.pixels[i])));
+            EXPECT_LE(err, 1e-4) << t->name << " with {" << key << "}";
         }
     }
 }
