@@ -177,4 +177,11 @@ CompiledTexture compile(const Texture& t) {
     return c;
 }
 
+void apply_seed_offset(CompiledTexture& tex, int32_t offset) {
+    for (CLayer& l : tex.layers) {
+        if (auto* sp = std::get_if<CSpot>(&l.body)) sp->seed = reseed(sp->seed, offset);
+        else std::get<CLrp>(l.body).seed = reseed(std::get<CLrp>(l.body).seed, offset);
+    }
+}
+
 }  // namespace lcsn

@@ -54,6 +54,10 @@
 #ifndef LCSN_DATA_WIDTH
 #define LCSN_DATA_WIDTH 256        // texels per row of lcsn_data_tex (gpu_layout::kTexelsPerRow)
 #endif
+// Realisation:
+#ifndef LCSN_SEED_OFFSET
+#define LCSN_SEED_OFFSET 0         // int expression (e.g. a uniform's name): realisation lcsn_reseed(seed, it) of every layer; 0 = as packed
+#endif
 // Features (compile out what a texture does not use; lcsn_supported() tells whether it fits):
 #ifndef LCSN_ENABLE_LRP
 #define LCSN_ENABLE_LRP 1          // 0: no cosine LRP layers (they evaluate to 0)
@@ -155,6 +159,18 @@ uint lcsn_cell_seed(ivec2 cell, uint layer_seed) {
 //   cost          3 hashes
 uint lcsn_layer_seed(uint texture_seed, uint index, uint layer_seed_value) {
     return lcsn_hash(lcsn_hash(texture_seed ^ 0x85ebca6bu) ^ (index * 0x27d4eb2fu) ^ lcsn_hash(layer_seed_value));
+}
+
+// lcsn_reseed -- a layer seed moved to realisation `offset` (docs/model.md section 7): the seed
+// xor hash(uint(offset)). Offset 0 is the texture as packed (hash(0) = 0); any other gives another
+// realisation with the same statistics (the closed-form mean and variance do not use the seed).
+// The library applies it to every layer seed it reads, with offset LCSN_SEED_OFFSET; the CPU
+// reference does the same (lcsn::apply_seed_offset, `lcsn render --seed-offset`).
+//   layer_seed  a layer's seed as packed; offset  any int
+//   returns     the seed the layer is evaluated with
+//   cost        one hash
+uint lcsn_reseed(uint layer_seed, int offset) {
+    return layer_seed ^ lcsn_hash(uint(offset));
 }
 
 // lcsn_rng_next -- one step of the cell stream, PCG-RXS-M-XS 32 (full period 2^32).
@@ -492,7 +508,7 @@ lcsn_impl_Spot lcsn_impl_load_spot(int rec) {
     vec4 sp = lcsn_fetch(rec + 8);     // (scale min, range, layer, 0)
     lcsn_impl_Spot p;
     p.rec = rec;
-    p.seed = lcsn_impl_word(sd.x, sd.y);
+    p.seed = lcsn_reseed(lcsn_impl_word(sd.x, sd.y), LCSN_SEED_OFFSET);
     p.cell_size = int(kd.w);
     p.period = ivec2(int(pc.x), int(pc.y));
     p.support = nm.w;
@@ -563,7 +579,7 @@ vec3 lcsn_impl_lrp(int rec, ivec2 pcell, vec2 poff) {
     vec3 s = vec3(0.0, 0.0, 0.0);
     vec4 kind = lcsn_fetch(rec);
     vec4 sd = lcsn_fetch(rec + 1);
-    uint seed = lcsn_impl_word(sd.x, sd.y);
+    uint seed = lcsn_reseed(lcsn_impl_word(sd.x, sd.y), LCSN_SEED_OFFSET);
     int nstrata = min(int(kind.w), LCSN_MAX_STRATA);
     for (int si = 0; si < nstrata; ++si) {
         // Each stratum has its own stream (strata sharing a cell size must not get locked phases).

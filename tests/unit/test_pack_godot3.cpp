@@ -100,7 +100,7 @@ TEST(PackGodot3, ShaderIsFlatGodot3Code) {
     EXPECT_NE(s.find("\nshader_type spatial;\n"), std::string::npos);
     EXPECT_NE(s.find(godot3_library()), std::string::npos) << "the library, unchanged";
     EXPECT_NE(s.find("fig6-fabric-weave.tex.f32, 256 x " + std::to_string(gpu.height)), std::string::npos);
-    EXPECT_NE(s.find("uniform sampler2D lcsn_data_tex;"), std::string::npos);
+    EXPECT_NE(s.find("uniform sampler2D lcsn_data_tex : hint_black;"), std::string::npos);
     EXPECT_NE(s.find("void fragment()"), std::string::npos);
     const std::regex u_literal(R"(\b(0x[0-9a-fA-F]+|[0-9]+)u\b)");     // Godot 3.2 reads 16u as an int
     const std::regex number(R"(\b[0-9][0-9.]*(?:[eE][-+]?[0-9]+)?)");

@@ -44,6 +44,7 @@ struct RenderArgs {
     int threads = 0;                 // 0 = all hardware threads
     bool json = false;
     bool reference = false;          // per-pixel point evaluator instead of the splat renderer
+    int seed_offset = 0;             // realisation: apply_seed_offset (0 = the asset as it is)
 };
 
 struct InfoArgs {

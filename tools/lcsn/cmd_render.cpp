@@ -133,6 +133,7 @@ int cmd_render(const RenderArgs& a, const std::string& backend) {
     } catch (const std::exception& e) {
         throw InputError(a.asset + ": " + e.what());
     }
+    apply_seed_offset(tex, a.seed_offset);
 
     // 3. Render.
     ProgressBar bar;
@@ -183,6 +184,7 @@ int cmd_render(const RenderArgs& a, const std::string& backend) {
         j["width"] = rp.width;
         j["height"] = rp.height;
         j["channel"] = channel_name(rp.channel);
+        j["seed_offset"] = a.seed_offset;
         j["threads"] = stats.threads;
         j["seconds"] = stats.seconds;
         j["mpix_per_s"] = mpix_s;

@@ -120,6 +120,11 @@ inline double layer_stddev(const CLayer& l) {
 // on anything it cannot compile.
 CompiledTexture compile(const Texture& texture);
 
+// Realisation `offset` of a compiled texture: every layer's seed becomes reseed(seed, offset)
+// (prng.hpp), what the shader library does with LCSN_SEED_OFFSET = offset on the data packed from
+// the original. Offset 0 changes nothing; the statistics (mean, stddev) do not depend on seeds.
+void apply_seed_offset(CompiledTexture& tex, int32_t offset);
+
 // Poisson inverse-CDF table for `mean`: count = lo + #{k : word >= table[k]} (word uniform uint32).
 void poisson_table(double mean, int& lo, std::vector<uint32_t>& table);
 

@@ -34,6 +34,10 @@ inline uint32_t layer_seed(uint32_t texture_seed, uint32_t index, uint32_t layer
     return hash_u32(hash_u32(texture_seed ^ 0x85ebca6bu) ^ (index * 0x27d4eb2fu) ^ hash_u32(layer_seed_value));
 }
 
+// A layer seed moved to realisation `offset` (docs/model.md section 7): seed ^ hash(uint(offset)).
+// Offset 0 is the identity (hash(0) = 0). The shader library's lcsn_reseed (LCSN_SEED_OFFSET).
+inline uint32_t reseed(uint32_t seed, int32_t offset) { return seed ^ hash_u32(static_cast<uint32_t>(offset)); }
+
 // One PCG-RXS-M-XS step: advances *state and returns a 32-bit random word.
 inline uint32_t rng_next(uint32_t& state) {
     state = state * 747796405u + 2891336453u;

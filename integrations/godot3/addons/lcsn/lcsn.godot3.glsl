@@ -53,6 +53,7 @@
 //   LCSN_MAX_SHAPES 32
 //   LCSN_MAX_STRATA 16
 //   LCSN_POISSON_SEARCH_STEPS 9
+//   LCSN_SEED_OFFSET 0
 
 // ---- The data hook ---------------------------------------------------------------------------
 // lcsn_fetch -- vec4 number `index` of the packed texture data (pack_gpu(), docs/shaderlib.md).
@@ -64,7 +65,8 @@
 // texels per row, nearest, no mipmaps); LCSN_DATA_TEXTURE 0: the uniform array lcsn_data
 // (LCSN_DATA_SIZE vec4); LCSN_FETCH_CUSTOM 1: yours, defined before including this file.
 // Godot 3 has no sampler filter hints: the ImageTexture's flags (0) make it nearest, unrepeated.
-uniform sampler2D lcsn_data_tex;
+// hint_black: with no texture set, lcsn_supported() is false (white would read layout version 1).
+uniform sampler2D lcsn_data_tex : hint_black;
 vec4 lcsn_fetch(int index) {
     return texelFetch(lcsn_data_tex, ivec2(index % 256, index / 256), 0);
 }
@@ -102,6 +104,18 @@ uint lcsn_cell_seed(ivec2 cell, uint layer_seed) {
 //   cost          3 hashes
 uint lcsn_layer_seed(uint texture_seed, uint index, uint layer_seed_value) {
     return lcsn_hash(lcsn_hash(texture_seed ^ uint(-2048144789)) ^ (index * uint(668265263)) ^ lcsn_hash(layer_seed_value));
+}
+
+// lcsn_reseed -- a layer seed moved to realisation `offset` (docs/model.md section 7): the seed
+// xor hash(uint(offset)). Offset 0 is the texture as packed (hash(0) = 0); any other gives another
+// realisation with the same statistics (the closed-form mean and variance do not use the seed).
+// The library applies it to every layer seed it reads, with offset LCSN_SEED_OFFSET; the CPU
+// reference does the same (lcsn::apply_seed_offset, `lcsn render --seed-offset`).
+//   layer_seed  a layer's seed as packed; offset  any int
+//   returns     the seed the layer is evaluated with
+//   cost        one hash
+uint lcsn_reseed(uint layer_seed, int offset) {
+    return layer_seed ^ lcsn_hash(uint(offset));
 }
 
 // lcsn_rng_next -- one step of the cell stream, PCG-RXS-M-XS 32 (full period 2^32).
@@ -413,7 +427,7 @@ void lcsn_impl_load_spot(int rec, out int p_rec, out uint p_seed, out int p_cell
     vec4 rp = lcsn_fetch(rec + 7);     // (kernel table, rotation min, range, layer)
     vec4 sp = lcsn_fetch(rec + 8);     // (scale min, range, layer, 0)
     p_rec = rec;
-    p_seed = lcsn_impl_word(sd.x, sd.y);
+    p_seed = lcsn_reseed(lcsn_impl_word(sd.x, sd.y), 0);
     p_cell_size = int(kd.w);
     p_period = ivec2(int(pc.x), int(pc.y));
     p_support = nm.w;
@@ -482,7 +496,7 @@ vec3 lcsn_impl_lrp(int rec, ivec2 pcell, vec2 poff) {
     vec3 s = vec3(0.0, 0.0, 0.0);
     vec4 kind = lcsn_fetch(rec);
     vec4 sd = lcsn_fetch(rec + 1);
-    uint seed = lcsn_impl_word(sd.x, sd.y);
+    uint seed = lcsn_reseed(lcsn_impl_word(sd.x, sd.y), 0);
     int nstrata = min(int(kind.w), 16);
     for (int si = 0; si < nstrata; ++si) {
         // Each stratum has its own stream (strata sharing a cell size must not get locked phases).
