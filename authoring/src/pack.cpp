@@ -162,8 +162,9 @@ std::vector<PackFormat> parse_pack_formats(const std::string& text) {
     if (text == "texture") return {PackFormat::Texture};
     if (text == "godot") return {PackFormat::Godot};
     if (text == "godot3") return {PackFormat::Godot3};
+    if (text == "godot-project") return {PackFormat::GodotProject};
     if (text == "all") return {PackFormat::Ubo, PackFormat::Texture, PackFormat::Godot, PackFormat::Godot3};
-    throw std::invalid_argument("--format " + text + ": expected ubo, texture, godot, godot3 or all");
+    throw std::invalid_argument("--format " + text + ": expected ubo, texture, godot, godot3, godot-project or all");
 }
 
 const char* to_string(PackFormat f) {
@@ -172,6 +173,7 @@ const char* to_string(PackFormat f) {
         case PackFormat::Texture: return "texture";
         case PackFormat::Godot: return "godot";
         case PackFormat::Godot3: return "godot3";
+        case PackFormat::GodotProject: return "godot-project";
     }
     return "?";
 }
@@ -228,10 +230,10 @@ std::string texture_raw(const GpuData& gpu) {
     return out;
 }
 
-std::string texture_json(const GpuData& gpu, const std::string& name) {
+std::string texture_json(const GpuData& gpu, const std::string& name, bool with_exr) {
     Json j = common_json(gpu, "lcsn-texture");
     j["raw"] = name + ".tex.f32";
-    j["exr"] = name + ".tex.exr";
+    j["exr"] = with_exr ? Json(name + ".tex.exr") : Json(nullptr);
     j["width"] = gpu.width;
     j["height"] = gpu.height;
     j["channels"] = 4;
@@ -296,13 +298,16 @@ std::string godot_material_tres(const GpuData& gpu, const std::string& name) {
     o += "code = " + godot_string(code) + "\n\n";
     o += "[resource]\n";
     o += "shader = SubResource(\"Shader_lcsn\")\n";
-    o += "shader_parameter/lcsn_data = [";
+    // A flat PackedFloat32Array, 4 floats per vec4: the one value type every Godot 4 (4.0 on) turns
+    // into a vec4[] uniform. 4.0 to 4.2 give an untyped Array of Vector4 as zeros, and a
+    // PackedVector4Array literal does not parse before 4.3.
+    o += "shader_parameter/lcsn_data = PackedFloat32Array(";
     for (size_t i = 0; i < gpu.data.size(); ++i) {
         const glm::vec4& v = gpu.data[i];
         if (i) o += ", ";
-        o += "Vector4(" + f32_text(v.x) + ", " + f32_text(v.y) + ", " + f32_text(v.z) + ", " + f32_text(v.w) + ")";
+        o += f32_text(v.x) + ", " + f32_text(v.y) + ", " + f32_text(v.z) + ", " + f32_text(v.w);
     }
-    o += "]\n";
+    o += ")\n";
     return o;
 }
 
@@ -339,6 +344,22 @@ std::string pack_name_for(const std::string& asset_path) {
     return base.empty() ? std::string("lcsn") : base;
 }
 
+std::string godot_project_of(const std::string& dir) {
+    std::error_code ec;
+    fs::path d = fs::absolute(fs::path(dir.empty() ? std::string(".") : dir), ec);
+    if (ec) return std::string();
+    // The nearest existing ancestor (DIR itself may not exist yet), then up to the root.
+    while (!d.empty() && !fs::exists(d, ec)) {
+        if (d == d.parent_path()) break;
+        d = d.parent_path();
+    }
+    for (; !d.empty(); d = d.parent_path()) {
+        if (fs::is_regular_file(d / "project.godot", ec)) return (d / "project.godot").string();
+        if (d == d.parent_path()) break;
+    }
+    return std::string();
+}
+
 std::vector<PackedFile> write_pack(const GpuData& gpu, const std::string& dir, const std::string& name,
                                    const std::vector<PackFormat>& formats) {
     if (name.empty() || name.find('/') != std::string::npos)
@@ -358,6 +379,14 @@ std::vector<PackedFile> write_pack(const GpuData& gpu, const std::string& dir, c
         }
     }
     const std::string prefix = (dir.empty() ? std::string(".") : dir) + "/" + name;
+    // Inside a Godot project Godot would import NAME.tex.exr as a (compressed, half) image: the
+    // file a user would drag onto lcsn_data_tex, and the wrong one. It is left out there.
+    const bool in_godot_project = !godot_project_of(dir).empty();
+#ifdef LCSN_LEAN_NO_IMAGES
+    const bool with_exr = false;   // the lean build writes no images (authoring/lean/README.md)
+#else
+    const bool with_exr = !in_godot_project;
+#endif
 
     struct Pending {
         PackedFile file;
@@ -382,11 +411,16 @@ std::vector<PackedFile> write_pack(const GpuData& gpu, const std::string& dir, c
             add("ubo.json", ubo_json(gpu, name));
         } else if (f == PackFormat::Texture) {
             add("tex.f32", texture_raw(gpu));
-            add("tex.json", texture_json(gpu, name));
-            add("tex.exr", std::string(), true);
+            add("tex.json", texture_json(gpu, name, with_exr));
+            if (with_exr) add("tex.exr", std::string(), true);
         } else if (f == PackFormat::Godot) {
             add("image.tres", godot_image_tres(gpu));
             add("material.tres", godot_material_tres(gpu, name));
+        } else if (f == PackFormat::GodotProject) {
+            add("image.tres", godot_image_tres(gpu));
+            add("material.tres", godot_material_tres(gpu, name));
+            add("tex.f32", texture_raw(gpu));
+            add("tex.json", texture_json(gpu, name, false));
         } else {
             add("tex.f32", texture_raw(gpu));
             add("godot3.shader", godot3_shader(gpu, name));

@@ -144,24 +144,19 @@ std::string packed_bytes(const std::string& tres) {
     return bytes;
 }
 
-// shader_parameter/lcsn_data = [Vector4(a, b, c, d), ...] -> vec4 (strtof: the decimal text as float32).
+// shader_parameter/lcsn_data = PackedFloat32Array(x0, y0, z0, w0, x1, ...): 4 floats per vec4.
 std::vector<glm::vec4> vector4_array(const std::string& tres) {
-    const size_t at = tres.find("shader_parameter/lcsn_data = [");
-    EXPECT_NE(at, std::string::npos) << "no shader_parameter/lcsn_data array";
+    const std::string key = "shader_parameter/lcsn_data = PackedFloat32Array(";
+    const size_t at = tres.find(key);
+    EXPECT_NE(at, std::string::npos) << "no shader_parameter/lcsn_data PackedFloat32Array";
     std::vector<glm::vec4> out;
     if (at == std::string::npos) return out;
-    const std::string list = between(tres, "[", "]", at);
-    size_t p = 0;
-    while ((p = list.find("Vector4(", p)) != std::string::npos) {
-        const size_t e = list.find(')', p);
-        std::string inner = list.substr(p + 8, e - p - 8);
-        glm::vec4 v(0.f);
-        std::istringstream in(inner);
-        std::string item;
-        for (int c = 0; c < 4 && std::getline(in, item, ','); ++c) v[c] = std::strtof(item.c_str(), nullptr);
-        out.push_back(v);
-        p = e;
-    }
+    const size_t end = tres.find(')', at);
+    std::istringstream in(tres.substr(at + key.size(), end - at - key.size()));
+    std::vector<float> f;
+    for (std::string item; std::getline(in, item, ',');) f.push_back(std::strtof(item.c_str(), nullptr));
+    EXPECT_EQ(f.size() % 4, 0u) << "4 floats per vec4";
+    for (size_t i = 0; i + 3 < f.size(); i += 4) out.emplace_back(f[i], f[i + 1], f[i + 2], f[i + 3]);
     return out;
 }
 

@@ -1,4 +1,4 @@
-// `lcsn pack ASSET -o DIR --format ubo|texture|godot|godot3|all`: the asset's GPU data (docs/shaderlib.md §4)
+// `lcsn pack ASSET -o DIR --format ubo|texture|godot|godot3|godot-project|all`: the asset's GPU data (docs/shaderlib.md §4)
 // written as files an engine loads as they are (docs/asset-format.md, "Packed layouts";
 // authoring/include/lcsn/pack.hpp). Parses its own arguments. Exit status: 0 success, 1 bad input
 // (invalid asset, data the shader cannot evaluate, unwritable DIR), 2 bad usage.
@@ -29,10 +29,12 @@ int cmd_pack(int argc, char** argv) {
     app.add_option("asset", asset, "The .lcsn.json asset")->required();
     app.add_option("-o,--output", dir, "Output directory (created when missing)")->required();
     app.add_option("--format", format,
-                   "ubo (NAME.ubo.bin + NAME.ubo.json), texture (NAME.tex.f32 + NAME.tex.json + NAME.tex.exr), "
-                   "godot (NAME.image.tres + NAME.material.tres), godot3 (NAME.tex.f32 + NAME.godot3.shader) "
-                   "or all (default: every file, NAME.tex.f32 once)")
-        ->check(CLI::IsMember({"ubo", "texture", "godot", "godot3", "all"}));
+                   "ubo (NAME.ubo.bin + NAME.ubo.json), texture (NAME.tex.f32 + NAME.tex.json + NAME.tex.exr; "
+                   "no EXR inside a Godot project), godot (NAME.image.tres + NAME.material.tres), godot3 "
+                   "(NAME.tex.f32 + NAME.godot3.shader), godot-project (NAME.image.tres + NAME.material.tres + "
+                   "NAME.tex.f32 + NAME.tex.json, no EXR) or all (default: ubo, texture, godot and godot3, "
+                   "NAME.tex.f32 once)")
+        ->check(CLI::IsMember({"ubo", "texture", "godot", "godot3", "godot-project", "all"}));
     app.add_option("--name", name, "Base name NAME of the files (default: the asset's file name without .lcsn.json)");
     app.add_flag("--json", json, "Print one JSON line on stdout: the files written and their sizes");
     app.add_flag("--describe", describe, "Also print the packed array field by field on stdout (not with --json)");
@@ -53,6 +55,16 @@ int cmd_pack(int argc, char** argv) {
             throw InputError(asset + ": " + e.what());
         }
         const std::vector<PackedFile> files = write_pack(gpu, dir, name, formats);
+        std::string exr_note;   // --format texture without its EXR: why
+        bool has_exr = false;
+        for (const PackedFile& f : files) has_exr = has_exr || f.kind == "tex.exr";
+        for (PackFormat f : formats)
+            if (f == PackFormat::Texture && !has_exr)
+                exr_note = name + ".tex.exr not written: " +
+                           (godot_project_of(dir).empty()
+                                ? std::string("this lean build writes no images")
+                                : dir + " is inside the Godot project " + godot_project_of(dir) +
+                                      " (Godot would import it as a compressed image)");
         uint64_t total = 0;
         for (const PackedFile& f : files) total += f.bytes;
         if (json) {
@@ -68,11 +80,13 @@ int cmd_pack(int argc, char** argv) {
             for (const PackedFile& f : files) list.push_back({{"path", f.path}, {"kind", f.kind}, {"bytes", f.bytes}});
             j["files"] = list;
             j["total_bytes"] = total;
+            if (!exr_note.empty()) j["note"] = exr_note;
             std::cout << j.dump() << "\n";
         } else {
             std::cout << "pack " << asset << ": " << gpu.data.size() << " vec4 (" << gpu.data.size() * 16
                       << " bytes), texture " << gpu.width << "x" << gpu.height << "\n";
             for (const PackedFile& f : files) std::cout << "  " << f.path << "  " << f.bytes << " bytes\n";
+            if (!exr_note.empty()) std::cout << "  (" << exr_note << ")\n";
             if (describe) std::cout << describe_gpu_data(gpu);
         }
         return kExitOk;

@@ -61,19 +61,6 @@ void check_size(glm::ivec2 size, const std::string& option) {
     }
 }
 
-int parse_command_line(CLI::App& app, int argc, char** argv, const std::string& name) {
-    try {
-        app.parse(argc, argv);
-    } catch (const CLI::CallForHelp&) {
-        std::cout << app.help();
-        return kExitOk;
-    } catch (const CLI::ParseError& e) {
-        std::cerr << "lcsn " << name << ": error: " << e.what() << "\n\n" << app.help();
-        return kExitUsage;
-    }
-    return -1;
-}
-
 }  // namespace lcsn::cli
 
 namespace {
@@ -90,11 +77,13 @@ std::string fmt_double(double v) {
 
 namespace lcsn::cli { int cmd_fit(int argc, char** argv); int cmd_compare(int argc, char** argv); }  // cmd_fit.cpp, cmd_compare.cpp
 namespace lcsn::cli { int cmd_pack(int argc, char** argv); }  // cmd_pack.cpp
+namespace lcsn::cli { int cmd_validate(int argc, char** argv); }  // cmd_validate.cpp
 namespace lcsn::cli { int cmd_render(const RenderArgs& args, const std::string& backend); }  // cmd_render.cpp
 int main(int argc, char** argv) {
     if (argc >= 2 && std::string(argv[1]) == "fit") return lcsn::cli::cmd_fit(argc - 1, argv + 1);
     if (argc >= 2 && std::string(argv[1]) == "compare") return lcsn::cli::cmd_compare(argc - 1, argv + 1);
     if (argc >= 2 && std::string(argv[1]) == "pack") return lcsn::cli::cmd_pack(argc - 1, argv + 1);
+    if (argc >= 2 && std::string(argv[1]) == "validate") return lcsn::cli::cmd_validate(argc - 1, argv + 1);
     if (argc >= 2 && std::string(argv[1]) == "serve") return lcsn::cli::cmd_serve(argc - 1, argv + 1);
     const lcsn::RenderParams defaults;
     CLI::App app{"lcsn " LCSN_VERSION ": Locally Controlled Spot Noise (Pavie et al., WSCG 2016): render, inspect "
@@ -137,6 +126,9 @@ int main(int argc, char** argv) {
         ->check(CLI::IsMember({"cpu", "gl"}));
     render->add_flag("--reference", ra.reference,
                      "Evaluate every pixel with the point evaluator (slow reference) instead of splatting");
+    render->add_option("--seed-offset", ra.seed_offset,
+                       "Realisation: every layer seed becomes seed ^ hash(offset), as the shaders' "
+                       "LCSN_SEED_OFFSET (docs/model.md section 7); default 0 = the asset as it is");
 
     // ---- info ----
     InfoArgs ia;
@@ -160,13 +152,14 @@ int main(int argc, char** argv) {
     app.add_subcommand("compare", "Compare two texture images: spectrum, histogram and autocorrelation metrics")
         ->allow_extras();
     app.add_subcommand("pack", "Pack an asset's GPU data into a uniform buffer, a data texture and Godot resources")->allow_extras();
+    app.add_subcommand("validate", "Validate assets (read, check, compile, pack; write nothing)")->allow_extras();
     app.add_subcommand("serve", "Serve the web editor on 127.0.0.1 (validation and packing by this build)")->allow_extras();
 
     // ---- help ----
     // Listed for the help text; main() handles `lcsn help [COMMAND]` before parsing.
     std::string help_topic;
     CLI::App* help = app.add_subcommand("help", "Show this help, or a command's help: lcsn help COMMAND");
-    help->add_option("command", help_topic, "render, info, bench, fit, compare, pack or serve");
+    help->add_option("command", help_topic, "render, info, bench, fit, compare, pack, validate or serve");
 
     // Subcommand help names the command in full ("Usage: lcsn render ...").
     const auto sub_help = [](CLI::App* sub) {
@@ -195,9 +188,10 @@ int main(int argc, char** argv) {
             if (topic == "fit") return lcsn::cli::cmd_fit(2, forwarded);
             if (topic == "compare") return lcsn::cli::cmd_compare(2, forwarded);
             if (topic == "pack") return lcsn::cli::cmd_pack(2, forwarded);
+            if (topic == "validate") return lcsn::cli::cmd_validate(2, forwarded);
             if (topic == "serve") return lcsn::cli::cmd_serve(2, forwarded);
         }
-        std::cerr << "lcsn: error: 'help' takes one of: render, info, bench, fit, compare, pack, serve\n\n" << app.help();
+        std::cerr << "lcsn: error: 'help' takes one of: render, info, bench, fit, compare, pack, validate, serve\n\n" << app.help();
         return kExitUsage;
     }
     CLI::App* parsed = nullptr;

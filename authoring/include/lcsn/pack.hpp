@@ -6,10 +6,15 @@
 //            NAME.ubo.json      its layout: block and member, offsets, strides, vec4 count, GLSL, macros
 //   texture  NAME.tex.f32       RGBA32F texels, 256 x rows, row 0 first, little-endian float32, no header
 //            NAME.tex.json      width, height, texel layout, macros
-//            NAME.tex.exr       the same texels as a float32 (not half) RGBA OpenEXR, lossless zip
+//            NAME.tex.exr       the same texels as a float32 (not half) RGBA OpenEXR, lossless zip; NOT written
+//                               when DIR is inside a Godot project (project.godot in DIR or above it):
+//                               Godot would import it as a compressed image (godot_project_of)
 //   godot    NAME.image.tres    Godot 4 ImageTexture with an embedded FORMAT_RGBAF Image
 //            NAME.material.tres Godot 4 ShaderMaterial (embedded Shader) with shader_parameter/lcsn_data
-//                               = the vec4 array as an Array of Vector4
+//                               = the vec4 array as a flat PackedFloat32Array (4 floats per vec4: the
+//                               value type Godot 4.0 and later all turn into a vec4[] uniform)
+//   godot-project                everything a Godot 4 project loads, and no EXR: NAME.image.tres,
+//                               NAME.material.tres, NAME.tex.f32 + NAME.tex.json (LcsnLoader's texture path)
 //   godot3   NAME.tex.f32       the texture format's raw texels (Godot 3 loads them with Image.create_from_data)
 //            NAME.godot3.shader Godot 3 spatial shader: the flattened library (shaderlib/godot3/lcsn.godot3.glsl,
 //                               embedded at build time) and an example fragment(); no # directive
@@ -27,9 +32,10 @@
 
 namespace lcsn {
 
-enum class PackFormat { Ubo, Texture, Godot, Godot3 };
+enum class PackFormat { Ubo, Texture, Godot, Godot3, GodotProject };
 
-// "ubo", "texture", "godot", "godot3" or "all" (every format; a file two formats share is written once).
+// "ubo", "texture", "godot", "godot3", "godot-project" or "all" (ubo, texture, godot and godot3; a file
+// two formats share is written once).
 // Throws std::invalid_argument naming the value.
 std::vector<PackFormat> parse_pack_formats(const std::string& text);
 const char* to_string(PackFormat f);
@@ -47,7 +53,8 @@ struct PackedFile {
 std::string ubo_binary(const GpuData& gpu);                          // data.size() * 16 bytes
 std::string ubo_json(const GpuData& gpu, const std::string& name);
 std::string texture_raw(const GpuData& gpu);                         // width * height * 16 bytes
-std::string texture_json(const GpuData& gpu, const std::string& name);
+// with_exr: whether NAME.tex.exr is written beside it (its "exr" field names it, else is null).
+std::string texture_json(const GpuData& gpu, const std::string& name, bool with_exr = true);
 std::string godot_image_tres(const GpuData& gpu);
 std::string godot_material_tres(const GpuData& gpu, const std::string& name);
 // The Godot 3 library, flattened (no preprocessor, options at their defaults, texture data path):
@@ -60,6 +67,10 @@ std::string godot3_shader(const GpuData& gpu, const std::string& name);
 // behind then (a DIR it created is removed again when empty).
 std::vector<PackedFile> write_pack(const GpuData& gpu, const std::string& dir, const std::string& name,
                                    const std::vector<PackFormat>& formats);
+
+// The project.godot of the Godot project that holds `dir` (dir itself or an ancestor; dir need not
+// exist yet), or "" when there is none.
+std::string godot_project_of(const std::string& dir);
 
 // NAME for an asset path: its file name without ".lcsn.json" (or ".json", or the last extension).
 std::string pack_name_for(const std::string& asset_path);
