@@ -5,7 +5,7 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 
 PACKAGES=(
-  cmake ninja-build g++ pkg-config python3
+  cmake ninja-build g++ pkg-config python3 python3-venv
   libglm-dev nlohmann-json3-dev libcli11-dev libgtest-dev
   libopenimageio-dev openimageio-tools libopencv-dev
   glslang-tools spirv-cross
@@ -42,6 +42,19 @@ for dir in integrations/web tests/integrations/godot4; do
     echo "$want" > "$stamp"
   fi
 done
+
+# Python tools of the Godot file checks (gdtoolkit, godot-parser; pinned in the requirements file),
+# in a virtual environment under build/ (Debian 12's pip refuses the system Python). Re-installed
+# only when the requirements changed.
+req=tests/integrations/godot/requirements.txt
+venv=build/pyvenv
+want="$(sha256sum "$req" | cut -d' ' -f1)"
+if [ ! -x "$venv/bin/python" ] || [ "$(cat "$venv/.lcsn-req.sha256" 2>/dev/null)" != "$want" ]; then
+  echo "setup: Python tools into $venv"
+  python3 -m venv "$venv"
+  "$venv/bin/pip" install --quiet --disable-pip-version-check -r "$req"
+  echo "$want" > "$venv/.lcsn-req.sha256"
+fi
 
 cmake --preset release >/dev/null
 cmake --build --preset release

@@ -72,10 +72,12 @@ set(godot_addon ${lcsn_int_src}/godot/addons/lcsn)
 add_test(NAME integrations.godot.examples_as_glsl_es
          COMMAND Python3::Interpreter ${lcsn_int_tests}/godot_as_glsl_es.py "${LCSN_INTEGRATIONS_GLSLANG}"
                  ${godot_addon} ${lcsn_int_out}/godot
-                 ${godot_addon}/fabric_spatial.gdshader ${godot_addon}/canvas_item.gdshader ${godot_addon}/baked.gdshader)
+                 ${godot_addon}/fabric_spatial.gdshader ${godot_addon}/canvas_item.gdshader ${godot_addon}/baked.gdshader
+                 ${godot_addon}/lcsn_spatial.gdshader ${godot_addon}/lcsn_canvas.gdshader)
 set_tests_properties(integrations.godot.examples_as_glsl_es PROPERTIES LABELS integrations TIMEOUT 60)
 
 # Real engines: Godot 4.6 (its official web export in headless Chromium) and Godot 3.2 (Debian's
 # godot3 under Xvfb).
+add_subdirectory(godot)
 add_subdirectory(godot4)
 add_subdirectory(godot3)

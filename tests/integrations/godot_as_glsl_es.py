@@ -22,8 +22,8 @@ uniform sampler2D TEXTURE;
 """
 # Godot fragment() outputs, as locals.
 BUILTINS = ("vec3 ALBEDO = vec3(0.0, 0.0, 0.0); float ROUGHNESS = 1.0; vec3 NORMAL_MAP = vec3(0.5, 0.5, 1.0);"
-            " float NORMAL_MAP_DEPTH = 1.0; vec4 COLOR = vec4(1.0, 1.0, 1.0, 1.0);\n")
-EPILOGUE = "    lcsn_test_out = vec4(ALBEDO + NORMAL_MAP, ROUGHNESS + NORMAL_MAP_DEPTH) + COLOR;\n}\n"
+            " float NORMAL_MAP_DEPTH = 1.0; vec4 COLOR = vec4(1.0, 1.0, 1.0, 1.0); vec3 EMISSION = vec3(0.0);\n")
+EPILOGUE = "    lcsn_test_out = vec4(ALBEDO + NORMAL_MAP + EMISSION, ROUGHNESS + NORMAL_MAP_DEPTH) + COLOR;\n}\n"
 
 
 def convert(src, include_text):

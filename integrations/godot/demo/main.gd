@@ -4,9 +4,11 @@ extends Node3D
 ## res://.../NAME.lcsn.json itself when the addon's importer is enabled (Godot 4.5+).
 
 const DATA := "res://lcsn_data/fig6-fabric-weave.image.tres"
+# preload, not the global class name LcsnLoader: it resolves on the project's first open too.
+const Loader := preload("res://addons/lcsn/lcsn_loader.gd")
 
 
 func _ready() -> void:
 	var mat := $Plane.material_override as ShaderMaterial   # shared with $Sphere
-	if not LcsnLoader.apply(mat, DATA):
+	if not Loader.apply(mat, DATA):
 		push_error("lcsn demo: could not load %s" % DATA)

@@ -15,13 +15,17 @@ set(examples ${PROJECT_SOURCE_DIR}/examples)
 add_test(NAME integrations.godot4.addon
          COMMAND ${LCSN_NODE} ${godot4_dir}/test_addon.mjs $<TARGET_FILE:lcsn> ${examples}/fig6-fabric-weave.lcsn.json)
 # The library in Godot against `lcsn render --reference`, pixel for pixel: the fabric over the
-# whole Plane, fig8 (Poisson impulses, kernels chosen by a density layer) in a 16 x 16 block.
+# whole Plane, fig8 (Poisson impulses, kernels chosen by a density layer) in a 16 x 16 block, and
+# the fabric's realisation 3 (seed offset, as the generic shaders set it) and the fabric through
+# the VisualShader node's function, each in a 64 x 64 block.
 add_test(NAME integrations.godot4.pixels
          COMMAND ${LCSN_NODE} ${godot4_dir}/test_pixels.mjs $<TARGET_FILE:lcsn>
-                 ${examples}/fig6-fabric-weave.lcsn.json ${examples}/fig8-two-kernels-density-field.lcsn.json:16)
-# SwiftShader takes every core: the two never run at the same time.
+                 ${examples}/fig6-fabric-weave.lcsn.json ${examples}/fig8-two-kernels-density-field.lcsn.json:16
+                 ${examples}/fig6-fabric-weave.lcsn.json:64@3 ${examples}/fig6-fabric-weave.lcsn.json:64+node)
+# SwiftShader takes every core: the two never run at the same time. Each takes 1 to 2 minutes on an
+# idle 2-core machine; under a load average of 20 the addon test took over 4 minutes.
 set_tests_properties(integrations.godot4.addon integrations.godot4.pixels PROPERTIES
-                     LABELS integrations TIMEOUT 240 RESOURCE_LOCK lcsn_godot4_chromium)
+                     LABELS integrations TIMEOUT 900 RESOURCE_LOCK lcsn_godot4_chromium)
 
 # The demo project's committed packed data is current.
 add_test(NAME integrations.godot4.demo_data_up_to_date

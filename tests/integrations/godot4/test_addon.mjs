@@ -9,7 +9,7 @@ import os from 'node:os';
 import path from 'node:path';
 import { execFileSync } from 'node:child_process';
 import { Godot, fail } from './godot.mjs';
-import { ADDON_DIR, shaderFile, withConstData, inlineIncludes } from './shader_source.mjs';
+import { ADDON_DIR, shaderFile, withConstData, inlineIncludes, constDataHook } from './shader_source.mjs';
 
 // The Godot 4 example of docs/shaderlib.md section 2, read from the doc so the two cannot drift.
 function docsGodotExample() {
@@ -43,6 +43,43 @@ const meanAbs = (a, b, mask) => {
   for (let i = 0; i < SIZE * SIZE; i++) if (mask[i]) for (let c = 0; c < 3; c++) { s += Math.abs(a.data[3 * i + c] - b.data[3 * i + c]); n++; }
   return s / n;
 };
+
+// Mesh pixels that are clearly magenta (the generic shaders' debug colour, unsupported_color), on
+// the mesh (where the white and black materials differ).
+const magenta = (img, white, black) => {
+  let n = 0;
+  for (let i = 0; i < SIZE * SIZE; i++) {
+    if (![0, 1, 2].some((c) => Math.abs(white.data[3 * i + c] - black.data[3 * i + c]) > 8)) continue;
+    const [r, gr, b] = [img.data[3 * i], img.data[3 * i + 1], img.data[3 * i + 2]];
+    if (r > gr + 80 && b > gr + 80) n++;
+  }
+  return n;
+};
+
+// A spatial shader calling the VisualShader node's function the way the node's _get_code does
+// (CALL of lcsn_spot_noise_node.gd, read from the script), with the data as a const array.
+function nodeShader(uboBin) {
+  const script = fs.readFileSync(addon('lcsn_spot_noise_node.gd'), 'utf8');
+  const m = script.match(/^const CALL := "(.*)"$/m);
+  if (!m) throw new Error(`${addon('lcsn_spot_noise_node.gd')}: no 'const CALL := "..."' line`);
+  const args = ['UV', '8.0', '0.02', 'n_value', 'n_gradient', 'n_normal'];
+  let i = 0;
+  const call = m[1].replace(/%s/g, () => args[i++]);
+  const global = script.match(/_get_global_code[^]*?return '([^']*)\\n'/);
+  if (!global) throw new Error(`${addon('lcsn_spot_noise_node.gd')}: no _get_global_code returning one line`);
+  return inlineIncludes(`shader_type spatial;
+${constDataHook(uboBin)}
+${global[1]}
+void fragment() {
+    float n_value;
+    vec2 n_gradient;
+    vec3 n_normal;
+    ${call}
+    ALBEDO = vec3(n_value * 0.5);
+    NORMAL_MAP = n_normal;
+}
+`, 'LCSN Spot Noise node shader');
+}
 
 const g = await Godot.start({ size: SIZE });
 const work = fs.mkdtempSync(path.join(os.tmpdir(), 'lcsn-godot4-addon-'));
@@ -85,17 +122,46 @@ void fragment() { ALBEDO = vec3(lcsn_eval_uv(UV * 8.0).x); }
 `, 'options')],
     ];
     if (mode === 'Plane') cases.length = 2;   // the Plane (screenshots only) repeats the fabrics
+    else cases.push(
+      // the generic shaders: with no data the debug stripes (checked below), with data the noise
+      ['lcsn_spatial.gdshader as shipped (no data: debug stripes)', shaderFile(addon('lcsn_spatial.gdshader'))],
+      ['lcsn_spatial.gdshader with the fig6 data', withConstData(addon('lcsn_spatial.gdshader'), fabricUbo)],
+      ['lcsn_canvas.gdshader as shipped', shaderFile(addon('lcsn_canvas.gdshader')), { draws: false }],
+      ['lcsn_canvas.gdshader with the fig6 data', withConstData(addon('lcsn_canvas.gdshader'), fabricUbo), { draws: false }],
+      // the VisualShader node's code, called as the node writes it (lcsn_spot_noise_node.gd's CALL)
+      ['the LCSN Spot Noise node code with the fig6 data', nodeShader(fabricUbo)],
+    );
+    const drawn = {};
     for (const [what, code, opts = {}] of cases) {
       const t0 = Date.now();
       const errors = await g.loadShader(code);
       const img = await g.pixels(shotsDir && what.startsWith('fabric_spatial.gdshader with')
         ? path.join(shotsDir, `godot4-fabric-${mode.toLowerCase()}.png`) : undefined);
+      drawn[what] = img;
       const secs = ((Date.now() - t0) / 1000).toFixed(1);
       check(errors.length === 0, `${mode}: ${what}: no SHADER ERROR (${secs} s)${errors.length ? '\n    ' + errors.join('\n    ') : ''}`);
-      if (opts.draws !== false) {
+      if (opts.draws !== false && !what.includes('debug stripes')) {
         const n = changed(img, black);
         check(n > 0.5 * mesh, `${mode}: ${what}: draws (${n} of the mesh's ${mesh} pixels differ from black)`);
       }
+    }
+    if (mode === 'Circle') {
+      // lcsn_data_tex is hint_default_black: with no texture, lcsn_supported() is false and the
+      // generic shader draws its magenta stripes (a white default would read layout version 1).
+      const stripes = magenta(drawn['lcsn_spatial.gdshader as shipped (no data: debug stripes)'], white, black);
+      check(stripes > 0.25 * mesh, `${mode}: lcsn_spatial.gdshader with no data shows the debug colour (${stripes} magenta pixels of the mesh's ${mesh})`);
+      const noise = magenta(drawn['lcsn_spatial.gdshader with the fig6 data'], white, black);
+      check(noise < 0.02 * mesh, `${mode}: lcsn_spatial.gdshader with data does not (${noise} magenta pixels)`);
+      // seed_offset: another realisation, same shader, no new data.
+      const generic = fs.readFileSync(addon('lcsn_spatial.gdshader'), 'utf8');
+      const offsetLine = 'uniform int seed_offset : hint_range(0, 1000) = 0;';
+      if (!generic.includes(offsetLine)) throw new Error(`${addon('lcsn_spatial.gdshader')}: expected the line '${offsetLine}'`);
+      const moved = path.join(work, 'lcsn_spatial_offset5.gdshader');
+      fs.writeFileSync(moved, generic.replace(offsetLine, offsetLine.replace('= 0;', '= 5;')));
+      const errors = await g.loadShader(withConstData(moved, fabricUbo));
+      check(errors.length === 0, `${mode}: lcsn_spatial.gdshader with seed_offset 5 compiles ${errors.join(' | ')}`);
+      const n = changed(await g.pixels(), drawn['lcsn_spatial.gdshader with the fig6 data']);
+      check(n > 0.3 * mesh, `${mode}: seed_offset 5 draws another realisation (${n} of the mesh's ${mesh} pixels differ from offset 0)`);
     }
   }
 

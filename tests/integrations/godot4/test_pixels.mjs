@@ -2,11 +2,16 @@
 // web export, Compatibility renderer, WebGL 2 on SwiftShader) against the CPU reference
 // (`lcsn render --reference`, the point evaluator), pixel for pixel.
 //
-//   node test_pixels.mjs LCSN_BINARY ASSET.lcsn.json[:BLOCK] [...] [--screenshots DIR]
+//   node test_pixels.mjs LCSN_BINARY ASSET.lcsn.json[:BLOCK][@SEED_OFFSET][+node] [...] [--screenshots DIR]
 //
 // BLOCK (pixels): evaluate only a BLOCK x BLOCK square at the canvas centre, for assets whose
 // per-pixel cost is too high for SwiftShader over the whole Plane (fig8's density layer is
 // evaluated per impulse: ~50x the fabric's cost; ~10 s a frame for a 32 x 32 canvas here).
+// SEED_OFFSET: the realisation the generic shaders offer (docs/model.md section 7), set the way
+// they set it (a uniform int seed_offset bound to LCSN_SEED_OFFSET) and compared with
+// `lcsn render --seed-offset`; its negative control is the offset-0 reference.
+// +node: evaluate through the VisualShader node's function (lcsn_spot_noise_node.gdshaderinc,
+// lcsn_node_spot_noise with uv_scale 1, so its gradient output is the texture-unit gradient).
 //
 // How the pixels correspond: the test shader evaluates lcsn at p = origin + FRAGCOORD.xy * scale,
 // which is exactly where `lcsn render --origin --scale` puts pixel (i, j)'s centre:
@@ -53,9 +58,10 @@ function lcsn(...args) {
 
 // The CPU reference of an asset over the block of canvas pixels [x0, x0 + w) x [y0, y0 + w)
 // (shader pixel coordinates): value and gradient images, unclamped float32.
-function reference(asset, tag, { x0, y0, w }) {
+function reference(asset, tag, { x0, y0, w }, seedOffset = 0) {
   const origin = [ORIGIN[0] + x0 * SCALE, ORIGIN[1] + y0 * SCALE];
-  const common = ['--size', `${w}x${w}`, `--origin=${origin.join(',')}`, '--scale', String(SCALE), '--reference', '--bits', '32'];
+  const common = ['--size', `${w}x${w}`, `--origin=${origin.join(',')}`, '--scale', String(SCALE), '--reference', '--bits', '32',
+                  '--seed-offset', String(seedOffset)];
   const v = lcsn('render', asset, '-o', path.join(work, `${tag}.value.tif`), ...common);
   const g = lcsn('render', asset, '-o', path.join(work, `${tag}.gradient.tif`), '--channel', 'gradient', ...common);
   return { value: readFloatTiff(v.output).data, gradient: readFloatTiff(g.output).data, stats: { v, g } };
@@ -124,12 +130,14 @@ try {
 
   // 3. The assets.
   for (const arg of assets) {
-    const [asset, blockArg] = arg.split(':');
-    const name = path.basename(asset, '.lcsn.json');
+    const m = arg.match(/^(.*?)(?::(\d+))?(?:@(-?\d+))?(\+node)?$/);
+    const [asset, blockArg, offsetArg, viaNode] = [m[1], m[2], m[3], Boolean(m[4])];
+    const offset = offsetArg === undefined ? null : Number(offsetArg);
+    const name = path.basename(asset, '.lcsn.json') + (offset === null ? '' : `.seed-offset-${offset}`) + (viaNode ? '.node' : '');
     const w = blockArg ? Number(blockArg) : SIZE;
     const block = { x0: (SIZE - w) / 2, y0: (SIZE - w) / 2, w };
     const pack = lcsn('pack', asset, '-o', work, '--format', 'ubo');
-    const ref = reference(asset, name, block);
+    const ref = reference(asset, name, block, offset ?? 0);
     // Windows mapping value and gradient into the unclamped part of the curve, with margins.
     const [vmin, vmax] = [ref.stats.v.min, ref.stats.v.max];
     const gmax = Math.max(Math.abs(ref.stats.g.min), Math.abs(ref.stats.g.max));
@@ -137,12 +145,18 @@ try {
     const shader = inlineIncludes(`shader_type spatial;
 render_mode unshaded;
 ${constDataHook(path.join(work, `${pack.name}.ubo.bin`))}
-#include "res://addons/lcsn/lcsn.gdshaderinc"
+${offset === null ? '' : `uniform int seed_offset = ${offset};\n#define LCSN_SEED_OFFSET seed_offset`}
+#include "res://addons/lcsn/${viaNode ? 'lcsn_spot_noise_node.gdshaderinc' : 'lcsn.gdshaderinc'}"
 void fragment() {
     vec2 f = vec2(FRAGCOORD.x, ${fragY});
     ALBEDO = vec3(0.0);
     if (f.x >= ${block.x0}.0 && f.x < ${block.x0 + w}.0 && f.y >= ${block.y0}.0 && f.y < ${block.y0 + w}.0) {
-        vec3 e = lcsn_eval_uv(vec2(${ORIGIN[0]}, ${ORIGIN[1]}) + f * ${SCALE});
+        vec2 p = vec2(${ORIGIN[0]}, ${ORIGIN[1]}) + f * ${SCALE};
+${viaNode ? `        float nv;
+        vec2 ng;
+        vec3 nn;
+        lcsn_node_spot_noise(p, 1.0, 0.02, nv, ng, nn);
+        vec3 e = vec3(nv, ng);` : '        vec3 e = lcsn_eval_uv(p);'}
         ALBEDO = vec3(${a} + ${b} * (e.x - ${vmin}), ${mid} + ${gs} * e.y, ${mid} + ${gs} * e.z);
     }
 }
@@ -169,13 +183,19 @@ void fragment() {
     check(stats[0].n > 0.5 * Math.min(covered, w * w) && stats.every((c) => c.max <= TOLERANCE),
           `${name}: ${stats[0].n} pixels within ${TOLERANCE} bytes of the CPU reference (${fmt(stats)}; value window [${vmin.toFixed(3)}, ${vmax.toFixed(3)}] -> [${a.toFixed(3)}, ${(hi - 0.02).toFixed(3)}], gradient +-${gmax.toFixed(2)})`);
 
-    // Negative control: the same asset with seed + 1 must not pass.
-    const other = JSON.parse(fs.readFileSync(asset, 'utf8'));
-    other.seed = (other.seed ?? 0) + 1;
-    const otherPath = path.join(work, `${name}.seed-plus-1.lcsn.json`);
-    fs.writeFileSync(otherPath, JSON.stringify(other));
-    const bad = compare(reference(otherPath, `${name}.seed-plus-1`, block));
-    check(bad[0].over > 0.2, `${name}: against seed + 1 the comparison fails (${(100 * bad[0].over).toFixed(1)} % of value pixels beyond ${TOLERANCE} bytes; ${fmt(bad)})`);
+    // Negative control: the same asset with seed + 1 (with a seed offset: the offset-0 realisation)
+    // must not pass.
+    if (offset === null) {
+      const other = JSON.parse(fs.readFileSync(asset, 'utf8'));
+      other.seed = (other.seed ?? 0) + 1;
+      const otherPath = path.join(work, `${name}.seed-plus-1.lcsn.json`);
+      fs.writeFileSync(otherPath, JSON.stringify(other));
+      const bad = compare(reference(otherPath, `${name}.seed-plus-1`, block));
+      check(bad[0].over > 0.2, `${name}: against seed + 1 the comparison fails (${(100 * bad[0].over).toFixed(1)} % of value pixels beyond ${TOLERANCE} bytes; ${fmt(bad)})`);
+    } else {
+      const bad = compare(reference(asset, `${name}.offset-0`, block, 0));
+      check(bad[0].over > 0.2, `${name}: against seed offset 0 the comparison fails (${(100 * bad[0].over).toFixed(1)} % of value pixels beyond ${TOLERANCE} bytes; ${fmt(bad)})`);
+    }
   }
   // Leave a cheap shader behind: the heavy one would keep SwiftShader busy every frame.
   await g.loadShader(unshaded('ALBEDO = vec3(0.0);'));

@@ -10,6 +10,9 @@ extends EditorImportPlugin
 ## versions: LcsnLoader.apply() packs on the spot, or pack by hand (lcsn pack --format godot).
 ## Not executed by the tests (docs/integrations/godot.md).
 
+# preload, not the global class name LcsnLoader (see lcsn_plugin.gd).
+const Loader := preload("res://addons/lcsn/lcsn_loader.gd")
+
 
 func _get_importer_name() -> String:
 	return "lcsn.asset"
@@ -63,11 +66,11 @@ func _can_import_threaded() -> bool:
 func _import(source_file: String, save_path: String, _options: Dictionary,
 		_platform_variants: Array[String], _gen_files: Array[String]) -> Error:
 	var dir := "user://lcsn_import/%s" % source_file.md5_text()
-	var err := LcsnLoader.run_pack(source_file, dir, "texture", "asset")
+	var err := Loader.run_pack(source_file, dir, "texture", "asset")
 	if not err.is_empty():
 		push_error(err)
 		return ERR_COMPILATION_FAILED
-	var tex := LcsnLoader.load_texture(dir.path_join("asset.tex.json"))
+	var tex := Loader.load_texture(dir.path_join("asset.tex.json"))
 	if tex == null:
 		return ERR_FILE_CORRUPT
 	return ResourceSaver.save(tex, "%s.%s" % [save_path, _get_save_extension()])

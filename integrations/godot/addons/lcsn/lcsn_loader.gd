@@ -6,7 +6,8 @@
 ##     NAME.tex.json (+ NAME.tex.f32 beside it)  -> Image FORMAT_RGBAF 256 x H -> "lcsn_data_tex"
 ##     NAME.image.tres                           -> load()ed ImageTexture      -> "lcsn_data_tex"
 ##   array path (shader: #define LCSN_DATA_TEXTURE 0, #define LCSN_DATA_SIZE >= N):
-##     NAME.ubo.bin (N vec4, little-endian float32) -> Array of Vector4 -> "lcsn_data"
+##     NAME.ubo.bin (N vec4, little-endian float32) -> PackedVector4Array (4.3+) or
+##                                                  PackedFloat32Array (4.0-4.2) -> "lcsn_data"
 ##     NAME.material.tres                           -> its shader_parameter/lcsn_data
 ##   an asset, NAME.lcsn.json:
 ##     imported by the addon's import plugin (Godot 4.5+) -> its ImageTexture -> "lcsn_data_tex"
@@ -18,7 +19,9 @@
 ## Packing needs lcsn's compiler: the loader never re-implements it, it runs `lcsn pack`.
 ##
 ## The shaders this feeds are tested in Godot 4.6 (docs/integrations/godot.md); this script is
-## not executed by the tests (the web export runs no project scripts); written for Godot 4.0+.
+## parsed and linted by gdtoolkit in the tests, not executed (the web export runs no project
+## scripts); written for Godot 4.0+. The addon's own scripts preload() it rather than use the
+## global class name, which Godot may not have registered yet on a project's first open.
 class_name LcsnLoader
 extends RefCounted
 
@@ -37,16 +40,28 @@ static func executable() -> String:
 ## the field and the value). Editor and desktop only: OS.execute does not exist on web / mobile.
 static func run_pack(asset_path: String, out_dir: String, format: String, name: String) -> String:
 	if OS.has_feature("web") or OS.has_feature("mobile"):
-		return "lcsn: packing %s needs the lcsn executable, which %s cannot run; pack it beforehand (lcsn pack --format godot) or let the editor import it" % [asset_path, OS.get_name()]
+		return (
+			"lcsn: packing %s needs the lcsn executable, which %s cannot run; pack it beforehand"
+			+ " (lcsn pack --format godot) or let the editor import it"
+		) % [asset_path, OS.get_name()]
 	var out_abs := ProjectSettings.globalize_path(out_dir)
 	DirAccess.make_dir_recursive_absolute(out_abs)
-	var args := PackedStringArray(["pack", ProjectSettings.globalize_path(asset_path), "-o", out_abs, "--format", format, "--name", name])
+	var args := PackedStringArray(
+		[
+			"pack", ProjectSettings.globalize_path(asset_path), "-o", out_abs,
+			"--format", format, "--name", name
+		]
+	)
 	var output: Array = []
 	var code := OS.execute(executable(), args, output, true)
 	if code == -1 or code == 127:   # 127: the shell found no such command
-		return "lcsn: cannot run '%s' (project setting %s): not found or not executable %s" % [executable(), EXECUTABLE_SETTING, "".join(PackedStringArray(output)).strip_edges()]
+		return "lcsn: cannot run '%s' (project setting %s): not found or not executable %s" % [
+			executable(), EXECUTABLE_SETTING, "".join(PackedStringArray(output)).strip_edges()
+		]
 	if code != 0:
-		return "lcsn: `%s %s` failed (exit %d): %s" % [executable(), " ".join(args), code, "".join(PackedStringArray(output)).strip_edges()]
+		return "lcsn: `%s %s` failed (exit %d): %s" % [
+			executable(), " ".join(args), code, "".join(PackedStringArray(output)).strip_edges()
+		]
 	return ""
 
 
@@ -72,7 +87,10 @@ static func load_texture(tex_json_path: String) -> ImageTexture:
 		push_error("lcsn: %s is not an lcsn-texture sidecar" % tex_json_path)
 		return null
 	if int(meta.get("layout_version", 0)) != LAYOUT_VERSION:
-		push_error("lcsn: %s: layout_version %s (this loader reads %d)" % [tex_json_path, str(meta.get("layout_version")), LAYOUT_VERSION])
+		push_error(
+			"lcsn: %s: layout_version %s (this loader reads %d)"
+			% [tex_json_path, str(meta.get("layout_version")), LAYOUT_VERSION]
+		)
 		return null
 	var width := int(meta.get("width", 0))
 	var height := int(meta.get("height", 0))
@@ -93,25 +111,55 @@ static func texture_from_bytes(bytes: PackedByteArray, height: int) -> ImageText
 	return ImageTexture.create_from_image(image)
 
 
-## The N vec4 of NAME.ubo.bin, zero-padded to data_size (the shader's LCSN_DATA_SIZE) when > N.
-static func load_vectors(ubo_bin_path: String, data_size: int = 0) -> Array:
+## The value a `uniform vec4 name[N]` takes on this Godot, from 4 floats per vec4:
+## PackedVector4Array where it exists (Godot 4.3+), else the PackedFloat32Array itself. Godot 4.0
+## to 4.2 convert only a PackedColorArray or a flat PackedFloat32Array into a vec4[] uniform (an
+## untyped Array of Vector4 arrives as zeros); 4.3+ also take a PackedVector4Array. The type name is
+## looked up at run time (str_to_var), so this script parses on 4.0.
+static func vec4_uniform_value(floats: PackedFloat32Array) -> Variant:
+	var n: int = floats.size() >> 2   # / 4, without the integer-division warning
+	var packed = null
+	if Engine.get_version_info().hex >= 0x040300:
+		packed = str_to_var("PackedVector4Array()")
+	if packed == null:
+		return floats
+	packed.resize(n)
+	for i in n:
+		packed[i] = Vector4(floats[4 * i], floats[4 * i + 1], floats[4 * i + 2], floats[4 * i + 3])
+	return packed
+
+
+## The N vec4 of NAME.ubo.bin as 4 N floats, zero-padded to data_size vec4 (the shader's
+## LCSN_DATA_SIZE) when > N; empty (and push_error) on failure.
+static func load_floats(ubo_bin_path: String, data_size: int = 0) -> PackedFloat32Array:
 	var bytes := FileAccess.get_file_as_bytes(ubo_bin_path)
 	if bytes.is_empty() or bytes.size() % 16 != 0:
 		push_error("lcsn: %s: size %d is not a positive multiple of 16" % [ubo_bin_path, bytes.size()])
-		return []
+		return PackedFloat32Array()
 	var f := bytes.to_float32_array()   # little-endian on every platform Godot 4 runs on
 	if int(f[0]) != LAYOUT_VERSION:
-		push_error("lcsn: %s: layout version %s (this loader reads %d)" % [ubo_bin_path, str(f[0]), LAYOUT_VERSION])
-		return []
-	var n := f.size() / 4
+		push_error(
+			"lcsn: %s: layout version %s (this loader reads %d)"
+			% [ubo_bin_path, str(f[0]), LAYOUT_VERSION]
+		)
+		return PackedFloat32Array()
+	var n: int = f.size() >> 2   # / 4, without the integer-division warning
 	if data_size > 0 and n > data_size:
-		push_error("lcsn: %s: %d vec4 exceed LCSN_DATA_SIZE %d; raise it or use the texture path" % [ubo_bin_path, n, data_size])
-		return []
-	var v: Array = []
-	v.resize(max(n, data_size))
-	for i in v.size():
-		v[i] = Vector4(f[4 * i], f[4 * i + 1], f[4 * i + 2], f[4 * i + 3]) if i < n else Vector4()
-	return v
+		push_error(
+			"lcsn: %s: %d vec4 exceed LCSN_DATA_SIZE %d; raise it or use the texture path"
+			% [ubo_bin_path, n, data_size]
+		)
+		return PackedFloat32Array()
+	if data_size > n:
+		f.resize(4 * data_size)   # new elements are 0
+	return f
+
+
+## The N vec4 of NAME.ubo.bin (zero-padded to data_size) as the value lcsn_data takes on this
+## Godot (vec4_uniform_value); null on failure.
+static func load_vectors(ubo_bin_path: String, data_size: int = 0) -> Variant:
+	var f := load_floats(ubo_bin_path, data_size)
+	return null if f.is_empty() else vec4_uniform_value(f)
 
 
 ## Texture path: path is NAME.tex.json, NAME.image.tres or NAME.lcsn.json (imported, or packed
@@ -138,22 +186,36 @@ static func apply_texture(material: ShaderMaterial, path: String) -> bool:
 
 ## Array path: path is NAME.ubo.bin or NAME.material.tres. Returns false on failure.
 static func apply_array(material: ShaderMaterial, path: String, data_size: int = 0) -> bool:
-	var v: Array = []
+	var f := PackedFloat32Array()
 	if path.ends_with(".ubo.bin"):
-		v = load_vectors(path, data_size)
+		f = load_floats(path, data_size)
 	elif path.ends_with(".tres") or path.ends_with(".res"):
 		var packed := load(path) as ShaderMaterial
 		if packed != null:
-			var data = packed.get_shader_parameter("lcsn_data")
-			if data != null:
-				v = Array(data)
+			f = _floats_of(packed.get_shader_parameter("lcsn_data"))
 	else:
 		push_error("lcsn: %s: expected NAME.ubo.bin or NAME.material.tres" % path)
-	if v.is_empty():
+	if f.is_empty():
 		push_error("lcsn: no data loaded from %s" % path)
 		return false
-	material.set_shader_parameter("lcsn_data", v)
+	material.set_shader_parameter("lcsn_data", vec4_uniform_value(f))
 	return true
+
+
+# 4 floats per vec4 from what a .material.tres may hold: a PackedFloat32Array (what lcsn pack
+# writes), a PackedVector4Array or an Array of Vector4 (older lcsn pack output).
+static func _floats_of(value: Variant) -> PackedFloat32Array:
+	if value is PackedFloat32Array:
+		return value
+	var f := PackedFloat32Array()
+	# TYPE_PACKED_VECTOR4_ARRAY (4.3+) follows TYPE_PACKED_COLOR_ARRAY; by name it would not
+	# parse on 4.0
+	if value is Array or typeof(value) == TYPE_PACKED_COLOR_ARRAY + 1:
+		for v in value:
+			if not v is Vector4:
+				return PackedFloat32Array()
+			f.append_array(PackedFloat32Array([v.x, v.y, v.z, v.w]))
+	return f
 
 
 ## Picks the path from the file name: .lcsn.json / .tex.json / .image.tres -> texture,
