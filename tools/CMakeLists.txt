@@ -1,4 +1,17 @@
 # The `lcsn` command line.
+
+# The lean build (LCSN_LEAN): validate, info and pack only, linking lcsn::model (C++17 + GLM,
+# nlohmann-json, CLI11; docs/building.md). Same command sources as the full tool.
+if(LCSN_LEAN)
+  add_executable(lcsn ${CMAKE_CURRENT_SOURCE_DIR}/lean/main.cpp ${CMAKE_CURRENT_SOURCE_DIR}/lcsn/cli.cpp
+                      ${CMAKE_CURRENT_SOURCE_DIR}/lcsn/cmd_info.cpp ${CMAKE_CURRENT_SOURCE_DIR}/lcsn/cmd_pack.cpp
+                      ${CMAKE_CURRENT_SOURCE_DIR}/lcsn/cmd_validate.cpp)
+  target_link_libraries(lcsn PRIVATE lcsn::model nlohmann_json::nlohmann_json)
+  target_compile_options(lcsn PRIVATE -Wall -Wextra)
+  target_compile_definitions(lcsn PRIVATE LCSN_VERSION="${PROJECT_VERSION}")
+  return()
+endif()
+
 find_package(PkgConfig REQUIRED)
 # `lcsn serve` (the web editor's local server): Debian's libcpp-httplib-dev (scripts/setup.sh installs it).
 pkg_check_modules(CPP_HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
