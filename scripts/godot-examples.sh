@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
 # The Godot addon's ready-made example files (integrations/godot/addons/lcsn/examples/), one set per
-# asset in examples/: NAME.image.tres (the packed data for the generic shaders' lcsn_data_tex,
-# `lcsn pack --format godot`) and NAME.png (a 128 x 128 preview, `lcsn render --reference` over
-# the view of examples/gallery.txt). ctest integrations.godot.examples_up_to_date fails when the
+# asset in examples/, from `lcsn pack --format godot-project`: NAME.gdshader (a ready specialised
+# spatial shader, the data inside: no data file) and NAME.image.tres (the packed data for the
+# generic shaders' lcsn_data_tex); and NAME.png (a 128 x 128 preview, `lcsn render --reference`
+# over the view of examples/gallery.txt). ctest integrations.godot.examples_up_to_date fails when the
 # committed files differ from what this writes today.
 #
 #   scripts/godot-examples.sh [--lcsn BINARY] [--out DIR]    (defaults: build/release/tools/lcsn, the addon)
@@ -31,9 +32,10 @@ for asset in "$root"/examples/*.lcsn.json; do
   gsize="$(echo "$args" | sed -nE 's/.*--size ([0-9]+)x[0-9]+.*/\1/p')"
   gscale="$(echo "$args" | sed -nE 's/.*--scale ([0-9.eE+-]+).*/\1/p')"
   scale="$(python3 -c "print(f'{$gscale * $gsize / $size:.5g}')")"
-  "$lcsn" pack "$asset" -o "$tmp" --format godot --name "$name" > /dev/null
+  "$lcsn" pack "$asset" -o "$tmp" --format godot-project --name "$name" > /dev/null
   mv "$tmp/$name.image.tres" "$out/$name.image.tres"
+  mv "$tmp/$name.gdshader" "$out/$name.gdshader"
   "$lcsn" render "$asset" -o "$tmp/$name.png" --size "${size}x${size}" --scale "$scale" --reference > /dev/null
   mv "$tmp/$name.png" "$out/$name.png"
-  echo "godot-examples: $out/$name.{image.tres,png} (preview scale $scale)"
+  echo "godot-examples: $out/$name.{gdshader,image.tres,png} (preview scale $scale)"
 done

@@ -7,7 +7,8 @@ packs exactly what the full tool packs:
   2. the binary links none of OpenImageIO, OpenCV, GL/EGL, glslang (ldd)
   3. for every example: `validate` succeeds, `info --json` gives the full tool's numbers (to 1e-12
      relative: the statistics come from a DFT, and the lean FFT rounds differently from OpenCV's),
-     and `pack --format godot-project` and `--format ubo` write the same files, byte for byte
+     and `pack --format godot-project`, `ubo`, `glsl` and `hlsl` (the specialised shaders) write the
+     same files, byte for byte
   4. an asset with an image density profile is rejected (exit 1) with a message naming the file;
      `--format texture` writes no EXR and says why
 
@@ -82,7 +83,7 @@ with tempfile.TemporaryDirectory(prefix="lcsn-lean-") as tmp:
             # The statistics are doubles from a DFT: the lean FFT rounds differently from OpenCV's.
             worst = compare_json(json.loads(r.stdout), json.loads(rf.stdout))
             check(worst <= 1e-12, f"{name}: info --json equals the full tool's (largest relative difference {worst:.1e}, limit 1e-12)")
-        for fmt in ("godot-project", "ubo"):
+        for fmt in ("godot-project", "ubo", "glsl", "hlsl"):
             a, b = os.path.join(tmp, "lean", fmt, name), os.path.join(tmp, "full", fmt, name)
             ra = run([lean, "pack", asset, "-o", a, "--format", fmt])
             rb = run([full, "pack", asset, "-o", b, "--format", fmt])

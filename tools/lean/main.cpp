@@ -25,7 +25,7 @@ const char* kUsage =
     "Usage: lcsn COMMAND ...\n"
     "  validate ASSET... [--json]        read, check, compile and pack assets; write nothing\n"
     "  info ASSET [--json]               layers, kernels, statistics and cost per pixel\n"
-    "  pack ASSET -o DIR [--format F]    GPU data for the engines (lcsn pack --help)\n"
+    "  pack ASSET -o DIR [--format F]    GPU data and specialised shaders for the engines (lcsn pack --help)\n"
     "  --version\n"
     "The full build adds render, bench, fit, compare and serve (docs/building.md).\n"
     "Exit status: 0 success, 1 bad input, 2 bad usage.\n";

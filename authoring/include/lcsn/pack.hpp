@@ -13,11 +13,21 @@
 //            NAME.material.tres Godot 4 ShaderMaterial (embedded Shader) with shader_parameter/lcsn_data
 //                               = the vec4 array as a flat PackedFloat32Array (4 floats per vec4: the
 //                               value type Godot 4.0 and later all turn into a vec4[] uniform)
+//            NAME.gdshaderinc   the SPECIALISED Godot 4 library of this asset (specialize.hpp): #include it
 //   godot-project                everything a Godot 4 project loads, and no EXR: NAME.image.tres,
 //                               NAME.material.tres, NAME.tex.f32 + NAME.tex.json (LcsnLoader's texture path)
+//            NAME.gdshader      a ready SPECIALISED spatial shader (the addon's lcsn_spatial.gdshader with
+//                               this asset's data and structure as constants): no data file to bind
 //   godot3   NAME.tex.f32       the texture format's raw texels (Godot 3 loads them with Image.create_from_data)
 //            NAME.godot3.shader Godot 3 spatial shader: the flattened library (shaderlib/godot3/lcsn.godot3.glsl,
 //                               embedded at build time) and an example fragment(); no # directive
+//            NAME.godot3.glsl   the SPECIALISED Godot 3 library of this asset, no # directive: paste it
+//   glsl     NAME.glsl          the SPECIALISED desktop GLSL (3.30+) library of this asset: after #version
+//   glsl-es  NAME.es.glsl       the same in GLSL ES 3.00 (WebGL 2)
+//   hlsl     NAME.hlsl          the same in HLSL (SM 5+, Unity, Unreal): #include it
+// A specialised library holds the data as a constant array (no data file) and the asset's structure as
+// compile-time constants (docs/shaderlib.md section 9); an asset of more than kMaxSpecializedVec4 vec4
+// cannot be specialised: write_pack throws (exit 1 in lcsn pack) and writes nothing.
 //
 // Writing is all or nothing: every file goes to a temporary file in DIR first (the real extension
 // kept last), then all are renamed; on any failure the temporary files are removed and no file of
@@ -32,10 +42,10 @@
 
 namespace lcsn {
 
-enum class PackFormat { Ubo, Texture, Godot, Godot3, GodotProject };
+enum class PackFormat { Ubo, Texture, Godot, Godot3, GodotProject, Glsl, GlslEs, Hlsl };
 
-// "ubo", "texture", "godot", "godot3", "godot-project" or "all" (ubo, texture, godot and godot3; a file
-// two formats share is written once).
+// "ubo", "texture", "godot", "godot3", "godot-project", "glsl", "glsl-es", "hlsl" or "all" (every
+// format but godot-project; a file two formats share is written once).
 // Throws std::invalid_argument naming the value.
 std::vector<PackFormat> parse_pack_formats(const std::string& text);
 const char* to_string(PackFormat f);
@@ -44,7 +54,7 @@ const char* to_string(PackFormat f);
 struct PackedFile {
     std::string path;      // DIR/NAME.<suffix>
     std::string kind;      // "ubo.bin", "ubo.json", "tex.f32", "tex.json", "tex.exr", "image.tres", "material.tres",
-                           // "godot3.shader"
+                           // "godot3.shader", "gdshaderinc", "godot3.glsl", "glsl", "es.glsl", "hlsl"
     uint64_t bytes = 0;
 };
 
@@ -61,6 +71,11 @@ std::string godot_material_tres(const GpuData& gpu, const std::string& name);
 // shaderlib/godot3/lcsn.godot3.glsl as it was at build time.
 const std::string& godot3_library();
 std::string godot3_shader(const GpuData& gpu, const std::string& name);
+// The addon's generic spatial shader (integrations/godot/addons/lcsn/lcsn_spatial.gdshader, embedded
+// at build time) and NAME.gdshader of godot-project: that shader with its data-path line replaced by
+// specialized_prelude() (the data as constants). Throws std::invalid_argument as specialized_library.
+const std::string& godot_generic_spatial();
+std::string godot_specialized_spatial(const GpuData& gpu, const std::string& name);
 
 // Writes the formats' files for `gpu` as DIR/NAME.* (see above). Creates DIR (and its parents) when
 // missing. Throws std::runtime_error naming the path and the cause; nothing of this call is left

@@ -12,8 +12,8 @@ add_test(NAME integrations.godot.files
                  ${godot_src}/addons/lcsn ${godot_src}/demo)
 set_tests_properties(integrations.godot.files PROPERTIES LABELS integrations TIMEOUT 300)
 
-# The addon's ready-made example files (one packed .image.tres and one preview .png per asset in
-# examples/) are what scripts/godot-examples.sh writes today.
+# The addon's ready-made example files (a specialised .gdshader, the packed .image.tres and a
+# preview .png per asset in examples/) are what scripts/godot-examples.sh writes today.
 add_test(NAME integrations.godot.examples_up_to_date
          COMMAND ${CMAKE_COMMAND} -DSCRIPT=${PROJECT_SOURCE_DIR}/scripts/godot-examples.sh -DLCSN=$<TARGET_FILE:lcsn>
                  -DCOMMITTED=${godot_src}/addons/lcsn/examples -DOUT=${CMAKE_CURRENT_BINARY_DIR}/examples

@@ -3,7 +3,8 @@
 
   - one top folder lcsn-godot-addon-VERSION/ holding addons/lcsn/ only, VERSION = the project's
   - LICENSE, README.md, icon.svg, plugin.cfg (version VERSION), the library, every shader and
-    script of the addon, and for every asset in examples/ its .image.tres and preview .png
+    script of the addon, and for every asset in examples/ its specialised .gdshader, .image.tres
+    and preview .png
   - each entry byte-identical to the addon's file
   - no test data or build output: nothing from tests/ or the demo, no raw packed data (.tex.f32,
     .tex.exr, .ubo.bin), no editor caches (.import, .uid), no dot files
@@ -50,7 +51,7 @@ with tempfile.TemporaryDirectory(prefix="lcsn-godot-package-") as tmp:
         required |= {os.path.relpath(p, addon) for p in glob.glob(os.path.join(addon, "*.gd*"))}
         for asset in glob.glob(os.path.join(src, "examples", "*.lcsn.json")):
             name = os.path.basename(asset)[: -len(".lcsn.json")]
-            required |= {f"examples/{name}.image.tres", f"examples/{name}.png"}
+            required |= {f"examples/{name}.gdshader", f"examples/{name}.image.tres", f"examples/{name}.png"}
         missing = sorted(required - rel)
         check(not missing, f"holds the {len(required)} required files (missing: {missing})")
         bad = sorted(n for n in rel if any(part.startswith(".") for part in n.split("/"))

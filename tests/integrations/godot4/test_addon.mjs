@@ -130,6 +130,9 @@ void fragment() { ALBEDO = vec3(lcsn_eval_uv(UV * 8.0).x); }
       ['lcsn_canvas.gdshader with the fig6 data', withConstData(addon('lcsn_canvas.gdshader'), fabricUbo), { draws: false }],
       // the VisualShader node's code, called as the node writes it (lcsn_spot_noise_node.gd's CALL)
       ['the LCSN Spot Noise node code with the fig6 data', nodeShader(fabricUbo)],
+      // every shipped specialised shader (examples/NAME.gdshader: the data inside, no data file)
+      ...fs.readdirSync(addon('examples')).filter((f) => f.endsWith('.gdshader')).sort()
+        .map((f) => [`examples/${f} (specialised, as shipped)`, shaderFile(addon(`examples/${f}`))]),
     );
     const drawn = {};
     for (const [what, code, opts = {}] of cases) {
@@ -152,12 +155,23 @@ void fragment() { ALBEDO = vec3(lcsn_eval_uv(UV * 8.0).x); }
       check(stripes > 0.25 * mesh, `${mode}: lcsn_spatial.gdshader with no data shows the debug colour (${stripes} magenta pixels of the mesh's ${mesh})`);
       const noise = magenta(drawn['lcsn_spatial.gdshader with the fig6 data'], white, black);
       check(noise < 0.02 * mesh, `${mode}: lcsn_spatial.gdshader with data does not (${noise} magenta pixels)`);
+      // The shipped specialised fabric draws what the generic shader draws with the same data
+      // (both lit alike; the generic path is held to lcsn render by the pixel test).
+      const spec = drawn['examples/fig6-fabric-weave.gdshader (specialised, as shipped)'];
+      const generic = drawn['lcsn_spatial.gdshader with the fig6 data'];
+      if (!spec) throw new Error('examples/fig6-fabric-weave.gdshader was not drawn');
+      let worst = 0;
+      const meshMask = (i) => [0, 1, 2].some((c) => Math.abs(white.data[3 * i + c] - black.data[3 * i + c]) > 8);
+      for (let i = 0; i < SIZE * SIZE; i++) if (meshMask(i))
+        for (let c = 0; c < 3; c++) worst = Math.max(worst, Math.abs(spec.data[3 * i + c] - generic.data[3 * i + c]));
+      check(worst <= 1, `${mode}: the specialised fig6 shader draws the generic shader's pixels (largest difference ${worst} bytes over the mesh, limit 1)`);
+      check(magenta(spec, white, black) === 0, `${mode}: the specialised fig6 shader needs no data (no debug stripes)`);
       // seed_offset: another realisation, same shader, no new data.
-      const generic = fs.readFileSync(addon('lcsn_spatial.gdshader'), 'utf8');
+      const genericText = fs.readFileSync(addon('lcsn_spatial.gdshader'), 'utf8');
       const offsetLine = 'uniform int seed_offset : hint_range(0, 1000) = 0;';
-      if (!generic.includes(offsetLine)) throw new Error(`${addon('lcsn_spatial.gdshader')}: expected the line '${offsetLine}'`);
+      if (!genericText.includes(offsetLine)) throw new Error(`${addon('lcsn_spatial.gdshader')}: expected the line '${offsetLine}'`);
       const moved = path.join(work, 'lcsn_spatial_offset5.gdshader');
-      fs.writeFileSync(moved, generic.replace(offsetLine, offsetLine.replace('= 0;', '= 5;')));
+      fs.writeFileSync(moved, genericText.replace(offsetLine, offsetLine.replace('= 0;', '= 5;')));
       const errors = await g.loadShader(withConstData(moved, fabricUbo));
       check(errors.length === 0, `${mode}: lcsn_spatial.gdshader with seed_offset 5 compiles ${errors.join(' | ')}`);
       const n = changed(await g.pixels(), drawn['lcsn_spatial.gdshader with the fig6 data']);
