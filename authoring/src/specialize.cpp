@@ -353,11 +353,22 @@ std::string specialized_library(const GpuData& gpu, ShaderDialect d, const std::
                           : d == ShaderDialect::Godot ? "#include this file after shader_type (res:// path), then fragment()."
                                                       : "your #version line, this file, then your main().")
       << "\n\n";
-    for (const auto& [k, v] : defs) o << "#define " << k << " " << v << "\n";
+    o << specialized_prelude(gpu, d) << "\n";
+    o << from_guard(embedded_library(d));
+    return o.str();
+}
+
+std::string specialized_prelude(const GpuData& gpu, ShaderDialect d) {
+    if (d == ShaderDialect::Godot3) throw std::invalid_argument("specialized_prelude: Godot 3 has no preprocessor");
+    if (gpu.data.size() > static_cast<size_t>(kMaxSpecializedVec4))
+        throw std::invalid_argument("specialized shader: the packed data is " + std::to_string(gpu.data.size()) +
+                                    " vec4, more than the " + std::to_string(kMaxSpecializedVec4) +
+                                    " a constant array holds; use the generic library with the data texture");
+    std::ostringstream o;
+    for (const auto& [k, v] : specialization_defines(gpu)) o << "#define " << k << " " << v << "\n";
     if (d == ShaderDialect::GlslEs) o << "precision highp float;\nprecision highp int;\n";
     o << "\n" << data_array(gpu, d, "");
-    o << (d == ShaderDialect::Hlsl ? "float4" : "vec4") << " lcsn_fetch(int index) {\n    return lcsn_spec_data[index];\n}\n\n";
-    o << from_guard(embedded_library(d));
+    o << (d == ShaderDialect::Hlsl ? "float4" : "vec4") << " lcsn_fetch(int index) {\n    return lcsn_spec_data[index];\n}\n";
     return o.str();
 }
 

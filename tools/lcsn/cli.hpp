@@ -36,7 +36,8 @@ struct InputError : std::runtime_error {
 // Every subcommand is `int cmd_NAME(int argc, char** argv)` (argv[0] is the command's name): it builds
 // its own CLI::App, parses with parse_command_line, runs and returns the exit code. main() looks the
 // name up in commands() and calls it; `lcsn --help` lists commands() in this order.
-// Adding a subcommand: write cmd_NAME.cpp, declare it here, add it to commands() in main.cpp.
+// Adding a subcommand: write cmd_NAME.cpp, declare it here, add it to commands() in main.cpp and its
+// summary to command_summary() in cli.cpp (and to tools/lean/main.cpp if the lean build has it).
 int cmd_render(int argc, char** argv);   // cmd_render.cpp
 int cmd_info(int argc, char** argv);     // cmd_info.cpp
 int cmd_bench(int argc, char** argv);    // cmd_bench.cpp
@@ -44,16 +45,16 @@ int cmd_fit(int argc, char** argv);      // cmd_fit.cpp
 int cmd_compare(int argc, char** argv);  // cmd_compare.cpp
 int cmd_pack(int argc, char** argv);     // cmd_pack.cpp
 int cmd_serve(int argc, char** argv);    // cmd_serve.cpp: returns when SIGINT or SIGTERM arrives
+int cmd_validate(int argc, char** argv); // cmd_validate.cpp
 
 struct Command {
     const char* name;
-    const char* summary;                 // the line `lcsn --help` shows
     int (*run)(int argc, char** argv);
 };
-const std::vector<Command>& commands();  // main.cpp
-// The summary of a command of commands() (the description of its own --help for render, info, bench).
+const std::vector<Command>& commands();  // main.cpp (the full tool; the lean one has its own list)
+// The one-line summary of a command (`lcsn --help` and the command's own --help): cli.cpp.
 std::string command_summary(const std::string& name);
-// The footer of `lcsn --help` (exit status, how to get a command's help); render, info and bench show it too.
+// The footer of `lcsn --help` (exit status, how to get a command's help): cli.cpp.
 extern const char* const kMainFooter;
 
 // Runs a command's body after parsing: UsageError -> "lcsn NAME: error: ..." and the usage on stderr,

@@ -42,6 +42,7 @@ struct RenderArgs {
     int threads = 0;                 // 0 = all hardware threads
     bool json = false;
     bool reference = false;          // per-pixel point evaluator instead of the splat renderer
+    int seed_offset = 0;             // realisation: apply_seed_offset (0 = the asset as it is)
 };
 
 std::string fmt_double(double v) {
@@ -153,6 +154,7 @@ int render(const RenderArgs& a, const std::string& backend) {
     } catch (const std::exception& e) {
         throw InputError(a.asset + ": " + e.what());
     }
+    apply_seed_offset(tex, a.seed_offset);
 
     // 3. Render.
     ProgressBar bar;
@@ -203,6 +205,7 @@ int render(const RenderArgs& a, const std::string& backend) {
         j["width"] = rp.width;
         j["height"] = rp.height;
         j["channel"] = channel_name(rp.channel);
+        j["seed_offset"] = a.seed_offset;
         j["threads"] = stats.threads;
         j["seconds"] = stats.seconds;
         j["mpix_per_s"] = mpix_s;
@@ -271,6 +274,9 @@ int cmd_render(int argc, char** argv) {
         ->check(CLI::IsMember({"cpu", "gl"}));
     app.add_flag("--reference", ra.reference,
                  "Evaluate every pixel with the point evaluator (slow reference) instead of splatting");
+    app.add_option("--seed-offset", ra.seed_offset,
+                   "Realisation: every layer seed becomes seed ^ hash(offset), as the shaders' "
+                   "LCSN_SEED_OFFSET (docs/model.md section 7); default 0 = the asset as it is");
     if (const int exit_code = parse_command_line(app, argc, argv, "render"); exit_code >= 0) return exit_code;
     ra.bump_given = app.count("--bump") > 0;
     ra.scale_given = app.count("--scale") > 0;

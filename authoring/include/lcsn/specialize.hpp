@@ -43,6 +43,12 @@ ShaderDefines specialization_defines(const GpuData& gpu);
 // file to bind). Throws std::invalid_argument when the data exceeds kMaxSpecializedVec4.
 std::string specialized_library(const GpuData& gpu, ShaderDialect d, const std::string& name);
 
+// The prelude of specialized_library (not Godot 3): the #define lines, the constant data array and
+// lcsn_fetch over it. Followed by the dialect's generic library (its file or an #include of it) it
+// is the specialised library; `lcsn pack --format godot-project`'s ready NAME.gdshader puts it
+// before the addon's `#include "res://addons/lcsn/lcsn.gdshaderinc"`. Throws as specialized_library.
+std::string specialized_prelude(const GpuData& gpu, ShaderDialect d);
+
 // The generated library text of a dialect as embedded at build time (Godot 3: the template).
 const std::string& embedded_library(ShaderDialect d);
 
