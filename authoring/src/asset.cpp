@@ -715,12 +715,11 @@ private:
             fail(key(key(path, "scale"), "max"), num(l.scale.max) + " must be <= " + num(kMaxScale));
         density_map(l.density_map, key(path, "density_map"));
 
-        const double reach = std::sqrt(2.0 * std::log(1.0 / l.cutoff));  // Mahalanobis radius of the cut
+        const double reach = cut_radius(l.cutoff);  // Mahalanobis radius of the cut
         for (size_t k = 0; k < nk; ++k) {
             const std::string kp = idx(key(path, "kernels"), k);
             const Kernel& kernel = l.kernels[k];
             count(kernel.gaussians.size(), 1, limits::kMaxGaussians, key(kp, "gaussians"), "Gaussians");
-            double support = 0.0;
             for (size_t i = 0; i < kernel.gaussians.size(); ++i) {
                 const Gaussian& g = kernel.gaussians[i];
                 const std::string gp = idx(key(kp, "gaussians"), i);
@@ -738,8 +737,8 @@ private:
                                                "] is too anisotropic; the larger sigma must be at most " +
                                                num(limits::kMaxAnisotropy) + " x the smaller");
                 finite(g.rotation, key(gp, "rotation"));
-                support = std::max(support, std::hypot(g.center.x, g.center.y) + reach * std::max(g.sigma.x, g.sigma.y));
             }
+            const double support = kernel_support(kernel, reach);
             if (support * l.scale.max > limits::kMaxSupport)
                 fail(kp, "support radius " + approx(support) + " x max scale " + num(l.scale.max) + " = " +
                              approx(support * l.scale.max) + " must be <= " + num(limits::kMaxSupport) +

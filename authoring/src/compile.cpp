@@ -92,13 +92,8 @@ CSpot compile_spot(const SpotLayer& l, uint32_t seed, glm::ivec2 tile) {
         CKernel ck;
         ck.first = static_cast<int>(c.gaussians.size());
         ck.count = static_cast<int>(k.gaussians.size());
-        double support = 0.0;
-        for (const Gaussian& g : k.gaussians) {
-            c.gaussians.push_back(compile_gaussian(g, alpha));
-            support = std::max(support, std::hypot(g.center.x, g.center.y) +
-                                            std::sqrt(m_max) * std::max(g.sigma.x, g.sigma.y));
-        }
-        ck.support = static_cast<float>(support);
+        for (const Gaussian& g : k.gaussians) c.gaussians.push_back(compile_gaussian(g, alpha));
+        ck.support = static_cast<float>(kernel_support(k, cut_radius(eps)));
         max_support = std::max(max_support, ck.support);
         c.kernels.push_back(ck);
     }

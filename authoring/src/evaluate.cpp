@@ -11,9 +11,6 @@ namespace {
 
 constexpr float kTwoPi = 6.28318530717958647692f;
 constexpr float kHalfPi = 1.57079632679489661923f;
-// Cell ranges are widened by this much so that float rounding never drops a cell whose impulses
-// reach the point (an extra cell only adds exact zeros).
-constexpr float kSupportMargin = 1e-4f;
 
 int32_t floor_div(int32_t a, int32_t k) {
     int32_t q = a / k;
@@ -319,15 +316,7 @@ Sample evaluate(const CompiledTexture& tex, Point p) {
         n += w * (raw.value - static_cast<float>(mean));
         grad += w * raw.gradient;
     }
-    const float scale = static_cast<float>(tex.output_norm * tex.output.amplitude);
-    Sample s;
-    s.value = static_cast<float>(tex.output.mid) + scale * n;
-    s.gradient = scale * grad;
-    if (tex.output.clamp) {
-        if (s.value <= 0.f || s.value >= 1.f) s.gradient = glm::vec2(0.f);
-        s.value = std::min(std::max(s.value, 0.f), 1.f);
-    }
-    return s;
+    return map_output(tex, n, grad);
 }
 
 }  // namespace lcsn

@@ -39,7 +39,7 @@ uint64_t splat_spot(const CompiledTexture& tex, const CSpot& sp, const RenderPar
     const double v0 = (rp.origin.y + (j0 + 0.5) * rp.scale) / k;
     const int bx = floor_to_int(u0), by = floor_to_int(v0);
     const double lx0 = u0 - bx, ly0 = v0 - by;  // tile origin relative to base cell
-    const double r = sp.support + 1e-4;
+    const double r = sp.support + double(kSupportMargin);
     const int cx0 = floor_to_int(lx0 - r) - 1, cx1 = floor_to_int(lx0 + (tw - 1) * h + r);
     const int cy0 = floor_to_int(ly0 - r) - 1, cy1 = floor_to_int(ly0 + (th - 1) * h + r);
     const double M = sp.m_max, alpha = sp.alpha, beta = sp.beta;
@@ -112,22 +112,17 @@ uint64_t splat_spot(const CompiledTexture& tex, const CSpot& sp, const RenderPar
     return evals;
 }
 
-void write_pixel(const CompiledTexture& tex, const RenderParams& rp, Image& img, int x, int y, float value,
-                 glm::vec2 grad) {
-    if (tex.output.clamp) {
-        if (value <= 0.f || value >= 1.f) grad = glm::vec2(0.f);
-        value = std::min(std::max(value, 0.f), 1.f);
-    }
+// Writes one output sample (already through map_output) in the channel's form.
+void write_pixel(const RenderParams& rp, Image& img, int x, int y, float value, glm::vec2 grad) {
     float* px = img.pixels.data() + (static_cast<size_t>(y) * img.width + x) * img.channels;
     switch (rp.channel) {
         case Channel::Value: px[0] = value; break;
         case Channel::Gradient: px[0] = grad.x; px[1] = grad.y; break;
         case Channel::Normal: {
-            const float nx = -rp.bump * grad.x, ny = -rp.bump * grad.y;
-            const float inv = 1.f / std::sqrt(nx * nx + ny * ny + 1.f);
-            px[0] = 0.5f + 0.5f * nx * inv;
-            px[1] = 0.5f + 0.5f * ny * inv;
-            px[2] = 0.5f + 0.5f * inv;
+            const glm::vec3 nrm = surface_normal(grad, rp.bump);
+            px[0] = 0.5f + 0.5f * nrm.x;
+            px[1] = 0.5f + 0.5f * nrm.y;
+            px[2] = 0.5f + 0.5f * nrm.z;
             break;
         }
     }
@@ -143,8 +138,7 @@ uint64_t render_tile(const CompiledTexture& tex, const RenderParams& rp, Image& 
             for (int a = 0; a < tw; ++a) {
                 const glm::dvec2 p = rp.origin + glm::dvec2(i0 + a + 0.5, j0 + b + 0.5) * rp.scale;
                 Sample s = evaluate(tex, split_point(p));
-                // evaluate() already clamps; write_pixel's clamp is then a no-op.
-                write_pixel(tex, rp, img, i0 + a, j0 + b, s.value, s.gradient);
+                write_pixel(rp, img, i0 + a, j0 + b, s.value, s.gradient);  // evaluate() ends with map_output
             }
         return 0;
     }
@@ -179,13 +173,11 @@ uint64_t render_tile(const CompiledTexture& tex, const RenderParams& rp, Image& 
             }
         }
     }
-    const float scale = static_cast<float>(tex.output_norm * tex.output.amplitude);
-    const float mid = static_cast<float>(tex.output.mid);
     for (int b = 0; b < th; ++b)
         for (int a = 0; a < tw; ++a) {
             const size_t o = static_cast<size_t>(b) * kTile + a;
-            const glm::vec2 g = grad ? glm::vec2(scale * tgx[o], scale * tgy[o]) : glm::vec2(0.f);
-            write_pixel(tex, rp, img, i0 + a, j0 + b, mid + scale * total[o], g);
+            const Sample s = map_output(tex, total[o], grad ? glm::vec2(tgx[o], tgy[o]) : glm::vec2(0.f));
+            write_pixel(rp, img, i0 + a, j0 + b, s.value, s.gradient);
         }
     return evals;
 }

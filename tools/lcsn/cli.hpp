@@ -65,7 +65,7 @@ glm::ivec2 parse_size(const std::string& text, const std::string& option);
 // "X,Y" (two finite numbers). Malformed: UsageError.
 glm::dvec2 parse_pair(const std::string& text, const std::string& option);
 // Cells the point evaluator visits per point for a spot layer of this support radius (layer cells):
-// (ceil(2r) + 1)^2 with r = support + its 1e-4 margin.
+// (ceil(2r) + 1)^2 with r = support + kSupportMargin (compiled.hpp).
 int cells_visited_per_point(float support);
 // The `info --json` description of a compiled texture (without "command" and "asset").
 nlohmann::ordered_json texture_info(const CompiledTexture& tex);

@@ -34,9 +34,9 @@ std::string pad(const std::string& s, size_t w) { return s.size() >= w ? s : s +
 }  // namespace
 
 int cells_visited_per_point(float support) {
-    // The point evaluator visits floor(x - r) .. floor(x + r) per axis, r = support + 1e-4 (its margin):
+    // The point evaluator visits floor(x - r) .. floor(x + r) per axis, r = support + kSupportMargin:
     // at most ceil(2r) + 1 cells.
-    const float r = support + 1e-4f;
+    const float r = support + kSupportMargin;
     const int w = static_cast<int>(std::ceil(2.f * r)) + 1;
     return w * w;
 }

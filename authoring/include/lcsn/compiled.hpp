@@ -116,6 +116,20 @@ inline double layer_stddev(const CLayer& l) {
     return std::get<CLrp>(l.body).stddev;
 }
 
+// ---- Support (the radius formula is in model.hpp: cut_radius, kernel_support) ----
+// Cell ranges around a point are widened by this much (layer cells) so that float rounding never drops
+// a cell whose impulses reach the point (an extra cell only adds exact zeros). The shader library's
+// LCSN_SUPPORT_MARGIN and the packer's cell-span need use the same value.
+constexpr float kSupportMargin = 1e-4f;
+
+// ---- Output map: the normalised Eq. 4 sum n to the output value ----
+// value = mid + scale n and gradient = scale x (the sum's gradient), scale = output_norm x amplitude;
+// with output.clamp the value is clamped to [0, 1] and the gradient is 0 where it is clamped.
+// evaluate() and the splat renderer both end with map_output (evaluate.hpp); the packer stores
+// output_scale.
+inline float output_scale(const CompiledTexture& tex) {
+    return static_cast<float>(tex.output_norm * tex.output.amplitude);
+}
 // Builds the compiled form. Assumes a validated model (see asset.hpp); throws std::invalid_argument
 // on anything it cannot compile.
 CompiledTexture compile(const Texture& texture);

@@ -5,6 +5,7 @@
 // the origin.
 #pragma once
 
+#include <algorithm>
 #include <cstdint>
 
 #include <glm/vec2.hpp>
@@ -65,6 +66,19 @@ Sample eval_layer_raw(const CompiledTexture& tex, int index, Point p);
 
 // Kernel value and gradient at q (kernel coordinates, layer cells).
 Sample eval_kernel(const CSpot& spot, int kernel, glm::vec2 q);
+
+// The output map of compiled.hpp applied to the normalised Eq. 4 sum n and its gradient.
+inline Sample map_output(const CompiledTexture& tex, float n, glm::vec2 grad) {
+    const float scale = output_scale(tex);
+    Sample s;
+    s.value = static_cast<float>(tex.output.mid) + scale * n;
+    s.gradient = scale * grad;
+    if (tex.output.clamp) {
+        if (s.value <= 0.f || s.value >= 1.f) s.gradient = glm::vec2(0.f);
+        s.value = std::min(std::max(s.value, 0.f), 1.f);
+    }
+    return s;
+}
 
 // The texture's output value and gradient.
 Sample evaluate(const CompiledTexture& tex, Point p);

@@ -7,6 +7,8 @@
 // texture units; kernel and profile geometry are given in that layer's cells. See docs/model.md.
 #pragma once
 
+#include <algorithm>
+#include <cmath>
 #include <cstdint>
 #include <string>
 #include <variant>
@@ -190,5 +192,18 @@ struct Texture {
     OutputMap output;
     std::vector<Layer> layers;       // 1..16, at least one Output layer
 };
+
+// ---- Support radius: one formula for the validator (asset.cpp) and the compiler (compile.cpp) ----
+// Mahalanobis radius of the cut, sqrt(m_max) = sqrt(2 ln(1/cutoff)): a Gaussian ends where it falls to
+// cutoff x its peak.
+inline double cut_radius(double cutoff) { return std::sqrt(2.0 * std::log(1.0 / cutoff)); }
+// Support radius of a kernel, layer cells, before the impulse scale: the radius of the disc around the
+// impulse that holds every Gaussian's support, max over the Gaussians of |center| + cut_radius x max sigma.
+inline double kernel_support(const Kernel& k, double cut) {
+    double support = 0.0;
+    for (const Gaussian& g : k.gaussians)
+        support = std::max(support, std::hypot(g.center.x, g.center.y) + cut * std::max(g.sigma.x, g.sigma.y));
+    return support;
+}
 
 }  // namespace lcsn

@@ -5,17 +5,27 @@
 // the point evaluator (evaluate.hpp) to float rounding.
 #pragma once
 
+#include <cmath>
 #include <cstdint>
 #include <functional>
 #include <vector>
 
 #include <glm/vec2.hpp>
+#include <glm/vec3.hpp>
 
 #include "lcsn/compiled.hpp"
 
 namespace lcsn {
 
 enum class Channel { Value, Gradient, Normal };
+
+// The normal of the height field bump x value (x right, y down): N = normalize(-bump dv/dx, -bump dv/dy, 1),
+// as the shader library's lcsn_normal computes it. The Normal channel stores 0.5 + 0.5 N.
+inline glm::vec3 surface_normal(glm::vec2 gradient, float bump) {
+    const float nx = -bump * gradient.x, ny = -bump * gradient.y;
+    const float inv = 1.f / std::sqrt(nx * nx + ny * ny + 1.f);
+    return glm::vec3(nx * inv, ny * inv, inv);
+}
 
 struct RenderParams {
     int width = 512;                 // pixels
