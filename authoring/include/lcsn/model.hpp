@@ -5,6 +5,43 @@
 // Units: "texture units" are the units of the evaluation point p (the integer part of p is the
 // integer cell of the precision API). Each layer has its own lattice whose cell is `cell_size`
 // texture units; kernel and profile geometry are given in that layer's cells. See docs/model.md.
+//
+// ==== Field checklist: every place a new model field must reach ==============================
+// Adding a field (say SpotLayer::foo) is done when each step below handles it or says why not.
+// Steps 1-4 are the asset format; 5-9 the CPU reference; 10-12 the GPU path; 13-15 the rest.
+// Grep for a field of the same kind (e.g. `subdivisions`, `jitter`, `select_density`) to find the lines.
+//   1. model        authoring/include/lcsn/model.hpp   the struct: default, unit, range; limits:: if bounded
+//   2. reader       authoring/src/asset.cpp            Reader::layer / Reader::density / Reader::param
+//                                                      (key lists in keys()/object() reject unknown keys)
+//   3. validator    authoring/src/asset.cpp            Validator::spot / Validator::lrp / Validator::tiling:
+//                                                      one error naming the field, the value, what is expected
+//   4. writer       authoring/src/asset.cpp            layer_json / density_json / param_json (key order)
+//   5. compiled     authoring/include/lcsn/compiled.hpp CSpot / CLrp / CDensity: the float32 form
+//   6. compile      authoring/src/compile.cpp          compile_spot / compile_lrp / compile_density
+//   7. evaluate     authoring/src/evaluate.cpp         eval_spot, make_impulse, impulse_count, eval_kernel,
+//                                                      eval_lrp, eval_density (the executable specification)
+//   8. splat render authoring/src/render.cpp           splat_spot (must match evaluate: tests/unit/test_render.cpp)
+//   9. moments      authoring/src/moments.cpp          spot_moments' sections (impulse_model, kernel_channels,
+//                                                      density_and_period, pixel_model, campbell_term,
+//                                                      mean_field_term, jitter_term); kernel_fourier.hpp for
+//                                                      the kernel; set `exact = false` where approximated
+//  10. pack         authoring/include/lcsn/gpu_pack.hpp offsets (kSpot..., kHeader...) and authoring/src/
+//                   + schema                           gpu_pack.cpp Packer::pack_spot, describe_gpu_data; the
+//                                                      layout table of docs/shaderlib.md section 4
+//  11. shader       shaderlib/src/lcsn.lcsl            lcsn_impl_load_spot (the one record read), then
+//                                                      lcsn_impl_impulse_$L / lcsn_impl_spot_$L / lcsn_impl_lrp;
+//                                                      regenerate: python3 shaderlib/generate.py
+//  12. tests        tests/gpu/textures.cpp             a targeted texture using the field (parity, shader-on-CPU,
+//                                                      pack tests all loop over it); tests/unit/test_asset.cpp
+//                                                      rich_texture (round trip) and EachRuleHasItsError
+//  13. docs         docs/asset-format.md (the key), docs/model.md (the meaning), docs/shaderlib.md (layout)
+//  14. copies       the generated dialects and the integration copies (integrations/godot, godot3, unity,
+//                   unreal, web): regenerate and commit; the drift tests print the command
+//  15. web editor   integrations/web/src/panel.js (the control), asset-edit.js (the edit); the core
+//                   validates and packs (lcsn serve), so nothing else is re-implemented there
+// An LRP field takes the same steps with the lrp / CLrp / eval_lrp / lcsn_impl_lrp names; a density
+// source field: Reader::density, Validator::density, density_json, CDensity, compile_density,
+// eval_density, the moments' DensityView, lcsn_impl_density_*.
 #pragma once
 
 #include <algorithm>
