@@ -98,8 +98,8 @@
 // ==== LRP layers ================================================================================
 // n = sum_strata sum_cells W_c(x) sum_{j<J} A_j cos(2 pi f_j.(x - x_c) + phase), windows with
 // sum_c W_c^2 = 1 and independent uniform phases: mean 0, variance sum_strata J E[A^2] / 2, E[A^2]
-// over the exact rand_index probabilities of the candidates (exact and constant in x, assuming the
-// strata are independent: see the note on strata of equal cell size in the test suite).
+// over the exact rand_index probabilities of the candidates (exact and constant in x: the strata are
+// independent, their cell seeds mix in the stratum index; Stats.LrpTwoStrataSameCellSize checks it).
 #include "lcsn/moments.hpp"
 
 #include <algorithm>

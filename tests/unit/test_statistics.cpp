@@ -412,9 +412,9 @@ TEST(Stats, LrpMoments) {
     expect_moments(texture({l}), "LRP (render)", 0.9);
 }
 
-// Known defect, reported: two strata with the same cell size share the cell seeds, so their
-// cosines are phase-locked (variance twice the closed form at cell centres). Enable once the
-// seed mixes in the stratum index (evaluate.cpp eval_lrp and the shader mirror).
+// Two strata with the same cell size: the cell seed mixes in the stratum index (evaluate.cpp eval_lrp
+// and the shader's mirror), so their cosines are independent and the variance at cell centres is the
+// closed form's sum over the strata (with shared seeds it would be twice that: phase-locked cosines).
 TEST(Stats, LrpTwoStrataSameCellSize) {
     LrpLayer l = lrp(4, 4, {{{0.3, 0.1}, 1.0}});
     LrpStratum s2 = l.strata[0];

@@ -1,4 +1,4 @@
-// lcsn by-example fitting: quality measures (docs/by-example.md, anchors.md section 5).
+// lcsn by-example fitting: quality measures (docs/by-example.md, "Quality measures").
 //
 // PSNR is only meaningful between an image and an approximation of that same image: it is used for
 // the block fits, never between an example and a synthesis (two realisations of a texture). Those are
