@@ -33,9 +33,10 @@ std::string fmt(double v) {
 }
 
 // Compares a program's lcsn_eval with the reference at a location; returns (value err / tol, grad err / tol).
-std::pair<double, double> compare(gl::Program& prog, const TestTexture& t, const Location& loc, const std::string& what) {
+std::pair<double, double> compare(gl::Program& prog, const GpuData* data, const TestTexture& t, const Location& loc,
+                                  const std::string& what) {
     const std::vector<Point> pts = grid_points(loc.base, t.step, kPoints);
-    const std::vector<float> out = run_program(prog, nullptr, gl::DataPath::Texture, kEval, 0, pts);
+    const std::vector<float> out = run_program(prog, data, gl::DataPath::Texture, kEval, 0, pts);
     std::vector<Sample> ref;
     double glo = 1e300, ghi = -1e300;
     for (const Point& p : pts) {
@@ -63,19 +64,16 @@ class SpecializedParity : public ::testing::TestWithParam<std::string> {};
 // Every texture, the dialect's specialised shader: compiles, lcsn_supported(), values and gradients.
 TEST_P(SpecializedParity, EveryTextureMatchesTheReference) {
     const std::string key = GetParam();
-    // "godot3": the Godot 3 specialised file (no preprocessor) as GLSL ES 3.00 on the ES context.
+    // "godot3": the Godot 3 specialised file (no preprocessor) as GLSL ES 3.00 on the ES context (Godot
+    // declares the precisions itself; here the prelude does, highp samplers included).
     const bool godot3 = key == "godot3";
     const DialectSpec& d = dialect(godot3 ? "es300" : key);
     int cases = 0, textures = 0;
     const bool both_locations = key == "glsl450" || key == "es300";  // the others: the far location
     double worst_v = 0, worst_g = 0;
-    // Godot 3's file holds the data in a local array of lcsn_fetch (Godot 3.2 has no global constant
-    // arrays), which llvmpipe compiles slowly: its first kGodot3Textures textures here; the real Godot 3.2
-    // runs it in integrations.godot3.specialized_*.
-    constexpr int kGodot3Textures = 4;
+    // (Godot 3's file reads its data from lcsn_data_tex: Godot 3.2 has no global constant arrays.)
     const std::vector<TestTexture> catalogue = all_textures();
     for (const TestTexture& t : catalogue) {
-        if (godot3 && textures == kGodot3Textures) break;
         const GpuData data = pack_gpu_data(t.compiled);
         SCOPED_TRACE(key + " " + t.name);
         std::unique_ptr<gl::Program> prog;
@@ -85,27 +83,28 @@ TEST_P(SpecializedParity, EveryTextureMatchesTheReference) {
             context(gl::Api::ES);
             prog = std::make_unique<gl::Program>(
                 "Godot 3 specialised (as GLSL ES)", std::vector<gl::ShaderPart>{gl::fullscreen_vertex_shader("300 es")},
-                std::vector<gl::ShaderPart>{{"prelude", "#version 300 es\nprecision highp float;\nprecision highp int;\n", 1},
+                std::vector<gl::ShaderPart>{{"prelude", "#version 300 es\nprecision highp float;\nprecision highp int;\nprecision highp sampler2D;\n", 1},
                                             {"specialised godot3", lib, 1},
                                             {"tests/gpu test main", glsl_test_main(false), 0}});
         } else {
             prog = build_specialized_program(d, data);
         }
         ++textures;
-        const std::vector<float> info = run_program(*prog, nullptr, gl::DataPath::Texture, kInfo, 0, grid_points({0.0, 0.0}, 1.0, 1));
+        const GpuData* bound = godot3 ? &data : nullptr;
+        const std::vector<float> info = run_program(*prog, bound, gl::DataPath::Texture, kInfo, 0, grid_points({0.0, 0.0}, 1.0, 1));
         EXPECT_EQ(info[0], 1.f) << "lcsn_supported()";
         EXPECT_EQ(static_cast<size_t>(info[1]), t.compiled.layers.size()) << "lcsn_layer_count()";
         for (const Location& loc : {kFar, kNear}) {
             if (std::string(loc.name) != kFar.name && !both_locations) continue;
-            const auto [v, g] = compare(*prog, t, loc, key + " specialised");
+            const auto [v, g] = compare(*prog, bound, t, loc, key + " specialised");
             worst_v = std::max(worst_v, v);
             worst_g = std::max(worst_g, g);
             ++cases;
         }
     }
-    EXPECT_EQ(textures, godot3 ? kGodot3Textures : static_cast<int>(catalogue.size()));
+    EXPECT_EQ(textures, static_cast<int>(catalogue.size()));
     EXPECT_EQ(cases, textures * (both_locations ? 2 : 1)) << "every texture compared";
-    if (!godot3) EXPECT_GE(textures, 20) << "the catalogue was walked";
+    EXPECT_GE(textures, 20) << "the catalogue was walked";
     report(key + " specialised: " + std::to_string(textures) + " textures, " + std::to_string(cases) +
            " cases, worst value error " + fmt(worst_v) + " of the tolerance, gradient " + fmt(worst_g));
     print_report("specialised shaders, " + key);

@@ -70,10 +70,11 @@ TEST(Specialize, EveryDialectHoldsTheDataAndTheLibrary) {
         for (ShaderDialect d : {ShaderDialect::Glsl, ShaderDialect::GlslEs, ShaderDialect::Hlsl, ShaderDialect::Godot, ShaderDialect::Godot3}) {
             SCOPED_TRACE(std::string(name) + " " + to_string(d));
             const std::string s = specialized_library(g, d, name);
-            EXPECT_NE(s.find("lcsn_spec_data[" + std::to_string(g.data.size()) + "]"), std::string::npos);
+            // The data as a constant array; Godot 3 (no global constant arrays): the data texture.
+            EXPECT_EQ(s.find("lcsn_spec_data[" + std::to_string(g.data.size()) + "]") != std::string::npos, d != ShaderDialect::Godot3);
             EXPECT_NE(s.find("vec3 lcsn_eval(") == std::string::npos ? s.find("float3 lcsn_eval(") : 0, std::string::npos);
             if (d == ShaderDialect::Godot3) {
-                EXPECT_EQ(s.find("uniform sampler2D"), std::string::npos) << "no data texture to bind";
+                EXPECT_NE(s.find("uniform sampler2D lcsn_data_tex;"), std::string::npos) << "the data texture";
                 EXPECT_EQ(s.find('#'), std::string::npos) << "Godot 3 has no preprocessor";
                 EXPECT_EQ(s.find("struct "), std::string::npos);
             } else {

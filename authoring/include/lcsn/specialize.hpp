@@ -10,6 +10,8 @@
 //             from its include guard on. The library reads the LCSN_SPEC_* values at its one seam
 //             (lcsn_layer_count, lcsn_impl_load_spot, lcsn_impl_kernel_range), nowhere else.
 //
+// Godot 3.2 has no global constant arrays: its specialised file reads the data from the data texture
+// lcsn_data_tex (NAME.tex.f32) instead, the structure still compile-time.
 // Godot 3 has no preprocessor: its library is shaderlib/godot3/lcsn.godot3.template.glsl (the Godot 4
 // text with structs expanded and uint literals rewritten by generate.py, directives kept), and
 // resolve_directives() evaluates its #if/#define lines with the prelude's values, driven by the
