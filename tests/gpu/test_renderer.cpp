@@ -72,6 +72,7 @@ TEST(GpuRenderer, FeatureDefinesKeepEveryTextureExact) {
     EXPECT_GE(by_defines.size(), 3u);  // the texture set covers several feature combinations
     for (const auto& [key, textures] : by_defines) {
         gl::GpuRenderer::Options o;
+        o.asset_features = false;          // the options explicitly, as feature_defines gives them
         o.extra_defines = defines_of[key];
         gl::GpuRenderer r(ctx, o);
         for (const TestTexture* t : textures) {

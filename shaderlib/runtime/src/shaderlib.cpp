@@ -283,20 +283,35 @@ void DataBinding::apply(const Program& program, int unit) const {
 
 // ---- GpuRenderer ----
 GpuRenderer::GpuRenderer(const Context& context, Options options) : options_(std::move(options)), api_(context.info().api) {
+    build_program({});
+}
+
+void GpuRenderer::build_program(const Defines& features) {
     const bool es = api_ == Api::ES;
     Defines defines = data_defines(options_.path, options_.data_size);
+    defines.insert(defines.end(), features.begin(), features.end());
     defines.insert(defines.end(), options_.extra_defines.begin(), options_.extra_defines.end());
     ShaderPart main_part{"GpuRenderer main", kRenderMain, 1};
     const std::string version = es ? "300 es" : "330 core";
     program_ = std::make_unique<Program>(es ? "GLSL ES 3.00" : "GLSL 3.30", std::vector<ShaderPart>{fullscreen_vertex_shader(version)},
                                          library_fragment(es ? Dialect::Es : Dialect::Glsl, version, defines, main_part));
+    program_features_.clear();
+    for (const auto& [n, v] : features) program_features_ += n + "=" + v + ";";
 }
 
 GpuRenderer::~GpuRenderer() = default;
 
 void GpuRenderer::set_texture(const CompiledTexture& tex) {
-    gpu_ = pack_gpu_data(tex);
-    binding_ = std::make_unique<DataBinding>(gpu_, options_.path, options_.data_size);
+    GpuData gpu = pack_gpu_data(tex);
+    auto binding = std::make_unique<DataBinding>(gpu, options_.path, options_.data_size);
+    if (options_.asset_features) {
+        Defines features = feature_defines(gpu);
+        std::string key;
+        for (const auto& [n, v] : features) key += n + "=" + v + ";";
+        if (key != program_features_) build_program(features);  // throws before anything changes
+    }
+    gpu_ = std::move(gpu);
+    binding_ = std::move(binding);
 }
 
 void GpuRenderer::set_model(const Texture& model, const std::string& file) {

@@ -108,6 +108,9 @@ public:
         int data_size = 2048;        // LCSN_DATA_SIZE for Array / Block (plain arrays: within GL_MAX_FRAGMENT_UNIFORM_VECTORS)
         int tile = 256;              // pixels per tile side
         Defines extra_defines;       // more LCSN_* options
+        // Compile out the features each texture does not use (feature_defines): set_texture rebuilds the
+        // program when they change. Same results, less work per impulse (docs/shaderlib.md section 3).
+        bool asset_features = true;
     };
     // Uses the current context (desktop: GLSL 3.30 core dialect; ES: GLSL ES 3.00).
     GpuRenderer(const Context& context, Options options);
@@ -126,8 +129,10 @@ public:
     const GpuData& data() const { return gpu_; }
 
 private:
+    void build_program(const Defines& features);
     Options options_;
     Api api_;
+    std::string program_features_;   // the feature options program_ was built with ("" = all on)
     std::unique_ptr<Program> program_;
     std::unique_ptr<DataBinding> binding_;
     GpuData gpu_;
