@@ -25,7 +25,7 @@ add_test(NAME integrations.godot4.pixels
 # SwiftShader takes every core: the two never run at the same time. Each takes 1 to 2 minutes on an
 # idle 2-core machine; under a load average of 20 the addon test took over 4 minutes.
 set_tests_properties(integrations.godot4.addon integrations.godot4.pixels PROPERTIES
-                     LABELS integrations TIMEOUT 900 RESOURCE_LOCK lcsn_godot4_chromium)
+                     LABELS integrations TIMEOUT 1500 RESOURCE_LOCK lcsn_godot4_chromium)
 
 # The demo project's committed packed data is current.
 add_test(NAME integrations.godot4.demo_data_up_to_date

@@ -94,14 +94,15 @@ export class Godot {
   async loadShader(code) {
     const before = await this.page.evaluate(() => [window.lcsnErrors.length, window.lcsnLoaded || 0]);
     await this.page.evaluate((c) => window.GodotShaderViewer.loadShader(c), code);
-    await this.page.waitForFunction((n) => (window.lcsnLoaded || 0) > n, before[1], { timeout: 60000 });
+    await this.page.waitForFunction((n) => (window.lcsnLoaded || 0) > n, before[1], { timeout: 300000 });   // slow under load
     await this.frames(2);   // the material draws (and a failed one reports) within these frames
     return this.page.evaluate((n) => window.lcsnErrors.slice(n), before[0]);
   }
 
   // The canvas as { width, height, data: RGB bytes, 3 per pixel }, read from a screenshot of the page.
   async pixels(savePath) {
-    const png = await this.page.screenshot({ clip: { x: 0, y: 0, width: this.size, height: this.size } });
+    // No 30 s default: on SwiftShader under load one frame of a heavy shader can take longer.
+    const png = await this.page.screenshot({ clip: { x: 0, y: 0, width: this.size, height: this.size }, timeout: 300000 });
     if (savePath) fs.writeFileSync(savePath, png);
     const { width, height, data } = PNG.sync.read(png);   // always RGBA; the canvas is opaque
     const rgb = new Uint8Array(width * height * 3);
