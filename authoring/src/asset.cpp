@@ -114,11 +114,17 @@ public:
         if (!f->is_string() || f->get<std::string>() != "lcsn") fail("format", describe(*f) + " must be \"lcsn\"");
         Texture t;
         t.version = version(root);
-        keys(root, "", {"format", "version", "name", "description", "seed", "tile_period", "output", "layers"});
+        keys(root, "", {"format", "version", "name", "description", "seed", "tile_period", "render_scale", "output",
+                        "layers"});
         opt_string(root, "", "name", t.name);
         opt_string(root, "", "description", t.description);
         opt_u32(root, "", "seed", t.seed);
         opt_ivec2(root, "", "tile_period", t.tile_period);
+        if (root.contains("render_scale")) {
+            double rs = 0.0;
+            opt_double(root, "", "render_scale", rs);
+            t.render_scale = rs;
+        }
         if (const json* o = object_field(root, "", "output", {"mid", "amplitude", "clamp"})) {
             opt_double(*o, "output", "mid", t.output.mid);
             opt_double(*o, "output", "amplitude", t.output.amplitude);
@@ -548,6 +554,12 @@ public:
             irange(t_.tile_period[a], 0, limits::kMaxTilePeriod, idx("tile_period", static_cast<size_t>(a)));
         if ((t_.tile_period.x > 0) != (t_.tile_period.y > 0))
             fail("tile_period", vec(t_.tile_period) + " must be [0, 0] (not tileable) or have both components > 0");
+        if (t_.render_scale) {
+            positive(*t_.render_scale, "render_scale");
+            if (*t_.render_scale > limits::kMaxRenderScale)
+                fail("render_scale", num(*t_.render_scale) + " must be <= " + num(limits::kMaxRenderScale) +
+                                         " texture units per pixel (omit it for the renderer's default)");
+        }
         finite(t_.output.mid, "output.mid");
         finite(t_.output.amplitude, "output.amplitude");
         const size_t n = t_.layers.size();
@@ -1087,6 +1099,7 @@ std::string to_json(const Texture& t) {
     j["description"] = t.description;
     j["seed"] = t.seed;
     j["tile_period"] = ivec(t.tile_period);
+    if (t.render_scale) j["render_scale"] = *t.render_scale;
     ojson o;
     o["mid"] = t.output.mid;
     o["amplitude"] = t.output.amplitude;

@@ -142,6 +142,8 @@ void same(const Texture& a, const Texture& b) {
     SAME(a.description, b.description);
     SAME(a.seed, b.seed);
     SAME(a.tile_period, b.tile_period);
+    ASSERT_EQ(a.render_scale.has_value(), b.render_scale.has_value());
+    if (a.render_scale) SAME_D(*a.render_scale, *b.render_scale);
     SAME_D(a.output.mid, b.output.mid);
     SAME_D(a.output.amplitude, b.output.amplitude);
     SAME(a.output.clamp, b.output.clamp);
@@ -170,6 +172,7 @@ Texture rich_texture() {
     t.description = "line 1\nline 2\ttab";
     t.seed = 4294967295u;
     t.tile_period = {16, 8};
+    t.render_scale = 0.1;
     t.output.mid = 0.1;
     t.output.amplitude = 1.0 / 3.0;
     t.output.clamp = true;
@@ -393,6 +396,21 @@ TEST(Asset, MinimalAssetTakesModelDefaults) {
     same(u, expected);
 }
 
+// render_scale is optional: an asset without it reads and writes without it (other assets unchanged);
+// one with it round-trips exactly.
+TEST(Asset, RenderScaleIsOptional) {
+    const Texture t = parse_asset(kBase, "base.lcsn.json");
+    EXPECT_FALSE(t.render_scale.has_value());
+    EXPECT_EQ(to_json(t).find("render_scale"), std::string::npos);
+    json j = json::parse(std::string(kBase));
+    j["render_scale"] = 0.125;
+    const Texture u = parse_asset(j.dump(), "scaled.lcsn.json");
+    ASSERT_TRUE(u.render_scale.has_value());
+    EXPECT_EQ(*u.render_scale, 0.125);
+    EXPECT_EQ(json::parse(to_json(u))["render_scale"], 0.125);
+    same(parse_asset(to_json(u), "again.lcsn.json"), u);
+}
+
 TEST(Asset, BaseOfTheBadTableIsValid) { EXPECT_NO_THROW(parse_asset(kBase, "base.lcsn.json")); }
 
 TEST(Asset, EachRuleHasItsError) {
@@ -449,6 +467,10 @@ TEST(Asset, EachRuleHasItsError) {
                                            j["layers"][3]["role"] = "density"; },
          "layers", "no layer has role \"output\" and weight > 0"},
         {"weight negative", [](json& j) { j["layers"][2]["weight"] = -1; }, "layers[2].weight", "-1 must be >= 0"},
+        {"render scale zero", [](json& j) { j["render_scale"] = 0; }, "render_scale", "0 must be > 0"},
+        {"render scale negative", [](json& j) { j["render_scale"] = -0.5; }, "render_scale", "must be > 0"},
+        {"render scale huge", [](json& j) { j["render_scale"] = 1e9; }, "render_scale", "must be <= 65536"},
+        {"render scale text", [](json& j) { j["render_scale"] = "1/8"; }, "render_scale", "must be a number"},
         {"tile half zero", [](json& j) { j["tile_period"] = {0, 4}; }, "tile_period", "must be [0, 0]"},
         {"tile negative", [](json& j) { j["tile_period"] = {-4, 4}; }, "tile_period[0]", "-4 must be in 0..1048576"},
         {"tile not cell multiple", [](json& j) { j["tile_period"] = {6, 6}; j["layers"][0]["cell_size"] = 4; },

@@ -127,6 +127,12 @@ int cmd_render(const RenderArgs& a, const std::string& backend) {
 
     // 2. The asset.
     Texture texture = load_asset(a.asset);  // AssetError: "<file>: <field>: <problem>"
+    // No --scale: the asset's natural render scale when it has one (a fitted asset: the example's pixels).
+    const char* scale_source = a.scale_given ? "option" : "default";
+    if (!a.scale_given && texture.render_scale) {
+        rp.scale = *texture.render_scale;
+        scale_source = "asset";
+    }
     CompiledTexture tex;
     try {
         tex = compile(texture);
@@ -182,6 +188,8 @@ int cmd_render(const RenderArgs& a, const std::string& backend) {
         j["output"] = a.output;
         j["width"] = rp.width;
         j["height"] = rp.height;
+        j["scale"] = rp.scale;
+        j["scale_source"] = scale_source;
         j["channel"] = channel_name(rp.channel);
         j["threads"] = stats.threads;
         j["seconds"] = stats.seconds;

@@ -118,7 +118,7 @@ int main(int argc, char** argv) {
                        "Texture point X,Y at the image's top-left corner (default " + fmt_double(defaults.origin.x) +
                            "," + fmt_double(defaults.origin.y) + "); negative values: --origin=-4,2");
     render->add_option("--scale", ra.scale,
-                       "Texture units per pixel (default " + fmt_double(defaults.scale) + ")");
+                       "Texture units per pixel (default: the asset's render_scale, else " + fmt_double(defaults.scale) + ")");
     render->add_option("--channel", ra.channel, "value (1 channel), gradient (2) or normal (3); default value")
         ->check(CLI::IsMember({"value", "gradient", "normal"}));
     render->add_option("--bump", ra.bump, "Normal channel: bump strength (default " + fmt_double(defaults.bump) + ")");

@@ -8,6 +8,7 @@
 #pragma once
 
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <variant>
 #include <vector>
@@ -41,6 +42,7 @@ constexpr int kMaxStrata = 16;              // LRP strata
 constexpr int kMaxCosines = 64;             // cosines per LRP cell
 constexpr int kMaxFrequencies = 256;        // candidate frequencies per stratum
 constexpr int kMaxTilePeriod = 1 << 20;     // texture units
+constexpr double kMaxRenderScale = 65536.0; // texture units per pixel, the asset's natural render scale
 }  // namespace limits
 
 // ---- Kernel (Eq. 3): a sum of anisotropic Gaussians. ----
@@ -187,6 +189,9 @@ struct Texture {
     std::string description;
     uint32_t seed = 1;
     glm::ivec2 tile_period{0, 0};    // texture units; 0 = not tileable; else a multiple of every period
+    // The asset's natural render scale (texture units per pixel), e.g. the example's pixel scale of a
+    // fitted asset; used by renderers when no scale is asked for. Absent: the renderer's default.
+    std::optional<double> render_scale;
     OutputMap output;
     std::vector<Layer> layers;       // 1..16, at least one Output layer
 };
