@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <random>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -185,6 +186,197 @@ Metrics compare_images(const Plane& a, const Plane& b) {
     m.histogram_wasserstein = histogram_wasserstein(a, b);
     m.autocorrelation_ssim = autocorrelation_ssim(a, b);
     return m;
+}
+
+// ---- Structure: random phase, halves, patch SWD, radial PSD distance ----
+
+Plane random_phase(const Plane& example, unsigned long long seed) {
+    if (example.width < 1 || example.height < 1) throw std::invalid_argument("random_phase: empty plane");
+    const Plane per = periodic_smooth(example).periodic;
+    cv::Mat f = detail::dft_of(per);
+    Plane noise(example.width, example.height);
+    std::mt19937_64 rng(seed);  // the standard fixes mt19937_64's sequence: the same on every platform
+    for (float& v : noise.v) v = static_cast<float>(double(rng() >> 11) * (1.0 / 9007199254740992.0) - 0.5);
+    const cv::Mat g = detail::dft_of(noise);
+    for (int y = 0; y < f.rows; ++y) {
+        cv::Vec2d* fr = f.ptr<cv::Vec2d>(y);
+        const cv::Vec2d* gr = g.ptr<cv::Vec2d>(y);
+        for (int x = 0; x < f.cols; ++x) {
+            if (x == 0 && y == 0) continue;  // DC: the mean, kept
+            const double a = std::hypot(fr[x][0], fr[x][1]), n = std::hypot(gr[x][0], gr[x][1]);
+            fr[x] = n > 0.0 ? cv::Vec2d(a * gr[x][0] / n, a * gr[x][1] / n) : cv::Vec2d(a, 0.0);
+        }
+    }
+    return detail::idft_real(f);
+}
+
+void split_halves(const Plane& p, Plane& first, Plane& second) {
+    if (p.width >= p.height) {
+        const int h = p.width / 2;
+        first = crop(p, 0, 0, h, p.height);
+        second = crop(p, h, 0, h, p.height);
+    } else {
+        const int h = p.height / 2;
+        first = crop(p, 0, 0, p.width, h);
+        second = crop(p, 0, h, p.width, h);
+    }
+}
+
+namespace {
+
+void check_min(const Plane& p, int w, int h, const char* what) {
+    if (p.width < w || p.height < h)
+        throw std::invalid_argument(std::string(what) + " is " + std::to_string(p.width) + "x" + std::to_string(p.height) +
+                                    "; expected at least " + std::to_string(w) + "x" + std::to_string(h) + " pixels");
+}
+
+// Every 8 x 8 patch at a stride keeping at most kSwdMaxPatches, one row each (CV_32F).
+cv::Mat patches(const Plane& p) {
+    const int nx0 = p.width - kSwdPatch + 1, ny0 = p.height - kSwdPatch + 1;
+    int s = 1;
+    while (size_t((nx0 + s - 1) / s) * size_t((ny0 + s - 1) / s) > size_t(kSwdMaxPatches)) ++s;
+    const int nx = (nx0 + s - 1) / s, ny = (ny0 + s - 1) / s;
+    cv::Mat m(nx * ny, kSwdPatch * kSwdPatch, CV_32F);
+    int r = 0;
+    for (int j = 0; j < ny; ++j)
+        for (int i = 0; i < nx; ++i, ++r) {
+            float* row = m.ptr<float>(r);
+            for (int dy = 0; dy < kSwdPatch; ++dy)
+                for (int dx = 0; dx < kSwdPatch; ++dx) row[dy * kSwdPatch + dx] = p(i * s + dx, j * s + dy);
+        }
+    return m;
+}
+
+// kSwdProjections unit directions in R^64, one per column (CV_32F), drawn once from kSwdSeed.
+const cv::Mat& projections() {
+    static const cv::Mat dirs = [] {
+        const int d = kSwdPatch * kSwdPatch;
+        cv::Mat m(d, kSwdProjections, CV_32F);
+        std::mt19937_64 rng(kSwdSeed);
+        const auto uniform = [&] { return (double(rng() >> 11) + 0.5) * (1.0 / 9007199254740992.0); };
+        for (int c = 0; c < kSwdProjections; ++c) {
+            std::vector<double> v(d);
+            double n2 = 0.0;
+            for (int k = 0; k < d; ++k) {  // Box-Muller: a Gaussian vector, normalised
+                v[k] = std::sqrt(-2.0 * std::log(uniform())) * std::cos(2.0 * 3.14159265358979323846 * uniform());
+                n2 += v[k] * v[k];
+            }
+            for (int k = 0; k < d; ++k) m.at<float>(k, c) = static_cast<float>(v[k] / std::sqrt(n2));
+        }
+        return m;
+    }();
+    return dirs;
+}
+
+// Power spectral density of the periodic component (power x W H, so that sizes compare), DC at 0.
+Plane density_no_dc(const Plane& p) {
+    Plane s = power_spectrum(p, true);
+    const double wh = double(p.width) * p.height;
+    for (float& v : s.v) v = static_cast<float>(v * wh);
+    s.v[0] = 0.f;
+    return s;
+}
+
+std::vector<double> radial_bands(const Plane& density) {
+    const int W = density.width, H = density.height;
+    std::vector<double> sum(kPsdBins, 0.0);
+    std::vector<int> cnt(kPsdBins, 0);
+    for (int y = 0; y < H; ++y)
+        for (int x = 0; x < W; ++x) {
+            if (x == 0 && y == 0) continue;
+            const double fx = signed_frequency(x, W), fy = signed_frequency(y, H);
+            const int bin = static_cast<int>(std::floor(std::sqrt(fx * fx + fy * fy) / 0.5 * kPsdBins));
+            if (bin < 0 || bin >= kPsdBins) continue;
+            sum[bin] += density(x, y);
+            ++cnt[bin];
+        }
+    for (int k = 0; k < kPsdBins; ++k) sum[k] = cnt[k] ? sum[k] / cnt[k] : -1.0;  // -1: empty band
+    return sum;
+}
+
+}  // namespace
+
+double patch_swd(const Plane& a, const Plane& b) {
+    check_min(a, kSwdPatch, kSwdPatch, "the first image");
+    check_min(b, kSwdPatch, kSwdPatch, "the second image");
+    cv::Mat pa, pb;
+    cv::gemm(patches(a), projections(), 1.0, cv::Mat(), 0.0, pa);
+    cv::gemm(patches(b), projections(), 1.0, cv::Mat(), 0.0, pb);
+    const int na = pa.rows, nb = pb.rows, q = std::min(na, nb);
+    std::vector<float> va(na), vb(nb);
+    double total = 0.0;
+    for (int c = 0; c < kSwdProjections; ++c) {
+        for (int i = 0; i < na; ++i) va[i] = pa.at<float>(i, c);
+        for (int i = 0; i < nb; ++i) vb[i] = pb.at<float>(i, c);
+        std::sort(va.begin(), va.end());
+        std::sort(vb.begin(), vb.end());
+        // W1 of the two empirical distributions through their quantile functions at q mid-levels
+        // (exact when the counts are equal).
+        double s = 0.0;
+        for (int k = 0; k < q; ++k) {
+            const double t = (k + 0.5) / q;
+            s += std::fabs(double(va[std::min(na - 1, int(t * na))]) - vb[std::min(nb - 1, int(t * nb))]);
+        }
+        total += s / q;
+    }
+    return total / kSwdProjections;
+}
+
+double psd_distance(const Plane& a, const Plane& b) {
+    check_min(a, 8, 8, "the first image");
+    check_min(b, 8, 8, "the second image");
+    const Plane da = density_no_dc(a), db = density_no_dc(b);
+    const std::vector<double> ba = radial_bands(da), bb = radial_bands(db);
+    double top = 0.0;
+    for (int k = 0; k < kPsdBins; ++k) top = std::max({top, ba[k], bb[k]});
+    const double fl = std::max(kPsdFloor * top, 1e-30);
+    double s = 0.0;
+    int used = 0;
+    for (int k = 0; k < kPsdBins; ++k) {
+        if (ba[k] < 0.0 || bb[k] < 0.0) continue;
+        const double d = std::log10((ba[k] + fl) / (bb[k] + fl));
+        s += d * d;
+        ++used;
+    }
+    return used ? std::sqrt(s / used) : 0.0;
+}
+
+std::vector<double> radial_log_psd(const Plane& p) {
+    check_min(p, 8, 8, "the image");
+    std::vector<double> b = radial_bands(density_no_dc(p));
+    for (double& v : b) v = v > 0.0 ? std::log10(v) : std::numeric_limits<double>::quiet_NaN();
+    return b;
+}
+
+StructureMetrics structure_metrics(const Plane& example, const Plane& synthesis, const Plane& rp) {
+    const bool wide = example.width >= example.height;
+    check_min(example, wide ? 2 * kSwdPatch : kSwdPatch, wide ? kSwdPatch : 2 * kSwdPatch, "the example");
+    if (rp.width != example.width || rp.height != example.height)
+        throw std::invalid_argument("structure_metrics: the random-phase plane must have the example's size");
+    StructureMetrics m;
+    // One protocol for the three: the example's first half is the reference, each comparand a piece of
+    // the second half's size (the same sampling noise for all): the example's second half, the random
+    // phase's second half, the synthesis' second half (its top-left piece when its size differs).
+    Plane ref, second, rp_first, rp_second;
+    split_halves(example, ref, second);
+    split_halves(rp, rp_first, rp_second);
+    const int ox = wide ? example.width / 2 : 0, oy = wide ? 0 : example.height / 2;
+    check_min(synthesis, second.width, second.height, "the synthesis");
+    const bool same = synthesis.width == example.width && synthesis.height == example.height;
+    const Plane syn_piece = crop(synthesis, same ? ox : 0, same ? oy : 0, second.width, second.height);
+    m.swd = patch_swd(ref, syn_piece);
+    m.swd_random_phase = patch_swd(ref, rp_second);
+    m.swd_halves = patch_swd(ref, second);
+    const double headroom = m.swd_random_phase - m.swd_halves;
+    m.structure_score = headroom > 0.0 ? (m.swd_random_phase - m.swd) / headroom
+                                       : std::numeric_limits<double>::quiet_NaN();
+    m.psd_distance = psd_distance(example, synthesis);
+    m.psd_distance_random_phase = psd_distance(example, rp);
+    return m;
+}
+
+StructureMetrics structure_metrics(const Plane& example, const Plane& synthesis) {
+    return structure_metrics(example, synthesis, random_phase(example));
 }
 
 double block_psnr(const Plane& ref, const Plane& approx, int x, int y, int w, int h) {

@@ -166,6 +166,17 @@ std::string write_report_staged(const std::string& dir, const ReportInput& in) {
         Image syn = *in.synthesis;
         for (float& v : syn.pixels) v = std::clamp(v, 0.f, 1.f);
         put(syn, "synthesis.png");
+        // The random-phase baseline: every channel with the same phases (a colour random-phase noise).
+        Plane rp_lum = in.random_phase ? *in.random_phase : random_phase(fit.example);
+        if (fit.colour) {
+            std::vector<Plane> rpc;
+            for (const Plane& c : fit.example_channels) rpc.push_back(random_phase(c));
+            put(colour_image(rpc), "random_phase.png");
+        } else {
+            const float lo = *std::min_element(fit.example.v.begin(), fit.example.v.end());
+            const float hi = *std::max_element(fit.example.v.begin(), fit.example.v.end());
+            put(lo >= 0.f && hi <= 1.f ? grey_image(rp_lum, 0.0, 1.0) : grey_image(rp_lum, lo, hi), "random_phase.png");
+        }
         // Structure, reconstruction and kernels share one symmetric scale.
         double smax = 1e-30;
         for (float v : fit.structure.v) smax = std::max(smax, double(std::fabs(v)));
@@ -180,6 +191,8 @@ std::string write_report_staged(const std::string& dir, const ReportInput& in) {
         const double top = std::max(*std::max_element(se.v.begin(), se.v.end()), *std::max_element(ss.v.begin(), ss.v.end()));
         put(grey_image(se, top - 6.0, top), "spectrum_example.png");
         put(grey_image(ss, top - 6.0, top), "spectrum_synthesis.png");
+        put(grey_image(log_spectrum_image(power_spectrum(rp_lum, true), 1e-9), top - 6.0, top),
+            "spectrum_random_phase.png");
         // Per-block PSNR heat map.
         const int GX = fit.options.blocks_x, GY = fit.options.blocks_y;
         double plo = *std::min_element(fit.block_psnr.begin(), fit.block_psnr.end());
@@ -218,7 +231,7 @@ std::string write_report_staged(const std::string& dir, const ReportInput& in) {
           << "<style>body{font-family:sans-serif;margin:1.5em;max-width:1400px}"
              "figure{display:inline-block;margin:0 1em 1em 0;vertical-align:top}"
              "figure img{image-rendering:pixelated;border:1px solid #888;max-width:420px}"
-             "figcaption{font-size:.85em;max-width:420px}"
+             "figcaption{font-size:.85em;max-width:420px;white-space:normal}"
              "table{border-collapse:collapse;margin-bottom:1em}td,th{border:1px solid #bbb;padding:2px 8px;"
              "text-align:right}th{background:#eee}td.l,th.l{text-align:left}</style></head><body>\n";
         h << "<h1>lcsn fit: " << html_escape(in.image_path) << "</h1>\n<p>Asset";
@@ -262,6 +275,52 @@ std::string write_report_staged(const std::string& dir, const ReportInput& in) {
           << "<tr><td class=\"l\">autocorrelation SSIM</td><td>" << fmt(in.metrics.autocorrelation_ssim, 4)
           << "</td><td class=\"l\">1</td></tr>\n</table>\n";
 
+        {
+            const StructureMetrics& sm = in.structure;
+            h << "<h2>Structure: synthesis against the example's own baselines</h2>\n<table>\n"
+              << "<tr><th class=\"l\">measure</th><th>synthesis</th><th>random phase</th><th>halves</th></tr>\n"
+              << "<tr><td class=\"l\">8x8 patch sliced Wasserstein distance</td><td>" << fmt(sm.swd, 5) << "</td><td>"
+              << fmt(sm.swd_random_phase, 5) << "</td><td>" << fmt(sm.swd_halves, 5) << "</td></tr>\n"
+              << "<tr><td class=\"l\">radial log-spectrum distance (decades)</td><td>" << fmt(sm.psd_distance, 4)
+              << "</td><td>" << fmt(sm.psd_distance_random_phase, 4) << "</td><td class=\"l\"></td></tr>\n"
+              << "<tr><td class=\"l\">structure score (0 = random phase, 1 = halves)</td><td>"
+              << (std::isfinite(sm.structure_score) ? fmt(sm.structure_score, 3) : std::string("undefined"))
+              << "</td><td>0</td><td>1</td></tr>\n</table>\n";
+            // The radial log power spectral density of the three images (the curves psd_distance compares).
+            const std::vector<double> ce = radial_log_psd(fit.example), cs = radial_log_psd(syn_lum),
+                                      cr = radial_log_psd(rp_lum);
+            double lo = 1e300, hi = -1e300;
+            for (const auto* c : {&ce, &cs, &cr})
+                for (double v : *c)
+                    if (std::isfinite(v)) {
+                        lo = std::min(lo, v);
+                        hi = std::max(hi, v);
+                    }
+            if (!(hi > lo)) hi = lo + 1.0;
+            const int PW = 420, PH = 220, M = 40;
+            h << "<figure><svg width=\"" << PW << "\" height=\"" << PH << "\" xmlns=\"http://www.w3.org/2000/svg\" "
+              << "style=\"border:1px solid #888;background:#fff\">";
+            const auto line = [&](const std::vector<double>& c, const char* colour, const char* dash) {
+                h << "<polyline fill=\"none\" stroke=\"" << colour << "\" stroke-width=\"2\" stroke-dasharray=\"" << dash
+                  << "\" points=\"";
+                for (size_t k = 0; k < c.size(); ++k) {
+                    if (!std::isfinite(c[k])) continue;
+                    const double x = M + (PW - M - 10) * (k + 0.5) / c.size();
+                    const double y = 10 + (PH - M - 10) * (hi - c[k]) / (hi - lo);
+                    h << fmt(x, 1) << "," << fmt(y, 1) << " ";
+                }
+                h << "\"/>";
+            };
+            line(ce, "#000", "none");
+            line(cs, "#d62728", "none");
+            line(cr, "#1f77b4", "6,3");
+            h << "<text x=\"" << M << "\" y=\"" << PH - 8 << "\" font-size=\"11\">0</text><text x=\"" << PW - 60 << "\" y=\""
+              << PH - 8 << "\" font-size=\"11\">Nyquist</text><text x=\"2\" y=\"18\" font-size=\"11\">" << fmt(hi, 1)
+              << "</text><text x=\"2\" y=\"" << PH - M << "\" font-size=\"11\">" << fmt(lo, 1) << "</text></svg>"
+              << "<figcaption>Radial log10 power spectral density (" << kPsdBins << " bands up to Nyquist): "
+              << "example (black), synthesis (red), random phase (blue, dashed).</figcaption></figure>\n";
+        }
+
         h << "<h2>Channels</h2>\n<table>\n<tr><th class=\"l\">channel</th><th>mean</th><th>variance</th>"
              "<th>structure energy</th><th>grain energy</th><th>layers (weight)</th></tr>\n";
         const auto chan_row = [&](const ChannelFit& c) {
@@ -282,18 +341,21 @@ std::string write_report_staged(const std::string& dir, const ReportInput& in) {
             h << "<figure><img src=\"" << file << "\" alt=\"" << file << "\"><figcaption>" << caption
               << "</figcaption></figure>\n";
         };
-        h << "<h2>Images</h2>\n";
+        h << "<h2>Example | synthesis | random phase</h2>\n<div style=\"white-space:nowrap\">\n";
         fig("example.png", "Example (analysed part).");
+        fig("synthesis.png", "Synthesis of the same size (the asset rendered at the example's pixel size).");
+        fig("random_phase.png", "Random phase: the example's own power spectrum with random phases (structure score 0).");
+        h << "</div>\n<div style=\"white-space:nowrap\">\n";
+        fig("spectrum_example.png", "Example: log power spectrum (periodic component, DC centred, 6 decades).");
+        fig("spectrum_synthesis.png", "Synthesis: log power spectrum (same scale).");
+        fig("spectrum_random_phase.png", "Random phase: log power spectrum (same scale; the example's periodogram).");
+        h << "</div>\n<h2>Images</h2>\n";
         fig("structure.png",
             "Structure image: inverse DFT of the frequencies holding r of the energy (grey = 0, same scale as the "
             "two next).");
         fig("reconstruction.png", "The fitted kernels placed on their blocks (no jitter): what per-block PSNR measures.");
         fig("kernels.png", "The fitted kernels, one per block, each alone in a tile spanning 2 x 2 blocks.");
-        fig("synthesis.png", "Synthesis of the same size (the asset rendered at the example's pixel size).");
         fig("synthesis_large.png", "A larger synthesis (twice the size per axis).");
-        h << "<h2>Spectra</h2>\n";
-        fig("spectrum_example.png", "Example: log power spectrum (periodic component, DC centred, 6 decades).");
-        fig("spectrum_synthesis.png", "Synthesis: log power spectrum (same scale).");
         h << "<h2>Per-block PSNR</h2>\n";
         fig("psnr.png", "PSNR of the reconstruction against the structure image, per block (colour scale below).");
         h << "<p><img src=\"psnr_scale.png\" alt=\"scale\" style=\"width:256px;height:12px\"> " << fmt(plo, 0)

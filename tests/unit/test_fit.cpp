@@ -278,6 +278,61 @@ TEST(FitMetrics, IdenticalImagesAndDifferentTextures) {
     EXPECT_NEAR(block_psnr(r, e, 0, 0, 8, 8), 40.0, 1e-3);
 }
 
+// The structure measures (issue 11): an image against itself, against its random-phase version, against
+// another piece of the same texture and against a different texture.
+TEST(FitMetrics, StructureScoreSeparatesStructureFromRandomPhase) {
+    const Plane bricks = generate_test_texture(TestTexture::Bricks, 128, 128, 1);
+    const Plane bricks2 = generate_test_texture(TestTexture::Bricks, 128, 128, 2);  // another piece
+    const Plane noise = generate_test_texture(TestTexture::Noise, 128, 128, 1);
+    // Itself: distance 0.
+    EXPECT_NEAR(patch_swd(bricks, bricks), 0.0, 1e-9);
+    EXPECT_GT(patch_swd(bricks, noise), 0.01);
+    EXPECT_NEAR(psd_distance(bricks, bricks), 0.0, 1e-12);
+    // Random phase: the same mean and the same spectrum (the periodic component's periodogram), a
+    // different patch distribution.
+    const Plane rp = random_phase(bricks);
+    EXPECT_NEAR(mean(rp), mean(bricks), 1e-5);
+    EXPECT_LT(psd_distance(bricks, rp), 0.02);
+    const Plane rp_again = random_phase(bricks);
+    EXPECT_EQ(rp.v, rp_again.v);  // fixed seed: deterministic
+    EXPECT_NE(random_phase(bricks, 99).v, rp.v);
+
+    const StructureMetrics self = structure_metrics(bricks, bricks);
+    const StructureMetrics as_rp = structure_metrics(bricks, random_phase(bricks, 99));
+    const StructureMetrics piece = structure_metrics(bricks, bricks2);
+    const StructureMetrics other = structure_metrics(bricks, noise);
+    std::cout << "[ measured ] bricks: swd rp " << self.swd_random_phase << ", halves " << self.swd_halves
+              << "; S self " << self.structure_score << ", S another random phase " << as_rp.structure_score
+              << ", S another piece " << piece.structure_score << ", S noise " << other.structure_score
+              << "; psd another piece " << piece.psd_distance << ", noise " << other.psd_distance << "\n";
+    ASSERT_GT(self.swd_random_phase, 2.0 * self.swd_halves);  // bricks: far more structure than random phase
+    EXPECT_EQ(self.swd, self.swd_halves);                      // the example itself is "another piece": S = 1
+    EXPECT_DOUBLE_EQ(self.structure_score, 1.0);
+    EXPECT_NEAR(as_rp.structure_score, 0.0, 0.25);  // another random-phase realisation scores ~0
+    EXPECT_GT(piece.structure_score, 0.5);          // another piece of the texture scores high
+    EXPECT_LT(other.structure_score, 0.0);          // a different texture is worse than random phase
+    EXPECT_LT(piece.psd_distance, other.psd_distance);
+    // Deterministic.
+    const StructureMetrics again = structure_metrics(bricks, bricks2);
+    EXPECT_EQ(again.swd, piece.swd);
+    EXPECT_EQ(again.structure_score, piece.structure_score);
+
+    // Sizes compare: two noise realisations of different sizes are close in radial spectrum; bricks are far.
+    const Plane noise_big = generate_test_texture(TestTexture::Noise, 256, 192, 3);
+    const double d_noise = psd_distance(noise, noise_big), d_bricks = psd_distance(noise_big, bricks);
+    std::cout << "[ measured ] psd distance noise 128x128 vs noise 256x192 " << d_noise << ", vs bricks " << d_bricks
+              << "\n";
+    EXPECT_LT(d_noise, 0.15);
+    EXPECT_GT(d_bricks, 3.0 * d_noise);
+    EXPECT_GT(patch_swd(noise, noise_big), 0.0);
+    // A noise example has (almost) no structure headroom: its halves are about as far apart as its random phase.
+    const StructureMetrics n = structure_metrics(noise, noise);
+    EXPECT_LT(n.swd_random_phase - n.swd_halves, 0.5 * n.swd_random_phase);
+    // Too small for the halves baseline.
+    EXPECT_THROW(structure_metrics(Plane(12, 12, 0.5f), Plane(12, 12, 0.5f)), std::invalid_argument);
+    EXPECT_THROW(patch_swd(Plane(7, 30), Plane(30, 30)), std::invalid_argument);
+}
+
 // ---- The assembled asset ----
 
 // The fitted asset validates, round-trips through JSON, and its synthesis has the example's mean and
@@ -435,21 +490,59 @@ TEST_F(FitCli, FitsCompareAndWritesAReport) {
     ASSERT_EQ(r[0].rc, 0) << r[0].err;
     const nlohmann::json j = nlohmann::json::parse(r[0].out);
     for (const char* k : {"method", "gaussians", "blocks", "mean_block_psnr_db", "seconds", "log_spectrum_radial_db",
-                          "log_spectrum_2d_db", "histogram_wasserstein", "autocorrelation_ssim"})
+                          "log_spectrum_2d_db", "histogram_wasserstein", "autocorrelation_ssim", "structure_score",
+                          "swd", "swd_random_phase", "swd_halves", "psd_distance", "psd_distance_random_phase"})
         EXPECT_TRUE(j.contains(k)) << k;
     EXPECT_EQ(j["method"], "lm");
     EXPECT_EQ(j["gaussians"], 4);
     EXPECT_EQ(j["blocks"], nlohmann::json::array({2, 2}));
     EXPECT_NO_THROW(lcsn::load_asset((work_ / "blobs.lcsn.json").string()));
     for (const char* f : {"index.html", "example.png", "structure.png", "kernels.png", "synthesis.png",
-                          "spectrum_example.png", "spectrum_synthesis.png", "psnr.png"})
+                          "spectrum_example.png", "spectrum_synthesis.png", "psnr.png", "random_phase.png",
+                          "spectrum_random_phase.png"})
         EXPECT_TRUE(fs::exists(work_ / "rep" / f)) << f;
+    // The fitted asset carries its render scale: `lcsn render` at the default scale reproduces the
+    // example's pixel scale; an asset without the field renders at the renderer's default, as before.
+    {
+        const lcsn::Texture fitted = lcsn::load_asset((work_ / "blobs.lcsn.json").string());
+        ASSERT_TRUE(fitted.render_scale.has_value());
+        EXPECT_DOUBLE_EQ(*fitted.render_scale, j["render_scale"].get<double>());
+        lcsn::Texture plain = fitted;
+        plain.render_scale.reset();
+        lcsn::save_asset(plain, (work_ / "plain.lcsn.json").string());
+        const std::vector<CliRun> rr = run_all({"render blobs.lcsn.json -o r.png --size 96x96 --json",
+                                                "render plain.lcsn.json -o p.png --size 96x96 --json",
+                                                "render blobs.lcsn.json -o s.png --size 96x96 --scale 0.5 --json"});
+        for (const CliRun& x : rr) ASSERT_EQ(x.rc, 0) << x.err;
+        const nlohmann::json r0 = nlohmann::json::parse(rr[0].out), r1 = nlohmann::json::parse(rr[1].out),
+                             r2 = nlohmann::json::parse(rr[2].out);
+        EXPECT_DOUBLE_EQ(r0["scale"].get<double>(), j["render_scale"].get<double>());
+        EXPECT_EQ(r0["scale_source"], "asset");
+        EXPECT_DOUBLE_EQ(r1["scale"].get<double>(), lcsn::RenderParams{}.scale);
+        EXPECT_EQ(r1["scale_source"], "default");
+        EXPECT_DOUBLE_EQ(r2["scale"].get<double>(), 0.5);
+        EXPECT_EQ(r2["scale_source"], "option");
+        // At the default scale the render is the fit's synthesis of the example's size, pixel for pixel
+        // (8-bit PNG: within half a quantisation step).
+        const lcsn::Image im = lcsn::read_image((work_ / "r.png").string());
+        const lcsn::Image want = render_fitted(fitted, *fitted.render_scale, 96, 96);
+        ASSERT_EQ(im.pixels.size(), want.pixels.size());
+        double worst = 0.0;
+        for (size_t i = 0; i < im.pixels.size(); ++i)
+            worst = std::max(worst, std::fabs(double(im.pixels[i]) - std::clamp(double(want.pixels[i]), 0.0, 1.0)));
+        EXPECT_LE(worst, 0.5 / 255.0 + 1e-6);
+    }
     ASSERT_EQ(r[1].rc, 0) << r[1].err;
     const nlohmann::json c = nlohmann::json::parse(r[1].out);
     EXPECT_DOUBLE_EQ(c["log_spectrum_radial_db"].get<double>(), 0.0);
     EXPECT_DOUBLE_EQ(c["autocorrelation_ssim"].get<double>(), 1.0);
+    EXPECT_DOUBLE_EQ(c["swd"].get<double>(), c["swd_halves"].get<double>());  // itself: another piece
+    EXPECT_DOUBLE_EQ(c["psd_distance"].get<double>(), 0.0);
+    EXPECT_GT(c["swd_random_phase"].get<double>(), 0.0);
+    if (!c["structure_score"].is_null()) EXPECT_DOUBLE_EQ(c["structure_score"].get<double>(), 1.0);
     EXPECT_EQ(r[2].rc, 0) << r[2].err;
     EXPECT_NE(r[2].out.find("autocorrelation SSIM"), std::string::npos);
+    EXPECT_NE(r[2].out.find("structure score"), std::string::npos);
     // A colour example: the luminance asset and one per channel; random kernel choice; ellipse.
     {
         const Plane g = generate_test_texture(TestTexture::Blobs, 64, 64, 2);

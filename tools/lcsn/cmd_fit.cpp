@@ -22,6 +22,7 @@
 #include "cli.hpp"
 #include "lcsn/asset.hpp"
 #include "lcsn/fit/fit.hpp"
+#include "lcsn/fit/lattice.hpp"
 #include "lcsn/fit/report.hpp"
 #include "lcsn/fit/testset.hpp"
 
@@ -260,7 +261,12 @@ int cmd_fit(int argc, char** argv) {
         bar.update("synthesis", 0.86);
         const Image syn = synthesize(fit, fit.width, fit.height);
         bar.update("metrics", 0.9);
-        const Metrics m = compare_images(fit.example, image_luminance(syn));
+        const Plane syn_lum = image_luminance(syn);
+        const Metrics m = compare_images(fit.example, syn_lum);
+        bar.update("structure metrics", 0.91);
+        const Plane rp = random_phase(fit.example);
+        const StructureMetrics sm = structure_metrics(fit.example, syn_lum, rp);
+        const Lattice lattice = detect_lattice(fit.example);
 
         std::string staged;
         if (!report.empty()) {
@@ -269,6 +275,8 @@ int cmd_fit(int argc, char** argv) {
             ri.fit = &fit;
             ri.synthesis = &syn;
             ri.metrics = m;
+            ri.structure = sm;
+            ri.random_phase = &rp;
             ri.image_path = image;
             ri.asset_paths = paths;
             staged = write_report_staged(report, ri);
@@ -276,12 +284,15 @@ int cmd_fit(int argc, char** argv) {
         bar.update("saving", 0.99);
         std::vector<std::string> written;
         try {
-            save_asset(fit.main.texture, paths[0]);
-            written.push_back(paths[0]);
-            for (size_t c = 0; c < fit.channels.size(); ++c) {
-                save_asset(fit.channels[c].texture, paths[c + 1]);
-                written.push_back(paths[c + 1]);
-            }
+            // Each asset carries its natural render scale: `lcsn render` at its default scale then
+            // reproduces the example's pixel scale.
+            const auto save_scaled = [&](Texture t, const std::string& path) {
+                t.render_scale = fit.render_scale;
+                save_asset(t, path);
+                written.push_back(path);
+            };
+            save_scaled(fit.main.texture, paths[0]);
+            for (size_t c = 0; c < fit.channels.size(); ++c) save_scaled(fit.channels[c].texture, paths[c + 1]);
             if (!staged.empty()) commit_report(staged, report);
         } catch (...) {
             std::error_code ec;
@@ -315,6 +326,22 @@ int cmd_fit(int argc, char** argv) {
             j["log_spectrum_2d_db"] = m.log_spectrum_2d_db;
             j["histogram_wasserstein"] = m.histogram_wasserstein;
             j["autocorrelation_ssim"] = m.autocorrelation_ssim;
+            j["structure_score"] = std::isfinite(sm.structure_score) ? nlohmann::json(sm.structure_score)
+                                                                     : nlohmann::json(nullptr);
+            j["swd"] = sm.swd;
+            j["swd_random_phase"] = sm.swd_random_phase;
+            j["swd_halves"] = sm.swd_halves;
+            j["psd_distance"] = sm.psd_distance;
+            j["psd_distance_random_phase"] = sm.psd_distance_random_phase;
+            nlohmann::ordered_json lj;
+            lj["found"] = lattice.found;
+            if (lattice.found) {
+                lj["a"] = {lattice.a.x, lattice.a.y};
+                lj["b"] = {lattice.b.x, lattice.b.y};
+                lj["strength"] = lattice.strength;
+            }
+            lj["reason"] = lattice.reason;
+            j["lattice"] = lj;
             j["fit_seconds"] = fit.seconds;
             j["seconds"] = seconds;
             if (!report.empty()) j["report"] = report;
@@ -331,9 +358,20 @@ int cmd_fit(int argc, char** argv) {
                       << "  example vs synthesis: log spectrum distance " << m.log_spectrum_radial_db
                       << " dB radial, " << m.log_spectrum_2d_db << " dB 2-D; histogram W1 " << std::setprecision(4)
                       << m.histogram_wasserstein << "; autocorrelation SSIM " << m.autocorrelation_ssim << "\n"
-                      << "  render with --scale " << std::defaultfloat << std::setprecision(6) << fit.render_scale
+                      << "  structure score " << std::setprecision(3) << sm.structure_score << " (patch SWD "
+                      << std::setprecision(4) << sm.swd << ", random phase " << sm.swd_random_phase << ", halves "
+                      << sm.swd_halves << "); radial log-spectrum distance " << sm.psd_distance
+                      << " (random phase " << sm.psd_distance_random_phase << ")\n" << std::setprecision(2)
+                      << "  lattice: ";
+            if (lattice.found)
+                std::cout << "period vectors (" << lattice.a.x << ", " << lattice.a.y << ") and (" << lattice.b.x << ", "
+                          << lattice.b.y << ") px, strength " << lattice.strength << "\n";
+            else
+                std::cout << lattice.reason << "\n";
+            std::cout << "  render_scale " << std::defaultfloat << std::setprecision(6) << fit.render_scale
                       << std::fixed << std::setprecision(2)
-                      << " for the example's pixel size; " << seconds << " s\n";
+                      << " (the example's pixel size, written in the asset: lcsn render's default); " << seconds
+                      << " s\n";
             if (fit.width != fit.source_width || fit.height != fit.source_height)
                 std::cout << "  note: analysed the centred " << fit.width << "x" << fit.height
                           << " crop (whole square blocks)\n";

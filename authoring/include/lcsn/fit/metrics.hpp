@@ -39,6 +39,65 @@ double log_spectrum_distance_2d(const Plane& a, const Plane& b);
 double histogram_wasserstein(const Plane& a, const Plane& b);
 double autocorrelation_ssim(const Plane& a, const Plane& b);
 
+// ---- Judging a synthesis against its example (docs/by-example.md section 4, "Structure") ----
+//
+// Two baselines computed from the example itself:
+//   random phase  the example's own power spectrum with random phases (the periodic component's DFT
+//                 magnitudes times the phases of the DFT of a white noise drawn from kRandomPhaseSeed;
+//                 the mean kept): the best any Gaussian noise can do; the structure is gone;
+//   halves        one half of the example against the other (split across the longer side): the best
+//                 a synthesis can do at that size.
+// patch_swd         sliced Wasserstein distance (W1, image value units) of the distributions of 8 x 8
+//                   patches: kSwdProjections fixed random unit directions in R^64 (drawn once from
+//                   kSwdSeed), patches at a stride that keeps at most kSwdMaxPatches per image, the
+//                   1-D distances of the projections averaged. Deterministic; any two sizes >= 8 x 8.
+//                   In structure_metrics the reference is the example's first half and every comparand
+//                   a piece of the second half's size (the same sampling noise for all three): swd_halves
+//                   against the example's second half, swd_random_phase against the random phase's
+//                   second half, swd against the synthesis' second half (its top-left piece when its
+//                   size is not the example's).
+// psd_distance      RMS over kPsdBins radial bands of equal width relative to Nyquist (band k holds
+//                   the frequencies of radius [k, k + 1) x 0.5 / kPsdBins cycles per pixel, DC left
+//                   out) of log10 of the ratio of the band-averaged power spectral densities (power x W H)
+//                   of the periodic components, in decades; kPsdFloor x the strongest band of the two is
+//                   added to both (40 dB below it: the residue of the periodic + smooth decomposition in
+//                   the deepest bands of a smooth texture does not count). Images of different sizes
+//                   compare.
+// structure_score   S = (swd_random_phase - swd) / (swd_random_phase - swd_halves): 0 = random-phase
+//                   quality, 1 = another piece of the same texture (the example itself scores 1). NaN
+//                   (JSON null) when the example has no structure headroom (swd_halves >= swd_random_phase).
+constexpr int kSwdProjections = 64;
+constexpr int kSwdPatch = 8;
+constexpr int kSwdMaxPatches = 16384;
+constexpr unsigned long long kSwdSeed = 0x5eed5eedULL;
+constexpr unsigned long long kRandomPhaseSeed = 0x7a5eULL;
+constexpr int kPsdBins = 16;
+constexpr double kPsdFloor = 1e-4;
+
+struct StructureMetrics {
+    double swd = 0.0;                        // example vs synthesis
+    double swd_random_phase = 0.0;           // example vs its random-phase version
+    double swd_halves = 0.0;                 // one half of the example vs the other
+    double structure_score = 0.0;            // NaN when undefined (see above)
+    double psd_distance = 0.0;               // example vs synthesis
+    double psd_distance_random_phase = 0.0;  // example vs its random-phase version
+};
+
+// The random-phase version of a plane (same size, same mean, same periodogram of the periodic component).
+Plane random_phase(const Plane& example, unsigned long long seed = kRandomPhaseSeed);
+// The two halves of a plane across its longer side (left / right when W >= H, else top / bottom).
+void split_halves(const Plane& p, Plane& first, Plane& second);
+// Throws std::invalid_argument when a plane is smaller than 8 x 8.
+double patch_swd(const Plane& a, const Plane& b);
+double psd_distance(const Plane& a, const Plane& b);
+// The band-averaged power spectral density of psd_distance, log10, kPsdBins values (empty bands: NaN).
+std::vector<double> radial_log_psd(const Plane& p);
+// Every measure above. The example must be at least 16 pixels on its longer side and 8 on the other
+// (its halves hold 8 x 8 patches); std::invalid_argument otherwise.
+StructureMetrics structure_metrics(const Plane& example, const Plane& synthesis);
+// The same with the random-phase plane given (e.g. one already computed for display).
+StructureMetrics structure_metrics(const Plane& example, const Plane& synthesis, const Plane& random_phase_plane);
+
 // PSNR (dB) of `approx` against `reference` over the rectangle [x, x + w) x [y, y + h), with the peak
 // taken as the reference's own range (max - min) over the rectangle: 10 log10(range^2 / MSE). Capped at
 // 100 dB (exact fit); a flat reference (range 0) gives 100 dB when matched exactly, else 0 dB.

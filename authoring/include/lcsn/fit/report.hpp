@@ -6,6 +6,7 @@
 #include <string>
 
 #include "lcsn/fit/fit.hpp"
+#include "lcsn/fit/metrics.hpp"
 #include "lcsn/render.hpp"
 
 namespace lcsn::fit {
@@ -14,6 +15,8 @@ struct ReportInput {
     const FitResult* fit = nullptr;
     const Image* synthesis = nullptr;        // same size as the (cropped) example; grey or RGB
     Metrics metrics;                         // example vs synthesis
+    StructureMetrics structure;              // example vs synthesis, with its baselines
+    const Plane* random_phase = nullptr;     // the example's random-phase version (same size)
     std::string image_path;                  // as given on the command line
     std::vector<std::string> asset_paths;
 };
