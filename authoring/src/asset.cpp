@@ -287,14 +287,22 @@ private:
     Layer layer(const json& v, const std::string& path) const {
         if (!v.is_object()) fail(path, describe(v) + " must be an object");
         if (type(v, path, "type", {"spot", "lrp"}) == "spot") {
-            keys(v, path, {"type", "name", "role", "weight", "seed", "cell_size", "cutoff", "distribution", "weights",
-                           "density", "kernel_select", "rotation", "scale", "density_map", "kernels"});
+            keys(v, path, {"type", "name", "role", "weight", "seed", "cell_size", "lattice", "cutoff", "distribution",
+                           "weights", "density", "kernel_select", "rotation", "scale", "density_map", "kernels"});
             SpotLayer l;
             opt_string(v, path, "name", l.name);
             opt_enum(v, path, "role", kRoleNames, l.role);
             opt_double(v, path, "weight", l.weight);
             opt_u32(v, path, "seed", l.seed);
             opt_int(v, path, "cell_size", l.cell_size);
+            if (const auto it = v.find("lattice"); it != v.end()) {
+                const std::string lp = key(path, "lattice");
+                const json& rows = pair(*it, lp, "rows [[m00, m01], [m10, m11]]");
+                for (size_t r = 0; r < 2; ++r) {
+                    const json& row = pair(rows[r], idx(lp, r), "integers");
+                    for (size_t c = 0; c < 2; ++c) l.lattice[2 * r + c] = integer(row[c], idx(idx(lp, r), c));
+                }
+            }
             opt_double(v, path, "cutoff", l.cutoff);
             if (const json* d = object_field(v, path, "distribution", {"type", "subdivisions", "jitter", "mean"})) {
                 const std::string p = key(path, "distribution");
@@ -685,9 +693,33 @@ private:
         at_least(m.amplitude, 0.0, key(path, "amplitude"));
     }
 
+    // The affine lattice M (g = M p / cell_size): integer entries within +-kMaxLatticeEntry, det != 0.
+    // Not yet combined with tiling or with values read from another layer at the impulse (those need
+    // the inverse map p = cell_size M^-1 g, which is not exact in integers).
+    void lattice(const SpotLayer& l, const std::string& path) const {
+        const std::string lp = key(path, "lattice");
+        const auto& m = l.lattice;
+        for (size_t i = 0; i < 4; ++i)
+            irange(m[i], -limits::kMaxLatticeEntry, limits::kMaxLatticeEntry, idx(idx(lp, i / 2), i % 2));
+        const bool identity = m[0] == 1 && m[1] == 0 && m[2] == 0 && m[3] == 1;
+        if (identity) return;
+        const long det = long(m[0]) * m[3] - long(m[1]) * m[2];
+        if (det == 0)
+            fail(lp, "[[" + num(m[0]) + ", " + num(m[1]) + "], [" + num(m[2]) + ", " + num(m[3]) +
+                         "]] is degenerate (determinant 0); expected two independent rows, e.g. [[1, 0], [0, 1]]");
+        if (t_.tile_period.x > 0 || t_.tile_period.y > 0)
+            fail(lp, "a non-identity lattice cannot be tiled yet; expected tile_period [0, 0] or lattice [[1, 0], [0, 1]]");
+        const auto from_layer_source = [](const DensitySource& d) { return std::holds_alternative<DensityLayer>(d); };
+        if (from_layer_source(l.density) || from_layer_source(l.kernel_select.density) ||
+            l.rotation.source == ParamSource::Layer || l.scale.source == ParamSource::Layer)
+            fail(lp, "a non-identity lattice cannot yet read density, kernel choice, rotation or scale from another "
+                     "layer; expected sources other than \"layer\" or lattice [[1, 0], [0, 1]]");
+    }
+
     void spot(const SpotLayer& l, int self, const std::string& path) const {
         at_least(l.weight, 0.0, key(path, "weight"));
         irange(l.cell_size, 1, limits::kMaxCellSize, key(path, "cell_size"));
+        lattice(l, path);
         closed(l.cutoff, limits::kMinCutoff, limits::kMaxCutoff, key(path, "cutoff"));
         const std::string dp = key(path, "distribution");
         irange(l.distribution.subdivisions, 1, limits::kMaxSubdivisions, key(dp, "subdivisions"));
@@ -890,6 +922,9 @@ ojson layer_json(const Layer& layer) {
         j["weight"] = s->weight;
         j["seed"] = s->seed;
         j["cell_size"] = s->cell_size;
+        const auto& m = s->lattice;
+        if (!(m[0] == 1 && m[1] == 0 && m[2] == 0 && m[3] == 1))  // written only when not the identity
+            j["lattice"] = ojson::array({ojson::array({m[0], m[1]}), ojson::array({m[2], m[3]})});
         j["cutoff"] = s->cutoff;
         ojson d;
         d["type"] = enum_name(kDistributionNames, s->distribution.type);

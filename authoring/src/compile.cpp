@@ -69,6 +69,8 @@ CSpot compile_spot(const SpotLayer& l, uint32_t seed, glm::ivec2 tile) {
     CSpot c;
     c.seed = seed;
     c.cell_size = l.cell_size;
+    for (int i = 0; i < 4; ++i) c.lattice[i] = l.lattice[static_cast<size_t>(i)];
+    c.affine = !(l.lattice[0] == 1 && l.lattice[1] == 0 && l.lattice[2] == 0 && l.lattice[3] == 1);
     c.period = layer_period(tile, l.cell_size);
     const double eps = l.cutoff;
     const double m_max = 2.0 * std::log(1.0 / eps);

@@ -77,10 +77,35 @@ float lrp_window(float t, float& dw) {
     return w;
 }
 
+// Texture point -> lattice point of a spot layer with an affine lattice: g = M p / N (docs/model.md
+// section 1). p = c + o (c integer): t = M c is exact in integers (wrapping), the cell is
+// floor_div(t, N) and the local part (floor_mod(t, N) + M o) / N, renormalised into [0, 1).
+void to_affine_layer(Point p, const int m[4], int cell_size, glm::ivec2& cell, glm::vec2& local) {
+    const int32_t t[2] = {wrap_add(static_cast<int32_t>(static_cast<uint32_t>(m[0]) * static_cast<uint32_t>(p.cell.x)),
+                                   static_cast<int32_t>(static_cast<uint32_t>(m[1]) * static_cast<uint32_t>(p.cell.y))),
+                          wrap_add(static_cast<int32_t>(static_cast<uint32_t>(m[2]) * static_cast<uint32_t>(p.cell.x)),
+                                   static_cast<int32_t>(static_cast<uint32_t>(m[3]) * static_cast<uint32_t>(p.cell.y)))};
+    const float mo[2] = {static_cast<float>(m[0]) * p.offset.x + static_cast<float>(m[1]) * p.offset.y,
+                         static_cast<float>(m[2]) * p.offset.x + static_cast<float>(m[3]) * p.offset.y};
+    const float k = static_cast<float>(cell_size);
+    for (int a = 0; a < 2; ++a) {
+        cell[a] = floor_div(t[a], cell_size);
+        float l = (static_cast<float>(floor_mod(t[a], cell_size)) + mo[a]) / k;
+        const float whole = std::floor(l);
+        cell[a] = wrap_add(cell[a], static_cast<int32_t>(whole));
+        l -= whole;
+        local[a] = l < 1.f ? l : 0.f;  // l - floor(l) can round up to 1: the next cell's 0
+        if (!(l < 1.f)) cell[a] = wrap_add(cell[a], 1);
+    }
+}
+
 Sample eval_spot(const CompiledTexture& tex, const CSpot& spot, Point p) {
     glm::ivec2 cell;
     glm::vec2 g;
-    to_layer(p, spot.cell_size, cell, g);
+    if (spot.affine)
+        to_affine_layer(p, spot.lattice, spot.cell_size, cell, g);
+    else
+        to_layer(p, spot.cell_size, cell, g);
     const float r = spot.support + kSupportMargin;
     const int x0 = static_cast<int>(std::floor(g.x - r)), x1 = static_cast<int>(std::floor(g.x + r));
     const int y0 = static_cast<int>(std::floor(g.y - r)), y1 = static_cast<int>(std::floor(g.y + r));
@@ -99,6 +124,11 @@ Sample eval_spot(const CompiledTexture& tex, const CSpot& spot, Point p) {
                 s.gradient.y += imp.weight * (imp.sin_r * ks.gradient.x + imp.cos_r * ks.gradient.y) * imp.inv_scale;
             });
         }
+    }
+    if (spot.affine) {  // d/dp = M^T d/dg / N
+        const glm::vec2 gg = s.gradient;
+        s.gradient.x = static_cast<float>(spot.lattice[0]) * gg.x + static_cast<float>(spot.lattice[2]) * gg.y;
+        s.gradient.y = static_cast<float>(spot.lattice[1]) * gg.x + static_cast<float>(spot.lattice[3]) * gg.y;
     }
     s.gradient /= static_cast<float>(spot.cell_size);
     return s;

@@ -157,6 +157,11 @@ private:
 
     void pack_spot(size_t i, const CSpot& sp) {
         const std::string w = layer_name(i);
+        if (sp.affine)  // the shader library has no affine lattice yet (CPU only: docs/model.md section 1)
+            fail(w + ".lattice", "[[" + std::to_string(sp.lattice[0]) + ", " + std::to_string(sp.lattice[1]) + "], [" +
+                                     std::to_string(sp.lattice[2]) + ", " + std::to_string(sp.lattice[3]) +
+                                     "]] is not supported by the GPU data layout yet; expected [[1, 0], [0, 1]] "
+                                     "(render this layer with the CPU renderer)");
         check_int(w + ".cell_size", sp.cell_size, 1, limits::kMaxCellSize);
         check_int(w + ".period[0]", sp.period.x, 0, limits::kMaxTilePeriod);
         check_int(w + ".period[1]", sp.period.y, 0, limits::kMaxTilePeriod);

@@ -35,13 +35,22 @@ uint64_t splat_spot(const CompiledTexture& tex, const CSpot& sp, const RenderPar
     const double k = sp.cell_size;
     const double h = rp.scale / k;  // layer cells per pixel
     // Layer coordinates of the tile's first pixel centre, split into an integer base and a local part.
-    const double u0 = (rp.origin.x + (i0 + 0.5) * rp.scale) / k;
-    const double v0 = (rp.origin.y + (j0 + 0.5) * rp.scale) / k;
+    const double x0 = rp.origin.x + (i0 + 0.5) * rp.scale, y0 = rp.origin.y + (j0 + 0.5) * rp.scale;
+    // Affine lattice: g = M p / k; ea, eb = the layer-coordinate steps of one pixel along a and b.
+    const double m00 = sp.lattice[0], m01 = sp.lattice[1], m10 = sp.lattice[2], m11 = sp.lattice[3];
+    const double u0 = sp.affine ? (m00 * x0 + m01 * y0) / k : x0 / k;
+    const double v0 = sp.affine ? (m10 * x0 + m11 * y0) / k : y0 / k;
+    const double sax = sp.affine ? m00 * h : h, say = sp.affine ? m10 * h : 0.0;
+    const double sbx = sp.affine ? m01 * h : 0.0, sby = sp.affine ? m11 * h : h;
     const int bx = floor_to_int(u0), by = floor_to_int(v0);
     const double lx0 = u0 - bx, ly0 = v0 - by;  // tile origin relative to base cell
     const double r = sp.support + 1e-4;
-    const int cx0 = floor_to_int(lx0 - r) - 1, cx1 = floor_to_int(lx0 + (tw - 1) * h + r);
-    const int cy0 = floor_to_int(ly0 - r) - 1, cy1 = floor_to_int(ly0 + (th - 1) * h + r);
+    // The cells whose impulses can reach the tile: the bounding box of its parallelogram, widened by r.
+    const double ax = (tw - 1) * sax, ay = (tw - 1) * say, bxx = (th - 1) * sbx, byy = (th - 1) * sby;
+    const double xlo = std::min({0.0, ax, bxx, ax + bxx}), xhi = std::max({0.0, ax, bxx, ax + bxx});
+    const double ylo = std::min({0.0, ay, byy, ay + byy}), yhi = std::max({0.0, ay, byy, ay + byy});
+    const int cx0 = floor_to_int(lx0 + xlo - r) - 1, cx1 = floor_to_int(lx0 + xhi + r);
+    const int cy0 = floor_to_int(ly0 + ylo - r) - 1, cy1 = floor_to_int(ly0 + yhi + r);
     const double M = sp.m_max, alpha = sp.alpha, beta = sp.beta;
     const float inv_k = 1.f / static_cast<float>(sp.cell_size);
     uint64_t evals = 0;
@@ -55,8 +64,11 @@ uint64_t splat_spot(const CompiledTexture& tex, const CSpot& sp, const RenderPar
                 // q(a, b) = R(-theta) (l(a, b) - p) / s, affine in the tile pixel indices (a, b).
                 const double ddx = lx0 - px, ddy = ly0 - py;
                 const double q0x = (cr * ddx + sr * ddy) * is, q0y = (cr * ddy - sr * ddx) * is;
-                const double qax = cr * h * is, qay = -sr * h * is;  // d q / d a
-                const double qbx = sr * h * is, qby = cr * h * is;   // d q / d b
+                // d q / d a = R(-theta) ea / s, d q / d b = R(-theta) eb / s (identity: ea = (h, 0), eb = (0, h)).
+                const double qax = sp.affine ? (cr * sax + sr * say) * is : cr * h * is;
+                const double qay = sp.affine ? (cr * say - sr * sax) * is : -sr * h * is;
+                const double qbx = sp.affine ? (cr * sbx + sr * sby) * is : sr * h * is;
+                const double qby = sp.affine ? (cr * sby - sr * sbx) * is : cr * h * is;
                 const CKernel& kr = sp.kernels[static_cast<size_t>(imp.kernel)];
                 for (int gi = kr.first; gi < kr.first + kr.count; ++gi) {
                     const CGaussian& g = sp.gaussians[static_cast<size_t>(gi)];
@@ -100,8 +112,14 @@ uint64_t splat_spot(const CompiledTexture& tex, const CSpot& sp, const RenderPar
                             if (grad) {
                                 const double gf = amp * (2.0 * beta - e) * is;
                                 const size_t o = static_cast<size_t>(b) * kTile + static_cast<size_t>(a);
-                                out.gx[o] += static_cast<float>(gf * (cr * pex - sr * pey)) * inv_k;
-                                out.gy[o] += static_cast<float>(gf * (sr * pex + cr * pey)) * inv_k;
+                                if (sp.affine) {  // d/dp = M^T d/dg / k
+                                    const double Gx = gf * (cr * pex - sr * pey), Gy = gf * (sr * pex + cr * pey);
+                                    out.gx[o] += static_cast<float>(m00 * Gx + m10 * Gy) * inv_k;
+                                    out.gy[o] += static_cast<float>(m01 * Gx + m11 * Gy) * inv_k;
+                                } else {
+                                    out.gx[o] += static_cast<float>(gf * (cr * pex - sr * pey)) * inv_k;
+                                    out.gy[o] += static_cast<float>(gf * (sr * pex + cr * pey)) * inv_k;
+                                }
                             }
                         }
                     }

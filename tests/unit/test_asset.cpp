@@ -91,6 +91,7 @@ void same(const SpotLayer& a, const SpotLayer& b, const std::string& where) {
     SAME_D(a.weight, b.weight);
     SAME(a.seed, b.seed);
     SAME(a.cell_size, b.cell_size);
+    SAME(a.lattice, b.lattice);
     SAME_D(a.cutoff, b.cutoff);
     SAME(a.distribution.type, b.distribution.type);
     SAME(a.distribution.subdivisions, b.distribution.subdivisions);
@@ -411,6 +412,20 @@ TEST(Asset, RenderScaleIsOptional) {
     same(parse_asset(to_json(u), "again.lcsn.json"), u);
 }
 
+// The affine lattice: written only when not the identity (other assets unchanged), round-trips exactly.
+TEST(Asset, LatticeIsOptional) {
+    const Texture t = parse_asset(kBase, "base.lcsn.json");
+    EXPECT_EQ(to_json(t).find("lattice"), std::string::npos);
+    json j = json::parse(std::string(kBase));
+    j["layers"][0]["lattice"] = {{3, -1}, {1, 2}};
+    const Texture u = parse_asset(j.dump(), "lattice.lcsn.json");
+    EXPECT_EQ(std::get<SpotLayer>(u.layers[0]).lattice, (std::array<int, 4>{3, -1, 1, 2}));
+    EXPECT_EQ(json::parse(to_json(u))["layers"][0]["lattice"], json({{3, -1}, {1, 2}}));
+    same(parse_asset(to_json(u), "again.lcsn.json"), u);
+    j["layers"][0]["lattice"] = {{1, 0}, {0, 1}};  // the identity, given explicitly: not written back
+    EXPECT_EQ(to_json(parse_asset(j.dump(), "id.lcsn.json")).find("lattice"), std::string::npos);
+}
+
 TEST(Asset, BaseOfTheBadTableIsValid) { EXPECT_NO_THROW(parse_asset(kBase, "base.lcsn.json")); }
 
 TEST(Asset, EachRuleHasItsError) {
@@ -467,6 +482,19 @@ TEST(Asset, EachRuleHasItsError) {
                                            j["layers"][3]["role"] = "density"; },
          "layers", "no layer has role \"output\" and weight > 0"},
         {"weight negative", [](json& j) { j["layers"][2]["weight"] = -1; }, "layers[2].weight", "-1 must be >= 0"},
+        {"lattice degenerate", [](json& j) { j["layers"][0]["lattice"] = {{2, 4}, {1, 2}}; }, "layers[0].lattice",
+         "[[2, 4], [1, 2]] is degenerate (determinant 0)"},
+        {"lattice entry too large", [](json& j) { j["layers"][0]["lattice"] = {{65, 0}, {0, 1}}; },
+         "layers[0].lattice[0][0]", "65 must be in -64..64"},
+        {"lattice not a matrix", [](json& j) { j["layers"][0]["lattice"] = {1, 0, 0, 1}; }, "layers[0].lattice",
+         "must be an array of 2 rows"},
+        {"lattice fraction", [](json& j) { j["layers"][0]["lattice"] = {{1.5, 0}, {0, 1}}; }, "layers[0].lattice[0][0]",
+         "must be an integer"},
+        {"lattice tiled", [](json& j) { j["layers"][0]["lattice"] = {{2, 1}, {0, 1}}; j["tile_period"] = {8, 8}; },
+         "layers[0].lattice", "cannot be tiled yet"},
+        {"lattice density from a layer",
+         [](json& j) { j["layers"][0]["lattice"] = {{2, 1}, {0, 1}}; j["layers"][0]["density"] = {{"type", "layer"}, {"layer", 1}}; },
+         "layers[0].lattice", "cannot yet read density"},
         {"render scale zero", [](json& j) { j["render_scale"] = 0; }, "render_scale", "0 must be > 0"},
         {"render scale negative", [](json& j) { j["render_scale"] = -0.5; }, "render_scale", "must be > 0"},
         {"render scale huge", [](json& j) { j["render_scale"] = 1e9; }, "render_scale", "must be <= 65536"},

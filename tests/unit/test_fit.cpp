@@ -491,7 +491,8 @@ TEST_F(FitCli, FitsCompareAndWritesAReport) {
     const nlohmann::json j = nlohmann::json::parse(r[0].out);
     for (const char* k : {"method", "gaussians", "blocks", "mean_block_psnr_db", "seconds", "log_spectrum_radial_db",
                           "log_spectrum_2d_db", "histogram_wasserstein", "autocorrelation_ssim", "structure_score",
-                          "swd", "swd_random_phase", "swd_halves", "psd_distance", "psd_distance_random_phase"})
+                          "swd", "swd_random_phase", "swd_halves", "psd_distance", "psd_distance_random_phase",
+                          "lattice"})
         EXPECT_TRUE(j.contains(k)) << k;
     EXPECT_EQ(j["method"], "lm");
     EXPECT_EQ(j["gaussians"], 4);
@@ -560,6 +561,19 @@ TEST_F(FitCli, FitsCompareAndWritesAReport) {
             const lcsn::Texture t = lcsn::load_asset((work_ / f).string());
             EXPECT_EQ(std::get<lcsn::SpotLayer>(t.layers[0]).kernel_select.mode, lcsn::KernelSelectMode::Random) << f;
         }
+    }
+    // An example too small for the baselines and the lattice analysis (a 1 x 1 grid allows 8 x 8): the fit
+    // still succeeds, those fields are null / "not analysed".
+    {
+        write(generate_test_texture(TestTexture::Noise, 12, 10, 3), "tiny.png");
+        const CliRun t = run_all({"fit tiny.png -o tiny.lcsn.json --blocks 1x1 --gaussians 2 --json"})[0];
+        ASSERT_EQ(t.rc, 0) << t.err;
+        const nlohmann::json tj = nlohmann::json::parse(t.out);
+        EXPECT_TRUE(tj["structure_score"].is_null());
+        EXPECT_TRUE(tj["swd"].is_null());
+        EXPECT_TRUE(tj["psd_distance"].is_number());
+        EXPECT_FALSE(tj["lattice"]["found"].get<bool>());
+        EXPECT_NE(tj["lattice"]["reason"].get<std::string>().find("not analysed"), std::string::npos);
     }
     // No temporary file or folder left; rerunning replaces the earlier report.
     const CliRun again = run_all({"fit blobs.png -o blobs.lcsn.json --blocks 2x2 --gaussians 4 --report rep"})[0];

@@ -221,6 +221,25 @@ TEST(Stats, JitteredMoments) {
     expect_moments(one(spot({oval_kernel()}, jittered(1, 0.37), WeightMode::AbsoluteUniform)), "jitter 0.37 (pixel coverage), absolute");
 }
 
+// The affine lattice (g = M p / N): a linear map of the plane keeps a stationary layer's mean and
+// variance (spatial averages over p and over g agree), so the closed form is the square lattice's.
+TEST(Stats, AffineLatticeMoments) {
+    SpotLayer a = spot({oval_kernel()}, jittered(1, 1.0), WeightMode::SignedUniform);
+    a.cell_size = 8;
+    a.lattice = {3, -1, 1, 2};  // rotated ~18 deg, sheared, det 7
+    expect_moments(one(a), "lattice [[3, -1], [1, 2]], jitter 1");
+    SpotLayer b = spot({round_kernel(), oval_kernel()}, jittered(2, 0.5), WeightMode::Constant);
+    b.cell_size = 4;
+    b.lattice = {1, 1, 0, 2};   // sheared, non-square
+    b.kernel_select.mode = KernelSelectMode::Cell;
+    b.kernel_select.grid = {2, 1};
+    expect_moments(one(b), "lattice [[1, 1], [0, 2]], s 2, cell grid");
+    SpotLayer c = spot({oval_kernel()}, poisson(3.0), WeightMode::SignedBinary);
+    c.cell_size = 8;
+    c.lattice = {-2, 1, 1, 3};
+    expect_moments(one(c), "lattice [[-2, 1], [1, 3]], poisson");
+}
+
 TEST(Stats, PoissonMoments) {
     expect_moments(one(spot({round_kernel()}, poisson(1.0), WeightMode::AbsoluteUniform)), "poisson 1, absolute_uniform");
     expect_moments(one(spot({oval_kernel()}, poisson(8.0), WeightMode::SignedBinary)), "poisson 8, signed_binary");

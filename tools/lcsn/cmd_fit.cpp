@@ -12,6 +12,7 @@
 #include <filesystem>
 #include <iomanip>
 #include <iostream>
+#include <limits>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -265,8 +266,22 @@ int cmd_fit(int argc, char** argv) {
         const Metrics m = compare_images(fit.example, syn_lum);
         bar.update("structure metrics", 0.91);
         const Plane rp = random_phase(fit.example);
-        const StructureMetrics sm = structure_metrics(fit.example, syn_lum, rp);
-        const Lattice lattice = detect_lattice(fit.example);
+        // Small examples (a 1 x 1 grid allows 8 x 8): no halves baseline below 16 pixels on the longer
+        // side, no lattice analysis below 16 x 16; those fields are then null / "not analysed".
+        StructureMetrics sm;
+        const double nan = std::numeric_limits<double>::quiet_NaN();
+        if (std::max(fit.width, fit.height) >= 16) {
+            sm = structure_metrics(fit.example, syn_lum, rp);
+        } else {
+            sm.swd = sm.swd_random_phase = sm.swd_halves = sm.structure_score = nan;
+            sm.psd_distance = psd_distance(fit.example, syn_lum);
+            sm.psd_distance_random_phase = psd_distance(fit.example, rp);
+        }
+        Lattice lattice;
+        if (std::min(fit.width, fit.height) >= 16)
+            lattice = detect_lattice(fit.example);
+        else
+            lattice.reason = "not analysed: the analysed image is smaller than 16x16 pixels";
 
         std::string staged;
         if (!report.empty()) {
@@ -328,9 +343,10 @@ int cmd_fit(int argc, char** argv) {
             j["autocorrelation_ssim"] = m.autocorrelation_ssim;
             j["structure_score"] = std::isfinite(sm.structure_score) ? nlohmann::json(sm.structure_score)
                                                                      : nlohmann::json(nullptr);
-            j["swd"] = sm.swd;
-            j["swd_random_phase"] = sm.swd_random_phase;
-            j["swd_halves"] = sm.swd_halves;
+            const auto num = [](double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); };
+            j["swd"] = num(sm.swd);
+            j["swd_random_phase"] = num(sm.swd_random_phase);
+            j["swd_halves"] = num(sm.swd_halves);
             j["psd_distance"] = sm.psd_distance;
             j["psd_distance_random_phase"] = sm.psd_distance_random_phase;
             nlohmann::ordered_json lj;

@@ -67,6 +67,8 @@ nlohmann::ordered_json texture_info(const CompiledTexture& tex) {
             l["role"] = role_name(cl.role);
             l["weight"] = cl.weight;
             l["cell_size"] = sp.cell_size;
+            if (sp.affine)  // the affine lattice M (g = M p / cell_size); absent: the square lattice
+                l["lattice"] = {{sp.lattice[0], sp.lattice[1]}, {sp.lattice[2], sp.lattice[3]}};
             Json d;
             d["type"] = sl->distribution.type == DistributionType::Jittered ? "jittered" : "poisson";
             d["impulses_per_cell"] = m.impulses_per_cell;

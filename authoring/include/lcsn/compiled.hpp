@@ -56,6 +56,8 @@ struct CParam {
 struct CSpot {
     uint32_t seed = 0;
     int cell_size = 1;
+    bool affine = false;             // lattice != identity (SpotLayer::lattice)
+    int lattice[4] = {1, 0, 0, 1};   // M, row-major: g = M p / cell_size
     glm::ivec2 period{0, 0};         // tile period in layer cells; 0 = not tiled
     float m_max = 0.f;               // squared Mahalanobis radius of the cut, 2 ln(1/cutoff)
     float alpha = 0.f, beta = 0.f;   // taper: alpha = eps (1 + m_max/2), beta = eps/2

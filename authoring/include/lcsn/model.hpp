@@ -7,6 +7,7 @@
 // texture units; kernel and profile geometry are given in that layer's cells. See docs/model.md.
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <optional>
 #include <string>
@@ -42,6 +43,7 @@ constexpr int kMaxStrata = 16;              // LRP strata
 constexpr int kMaxCosines = 64;             // cosines per LRP cell
 constexpr int kMaxFrequencies = 256;        // candidate frequencies per stratum
 constexpr int kMaxTilePeriod = 1 << 20;     // texture units
+constexpr int kMaxLatticeEntry = 64;        // |entry| of a spot layer's lattice matrix
 constexpr double kMaxRenderScale = 65536.0; // texture units per pixel, the asset's natural render scale
 }  // namespace limits
 
@@ -142,6 +144,10 @@ struct SpotLayer {
     double weight = 1.0;             // Eq. 4 weight of the normalised layer, >= 0
     uint32_t seed = 0;               // mixed with the texture seed and the layer index
     int cell_size = 1;               // texture units per lattice cell, 1..65536
+    // Affine lattice: layer coordinates g = M p / cell_size for the integer matrix M = [[m00, m01],
+    // [m10, m11]] (row-major), so the lattice's period vectors are the columns of cell_size M^-1
+    // (texture units). Identity (the default): today's square lattice, bit for bit.
+    std::array<int, 4> lattice{1, 0, 0, 1};
     double cutoff = 1e-3;            // truncation: a Gaussian ends where it falls to cutoff x its peak
     Distribution distribution;
     WeightMode weights = WeightMode::SignedUniform;
