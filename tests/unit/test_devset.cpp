@@ -141,3 +141,30 @@ TEST(DevSet, MeasureDefaults) {
     }
     EXPECT_EQ(ran, int(set.size()));
 }
+
+// The targets of issue 11 on the development set, with its thresholds: every photo psd_distance <=
+// psd_distance_random_phase + 0.05 and structure_score >= 0 (an undefined score fails: no headroom to
+// judge), the near-regular ones structure_score >= 0.5. Deterministic. DISABLED_ because today's
+// pipeline does not reach them (docs/by-example.md section 9 has the numbers); run it with
+// --gtest_also_run_disabled_tests, and enable it when the lattice-following structure lands. The
+// thresholds are the issue's: do not lower them.
+TEST(DevSet, DISABLED_StructureTargets) {
+    lcsn::test::TempDir tmp("devset-targets");
+    const std::vector<Entry> set = dev_set(tmp.path);
+    int ran = 0;
+    for (const Entry& e : set) {
+        FitOptions o;
+        o.name = e.name;
+        const FitResult fit = fit_example(e.image, o);
+        const Plane syn = image_luminance(synthesize(fit, fit.width, fit.height));
+        const StructureMetrics m = structure_metrics(fit.example, syn);
+        EXPECT_LE(m.psd_distance, m.psd_distance_random_phase + 0.05) << e.name;
+        EXPECT_TRUE(std::isfinite(m.structure_score)) << e.name << ": no structure headroom";
+        if (std::isfinite(m.structure_score)) {
+            EXPECT_GE(m.structure_score, 0.0) << e.name;
+            if (e.near_regular) EXPECT_GE(m.structure_score, 0.5) << e.name;
+        }
+        ++ran;
+    }
+    EXPECT_EQ(ran, int(set.size()));
+}

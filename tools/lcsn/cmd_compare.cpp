@@ -74,7 +74,7 @@ int cmd_compare(int argc, char** argv) {
                       << "\n"
                       << std::setprecision(4) << "  autocorrelation SSIM                " << m.autocorrelation_ssim
                       << "\n"
-                      << "  8x8 patch sliced Wasserstein       " << s.swd << " (random phase " << s.swd_random_phase
+                      << std::defaultfloat << "  8x8 patch sliced Wasserstein       " << s.swd << " (random phase " << s.swd_random_phase
                       << ", halves " << s.swd_halves << ")\n"
                       << "  radial log-spectrum distance        " << s.psd_distance << " decades (random phase "
                       << s.psd_distance_random_phase << ")\n"
