@@ -520,11 +520,12 @@ Assembled assemble(const FitContext& fc, const FitResult& res, const LrpPlan& pl
         s << "Fitted by lcsn fit from " << src << " (" << (c == 0 ? cf.label : std::string("channel ") + cf.label)
           << "; " << fc.w << "x" << fc.h << " px analysed, " << fc.GX << "x" << fc.GY << " blocks of " << fc.B
           << " px, J = " << fc.J << ", method " << method_name(o.method) << ", r = " << o.ratio
-          << "). One block = " << kUnitsPerBlock << " texture units: render with --scale " << res.render_scale
-          << " for the example's pixel size.";
+          << "). One block = " << kUnitsPerBlock << " texture units: render_scale " << res.render_scale
+          << " (the default scale of lcsn render) is the example's pixel size.";
         t.description = s.str();
     }
     t.seed = 1;
+    t.render_scale = res.render_scale;  // lcsn render's default scale: the example's pixel scale
     if (!has_spot && !has_lrp)
         throw FitError(src + ": nothing could be fitted (no structure and no grain energy); expected a texture "
                              "with some contrast");

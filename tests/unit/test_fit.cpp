@@ -353,6 +353,8 @@ TEST(FitPipeline, AssetValidatesMatchesStatisticsAndPlacesKernels) {
     EXPECT_EQ(spot.kernels.size(), 9u);
     EXPECT_EQ(spot.kernel_select.grid, glm::ivec2(3, 3));
     EXPECT_DOUBLE_EQ(fit.render_scale, double(kUnitsPerBlock) / 64.0);
+    ASSERT_TRUE(fit.main.texture.render_scale.has_value());  // the asset carries it (lcsn render's default)
+    EXPECT_EQ(*fit.main.texture.render_scale, fit.render_scale);
 
     // Each layer's variance is measured on this very render and its mean removed, so what is left is the
     // chance covariance of the two layers over 192 x 192 pixels (measured: -6%).

@@ -299,15 +299,14 @@ int cmd_fit(int argc, char** argv) {
         bar.update("saving", 0.99);
         std::vector<std::string> written;
         try {
-            // Each asset carries its natural render scale: `lcsn render` at its default scale then
-            // reproduces the example's pixel scale.
-            const auto save_scaled = [&](Texture t, const std::string& path) {
-                t.render_scale = fit.render_scale;
-                save_asset(t, path);
-                written.push_back(path);
-            };
-            save_scaled(fit.main.texture, paths[0]);
-            for (size_t c = 0; c < fit.channels.size(); ++c) save_scaled(fit.channels[c].texture, paths[c + 1]);
+            // Each asset carries its natural render scale (set by fit_example): `lcsn render` at its
+            // default scale reproduces the example's pixel scale.
+            save_asset(fit.main.texture, paths[0]);
+            written.push_back(paths[0]);
+            for (size_t c = 0; c < fit.channels.size(); ++c) {
+                save_asset(fit.channels[c].texture, paths[c + 1]);
+                written.push_back(paths[c + 1]);
+            }
             if (!staged.empty()) commit_report(staged, report);
         } catch (...) {
             std::error_code ec;
