@@ -114,11 +114,17 @@ public:
         if (!f->is_string() || f->get<std::string>() != "lcsn") fail("format", describe(*f) + " must be \"lcsn\"");
         Texture t;
         t.version = version(root);
-        keys(root, "", {"format", "version", "name", "description", "seed", "tile_period", "output", "layers"});
+        keys(root, "", {"format", "version", "name", "description", "seed", "tile_period", "render_scale", "output",
+                        "layers"});
         opt_string(root, "", "name", t.name);
         opt_string(root, "", "description", t.description);
         opt_u32(root, "", "seed", t.seed);
         opt_ivec2(root, "", "tile_period", t.tile_period);
+        if (root.contains("render_scale")) {
+            double rs = 0.0;
+            opt_double(root, "", "render_scale", rs);
+            t.render_scale = rs;
+        }
         if (const json* o = object_field(root, "", "output", {"mid", "amplitude", "clamp"})) {
             opt_double(*o, "output", "mid", t.output.mid);
             opt_double(*o, "output", "amplitude", t.output.amplitude);
@@ -281,14 +287,22 @@ private:
     Layer layer(const json& v, const std::string& path) const {
         if (!v.is_object()) fail(path, describe(v) + " must be an object");
         if (type(v, path, "type", {"spot", "lrp"}) == "spot") {
-            keys(v, path, {"type", "name", "role", "weight", "seed", "cell_size", "cutoff", "distribution", "weights",
-                           "density", "kernel_select", "rotation", "scale", "density_map", "kernels"});
+            keys(v, path, {"type", "name", "role", "weight", "seed", "cell_size", "lattice", "cutoff", "distribution",
+                           "weights", "density", "kernel_select", "rotation", "scale", "density_map", "kernels"});
             SpotLayer l;
             opt_string(v, path, "name", l.name);
             opt_enum(v, path, "role", kRoleNames, l.role);
             opt_double(v, path, "weight", l.weight);
             opt_u32(v, path, "seed", l.seed);
             opt_int(v, path, "cell_size", l.cell_size);
+            if (const auto it = v.find("lattice"); it != v.end()) {
+                const std::string lp = key(path, "lattice");
+                const json& rows = pair(*it, lp, "rows [[m00, m01], [m10, m11]]");
+                for (size_t r = 0; r < 2; ++r) {
+                    const json& row = pair(rows[r], idx(lp, r), "integers");
+                    for (size_t c = 0; c < 2; ++c) l.lattice[2 * r + c] = integer(row[c], idx(idx(lp, r), c));
+                }
+            }
             opt_double(v, path, "cutoff", l.cutoff);
             if (const json* d = object_field(v, path, "distribution", {"type", "subdivisions", "jitter", "mean"})) {
                 const std::string p = key(path, "distribution");
@@ -548,6 +562,12 @@ public:
             irange(t_.tile_period[a], 0, limits::kMaxTilePeriod, idx("tile_period", static_cast<size_t>(a)));
         if ((t_.tile_period.x > 0) != (t_.tile_period.y > 0))
             fail("tile_period", vec(t_.tile_period) + " must be [0, 0] (not tileable) or have both components > 0");
+        if (t_.render_scale) {
+            positive(*t_.render_scale, "render_scale");
+            if (*t_.render_scale > limits::kMaxRenderScale)
+                fail("render_scale", num(*t_.render_scale) + " must be <= " + num(limits::kMaxRenderScale) +
+                                         " texture units per pixel (omit it for the renderer's default)");
+        }
         finite(t_.output.mid, "output.mid");
         finite(t_.output.amplitude, "output.amplitude");
         const size_t n = t_.layers.size();
@@ -673,9 +693,33 @@ private:
         at_least(m.amplitude, 0.0, key(path, "amplitude"));
     }
 
+    // The affine lattice M (g = M p / cell_size): integer entries within +-kMaxLatticeEntry, det != 0.
+    // Not yet combined with tiling or with values read from another layer at the impulse (those need
+    // the inverse map p = cell_size M^-1 g, which is not exact in integers).
+    void lattice(const SpotLayer& l, const std::string& path) const {
+        const std::string lp = key(path, "lattice");
+        const auto& m = l.lattice;
+        for (size_t i = 0; i < 4; ++i)
+            irange(m[i], -limits::kMaxLatticeEntry, limits::kMaxLatticeEntry, idx(idx(lp, i / 2), i % 2));
+        const bool identity = m[0] == 1 && m[1] == 0 && m[2] == 0 && m[3] == 1;
+        if (identity) return;
+        const long det = long(m[0]) * m[3] - long(m[1]) * m[2];
+        if (det == 0)
+            fail(lp, "[[" + num(m[0]) + ", " + num(m[1]) + "], [" + num(m[2]) + ", " + num(m[3]) +
+                         "]] is degenerate (determinant 0); expected two independent rows, e.g. [[1, 0], [0, 1]]");
+        if (t_.tile_period.x > 0 || t_.tile_period.y > 0)
+            fail(lp, "a non-identity lattice cannot be tiled yet; expected tile_period [0, 0] or lattice [[1, 0], [0, 1]]");
+        const auto from_layer_source = [](const DensitySource& d) { return std::holds_alternative<DensityLayer>(d); };
+        if (from_layer_source(l.density) || from_layer_source(l.kernel_select.density) ||
+            l.rotation.source == ParamSource::Layer || l.scale.source == ParamSource::Layer)
+            fail(lp, "a non-identity lattice cannot yet read density, kernel choice, rotation or scale from another "
+                     "layer; expected sources other than \"layer\" or lattice [[1, 0], [0, 1]]");
+    }
+
     void spot(const SpotLayer& l, int self, const std::string& path) const {
         at_least(l.weight, 0.0, key(path, "weight"));
         irange(l.cell_size, 1, limits::kMaxCellSize, key(path, "cell_size"));
+        lattice(l, path);
         closed(l.cutoff, limits::kMinCutoff, limits::kMaxCutoff, key(path, "cutoff"));
         const std::string dp = key(path, "distribution");
         irange(l.distribution.subdivisions, 1, limits::kMaxSubdivisions, key(dp, "subdivisions"));
@@ -877,6 +921,9 @@ ojson layer_json(const Layer& layer) {
         j["weight"] = s->weight;
         j["seed"] = s->seed;
         j["cell_size"] = s->cell_size;
+        const auto& m = s->lattice;
+        if (!(m[0] == 1 && m[1] == 0 && m[2] == 0 && m[3] == 1))  // written only when not the identity
+            j["lattice"] = ojson::array({ojson::array({m[0], m[1]}), ojson::array({m[2], m[3]})});
         j["cutoff"] = s->cutoff;
         ojson d;
         d["type"] = enum_name(kDistributionNames, s->distribution.type);
@@ -1086,6 +1133,7 @@ std::string to_json(const Texture& t) {
     j["description"] = t.description;
     j["seed"] = t.seed;
     j["tile_period"] = ivec(t.tile_period);
+    if (t.render_scale) j["render_scale"] = *t.render_scale;
     ojson o;
     o["mid"] = t.output.mid;
     o["amplitude"] = t.output.amplitude;

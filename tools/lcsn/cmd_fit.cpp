@@ -12,6 +12,7 @@
 #include <filesystem>
 #include <iomanip>
 #include <iostream>
+#include <limits>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -22,6 +23,7 @@
 #include "cli.hpp"
 #include "lcsn/asset.hpp"
 #include "lcsn/fit/fit.hpp"
+#include "lcsn/fit/lattice.hpp"
 #include "lcsn/fit/report.hpp"
 #include "lcsn/fit/testset.hpp"
 
@@ -258,7 +260,26 @@ int cmd_fit(int argc, char** argv) {
         bar.update("synthesis", 0.86);
         const Image syn = synthesize(fit, fit.width, fit.height);
         bar.update("metrics", 0.9);
-        const Metrics m = compare_images(fit.example, image_luminance(syn));
+        const Plane syn_lum = image_luminance(syn);
+        const Metrics m = compare_images(fit.example, syn_lum);
+        bar.update("structure metrics", 0.91);
+        const Plane rp = random_phase(fit.example);
+        // Small examples (a 1 x 1 grid allows 8 x 8): no halves baseline below 16 pixels on the longer
+        // side, no lattice analysis below 16 x 16; those fields are then null / "not analysed".
+        StructureMetrics sm;
+        const double nan = std::numeric_limits<double>::quiet_NaN();
+        if (std::max(fit.width, fit.height) >= 16) {
+            sm = structure_metrics(fit.example, syn_lum, rp);
+        } else {
+            sm.swd = sm.swd_random_phase = sm.swd_halves = sm.structure_score = nan;
+            sm.psd_distance = psd_distance(fit.example, syn_lum);
+            sm.psd_distance_random_phase = psd_distance(fit.example, rp);
+        }
+        Lattice lattice;
+        if (std::min(fit.width, fit.height) >= 16)
+            lattice = detect_lattice(fit.example);
+        else
+            lattice.reason = "not analysed: the analysed image is smaller than 16x16 pixels";
 
         std::string staged;
         if (!report.empty()) {
@@ -267,6 +288,8 @@ int cmd_fit(int argc, char** argv) {
             ri.fit = &fit;
             ri.synthesis = &syn;
             ri.metrics = m;
+            ri.structure = sm;
+            ri.random_phase = &rp;
             ri.image_path = image;
             ri.asset_paths = paths;
             staged = write_report_staged(report, ri);
@@ -274,6 +297,8 @@ int cmd_fit(int argc, char** argv) {
         bar.update("saving", 0.99);
         std::vector<std::string> written;
         try {
+            // Each asset carries its natural render scale (set by fit_example): `lcsn render` at its
+            // default scale reproduces the example's pixel scale.
             save_asset(fit.main.texture, paths[0]);
             written.push_back(paths[0]);
             for (size_t c = 0; c < fit.channels.size(); ++c) {
@@ -313,6 +338,23 @@ int cmd_fit(int argc, char** argv) {
             j["log_spectrum_2d_db"] = m.log_spectrum_2d_db;
             j["histogram_wasserstein"] = m.histogram_wasserstein;
             j["autocorrelation_ssim"] = m.autocorrelation_ssim;
+            j["structure_score"] = std::isfinite(sm.structure_score) ? nlohmann::json(sm.structure_score)
+                                                                     : nlohmann::json(nullptr);
+            const auto num = [](double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); };
+            j["swd"] = num(sm.swd);
+            j["swd_random_phase"] = num(sm.swd_random_phase);
+            j["swd_halves"] = num(sm.swd_halves);
+            j["psd_distance"] = sm.psd_distance;
+            j["psd_distance_random_phase"] = sm.psd_distance_random_phase;
+            nlohmann::ordered_json lj;
+            lj["found"] = lattice.found;
+            if (lattice.found) {
+                lj["a"] = {lattice.a.x, lattice.a.y};
+                lj["b"] = {lattice.b.x, lattice.b.y};
+                lj["strength"] = lattice.strength;
+            }
+            lj["reason"] = lattice.reason;
+            j["lattice"] = lj;
             j["fit_seconds"] = fit.seconds;
             j["seconds"] = seconds;
             if (!report.empty()) j["report"] = report;
@@ -329,9 +371,20 @@ int cmd_fit(int argc, char** argv) {
                       << "  example vs synthesis: log spectrum distance " << m.log_spectrum_radial_db
                       << " dB radial, " << m.log_spectrum_2d_db << " dB 2-D; histogram W1 " << std::setprecision(4)
                       << m.histogram_wasserstein << "; autocorrelation SSIM " << m.autocorrelation_ssim << "\n"
-                      << "  render with --scale " << std::defaultfloat << std::setprecision(6) << fit.render_scale
+                      << "  structure score " << std::setprecision(3) << sm.structure_score << " (patch SWD "
+                      << std::setprecision(4) << sm.swd << ", random phase " << sm.swd_random_phase << ", halves "
+                      << sm.swd_halves << "); radial log-spectrum distance " << sm.psd_distance
+                      << " (random phase " << sm.psd_distance_random_phase << ")\n" << std::setprecision(2)
+                      << "  lattice: ";
+            if (lattice.found)
+                std::cout << "period vectors (" << lattice.a.x << ", " << lattice.a.y << ") and (" << lattice.b.x << ", "
+                          << lattice.b.y << ") px, strength " << lattice.strength << "\n";
+            else
+                std::cout << lattice.reason << "\n";
+            std::cout << "  render_scale " << std::defaultfloat << std::setprecision(6) << fit.render_scale
                       << std::fixed << std::setprecision(2)
-                      << " for the example's pixel size; " << seconds << " s\n";
+                      << " (the example's pixel size, written in the asset: lcsn render's default); " << seconds
+                      << " s\n";
             if (fit.width != fit.source_width || fit.height != fit.source_height)
                 std::cout << "  note: analysed the centred " << fit.width << "x" << fit.height
                           << " crop (whole square blocks)\n";

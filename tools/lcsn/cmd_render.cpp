@@ -148,6 +148,12 @@ int render(const RenderArgs& a, const std::string& backend) {
 
     // 2. The asset.
     Texture texture = load_asset(a.asset);  // AssetError: "<file>: <field>: <problem>"
+    // No --scale: the asset's natural render scale when it has one (a fitted asset: the example's pixels).
+    const char* scale_source = a.scale_given ? "option" : "default";
+    if (!a.scale_given && texture.render_scale) {
+        rp.scale = *texture.render_scale;
+        scale_source = "asset";
+    }
     CompiledTexture tex;
     try {
         tex = compile(texture);
@@ -204,6 +210,8 @@ int render(const RenderArgs& a, const std::string& backend) {
         j["output"] = a.output;
         j["width"] = rp.width;
         j["height"] = rp.height;
+        j["scale"] = rp.scale;
+        j["scale_source"] = scale_source;
         j["channel"] = channel_name(rp.channel);
         j["seed_offset"] = a.seed_offset;
         j["threads"] = stats.threads;
@@ -255,7 +263,7 @@ int cmd_render(int argc, char** argv) {
                    "Texture point X,Y at the image's top-left corner (default " + fmt_double(defaults.origin.x) +
                        "," + fmt_double(defaults.origin.y) + "); negative values: --origin=-4,2");
     app.add_option("--scale", ra.scale,
-                   "Texture units per pixel (default " + fmt_double(defaults.scale) + ")");
+                   "Texture units per pixel (default: the asset's render_scale, else " + fmt_double(defaults.scale) + ")");
     app.add_option("--channel", ra.channel, "value (1 channel), gradient (2) or normal (3); default value")
         ->check(CLI::IsMember({"value", "gradient", "normal"}));
     app.add_option("--bump", ra.bump, "Normal channel: bump strength (default " + fmt_double(defaults.bump) + ")");

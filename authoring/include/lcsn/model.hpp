@@ -45,8 +45,10 @@
 #pragma once
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <variant>
 #include <vector>
@@ -80,6 +82,8 @@ constexpr int kMaxStrata = 16;              // LRP strata
 constexpr int kMaxCosines = 64;             // cosines per LRP cell
 constexpr int kMaxFrequencies = 256;        // candidate frequencies per stratum
 constexpr int kMaxTilePeriod = 1 << 20;     // texture units
+constexpr int kMaxLatticeEntry = 64;        // |entry| of a spot layer's lattice matrix
+constexpr double kMaxRenderScale = 65536.0; // texture units per pixel, the asset's natural render scale
 }  // namespace limits
 
 // ---- Kernel (Eq. 3): a sum of anisotropic Gaussians. ----
@@ -179,6 +183,10 @@ struct SpotLayer {
     double weight = 1.0;             // Eq. 4 weight of the normalised layer, >= 0
     uint32_t seed = 0;               // mixed with the texture seed and the layer index
     int cell_size = 1;               // texture units per lattice cell, 1..65536
+    // Affine lattice: layer coordinates g = M p / cell_size for the integer matrix M = [[m00, m01],
+    // [m10, m11]] (row-major), so the lattice's period vectors are the columns of cell_size M^-1
+    // (texture units). Identity (the default): today's square lattice, bit for bit.
+    std::array<int, 4> lattice{1, 0, 0, 1};
     double cutoff = 1e-3;            // truncation: a Gaussian ends where it falls to cutoff x its peak
     Distribution distribution;
     WeightMode weights = WeightMode::SignedUniform;
@@ -226,6 +234,9 @@ struct Texture {
     std::string description;
     uint32_t seed = 1;
     glm::ivec2 tile_period{0, 0};    // texture units; 0 = not tileable; else a multiple of every period
+    // The asset's natural render scale (texture units per pixel), e.g. the example's pixel scale of a
+    // fitted asset; used by renderers when no scale is asked for. Absent: the renderer's default.
+    std::optional<double> render_scale;
     OutputMap output;
     std::vector<Layer> layers;       // 1..16, at least one Output layer
 };
