@@ -18,6 +18,10 @@ CGaussian compile_gaussian(const Gaussian& g, double alpha) {
     c.pxx = static_cast<float>(a * cr * cr + b * sr * sr);
     c.pxy = static_cast<float>((a - b) * cr * sr);
     c.pyy = static_cast<float>(a * sr * sr + b * cr * cr);
+    c.w00 = static_cast<float>(cr / g.sigma.x);
+    c.w01 = static_cast<float>(sr / g.sigma.x);
+    c.w10 = static_cast<float>(-sr / g.sigma.y);
+    c.w11 = static_cast<float>(cr / g.sigma.y);
     return c;
 }
 
@@ -114,8 +118,13 @@ CLrp compile_lrp(const LrpLayer& l, uint32_t seed, glm::ivec2 tile) {
         cs.cell_size = s.cell_size;
         cs.period = layer_period(tile, s.cell_size);
         cs.cosines = s.cosines;
-        for (const LrpFrequency& f : s.frequencies)
+        double min_f2 = -1.0;
+        for (const LrpFrequency& f : s.frequencies) {
             cs.freqs.emplace_back(static_cast<float>(f.f.x), static_cast<float>(f.f.y), static_cast<float>(f.amplitude));
+            const double f2 = f.f.x * f.f.x + f.f.y * f.f.y;
+            if (f.amplitude > 0.0 && (min_f2 < 0.0 || f2 < min_f2)) min_f2 = f2;
+        }
+        cs.min_freq2 = static_cast<float>(std::max(min_f2, 0.0));
         c.strata.push_back(std::move(cs));
     }
     return c;

@@ -146,7 +146,281 @@ Sample eval_lrp(const CLrp& lrp, Point p) {
     return s;
 }
 
+// ---- Footprint filtering (docs/model.md section 12) ----
+
+constexpr float kTwoPi2 = 19.7392088021787172f;  // 2 pi^2
+
+// Fade of the mean switch from the bound rho on filtered / unfiltered std: 1 above kFadeStart, 0 at or
+// below kFadeEnd, smoothstep between.
+float filter_fade(float rho) {
+    const float hi = static_cast<float>(filtering::kFadeStart), lo = static_cast<float>(filtering::kFadeEnd);
+    if (rho >= hi) return 1.f;
+    if (rho <= lo) return 0.f;
+    return smoothstep01((rho - lo) / (hi - lo));
+}
+
+// Bound rho of a spot layer for a footprint given in the layer's cells (det, lmin in cells^4, cells^2).
+float spot_std_ratio(const CSpot& spot, float det_c, float lmin_c) {
+    float r2 = 1.f;
+    if (det_c > 0.f) r2 = std::min(1.f, spot.filter_campbell / std::sqrt(det_c));
+    if (spot.filter_field > 0.f) {
+        const float att = spot.filter_field_freq2 > 0.f ? std::exp(-kTwoPi2 * lmin_c * spot.filter_field_freq2) : 1.f;
+        const float a = att + spot.filter_floor;
+        r2 += spot.filter_field * a * a;
+    }
+    return std::sqrt(std::min(r2, 1.f));
+}
+
+// A windowed cosine's spectrum is the window's spread around f, about 1 / cell_size wide: the stratum's
+// estimate uses the lowest candidate frequency less that width.
+float lrp_stratum_ratio(const CLrpStratum& st, const Footprint& fp) {
+    const float f = std::max(std::sqrt(st.min_freq2) - 1.f / static_cast<float>(st.cell_size), 0.f);
+    return std::exp(-kTwoPi2 * fp.lmin * f * f);
+}
+
 }  // namespace
+
+float filter_reach_scale(const CSpot& spot, const Footprint& fp) {
+    const float k2 = static_cast<float>(spot.cell_size) * static_cast<float>(spot.cell_size);
+    const float reach_max = static_cast<float>(filtering::kMaxReach);
+    const float r2 = spot.m_max * fp.lmax / k2;
+    return r2 > reach_max * reach_max ? reach_max * reach_max / r2 : 1.f;
+}
+
+namespace {
+
+// A filtered spot layer's raw value n_f (no fade): every Gaussian of every impulse convolved with the
+// footprint (in the Gaussian's whitened frame), the same taper applied to the result.
+Sample eval_spot_filtered(const CompiledTexture& tex, const CSpot& spot, Point p, const Footprint& fp) {
+    glm::ivec2 cell;
+    glm::vec2 g;
+    to_layer(p, spot.cell_size, cell, g);
+    const float k2 = static_cast<float>(spot.cell_size) * static_cast<float>(spot.cell_size);
+    // Reach cap: sqrt(m_max lmax) <= kMaxReach cells (the footprint shrinks; documented under-filtering).
+    const float kappa = filter_reach_scale(spot, fp);
+    const float xx = kappa * fp.xx / k2, xy = kappa * fp.xy / k2, yy = kappa * fp.yy / k2, lmax = kappa * fp.lmax / k2;
+    // Footprint factor F (F F^T = Sigma_f, lower triangular): columns c0 = (f00, f10), c1 = (0, f11).
+    float f00 = 0.f, f10 = 0.f, f11 = 0.f;
+    if (xx > 0.f) {
+        f00 = std::sqrt(xx);
+        f10 = xy / f00;
+        f11 = std::sqrt(std::max(yy - f10 * f10, 0.f));
+    }
+    const float rx = spot.support + std::sqrt(spot.m_max * xx) + kSupportMargin;
+    const float ry = spot.support + std::sqrt(spot.m_max * yy) + kSupportMargin;
+    const float rf = std::sqrt(spot.m_max * lmax);
+    const int x0 = static_cast<int>(std::floor(g.x - rx)), x1 = static_cast<int>(std::floor(g.x + rx));
+    const int y0 = static_cast<int>(std::floor(g.y - ry)), y1 = static_cast<int>(std::floor(g.y + ry));
+    Sample s;
+    for (int dy = y0; dy <= y1; ++dy) {
+        for (int dx = x0; dx <= x1; ++dx) {
+            const glm::ivec2 c(wrap_add(cell.x, dx), wrap_add(cell.y, dy));
+            for_each_impulse(tex, spot, c, [&](const Impulse& imp) {
+                const float ddx = g.x - (static_cast<float>(dx) + imp.local.x);
+                const float ddy = g.y - (static_cast<float>(dy) + imp.local.y);
+                const CKernel& kr = spot.kernels[static_cast<size_t>(imp.kernel)];
+                const float reach = kr.support / imp.inv_scale + rf + kSupportMargin;
+                if (ddx * ddx + ddy * ddy >= reach * reach) return;
+                const float is = imp.inv_scale;
+                const glm::vec2 q((imp.cos_r * ddx + imp.sin_r * ddy) * is, (imp.cos_r * ddy - imp.sin_r * ddx) * is);
+                // The footprint's columns in kernel coordinates.
+                const glm::vec2 a0((imp.cos_r * f00 + imp.sin_r * f10) * is, (imp.cos_r * f10 - imp.sin_r * f00) * is);
+                const glm::vec2 a1((imp.sin_r * f11) * is, (imp.cos_r * f11) * is);
+                glm::vec2 kg(0.f);
+                float kv = 0.f;
+                for (int i = kr.first; i < kr.first + kr.count; ++i) {
+                    const CGaussian& gs = spot.gaussians[static_cast<size_t>(i)];
+                    const float ex = q.x - gs.center.x, ey = q.y - gs.center.y;
+                    const float u0 = gs.w00 * ex + gs.w01 * ey, u1 = gs.w10 * ex + gs.w11 * ey;
+                    const float h0x = gs.w00 * a0.x + gs.w01 * a0.y, h0y = gs.w10 * a0.x + gs.w11 * a0.y;
+                    const float h1x = gs.w00 * a1.x + gs.w01 * a1.y, h1y = gs.w10 * a1.x + gs.w11 * a1.y;
+                    const float K00 = h0x * h0x + h1x * h1x, K11 = h0y * h0y + h1y * h1y;
+                    const float K01 = h0x * h0y + h1x * h1y, cr = h0x * h1y - h0y * h1x;
+                    const float inv = 1.f / (1.f + K00 + K11 + cr * cr);
+                    const float n00 = (1.f + K11) * inv, n11 = (1.f + K00) * inv, n01 = -K01 * inv;
+                    const float v0 = n00 * u0 + n01 * u1, v1 = n01 * u0 + n11 * u1;
+                    const float m = u0 * v0 + u1 * v1;
+                    if (m < spot.m_max) {
+                        const float e = std::exp(-0.5f * m);
+                        const float amp = gs.amp * std::sqrt(inv);
+                        kv += amp * (e - spot.alpha + spot.beta * m);
+                        const float gf = amp * (2.f * spot.beta - e);
+                        kg.x += gf * (gs.w00 * v0 + gs.w10 * v1);
+                        kg.y += gf * (gs.w01 * v0 + gs.w11 * v1);
+                    }
+                }
+                s.value += imp.weight * kv;
+                s.gradient.x += imp.weight * (imp.cos_r * kg.x - imp.sin_r * kg.y) * is;
+                s.gradient.y += imp.weight * (imp.sin_r * kg.x + imp.cos_r * kg.y) * is;
+            });
+        }
+    }
+    s.gradient /= static_cast<float>(spot.cell_size);
+    return s;
+}
+
+// LRP window along one axis with its first and second derivatives (for the filtered layer).
+float lrp_window2(float t, float& dw, float& d2w) {
+    const float a = std::min(std::fabs(t), 1.f);
+    const float phi = a * a * (3.f - 2.f * a);
+    const float dphi = 6.f * a * (1.f - a);
+    const float d2phi = a < 1.f ? 6.f - 12.f * a : 0.f;
+    const float c = std::cos(kHalfPi * phi), sn = std::sin(kHalfPi * phi);
+    dw = -sn * kHalfPi * dphi * (t < 0.f ? -1.f : 1.f);
+    d2w = -c * (kHalfPi * dphi) * (kHalfPi * dphi) - sn * kHalfPi * d2phi;
+    return c;
+}
+
+// A filtered LRP layer (faded per stratum): each windowed cosine W(x) A cos(theta(x)) becomes, to first
+// order in the window's variation over the footprint,
+//   a A [W cos(theta) - (grad W . v) sin(theta)],   a = exp(-2 pi^2 f^T Sigma_f f),  v = 2 pi Sigma_f f.
+Sample eval_lrp_filtered(const CLrp& lrp, Point p, const Footprint& fp) {
+    Sample s;
+    for (size_t si = 0; si < lrp.strata.size(); ++si) {
+        const CLrpStratum& st = lrp.strata[si];
+        const float t = filter_fade(lrp_stratum_ratio(st, fp));
+        if (t == 0.f) continue;
+        const uint32_t stratum_seed = lrp.seed ^ (static_cast<uint32_t>(si) * 0x9e3779b9u);
+        glm::ivec2 cell;
+        glm::vec2 g;
+        to_layer(p, st.cell_size, cell, g);
+        const float k = static_cast<float>(st.cell_size);
+        const int bx = g.x < 0.5f ? -1 : 0, by = g.y < 0.5f ? -1 : 0;
+        const uint32_t nf = static_cast<uint32_t>(st.freqs.size());
+        for (int dy = by; dy <= by + 1; ++dy) {
+            for (int dx = bx; dx <= bx + 1; ++dx) {
+                const float tx = g.x - (static_cast<float>(dx) + 0.5f);
+                const float ty = g.y - (static_cast<float>(dy) + 0.5f);
+                float dwx, dwy, d2wx, d2wy;
+                const float wx = lrp_window2(tx, dwx, d2wx), wy = lrp_window2(ty, dwy, d2wy);
+                const float w = wx * wy;
+                if (w == 0.f) continue;
+                // grad W and its Hessian, per texture unit.
+                const float gwx = dwx * wy / k, gwy = wx * dwy / k;
+                const float hxx = d2wx * wy / (k * k), hxy = dwx * dwy / (k * k), hyy = wx * d2wy / (k * k);
+                const glm::ivec2 wc = wrap_cell(glm::ivec2(wrap_add(cell.x, dx), wrap_add(cell.y, dy)), st.period);
+                uint32_t rng = cell_seed(wc.x, wc.y, stratum_seed);
+                const float ox = tx * k, oy = ty * k;
+                for (int j = 0; j < st.cosines; ++j) {
+                    const glm::vec3 fr = st.freqs[rand_index(rng_next(rng), nf)];
+                    const float phase = kTwoPi * u01(rng_next(rng));
+                    const float vx = kTwoPi * (fp.xx * fr.x + fp.xy * fr.y), vy = kTwoPi * (fp.xy * fr.x + fp.yy * fr.y);
+                    const float q = (fr.x * vx + fr.y * vy) / kTwoPi;  // f^T Sigma_f f
+                    const float b = fr.z * t * std::exp(-kTwoPi2 * q);
+                    const float arg = kTwoPi * (fr.x * ox + fr.y * oy) + phase;
+                    const float c = std::cos(arg), sn = std::sin(arg);
+                    const float gv = gwx * vx + gwy * vy;  // grad W . v
+                    s.value += b * (w * c - gv * sn);
+                    // d/dx of b [W cos - (grad W . v) sin]
+                    const float kx = kTwoPi * fr.x, ky = kTwoPi * fr.y;
+                    s.gradient.x += b * (gwx * c - w * sn * kx - (hxx * vx + hxy * vy) * sn - gv * c * kx);
+                    s.gradient.y += b * (gwy * c - w * sn * ky - (hxy * vx + hyy * vy) * sn - gv * c * ky);
+                }
+            }
+        }
+    }
+    return s;
+}
+
+}  // namespace
+
+Footprint make_footprint(glm::vec2 dpdx, glm::vec2 dpdy, float sigma, bool* finite) {
+    Footprint f;
+    const bool ok = std::isfinite(dpdx.x) && std::isfinite(dpdx.y) && std::isfinite(dpdy.x) && std::isfinite(dpdy.y) &&
+                    std::isfinite(sigma);
+    if (finite) *finite = ok;
+    if (!ok) return f;
+    const float s2 = sigma * sigma;
+    f.xx = s2 * (dpdx.x * dpdx.x + dpdy.x * dpdy.x);
+    f.xy = s2 * (dpdx.x * dpdx.y + dpdy.x * dpdy.y);
+    f.yy = s2 * (dpdx.y * dpdx.y + dpdy.y * dpdy.y);
+    const float cross = s2 * (dpdx.x * dpdy.y - dpdx.y * dpdy.x);  // det = cross^2, without cancellation
+    const float half_diff = 0.5f * (f.xx - f.yy);
+    f.lmax = 0.5f * (f.xx + f.yy) + std::sqrt(half_diff * half_diff + f.xy * f.xy);
+    if (!(f.lmax > 0.f)) return Footprint{};
+    f.lmin = cross * cross / f.lmax;
+    const float a2 = static_cast<float>(filtering::kMaxAnisotropy * filtering::kMaxAnisotropy);
+    const float floor = f.lmax / a2;
+    if (f.lmin < floor) {  // widen the minor axis: add (floor - lmin) I
+        const float d = floor - f.lmin;
+        f.xx += d;
+        f.yy += d;
+        f.lmax += d;
+        f.lmin = floor;
+    }
+    f.det = f.lmax * f.lmin;
+    return f;
+}
+
+double filter_std_ratio(const CompiledTexture& tex, int index, const Footprint& fp) {
+    const CLayer& layer = tex.layers[static_cast<size_t>(index)];
+    if (const auto* sp = std::get_if<CSpot>(&layer.body)) {
+        const float k2 = static_cast<float>(sp->cell_size) * static_cast<float>(sp->cell_size);
+        return spot_std_ratio(*sp, fp.det / (k2 * k2), fp.lmin / k2);
+    }
+    float r = 0.f;
+    for (const CLrpStratum& st : std::get<CLrp>(layer.body).strata) r = std::max(r, lrp_stratum_ratio(st, fp));
+    return r;
+}
+
+double filter_switch_rms(const CompiledTexture& tex, int index, const Footprint& fp) {
+    const CLayer& layer = tex.layers[static_cast<size_t>(index)];
+    if (const auto* sp = std::get_if<CSpot>(&layer.body)) {
+        const double rho = filter_std_ratio(tex, index, fp);
+        return (1.0 - filter_fade(static_cast<float>(rho))) * rho * sp->stddev;
+    }
+    double v = 0.0;
+    for (const CLrpStratum& st : std::get<CLrp>(layer.body).strata) {
+        double a2 = 0.0;
+        for (const glm::vec3& f : st.freqs) a2 = std::max(a2, double(f.z) * f.z);
+        const double rho = lrp_stratum_ratio(st, fp);
+        const double e = (1.0 - filter_fade(static_cast<float>(rho))) * rho;
+        v += e * e * st.cosines * a2 / 2.0;
+    }
+    return std::sqrt(v);
+}
+
+Sample eval_layer_filtered(const CompiledTexture& tex, int index, Point p, const Footprint& fp) {
+    const CLayer& layer = tex.layers[static_cast<size_t>(index)];
+    if (const auto* sp = std::get_if<CSpot>(&layer.body)) {
+        const float k2 = static_cast<float>(sp->cell_size) * static_cast<float>(sp->cell_size);
+        const float t = filter_fade(spot_std_ratio(*sp, fp.det / (k2 * k2), fp.lmin / k2));
+        const float mean = static_cast<float>(sp->mean);
+        Sample s;
+        s.value = mean;
+        if (t == 0.f) return s;  // the mean switch: nothing to evaluate
+        const Sample f = eval_spot_filtered(tex, *sp, p, fp);
+        s.value = mean + t * (f.value - mean);
+        s.gradient = t * f.gradient;
+        return s;
+    }
+    return eval_lrp_filtered(std::get<CLrp>(layer.body), p, fp);  // LRP: mean 0, faded per stratum
+}
+
+Sample evaluate_filtered(const CompiledTexture& tex, Point p, glm::vec2 dpdx, glm::vec2 dpdy, float sigma) {
+    bool finite = true;
+    const Footprint fp = make_footprint(dpdx, dpdy, sigma, &finite);
+    if (!finite) return evaluate(tex, p);  // documented fallback: the unfiltered value
+    float n = 0.f;
+    glm::vec2 grad(0.f);
+    for (int index : tex.output_layers) {
+        const CLayer& layer = tex.layers[static_cast<size_t>(index)];
+        const Sample raw = eval_layer_filtered(tex, index, p, fp);
+        const double mean = layer_mean(layer), stddev = layer_stddev(layer);
+        const float w = static_cast<float>(layer.weight / stddev);
+        n += w * (raw.value - static_cast<float>(mean));
+        grad += w * raw.gradient;
+    }
+    const float scale = static_cast<float>(tex.output_norm * tex.output.amplitude);
+    Sample s;
+    s.value = static_cast<float>(tex.output.mid) + scale * n;
+    s.gradient = scale * grad;
+    if (tex.output.clamp) {
+        if (s.value <= 0.f || s.value >= 1.f) s.gradient = glm::vec2(0.f);
+        s.value = std::min(std::max(s.value, 0.f), 1.f);
+    }
+    return s;
+}
 
 Point split_point(glm::dvec2 p) {
     Point r;

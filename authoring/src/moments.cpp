@@ -1165,6 +1165,72 @@ LayerMoments layer_moments(const CompiledTexture& tex, int index) {
     return spot_moments(tex, std::get<CSpot>(layer.body));
 }
 
+namespace {
+
+// Footprint-filter bounds of a spot layer (docs/model.md section 12), from its closed-form moments.
+// Campbell part: Var_random <= E[w^2] lambda_eff s_max^4 pi max_kappa (sum_i |amp_i| sqrt(det Sigma_i))^2
+// / sqrt(det Sigma_f). Mean-field part: the periodic mean field's variance (taken as sigma^2, see the
+// docs) attenuated by exp(-2 pi^2 lambda_min(Sigma_f) / P^2) plus the taper floor.
+void set_filter_bounds(const CompiledTexture& tex, CSpot& sp, const LayerMoments& m) {
+    static_cast<void>(tex);
+    double ew = 0.0, ew2 = 1.0 / 3.0;
+    switch (static_cast<WeightMode>(sp.weights)) {
+        case WeightMode::SignedUniform: ew = 0.0; ew2 = 1.0 / 3.0; break;
+        case WeightMode::SignedBinary: ew = 0.0; ew2 = 1.0; break;
+        case WeightMode::AbsoluteUniform: ew = 0.5; ew2 = 1.0 / 3.0; break;
+        case WeightMode::Constant: ew = 1.0; ew2 = 1.0; break;
+    }
+    double worst = 0.0;
+    for (const CKernel& k : sp.kernels) {
+        double sum = 0.0;
+        for (int i = k.first; i < k.first + k.count; ++i) {
+            const CGaussian& g = sp.gaussians[static_cast<size_t>(i)];
+            const double detw = std::fabs(double(g.w00) * g.w11 - double(g.w01) * g.w10);
+            sum += std::fabs(double(g.amp)) / detw;
+        }
+        worst = std::max(worst, sum * sum);
+    }
+    const double smax = double(sp.scale.min) + std::max(0.0, double(sp.scale.range));
+    const double var = sp.stddev * sp.stddev;
+    const double lambda_eff = m.impulses_per_cell * m.keep_fraction;
+    sp.filter_campbell = static_cast<float>(ew2 * lambda_eff * smax * smax * smax * smax * kPi * worst / var);
+    double h, h2;
+    taper_integrals(sp.m_max, sp.alpha, sp.beta, h, h2);
+    sp.filter_floor = static_cast<float>((2.0 - h) / h);
+    // The mean field E[n](x) is constant for zero-mean weights, and for Poisson impulses without density
+    // or per-cell kernels; else it is periodic with the lcm of the lattice, profile and grid periods,
+    // or not periodic at all where a density layer drives it.
+    const bool poisson = sp.distribution == static_cast<int>(DistributionType::Poisson);
+    const bool grid_varies = sp.select_mode == static_cast<int>(KernelSelectMode::Cell) && sp.kernels.size() > 1;
+    const auto density_varies = [](const CDensity& d) { return d.type != CDensity::None && d.type != CDensity::Constant; };
+    const bool sel_density = sp.select_mode == static_cast<int>(KernelSelectMode::Density);
+    const bool field_const = ew == 0.0 || (poisson && !density_varies(sp.density) && !grid_varies &&
+                                           !(sel_density && density_varies(sp.select_density)));
+    sp.filter_field = field_const ? 0.f : 1.f;
+    sp.filter_field_freq2 = 0.f;
+    if (!field_const) {
+        long px = 1, py = 1;
+        bool periodic = sp.rotation.layer < 0 && sp.scale.layer < 0;
+        const auto add = [&](const CDensity& d) {
+            if (d.type == CDensity::Layer) periodic = false;
+            if (d.type == CDensity::Profile || d.type == CDensity::Image) {
+                px = std::lcm(px, long(d.period.x));
+                py = std::lcm(py, long(d.period.y));
+            }
+        };
+        add(sp.density);
+        if (sel_density) add(sp.select_density);
+        if (grid_varies) {
+            px = std::lcm(px, long(sp.grid.x));
+            py = std::lcm(py, long(sp.grid.y));
+        }
+        const double P = double(std::max(px, py));
+        if (periodic) sp.filter_field_freq2 = static_cast<float>(1.0 / (P * P));
+    }
+}
+
+}  // namespace
+
 void compute_moments(CompiledTexture& tex) {
     for (int pass = 0; pass < 2; ++pass) {  // density layers first: other layers' keep fractions use them
         for (size_t i = 0; i < tex.layers.size(); ++i) {
@@ -1175,6 +1241,7 @@ void compute_moments(CompiledTexture& tex) {
             if (auto* sp = std::get_if<CSpot>(&l.body)) {
                 sp->mean = m.mean;
                 sp->stddev = sd;
+                set_filter_bounds(tex, *sp, m);
             } else {
                 auto& lr = std::get<CLrp>(l.body);
                 lr.mean = m.mean;

@@ -133,11 +133,44 @@ void write_pixel(const CompiledTexture& tex, const RenderParams& rp, Image& img,
     }
 }
 
+bool per_pixel_options(const RenderParams& rp) { return rp.filter || rp.tilt_degrees != 0.0 || rp.supersample > 1; }
+
+// One pixel of the per-pixel path: filtered, supersampled or a single point sample.
+Sample pixel_value(const CompiledTexture& tex, const RenderParams& rp, int i, int j) {
+    if (rp.supersample > 1) {
+        const int n = rp.supersample;
+        Sample acc;
+        for (int b = 0; b < n; ++b)
+            for (int a = 0; a < n; ++a) {
+                const PixelPoint pp = pixel_point(rp, i + (a + 0.5) / n, j + (b + 0.5) / n);
+                const Sample s = evaluate(tex, split_point(pp.p));
+                acc.value += s.value;
+                acc.gradient += s.gradient;
+            }
+        const float inv = 1.f / static_cast<float>(n * n);
+        acc.value *= inv;
+        acc.gradient *= inv;
+        return acc;
+    }
+    const PixelPoint pp = pixel_point(rp, i + 0.5, j + 0.5);
+    if (rp.filter)
+        return evaluate_filtered(tex, split_point(pp.p), glm::vec2(pp.dpdx), glm::vec2(pp.dpdy), rp.filter_sigma);
+    return evaluate(tex, split_point(pp.p));
+}
+
 uint64_t render_tile(const CompiledTexture& tex, const RenderParams& rp, Image& img, int tile_x, int tile_y) {
     const int i0 = tile_x * kTile, j0 = tile_y * kTile;
     const int tw = std::min(kTile, rp.width - i0), th = std::min(kTile, rp.height - j0);
     const bool grad = rp.channel != Channel::Value;
     uint64_t evals = 0;
+    if (per_pixel_options(rp)) {
+        for (int b = 0; b < th; ++b)
+            for (int a = 0; a < tw; ++a) {
+                const Sample s = pixel_value(tex, rp, i0 + a, j0 + b);
+                write_pixel(tex, rp, img, i0 + a, j0 + b, s.value, s.gradient);
+            }
+        return 0;
+    }
     if (!rp.splat) {
         for (int b = 0; b < th; ++b)
             for (int a = 0; a < tw; ++a) {
@@ -192,6 +225,25 @@ uint64_t render_tile(const CompiledTexture& tex, const RenderParams& rp, Image& 
 
 }  // namespace
 
+PixelPoint pixel_point(const RenderParams& rp, double x, double y) {
+    PixelPoint r;
+    if (rp.tilt_degrees == 0.0) {
+        r.p = rp.origin + glm::dvec2(x, y) * rp.scale;
+        r.dpdx = glm::dvec2(rp.scale, 0.0);
+        r.dpdy = glm::dvec2(0.0, rp.scale);
+        return r;
+    }
+    const double t = rp.tilt_degrees * 3.14159265358979323846 / 180.0;
+    const double ct = std::cos(t), st = std::sin(t), f = rp.height;
+    const double sx = x - 0.5 * rp.width, sy = y - 0.5 * rp.height;
+    const double d = f * ct + sy * st;
+    const glm::dvec2 centre = rp.origin + glm::dvec2(0.5 * rp.width, 0.5 * rp.height) * rp.scale;
+    r.p = centre + rp.scale * glm::dvec2(sx * f * ct / d, sy * f / d);
+    r.dpdx = rp.scale * glm::dvec2(f * ct / d, 0.0);
+    r.dpdy = rp.scale * (f * ct / (d * d)) * glm::dvec2(-sx * st, f);
+    return r;
+}
+
 void check_render_size(int width, int height) {
     if (width < 1 || height < 1 || width > 65536 || height > 65536)
         throw std::invalid_argument("size " + std::to_string(width) + "x" + std::to_string(height) +
@@ -205,6 +257,12 @@ Image render(const CompiledTexture& tex, const RenderParams& rp, RenderStats* st
     check_render_size(rp.width, rp.height);
     if (!(rp.scale > 0.0) || !std::isfinite(rp.scale)) throw std::invalid_argument("scale must be finite and > 0");
     if (!std::isfinite(rp.origin.x) || !std::isfinite(rp.origin.y)) throw std::invalid_argument("origin must be finite");
+    if (!(rp.filter_sigma >= 0.f) || !std::isfinite(rp.filter_sigma))
+        throw std::invalid_argument("filter sigma must be finite and >= 0 (pixels)");
+    if (!(rp.tilt_degrees >= 0.0 && rp.tilt_degrees <= kMaxTiltDegrees))
+        throw std::invalid_argument("perspective tilt must be in [0, 63] degrees");
+    if (rp.supersample < 1 || rp.supersample > 64) throw std::invalid_argument("supersample must be in 1..64");
+    if (rp.supersample > 1 && rp.filter) throw std::invalid_argument("supersample and filter are exclusive");
     const auto t0 = std::chrono::steady_clock::now();
     Image img;
     img.width = rp.width;

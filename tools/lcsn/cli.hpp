@@ -44,6 +44,12 @@ struct RenderArgs {
     int threads = 0;                 // 0 = all hardware threads
     bool json = false;
     bool reference = false;          // per-pixel point evaluator instead of the splat renderer
+    bool filter = false;             // footprint-filtered evaluation (per pixel)
+    double filter_sigma = 0.0;       // set only when filter_sigma_given (else filtering::kSigma)
+    bool filter_sigma_given = false;
+    double tilt_degrees = 0.0;       // --perspective: set only when perspective_given
+    bool perspective_given = false;
+    int supersample = 1;             // N x N samples per pixel
 };
 
 struct InfoArgs {

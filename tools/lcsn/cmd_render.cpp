@@ -108,6 +108,31 @@ int cmd_render(const RenderArgs& a, const std::string& backend) {
         throw InputError("--gradient-scale: must be finite and >= 0 (0 = 0.5 / max |g| of the image)");
     rp.threads = a.threads;
     rp.splat = !a.reference;
+    if (a.filter_sigma_given && !a.filter) throw UsageError("--filter-sigma needs --filter");
+    if (a.filter_sigma_given) {
+        if (!(a.filter_sigma >= 0.0) || !std::isfinite(a.filter_sigma)) {
+            std::ostringstream v;
+            v << a.filter_sigma;
+            throw InputError("--filter-sigma " + v.str() + ": must be finite and >= 0 (footprint standard deviation, pixels)");
+        }
+        rp.filter_sigma = static_cast<float>(a.filter_sigma);
+    }
+    rp.filter = a.filter;
+    if (a.perspective_given) {
+        if (!(a.tilt_degrees >= 0.0 && a.tilt_degrees <= kMaxTiltDegrees)) {
+            std::ostringstream v;
+            v << a.tilt_degrees;
+            throw InputError("--perspective " + v.str() +
+                             ": must be in [0, 63] degrees (the horizon must stay above the image: tan(tilt) < 2)");
+        }
+        rp.tilt_degrees = a.tilt_degrees;
+    }
+    rp.supersample = a.supersample;
+    if (rp.supersample > 1 && rp.filter) throw UsageError("--supersample and --filter are exclusive");
+    if (gl && (rp.filter || a.perspective_given || rp.supersample > 1))
+        throw UsageError("--filter, --perspective and --supersample are CPU-only in this build: use --backend cpu");
+    if (a.reference && (rp.filter || a.perspective_given || rp.supersample > 1))
+        throw UsageError("--filter, --perspective and --supersample already evaluate every pixel: drop --reference");
 
     WriteOptions wo;
     wo.bits = a.bits;
@@ -172,6 +197,7 @@ int cmd_render(const RenderArgs& a, const std::string& backend) {
     write_image(img, a.output, wo, &wr);
 
     // 5. Report.
+    const bool per_pixel = rp.filter || rp.tilt_degrees != 0.0 || rp.supersample > 1;  // no splatting
     const double pixels = static_cast<double>(rp.width) * rp.height;
     const double mpix_s = stats.seconds > 0.0 ? pixels / 1e6 / stats.seconds : 0.0;
     const double evals_px = static_cast<double>(stats.gaussian_evals) / pixels;
@@ -187,11 +213,15 @@ int cmd_render(const RenderArgs& a, const std::string& backend) {
         j["seconds"] = stats.seconds;
         j["mpix_per_s"] = mpix_s;
         // The point evaluator does not count its evaluations.
-        j["gaussian_evals_per_pixel"] = rp.splat && !gl ? nlohmann::ordered_json(evals_px) : nlohmann::ordered_json(nullptr);
+        j["gaussian_evals_per_pixel"] = rp.splat && !gl && !per_pixel ? nlohmann::ordered_json(evals_px) : nlohmann::ordered_json(nullptr);
         j["min"] = lo;
         j["max"] = hi;
         j["mean"] = mean;
-        j["renderer"] = gl ? "gl" : rp.splat ? "splat" : "point";
+        j["renderer"] = gl ? "gl" : rp.splat && !per_pixel ? "splat" : "point";
+        j["filter"] = rp.filter;
+        if (rp.filter) j["filter_sigma"] = rp.filter_sigma;
+        j["perspective"] = rp.tilt_degrees;
+        j["supersample"] = rp.supersample;
         j["backend"] = backend;
         if (gl) j["renderer_string"] = gl_renderer;
         j["bits"] = wr.bits;
@@ -203,11 +233,14 @@ int cmd_render(const RenderArgs& a, const std::string& backend) {
         s.precision(4);
         s << "wrote " << a.output << ": " << rp.width << "x" << rp.height << " " << channel_name(rp.channel) << ", "
           << (wr.float_data ? (wr.bits == 16 ? "half" : "float") : std::to_string(wr.bits) + "-bit") << ", "
-          << (gl ? "gl (" + gl_renderer + ")" : rp.splat ? "splat" : "point") << " renderer, " << stats.seconds
+          << (gl ? "gl (" + gl_renderer + ")" : rp.splat && !per_pixel ? "splat" : "point") << " renderer"
+          << (rp.filter ? ", filtered" : "") << (rp.tilt_degrees != 0.0 ? ", perspective" : "")
+          << (rp.supersample > 1 ? ", " + std::to_string(rp.supersample) + "x" + std::to_string(rp.supersample) + " supersampled" : "")
+          << ", " << stats.seconds
           << " s (" << mpix_s << " Mpix/s";
         if (!gl) s << ", " << stats.threads << " threads";
         s << ")";
-        if (rp.splat && !gl) s << ", " << evals_px << " Gaussian evals/pixel";
+        if (rp.splat && !gl && !per_pixel) s << ", " << evals_px << " Gaussian evals/pixel";
         s << ", min " << lo << " max " << hi << " mean " << mean;
         if (wr.gradient_encoded) s << ", stored as 0.5 + " << wr.gradient_scale << " g";
         std::cout << s.str() << std::endl;

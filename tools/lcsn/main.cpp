@@ -137,6 +137,17 @@ int main(int argc, char** argv) {
         ->check(CLI::IsMember({"cpu", "gl"}));
     render->add_flag("--reference", ra.reference,
                      "Evaluate every pixel with the point evaluator (slow reference) instead of splatting");
+    render->add_flag("--filter", ra.filter,
+                     "Anti-aliased: each pixel filtered by its footprint Gaussian (docs/model.md section 12)");
+    render->add_option("--filter-sigma", ra.filter_sigma,
+                       "With --filter: the footprint's standard deviation in pixels (default " +
+                           fmt_double(lcsn::filtering::kSigma) + ")");
+    render->add_option("--perspective", ra.tilt_degrees,
+                       "View the texture as a plane tilted by this many degrees, the top receding "
+                       "(0 to 63; camera in docs/model.md section 12)");
+    render->add_option("--supersample", ra.supersample,
+                       "N x N point samples per pixel, averaged (a ground truth; not with --filter)")
+        ->check(CLI::Range(1, 64));
 
     // ---- info ----
     InfoArgs ia;
@@ -239,6 +250,8 @@ int main(int argc, char** argv) {
         if (parsed == render) {
             ra.bump_given = render->count("--bump") > 0;
             ra.scale_given = render->count("--scale") > 0;
+            ra.filter_sigma_given = render->count("--filter-sigma") > 0;
+            ra.perspective_given = render->count("--perspective") > 0;
             return cmd_render(ra, render_backend);
         }
         if (parsed == info) return cmd_info(ia);

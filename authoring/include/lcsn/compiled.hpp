@@ -20,6 +20,9 @@ struct CGaussian {
     float amp = 0.f;                 // A / h0, h0 = 1 - alpha (so the peak is exactly A)
     glm::vec2 center{0.f};
     float pxx = 0.f, pxy = 0.f, pyy = 0.f;  // precision matrix P = Sigma^-1
+    // Whitening matrix W = diag(1/s1, 1/s2) R(t)^T (P = W^T W): the filtered evaluation's form, which stays
+    // well conditioned for thin Gaussians (docs/model.md section 12).
+    float w00 = 0.f, w01 = 0.f, w10 = 0.f, w11 = 0.f;
 };
 
 struct CKernel {
@@ -75,6 +78,13 @@ struct CSpot {
     float support = 0.f;             // max kernel support x max scale, layer cells
     // Closed-form statistics of the raw layer value (see moments.hpp).
     double mean = 0.0, stddev = 1.0;
+    // Footprint filtering: the bound rho^2 <= campbell / sqrt(det Sigma_f) + field (att + floor)^2 on the
+    // filtered / unfiltered variance ratio (docs/model.md section 12). field_freq2 = 1 / P^2 of the mean
+    // field's period P (layer cells); 0 where the mean field is not periodic (never attenuated).
+    float filter_campbell = 0.f;
+    float filter_field = 0.f;
+    float filter_field_freq2 = 0.f;
+    float filter_floor = 0.f;        // (2 - h1) / h1: the taper's share of the filtered kernel spectrum
 };
 
 struct CLrpStratum {
@@ -82,6 +92,7 @@ struct CLrpStratum {
     glm::ivec2 period{0, 0};
     int cosines = 1;
     std::vector<glm::vec3> freqs;    // (fx, fy, amplitude), fx/fy in cycles per texture unit
+    float min_freq2 = 0.f;           // smallest |f|^2 among candidates of amplitude > 0 (filter fade bound)
 };
 
 struct CLrp {

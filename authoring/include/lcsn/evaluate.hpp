@@ -72,6 +72,42 @@ inline Sample evaluate(const CompiledTexture& tex, glm::dvec2 p) { return evalua
 
 uint32_t cell_seed_of(const CSpot& spot, glm::ivec2 cell);
 
+// ---- Footprint filtering (docs/model.md section 12) ----
+
+// The footprint Gaussian, texture units^2: Sigma_f = sigma^2 (dpdx dpdx^T + dpdy dpdy^T), its minor axis
+// widened to at most filtering::kMaxAnisotropy times shorter than the major one. lmax, lmin: eigenvalues
+// (after widening), det = lmax * lmin.
+struct Footprint {
+    float xx = 0.f, xy = 0.f, yy = 0.f;
+    float lmax = 0.f, lmin = 0.f, det = 0.f;
+};
+// Non-finite derivatives give the zero footprint (the unfiltered value): `finite` is then false.
+Footprint make_footprint(glm::vec2 dpdx, glm::vec2 dpdy, float sigma, bool* finite = nullptr);
+
+// Filtered value of layer `index`, faded towards its mean by the mean switch: mean + t (n_f - mean),
+// gradient t grad n_f (the footprint held fixed).
+Sample eval_layer_filtered(const CompiledTexture& tex, int index, Point p, const Footprint& fp);
+
+// The reach cap of a spot layer: its footprint is scaled by this factor (<= 1) so that
+// sqrt(m_max lmax) <= filtering::kMaxReach layer cells (beyond, the layer is under-filtered).
+float filter_reach_scale(const CSpot& spot, const Footprint& fp);
+
+// The layer's bound rho on (filtered std) / (unfiltered std), in [0, 1] (spot layers; for LRP layers the
+// largest of its strata's), and the RMS bound of the mean switch's error in raw layer units:
+// (1 - t) rho sigma (LRP: summed over strata in quadrature).
+double filter_std_ratio(const CompiledTexture& tex, int index, const Footprint& fp);
+double filter_switch_rms(const CompiledTexture& tex, int index, const Footprint& fp);
+
+// The filtered output value and gradient; `dpdx`, `dpdy` are the screen derivatives of p (texture
+// units per pixel), `sigma` the footprint's standard deviation in pixels. Non-finite derivatives
+// fall back to evaluate(tex, p).
+Sample evaluate_filtered(const CompiledTexture& tex, Point p, glm::vec2 dpdx, glm::vec2 dpdy,
+                         float sigma = static_cast<float>(filtering::kSigma));
+inline Sample evaluate_filtered(const CompiledTexture& tex, glm::dvec2 p, glm::vec2 dpdx, glm::vec2 dpdy,
+                                float sigma = static_cast<float>(filtering::kSigma)) {
+    return evaluate_filtered(tex, split_point(p), dpdx, dpdy, sigma);
+}
+
 template <typename F>
 void for_each_impulse(const CompiledTexture& tex, const CSpot& spot, glm::ivec2 cell, F&& f) {
     uint32_t rng = cell_seed_of(spot, cell);

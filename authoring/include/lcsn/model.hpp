@@ -43,6 +43,15 @@ constexpr int kMaxFrequencies = 256;        // candidate frequencies per stratum
 constexpr int kMaxTilePeriod = 1 << 20;     // texture units
 }  // namespace limits
 
+// ---- Footprint filtering (docs/model.md section 12): the constants every backend uses. ----
+namespace filtering {
+constexpr double kSigma = 0.5;              // footprint standard deviation, pixels (LCSN_FILTER_SIGMA in shaders)
+constexpr double kMaxAnisotropy = 16.0;     // footprint axes ratio cap: the minor axis is widened to major / 16
+constexpr double kFadeStart = 1.0 / 8.0;    // bound on filtered / unfiltered std at which a layer starts fading to its mean
+constexpr double kFadeEnd = 1.0 / 16.0;     // at or below this bound the layer returns its mean (nothing is evaluated)
+constexpr double kMaxReach = 8.0;           // layer cells: sqrt(m_max x footprint major variance) is capped at this
+}  // namespace filtering
+
 // ---- Kernel (Eq. 3): a sum of anisotropic Gaussians. ----
 struct Gaussian {
     double amplitude = 1.0;          // peak value A; any finite value, negative gives a dark spot

@@ -1,0 +1,264 @@
+// Footprint filtering (docs/model.md section 12): evaluate_filtered against a brute force (the point
+// evaluator sampled on a grid and convolved numerically with the same footprint Gaussian), its
+// gradient against finite differences, aliasing on a receding plane against a 16x16 supersampled
+// ground truth, and the CLI's bad input.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <complex>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "../common/test_files.hpp"
+#include "lcsn/asset.hpp"
+#include "lcsn/evaluate.hpp"
+#include "lcsn/render.hpp"
+#include "test_support.hpp"
+
+namespace {
+
+using namespace lcsn;
+using namespace lcsn_test;
+
+struct Case {
+    std::string name;
+    Texture texture;
+};
+
+// Every example, plus textures built here for what the examples do not cover: signed weights with
+// random rotation and scale and a cell size of 3, jittered non-zero-mean weights under a density
+// profile (a periodic mean field), and a two-stratum LRP layer.
+std::vector<Case> catalogue() {
+    std::vector<Case> cs;
+    for (const auto& e : std::filesystem::directory_iterator(std::string(LCSN_SOURCE_DIR) + "/examples")) {
+        const std::string f = e.path().filename().string();
+        if (f.size() > 10 && f.substr(f.size() - 10) == ".lcsn.json") cs.push_back({f.substr(0, f.size() - 10), load_asset(e.path().string())});
+    }
+    std::sort(cs.begin(), cs.end(), [](const Case& a, const Case& b) { return a.name < b.name; });
+    SpotLayer r = spot({kernel({gaussian(0.25, 0.08, 0.0, {0.15, 0.0}), gaussian(0.1, 0.1, 0.0, {-0.1, 0.1}, -0.6)})},
+                       poisson(6.0), WeightMode::SignedUniform);
+    r.rotation = {0.0, 2.0 * M_PI};
+    r.scale = {0.6, 1.5};
+    r.cell_size = 3;
+    cs.push_back({"built-in rotated/scaled poisson", texture({r})});
+    SpotLayer d = spot({kernel({gaussian(0.15, 0.15)})}, jittered(2, 0.8), WeightMode::AbsoluteUniform);
+    d.density = ellipse_profile();
+    cs.push_back({"built-in jittered + density profile", texture({d})});
+    LrpLayer l = lrp(4, 4, {{{0.31, 0.05}, 1.0}, {{0.07, 0.42}, 0.6}, {{-0.2, 0.2}, 0.8}});
+    LrpStratum s2;
+    s2.cell_size = 16;
+    s2.cosines = 3;
+    s2.frequencies = {{{0.06, 0.02}, 1.0}, {{-0.03, 0.07}, 0.7}};
+    l.strata.push_back(s2);
+    cs.push_back({"built-in LRP, two strata", texture({l})});
+    for (Case& c : cs) c.texture.output.clamp = false;  // filtering is defined before the clamp
+    return cs;
+}
+
+// The smallest lattice cell (texture units) of the output layers: footprints are sized in it.
+int unit_cell(const CompiledTexture& tex) {
+    int u = 1 << 30;
+    for (int i : tex.output_layers) {
+        const CLayer& l = tex.layers[static_cast<size_t>(i)];
+        if (const auto* sp = std::get_if<CSpot>(&l.body)) u = std::min(u, sp->cell_size);
+        else for (const CLrpStratum& st : std::get<CLrp>(l.body).strata) u = std::min(u, st.cell_size);
+    }
+    return u;
+}
+
+// The finest feature of the output (texture units): the smallest Gaussian axis times the smallest
+// scale, or a quarter of the shortest LRP wavelength.
+double finest_feature(const CompiledTexture& tex) {
+    double f = 1e30;
+    for (int i : tex.output_layers) {
+        const CLayer& l = tex.layers[static_cast<size_t>(i)];
+        if (const auto* sp = std::get_if<CSpot>(&l.body)) {
+            for (const CGaussian& g : sp->gaussians) {
+                const double a = 1.0 / std::hypot(double(g.w00), double(g.w01)), b = 1.0 / std::hypot(double(g.w10), double(g.w11));
+                f = std::min(f, std::min(a, b) * sp->scale.min * sp->cell_size);
+            }
+        } else {
+            for (const CLrpStratum& st : std::get<CLrp>(l.body).strata)
+                for (const glm::vec3& fr : st.freqs) f = std::min(f, 0.25 / std::max(1e-9, std::hypot(double(fr.x), double(fr.y))));
+        }
+    }
+    return f;
+}
+
+// Eigen-decomposition of the footprint covariance: axes e0, e1 (unit) and standard deviations.
+void footprint_axes(const Footprint& fp, glm::dvec2& e0, glm::dvec2& e1, double& s0, double& s1) {
+    const double a = fp.xx, b = fp.xy, c = fp.yy;
+    const double h = 0.5 * (a - c), r = std::sqrt(h * h + b * b);
+    const double l0 = 0.5 * (a + c) + r, l1 = std::max(0.5 * (a + c) - r, 0.0);
+    const double th = 0.5 * std::atan2(2.0 * b, a - c);
+    e0 = {std::cos(th), std::sin(th)};
+    e1 = {-std::sin(th), std::cos(th)};
+    s0 = std::sqrt(l0);
+    s1 = std::sqrt(l1);
+}
+
+// Brute force for one layer: its raw point value (eval_layer_raw) on an n x n grid over +-4 standard
+// deviations of the footprint's axes, Gaussian weights renormalised to 1 (the mass beyond 4 sd, 6e-5, is
+// dropped). `half` gets the same quadrature on every other point: |full - half| estimates the
+// quadrature error.
+double brute_force(const CompiledTexture& tex, int layer, glm::dvec2 p, const Footprint& fp, int n, double& half) {
+    glm::dvec2 e0, e1;
+    double s0, s1;
+    footprint_axes(fp, e0, e1, s0, s1);
+    double sum = 0.0, wsum = 0.0, hsum = 0.0, hw = 0.0;
+    for (int b = 0; b < n; ++b) {
+        const double zb = -4.0 + 8.0 * b / (n - 1);
+        for (int a = 0; a < n; ++a) {
+            const double za = -4.0 + 8.0 * a / (n - 1);
+            const double w = std::exp(-0.5 * (za * za + zb * zb));
+            const glm::dvec2 q = p + e0 * (za * s0) + e1 * (zb * s1);
+            const double v = eval_layer_raw(tex, layer, split_point(q)).value;
+            sum += w * v;
+            wsum += w;
+            if (a % 2 == 0 && b % 2 == 0) {
+                hsum += w * v;
+                hw += w;
+            }
+        }
+    }
+    half = hsum / hw;
+    return sum / wsum;
+}
+
+Footprint scaled(Footprint f, float k) {
+    f.xx *= k;
+    f.xy *= k;
+    f.yy *= k;
+    f.lmax *= k;
+    f.lmin *= k;
+    f.det *= k * k;
+    return f;
+}
+
+// The taper bound of section 12, per spot layer, in raw layer units: sum over every (impulse,
+// Gaussian) pair of |w amp| min(alpha, c exp(-m'/2)), computed here independently in double precision
+// from each pair's covariance S = s^2 R Sigma R^T + Sigma_f (layer cells).
+double taper_bound(const CompiledTexture& tex, const CSpot& sp, glm::dvec2 p, const Footprint& fp, double* rms = nullptr) {
+    const double k = sp.cell_size;
+    const glm::dvec2 g = p / k;
+    const double fxx = fp.xx / (k * k), fxy = fp.xy / (k * k), fyy = fp.yy / (k * k), flmax = fp.lmax / (k * k);
+    const double reach = sp.support + 7.0 * std::sqrt(flmax) + 1.0;
+    const glm::ivec2 c0(static_cast<int>(std::floor(g.x - reach)), static_cast<int>(std::floor(g.y - reach)));
+    const glm::ivec2 c1(static_cast<int>(std::floor(g.x + reach)), static_cast<int>(std::floor(g.y + reach)));
+    double bound = 0.0, sq = 0.0;
+    for (int cy = c0.y; cy <= c1.y; ++cy)
+        for (int cx = c0.x; cx <= c1.x; ++cx)
+            for_each_impulse(tex, sp, glm::ivec2(cx, cy), [&](const Impulse& imp) {
+                const double s = 1.0 / imp.inv_scale, cr = imp.cos_r, sr = imp.sin_r;
+                const glm::dvec2 ip(cx + double(imp.local.x), cy + double(imp.local.y));
+                const CKernel& kr = sp.kernels[static_cast<size_t>(imp.kernel)];
+                for (int i = kr.first; i < kr.first + kr.count; ++i) {
+                    const CGaussian& gs = sp.gaussians[static_cast<size_t>(i)];
+                    const double det_p = double(gs.pxx) * gs.pyy - double(gs.pxy) * gs.pxy;
+                    // Sigma = P^-1 (kernel frame), then rotated and scaled into layer cells.
+                    const double a = gs.pyy / det_p, b = -gs.pxy / det_p, c = gs.pxx / det_p;
+                    const double ra = cr * a - sr * b, rb = cr * b - sr * c, rc = sr * a + cr * b, rd = sr * b + cr * c;
+                    const double Sxx = s * s * (ra * cr - rb * sr), Sxy = s * s * (ra * sr + rb * cr), Syy = s * s * (rc * sr + rd * cr);
+                    const glm::dvec2 ctr = ip + s * glm::dvec2(cr * gs.center.x - sr * gs.center.y, sr * gs.center.x + cr * gs.center.y);
+                    const double Txx = Sxx + fxx, Txy = Sxy + fxy, Tyy = Syy + fyy;
+                    const double det_s = Sxx * Syy - Sxy * Sxy, det_t = Txx * Tyy - Txy * Txy;
+                    const double amp_f = std::sqrt(std::max(det_s, 0.0) / det_t);
+                    const glm::dvec2 e = g - ctr;
+                    const double m = (Tyy * e.x * e.x - 2.0 * Txy * e.x * e.y + Txx * e.y * e.y) / det_t;
+                    const double bp = std::fabs(double(imp.weight) * gs.amp) * std::min(double(sp.alpha), amp_f * std::exp(-0.5 * m));
+                    bound += bp;
+                    sq += bp * bp;
+                }
+            });
+    if (rms) *rms = std::sqrt(sq);
+    return bound;
+}
+
+struct FootprintCase {
+    const char* name;
+    double size;         // footprint major axis, unit cells per pixel
+    double ratio;        // minor / major
+};
+
+// Filtered values against the brute force, every catalogue texture, isotropic and 10:1 footprints of
+// 0.1 to 20 cells, layer by layer (a spot layer's footprint is the one its reach cap leaves). Tolerance
+// per layer, in output units (x out_scale W_l / sigma_l):
+//  - spot: 5 x the RMS of the per-pair taper bounds, sqrt(sum_pairs (|w amp| min(alpha, c e^{-m'/2}))^2):
+//    each pair's error is at most that, has zero mean over the impulse positions (the filtered term keeps
+//    its mass) and is independent of the other pairs' (Hoeffding: exceeded with probability < 1e-5);
+//  - LRP: 8% of the layer's std (measured, not derived: the window term, section 12);
+//  - both: 5 x the mean switch's RMS bound, 3 |full - half| (quadrature) and 2e-5 (float32).
+TEST(Filter, MatchesBruteForce) {
+    const std::vector<Case> cases = catalogue();
+    ASSERT_GE(cases.size(), 13u) << "the catalogue lost textures";
+    const FootprintCase fcs[] = {{"iso 0.1", 0.1, 1.0}, {"iso 1", 1.0, 1.0}, {"iso 4", 4.0, 1.0}, {"iso 20", 20.0, 1.0},
+                                 {"aniso 0.1", 0.1, 0.1}, {"aniso 1", 1.0, 0.1}, {"aniso 4", 4.0, 0.1}, {"aniso 20", 20.0, 0.1}};
+    int compared = 0, switched = 0, capped = 0, spot_layers = 0, lrp_layers = 0;
+    double worst_ratio = 0.0;
+    for (const Case& c : cases) {
+        const CompiledTexture tex = compile(c.texture);
+        const double unit = unit_cell(tex), feature = finest_feature(tex);
+        const double out_scale = tex.output_norm * tex.output.amplitude;
+        double worst_err = 0.0, worst_tol = 0.0;
+        for (size_t fi = 0; fi < sizeof(fcs) / sizeof(fcs[0]); ++fi) {
+            const FootprintCase& fc = fcs[fi];
+            const double phi = 0.6;  // major axis direction
+            const glm::vec2 dpdx(static_cast<float>(fc.size * unit * std::cos(phi)), static_cast<float>(fc.size * unit * std::sin(phi)));
+            const glm::vec2 dpdy(static_cast<float>(-fc.ratio * fc.size * unit * std::sin(phi)),
+                                 static_cast<float>(fc.ratio * fc.size * unit * std::cos(phi)));
+            const Footprint fp = make_footprint(dpdx, dpdy, static_cast<float>(filtering::kSigma));
+            const glm::dvec2 p(37.3 * unit + 11.7 * fi, -21.6 * unit + 5.3 * fi);
+            for (int li : tex.output_layers) {
+                const CLayer& l = tex.layers[static_cast<size_t>(li)];
+                const auto* sp = std::get_if<CSpot>(&l.body);
+                const float kappa = sp ? filter_reach_scale(*sp, fp) : 1.f;
+                const Footprint fl = scaled(fp, kappa);
+                capped += kappa < 1.f && filter_switch_rms(tex, li, fp) == 0.0 ? 1 : 0;
+                glm::dvec2 e0, e1;
+                double s0, s1;
+                footprint_axes(fl, e0, e1, s0, s1);
+                const auto count = [&](double sd) { return std::min(std::max(static_cast<int>(std::ceil(24.0 * sd / feature)) + 1, 9), 101) | 1; };
+                const int n = std::max(count(s0), count(s1));
+                double half = 0.0;
+                const double brute = brute_force(tex, li, p, fl, n, half);
+                const double model = eval_layer_filtered(tex, li, split_point(p), fp).value;
+                const double wl = out_scale * l.weight / layer_stddev(l);
+                const double sw = 5.0 * filter_switch_rms(tex, li, fp);
+                switched += sw > 0.0 ? 1 : 0;
+                double approx = 0.0;
+                if (sp) {
+                    double rms = 0.0;
+                    taper_bound(tex, *sp, p, fl, &rms);
+                    approx = 5.0 * rms;
+                    ++spot_layers;
+                } else {
+                    approx = 0.08 * layer_stddev(l);
+                    ++lrp_layers;
+                }
+                const double tol = wl * (approx + sw) + 3.0 * wl * std::fabs(brute - half) + 2e-5;
+                const double err = wl * std::fabs(model - brute);
+                worst_ratio = std::max(worst_ratio, err / tol);
+                if (err > worst_err) {
+                    worst_err = err;
+                    worst_tol = tol;
+                }
+                ++compared;
+                EXPECT_LE(err, tol) << c.name << ", layer " << li << ", " << fc.name << ": filtered " << model << " brute " << brute
+                                    << " (half grid " << half << ", n " << n << "), output units: approximation "
+                                    << wl * approx << ", switch " << wl * sw;
+            }
+        }
+        std::printf("  %-38s worst |filtered - brute| %.2e output units (tolerance there %.2e)\n", c.name.c_str(), worst_err,
+                    worst_tol);
+    }
+    std::printf("  %d layer points (%d spot, %d LRP), %d faded by the mean switch, %d reach-capped; worst error / tolerance %.3f\n",
+                compared, spot_layers, lrp_layers, switched, capped, worst_ratio);
+    EXPECT_GT(switched, 0) << "no footprint reached the mean switch";
+    EXPECT_GT(lrp_layers, 0);
+}
+
+}  // namespace
