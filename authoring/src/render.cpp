@@ -139,17 +139,26 @@ bool per_pixel_options(const RenderParams& rp) { return rp.filter || rp.tilt_deg
 Sample pixel_value(const CompiledTexture& tex, const RenderParams& rp, int i, int j) {
     if (rp.supersample > 1) {
         const int n = rp.supersample;
-        Sample acc;
+        double v = 0.0, gx = 0.0, gy = 0.0, wsum = 0.0;
         for (int b = 0; b < n; ++b)
             for (int a = 0; a < n; ++a) {
-                const PixelPoint pp = pixel_point(rp, i + (a + 0.5) / n, j + (b + 0.5) / n);
+                double ox = (a + 0.5) / n, oy = (b + 0.5) / n, w = 1.0;
+                if (rp.supersample_gaussian) {  // +-2 sigma, Gaussian weights
+                    const double za = 4.0 * ((a + 0.5) / n - 0.5), zb = 4.0 * ((b + 0.5) / n - 0.5);
+                    ox = 0.5 + za * rp.filter_sigma;
+                    oy = 0.5 + zb * rp.filter_sigma;
+                    w = std::exp(-0.5 * (za * za + zb * zb));
+                }
+                const PixelPoint pp = pixel_point(rp, i + ox, j + oy);
                 const Sample s = evaluate(tex, split_point(pp.p));
-                acc.value += s.value;
-                acc.gradient += s.gradient;
+                v += w * s.value;
+                gx += w * s.gradient.x;
+                gy += w * s.gradient.y;
+                wsum += w;
             }
-        const float inv = 1.f / static_cast<float>(n * n);
-        acc.value *= inv;
-        acc.gradient *= inv;
+        Sample acc;
+        acc.value = static_cast<float>(v / wsum);
+        acc.gradient = glm::vec2(static_cast<float>(gx / wsum), static_cast<float>(gy / wsum));
         return acc;
     }
     const PixelPoint pp = pixel_point(rp, i + 0.5, j + 0.5);

@@ -20,6 +20,7 @@
 #include "lcsn/asset.hpp"
 #include "lcsn/compiled.hpp"
 #include "lcsn/image_io.hpp"
+#include "lcsn/evaluate.hpp"
 #include "lcsn/render.hpp"
 
 namespace fs = std::filesystem;
@@ -345,6 +346,64 @@ TEST_F(Cli, ReferenceRenderer) {
     const lcsn::Image p = lcsn::read_image((work_ / "p.exr").string());
     EXPECT_EQ(p.pixels, reference(24, 24, 0.1, lcsn::Channel::Value, false).pixels);
     EXPECT_LE(max_abs_diff(p.pixels, reference(24, 24, 0.1, lcsn::Channel::Value).pixels), 1e-4);
+}
+
+// --filter renders evaluate_filtered per pixel (footprint (scale, 0), (0, scale)), --perspective the
+// tilted plane and --supersample the averaged point samples; bad values exit 1 (out of range) or 2
+// (usage) with the option and the value named, and write nothing.
+TEST_F(Cli, FilterPerspectiveSupersample) {
+    write_text(work_ / "out.exr", "previous contents");
+    const std::vector<CmdResult> r = run_all({
+        "render a.lcsn.json -o f.exr --size 20x16 --scale 0.3 --filter --filter-sigma 0.7 --json",
+        "render a.lcsn.json -o t.exr --size 20x16 --scale 0.05 --perspective 50 --filter",
+        "render a.lcsn.json -o s.exr --size 12x10 --scale 0.05 --perspective 40 --supersample 3",
+        "render a.lcsn.json -o out.exr --filter --filter-sigma -1",
+        "render a.lcsn.json -o out.exr --filter --filter-sigma nan",
+        "render a.lcsn.json -o out.exr --filter --filter-sigma inf",
+        "render a.lcsn.json -o out.exr --perspective 70",
+        "render a.lcsn.json -o out.exr --filter-sigma 0.5",
+        "render a.lcsn.json -o out.exr --filter --supersample 4",
+        "render a.lcsn.json -o out.exr --filter --backend gl",
+    });
+    ASSERT_EQ(r[0].rc, 0) << r[0].err;
+    const nlohmann::json j = parse_line(r[0].out);
+    EXPECT_EQ(j["renderer"], "point");
+    EXPECT_EQ(j["filter"], true);
+    EXPECT_NEAR(j["filter_sigma"].get<double>(), 0.7, 1e-6);
+    const lcsn::CompiledTexture tex = lcsn::compile(lcsn::parse_asset(kAsset, "a.lcsn.json"));
+    const lcsn::Image f = lcsn::read_image((work_ / "f.exr").string());
+    ASSERT_EQ(f.width, 20);
+    for (int y = 0; y < 16; y += 5)
+        for (int x = 0; x < 20; x += 3) {
+            const glm::dvec2 p((x + 0.5) * 0.3, (y + 0.5) * 0.3);
+            const float v = lcsn::evaluate_filtered(tex, p, glm::vec2(0.3f, 0.f), glm::vec2(0.f, 0.3f), 0.7f).value;
+            EXPECT_EQ(f.pixels[static_cast<size_t>(y * 20 + x)], v) << x << "," << y;
+        }
+    ASSERT_EQ(r[1].rc, 0) << r[1].err;
+    ASSERT_EQ(r[2].rc, 0) << r[2].err;
+    {
+        lcsn::RenderParams rp;
+        rp.width = 12;
+        rp.height = 10;
+        rp.scale = 0.05;
+        rp.tilt_degrees = 40.0;
+        rp.supersample = 3;
+        rp.threads = 1;
+        EXPECT_EQ(lcsn::read_image((work_ / "s.exr").string()).pixels, lcsn::render(tex, rp).pixels);
+    }
+    const char* bad[][2] = {{"-1", "1"}, {"nan", "1"}, {"inf", "1"}, {"70", "1"}, {"--filter-sigma needs --filter", "2"},
+                            {"exclusive", "2"}, {"CPU-only", "2"}};
+    for (size_t i = 0; i < 7; ++i) {
+        const CmdResult& c = r[3 + i];
+        SCOPED_TRACE(i);
+        EXPECT_EQ(c.rc, std::stoi(bad[i][1])) << c.err;
+        EXPECT_NE(c.err.find(bad[i][0]), std::string::npos) << c.err;
+        EXPECT_TRUE(c.out.empty()) << c.out;
+    }
+    EXPECT_NE(r[3].err.find("--filter-sigma"), std::string::npos) << r[3].err;
+    EXPECT_NE(r[6].err.find("--perspective"), std::string::npos) << r[6].err;
+    EXPECT_EQ(read_text(work_ / "out.exr"), "previous contents");
+    expect_only({"a.lcsn.json", "out.exr", "f.exr", "t.exr", "s.exr"});
 }
 
 TEST_F(Cli, Info) {

@@ -13,6 +13,8 @@
 #include <string>
 #include <vector>
 
+#include <glm/geometric.hpp>
+
 #include "../common/test_files.hpp"
 #include "lcsn/asset.hpp"
 #include "lcsn/evaluate.hpp"
@@ -259,6 +261,170 @@ TEST(Filter, MatchesBruteForce) {
                 compared, spot_layers, lrp_layers, switched, capped, worst_ratio);
     EXPECT_GT(switched, 0) << "no footprint reached the mean switch";
     EXPECT_GT(lrp_layers, 0);
+}
+
+// A zero footprint is the unfiltered evaluation (to float rounding: the whitened form of the
+// Gaussians rounds differently from the precision-matrix form); non-finite derivatives give exactly
+// the unfiltered value.
+TEST(Filter, ZeroFootprintAndNonFiniteDerivatives) {
+    const float nan = std::nanf(""), inf = INFINITY;
+    int n = 0;
+    for (const Case& c : catalogue()) {
+        const CompiledTexture tex = compile(c.texture);
+        const double unit = unit_cell(tex);
+        for (int i = 0; i < 40; ++i) {
+            const glm::dvec2 p(unit * (3.1 + 1.37 * i), unit * (-7.3 + 0.71 * i));
+            const Sample u = evaluate(tex, p);
+            const Sample z = evaluate_filtered(tex, p, glm::vec2(0.f), glm::vec2(0.f));
+            EXPECT_NEAR(z.value, u.value, 2e-5) << c.name;
+            EXPECT_NEAR(z.gradient.x, u.gradient.x, 2e-4 * (1.0 + std::fabs(u.gradient.x)) / unit) << c.name;
+            const Sample a = evaluate_filtered(tex, p, glm::vec2(nan, 0.f), glm::vec2(0.f, 1.f));
+            const Sample b = evaluate_filtered(tex, p, glm::vec2(1.f, 0.f), glm::vec2(0.f, inf));
+            EXPECT_EQ(a.value, u.value);
+            EXPECT_EQ(b.value, u.value);
+            EXPECT_EQ(a.gradient.x, u.gradient.x);
+            EXPECT_EQ(b.gradient.y, u.gradient.y);
+            ++n;
+        }
+    }
+    EXPECT_GE(n, 13 * 40);
+}
+
+// The analytic gradient of the filtered noise (footprint held fixed) against central differences of
+// the filtered value, tolerance 2e-3 (1 + |g|) as for the unfiltered gradient.
+TEST(Filter, GradientVsFiniteDifferences) {
+    int n = 0;
+    for (const Case& c : catalogue()) {
+        if (c.name.rfind("built-in", 0) != 0 && c.name != "fig2a-two-gaussian-spot" && c.name != "fig3c-regular" &&
+            c.name != "fig6-fabric-weave")
+            continue;
+        const CompiledTexture tex = compile(c.texture);
+        const double unit = unit_cell(tex);
+        const glm::vec2 foot[][2] = {{{0.3f, 0.f}, {0.f, 0.3f}}, {{1.2f, 1.6f}, {-0.16f, 0.12f}}, {{3.f, 0.f}, {0.f, 2.f}}};
+        double gmax = 0.0, worst = 0.0;
+        for (const auto& f : foot) {
+            const glm::vec2 dx = f[0] * static_cast<float>(unit), dy = f[1] * static_cast<float>(unit);
+            for (int i = 0; i < 60; ++i) {
+                const glm::dvec2 p(unit * (5.3 + 0.913 * i), unit * (2.9 - 0.377 * i));
+                const double h = 1e-3 * unit;
+                const glm::dvec2 fd((evaluate_filtered(tex, p + glm::dvec2(h, 0), dx, dy).value -
+                                     evaluate_filtered(tex, p - glm::dvec2(h, 0), dx, dy).value) / (2 * h),
+                                    (evaluate_filtered(tex, p + glm::dvec2(0, h), dx, dy).value -
+                                     evaluate_filtered(tex, p - glm::dvec2(0, h), dx, dy).value) / (2 * h));
+                const glm::dvec2 g(evaluate_filtered(tex, p, dx, dy).gradient);
+                const double err = glm::length(fd - g), tol = 2e-3 * (1.0 + glm::length(g) * unit) / unit;
+                worst = std::max(worst, err / tol);
+                gmax = std::max(gmax, glm::length(g));
+                EXPECT_LE(err, tol) << c.name << " footprint " << f[0].x << "," << f[0].y << " fd " << fd.x << "," << fd.y
+                                    << " analytic " << g.x << "," << g.y;
+                ++n;
+            }
+        }
+        std::printf("  %-38s max |grad| %.3f, worst |fd - g| / tol %.3f\n", c.name.c_str(), gmax, worst);
+        EXPECT_GT(gmax * unit, 0.01) << c.name;
+    }
+    EXPECT_GE(n, 6 * 180);
+}
+
+// 2-D power spectrum fraction above the pixel Nyquist frequency of an image sampled `over` times per
+// pixel along each axis: Hann window, mean removed, DFT (separable, direct).
+double energy_above_nyquist(const Image& img, int over) {
+    const int w = img.width, h = img.height;
+    double mean = 0.0;
+    for (float v : img.pixels) mean += v;
+    mean /= static_cast<double>(img.pixels.size());
+    std::vector<std::complex<double>> a(static_cast<size_t>(w) * h);
+    for (int y = 0; y < h; ++y)
+        for (int x = 0; x < w; ++x) {
+            const double win = (0.5 - 0.5 * std::cos(2 * M_PI * (x + 0.5) / w)) * (0.5 - 0.5 * std::cos(2 * M_PI * (y + 0.5) / h));
+            a[static_cast<size_t>(y) * w + x] = win * (img.pixels[static_cast<size_t>(y) * w + x] - mean);
+        }
+    const auto dft = [](std::vector<std::complex<double>>& v) {
+        const size_t n = v.size();
+        std::vector<std::complex<double>> o(n);
+        for (size_t k = 0; k < n; ++k) {
+            std::complex<double> s = 0.0;
+            for (size_t t = 0; t < n; ++t) s += v[t] * std::polar(1.0, -2 * M_PI * double(k * t % n) / double(n));
+            o[k] = s;
+        }
+        v = o;
+    };
+    std::vector<std::complex<double>> row(static_cast<size_t>(w)), col(static_cast<size_t>(h));
+    for (int y = 0; y < h; ++y) {
+        for (int x = 0; x < w; ++x) row[static_cast<size_t>(x)] = a[static_cast<size_t>(y) * w + x];
+        dft(row);
+        for (int x = 0; x < w; ++x) a[static_cast<size_t>(y) * w + x] = row[static_cast<size_t>(x)];
+    }
+    for (int x = 0; x < w; ++x) {
+        for (int y = 0; y < h; ++y) col[static_cast<size_t>(y)] = a[static_cast<size_t>(y) * w + x];
+        dft(col);
+        for (int y = 0; y < h; ++y) a[static_cast<size_t>(y) * w + x] = col[static_cast<size_t>(y)];
+    }
+    double total = 0.0, above = 0.0;
+    for (int y = 0; y < h; ++y)
+        for (int x = 0; x < w; ++x) {
+            const double fx = std::fabs((x <= w / 2 ? x : x - w) / double(w)) * over;  // cycles per pixel
+            const double fy = std::fabs((y <= h / 2 ? y : y - h) / double(h)) * over;
+            const double e = std::norm(a[static_cast<size_t>(y) * w + x]);
+            total += e;
+            if (fx > 0.5 || fy > 0.5) above += e;
+        }
+    return above / total;
+}
+
+double rms_diff(const Image& a, const Image& b) {
+    double s = 0.0;
+    for (size_t i = 0; i < a.pixels.size(); ++i) s += (double(a.pixels[i]) - b.pixels[i]) * (double(a.pixels[i]) - b.pixels[i]);
+    return std::sqrt(s / static_cast<double>(a.pixels.size()));
+}
+
+// A receding plane (--perspective 60: footprints from 1/8 cell in the foreground to ~14 cells at the
+// top, 15:1 anisotropic): the filtered render's RMS error against a 16x16 supersampled ground truth
+// (samples weighted by the same pixel filter, the footprint Gaussian: --supersample-gaussian) is at
+// most 1/4 of the unfiltered one's (against a 16x16 box average the ratio is printed, not asserted:
+// it also measures the difference between the box and the Gaussian pixel filters); the energy above the pixel Nyquist frequency (of the signal
+// sampled 4x finer, each sample with the pixel's footprint) is printed for both and must drop.
+TEST(Filter, AliasingOnRecedingPlane) {
+    int textures = 0;
+    for (const Case& c : catalogue()) {
+        if (c.name != "fig1a-gaussian-noise" && c.name != "fig3c-regular" && c.name != "built-in LRP, two strata") continue;
+        const CompiledTexture tex = compile(c.texture);
+        const double unit = unit_cell(tex);
+        RenderParams rp;
+        rp.width = 40;
+        rp.height = 30;
+        rp.scale = unit / 8.0;
+        rp.origin = glm::dvec2(3.3 * unit, -1.7 * unit);
+        rp.tilt_degrees = 60.0;
+        rp.threads = 2;
+        const Image unf = render(tex, rp);
+        RenderParams rf = rp;
+        rf.filter = true;
+        const Image fil = render(tex, rf);
+        RenderParams rg = rp;
+        rg.supersample = 16;
+        rg.supersample_gaussian = true;
+        const Image gt = render(tex, rg);
+        const double eu = rms_diff(unf, gt), ef = rms_diff(fil, gt);
+        RenderParams rb = rp;
+        rb.supersample = 16;
+        const Image box = render(tex, rb);
+        const double bu = rms_diff(unf, box), bf = rms_diff(fil, box);
+        // The same views sampled 4x finer; the filtered one keeps the pixel's footprint (sigma x 4).
+        RenderParams ru4 = rp, rf4 = rf;
+        ru4.width = rf4.width = 4 * rp.width;
+        ru4.height = rf4.height = 4 * rp.height;
+        ru4.scale = rf4.scale = rp.scale / 4.0;
+        rf4.filter_sigma = 4.f * rp.filter_sigma;
+        const double nu = energy_above_nyquist(render(tex, ru4), 4), nf = energy_above_nyquist(render(tex, rf4), 4);
+        std::printf("  %-28s RMS error vs 16x16 Gaussian-weighted ground truth: unfiltered %.4f, filtered %.4f (ratio %.3f); "
+                    "vs 16x16 box: %.4f, %.4f (ratio %.3f); energy above Nyquist: unfiltered %.2f%%, filtered %.2f%%\n",
+                    c.name.c_str(), eu, ef, ef / eu, bu, bf, bf / bu, 100.0 * nu, 100.0 * nf);
+        EXPECT_LE(ef, 0.25 * eu) << c.name;
+        EXPECT_LT(nf, 0.5 * nu) << c.name;
+        ++textures;
+    }
+    EXPECT_EQ(textures, 3);
 }
 
 }  // namespace

@@ -50,6 +50,7 @@ struct RenderArgs {
     double tilt_degrees = 0.0;       // --perspective: set only when perspective_given
     bool perspective_given = false;
     int supersample = 1;             // N x N samples per pixel
+    bool supersample_gaussian = false;  // weight them by the footprint Gaussian
 };
 
 struct InfoArgs {

@@ -108,7 +108,10 @@ int cmd_render(const RenderArgs& a, const std::string& backend) {
         throw InputError("--gradient-scale: must be finite and >= 0 (0 = 0.5 / max |g| of the image)");
     rp.threads = a.threads;
     rp.splat = !a.reference;
-    if (a.filter_sigma_given && !a.filter) throw UsageError("--filter-sigma needs --filter");
+    if (a.filter_sigma_given && !a.filter && !a.supersample_gaussian)
+        throw UsageError("--filter-sigma needs --filter or --supersample-gaussian");
+    if (a.supersample_gaussian && a.supersample < 2) throw UsageError("--supersample-gaussian needs --supersample N, N >= 2");
+    rp.supersample_gaussian = a.supersample_gaussian;
     if (a.filter_sigma_given) {
         if (!(a.filter_sigma >= 0.0) || !std::isfinite(a.filter_sigma)) {
             std::ostringstream v;
@@ -219,9 +222,10 @@ int cmd_render(const RenderArgs& a, const std::string& backend) {
         j["mean"] = mean;
         j["renderer"] = gl ? "gl" : rp.splat && !per_pixel ? "splat" : "point";
         j["filter"] = rp.filter;
-        if (rp.filter) j["filter_sigma"] = rp.filter_sigma;
+        if (rp.filter || rp.supersample_gaussian) j["filter_sigma"] = rp.filter_sigma;
         j["perspective"] = rp.tilt_degrees;
         j["supersample"] = rp.supersample;
+        j["supersample_gaussian"] = rp.supersample_gaussian;
         j["backend"] = backend;
         if (gl) j["renderer_string"] = gl_renderer;
         j["bits"] = wr.bits;

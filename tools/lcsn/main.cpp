@@ -148,6 +148,9 @@ int main(int argc, char** argv) {
     render->add_option("--supersample", ra.supersample,
                        "N x N point samples per pixel, averaged (a ground truth; not with --filter)")
         ->check(CLI::Range(1, 64));
+    render->add_flag("--supersample-gaussian", ra.supersample_gaussian,
+                     "With --supersample: spread the samples over +-2 footprint sigmas and weight them by the "
+                     "footprint Gaussian (--filter-sigma), the numerical form of --filter");
 
     // ---- info ----
     InfoArgs ia;

@@ -31,6 +31,8 @@ struct RenderParams {
     float filter_sigma = static_cast<float>(filtering::kSigma);  // footprint std, pixels, finite >= 0
     double tilt_degrees = 0.0;       // > 0: a perspective view of the texture plane, top receding, [0, 63]
     int supersample = 1;             // N x N point samples per pixel, averaged (not with filter), 1..64
+    bool supersample_gaussian = false;  // the N x N samples span +-2 filter_sigma pixels around the pixel centre,
+                                        // weighted by the footprint Gaussian: the numerical footprint integral
     std::function<void(double)> progress;  // called with the fraction done, from the calling thread
 };
 
