@@ -24,14 +24,15 @@ tmp_page=$(mktemp)
   echo
 } > "$tmp_page"
 n=0
-while IFS='|' read -r name args caption; do
+while IFS='|' read -r name args caption stem; do
   trim() { sed -e 's/^[[:space:]]*//' -e 's/[[:space:]]*$//' <<< "$1"; }
-  name=$(trim "$name"); args=$(trim "$args"); caption=$(trim "$caption")
+  name=$(trim "$name"); args=$(trim "$args"); caption=$(trim "$caption"); stem=$(trim "${stem:-}")
   [ -z "$name" ] && continue
   case "$name" in \#*) continue ;; esac
   n=$((n + 1))
   out="$name.png"
   case "$args" in *normal*) out="$name-normal.png" ;; esac
+  [ -n "$stem" ] && out="$stem.png"
   cmd="lcsn render examples/$name.lcsn.json -o $dest/$out $args"
   # shellcheck disable=SC2086
   "$LCSN" render "examples/$name.lcsn.json" -o "$dest/$out" $args

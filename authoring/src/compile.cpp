@@ -92,6 +92,7 @@ CSpot compile_spot(const SpotLayer& l, uint32_t seed, glm::ivec2 tile) {
     c.rotation = compile_param(l.rotation);
     c.scale = compile_param(l.scale);
     float max_support = 0.f;
+    double max_center = 0.0, max_sigma = 0.0;
     for (const Kernel& k : l.kernels) {
         CKernel ck;
         ck.first = static_cast<int>(c.gaussians.size());
@@ -99,6 +100,8 @@ CSpot compile_spot(const SpotLayer& l, uint32_t seed, glm::ivec2 tile) {
         double support = 0.0;
         for (const Gaussian& g : k.gaussians) {
             c.gaussians.push_back(compile_gaussian(g, alpha));
+            max_center = std::max(max_center, std::hypot(g.center.x, g.center.y));
+            max_sigma = std::max(max_sigma, std::max(g.sigma.x, g.sigma.y));
             support = std::max(support, std::hypot(g.center.x, g.center.y) +
                                             std::sqrt(m_max) * std::max(g.sigma.x, g.sigma.y));
         }
@@ -106,7 +109,10 @@ CSpot compile_spot(const SpotLayer& l, uint32_t seed, glm::ivec2 tile) {
         max_support = std::max(max_support, ck.support);
         c.kernels.push_back(ck);
     }
-    c.support = max_support * static_cast<float>(std::max(std::fabs(l.scale.min), std::fabs(l.scale.max)));
+    const double smax = std::max(std::fabs(l.scale.min), std::fabs(l.scale.max));
+    c.support = max_support * static_cast<float>(smax);
+    c.support_center = static_cast<float>(max_center * smax);
+    c.support_sigma = static_cast<float>(max_sigma * smax);
     return c;
 }
 

@@ -206,8 +206,14 @@ Sample eval_spot_filtered(const CompiledTexture& tex, const CSpot& spot, Point p
         f10 = xy / f00;
         f11 = std::sqrt(std::max(yy - f10 * f10, 0.f));
     }
-    const float rx = spot.support + std::sqrt(spot.m_max * xx) + kSupportMargin;
-    const float ry = spot.support + std::sqrt(spot.m_max * yy) + kSupportMargin;
+    // A filtered Gaussian (centre c, covariance s^2 R Sigma R^T + Sigma_f) reaches at most
+    // |c| s + sqrt(m_max (sigma_max^2 s^2 + Sigma_f,xx)) along x; no more than the unfiltered support plus
+    // sqrt(m_max Sigma_f,xx) either.
+    const float ss2 = spot.support_sigma * spot.support_sigma;
+    const float rx = std::min(spot.support + std::sqrt(spot.m_max * xx),
+                              spot.support_center + std::sqrt(spot.m_max * (ss2 + xx))) + kSupportMargin;
+    const float ry = std::min(spot.support + std::sqrt(spot.m_max * yy),
+                              spot.support_center + std::sqrt(spot.m_max * (ss2 + yy))) + kSupportMargin;
     const float rf = std::sqrt(spot.m_max * lmax);
     const int x0 = static_cast<int>(std::floor(g.x - rx)), x1 = static_cast<int>(std::floor(g.x + rx));
     const int y0 = static_cast<int>(std::floor(g.y - ry)), y1 = static_cast<int>(std::floor(g.y + ry));

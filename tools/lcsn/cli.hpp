@@ -64,6 +64,7 @@ struct BenchArgs {
     int threads = 0;
     bool json = false;
     int repeat = 3;
+    bool filter = false;             // filtered vs unfiltered point evaluation (CPU)
 };
 
 int cmd_render(const RenderArgs& args);

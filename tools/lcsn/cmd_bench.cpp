@@ -17,6 +17,7 @@
 #include <nlohmann/json.hpp>
 
 #include "bench_configs.hpp"
+#include "lcsn/evaluate.hpp"
 #include "cli.hpp"
 #include "lcsn/asset.hpp"
 #include "lcsn/compiled.hpp"
@@ -235,6 +236,59 @@ int bench_gl(const BenchArgs& a, int w, int h) {
     return kExitOk;
 }
 
+// `--filter`: the point evaluator against evaluate_filtered (docs/model.md section 12) on the standard
+// configurations, each pixel's footprint (scale, 0), (0, scale) with scale = 0.1, 1, 4 and 20 cells per
+// pixel, both per pixel on the same image; the ratio is the filtered cost over the unfiltered.
+int bench_filter(const BenchArgs& a, RenderParams base) {
+    constexpr double kFootprints[] = {0.1, 1.0, 4.0, 20.0};
+    if (!a.json)
+        std::printf("lcsn bench --filter: backend cpu, %dx%d pixels, per-pixel point evaluator, best of %d; "
+                    "footprint = pixel = N cells, sigma_f %.2f pixels\n",
+                    base.width, base.height, a.repeat, filtering::kSigma);
+    bool header = false;
+    for (const bench::BenchConfig& c : bench::standard_configs()) {
+        const CompiledTexture tex = compile(c.texture);
+        for (double f : kFootprints) {
+            RenderParams rp = base;
+            rp.scale = f;
+            rp.splat = false;
+            const Result u = measure(tex, rp, a.repeat);
+            rp.filter = true;
+            const Result fl = measure(tex, rp, a.repeat);
+            const double pixels = static_cast<double>(rp.width) * rp.height;
+            const double rho = filter_std_ratio(tex, 0, make_footprint(glm::vec2(float(f), 0.f), glm::vec2(0.f, float(f)),
+                                                                      static_cast<float>(filtering::kSigma)));
+            if (a.json) {
+                nlohmann::ordered_json j;
+                j["command"] = "bench";
+                j["backend"] = "cpu";
+                j["mode"] = "filter";
+                j["config"] = c.name;
+                j["footprint_cells"] = f;
+                j["width"] = rp.width;
+                j["height"] = rp.height;
+                j["threads"] = u.threads;
+                j["unfiltered_seconds"] = u.seconds;
+                j["filtered_seconds"] = fl.seconds;
+                j["ratio"] = fl.seconds / u.seconds;
+                j["std_ratio_bound"] = rho;
+                std::cout << j.dump() << std::endl;
+                continue;
+            }
+            if (!header) {
+                std::printf("%-9s %9s %9s %9s %12s %12s %8s %8s\n", "distrib", "imp/cell", "gaussians", "footprint",
+                            "unfilt Mpx/s", "filt Mpx/s", "ratio", "rho");
+                header = true;
+            }
+            std::printf("%-9s %9g %9d %9g %12.3f %12.3f %8.2f %8.3f\n", bench::distribution_name(c.distribution),
+                        c.impulses_per_cell, c.gaussians, f, pixels / 1e6 / u.seconds, pixels / 1e6 / fl.seconds,
+                        fl.seconds / u.seconds, rho);
+            std::fflush(stdout);
+        }
+    }
+    return kExitOk;
+}
+
 }  // namespace
 
 int cmd_bench(const BenchArgs& a) {
@@ -255,6 +309,11 @@ int cmd_bench(const BenchArgs& a) {
     base.channel = Channel::Value;
     base.threads = a.threads;
     const double pixels = static_cast<double>(base.width) * base.height;
+    if (a.filter) {
+        if (a.backend != "cpu") throw UsageError("--filter: only --backend cpu in this build (the shaders are not filtered yet)");
+        if (a.size.empty()) base.width = base.height = 256;
+        return bench_filter(a, base);
+    }
     if (a.backend == "gl") return bench_gl(a, base.width, base.height);
 
     if (!a.json)

@@ -167,6 +167,9 @@ int main(int argc, char** argv) {
         ->check(CLI::Range(0, 4096));
     bench->add_option("--repeat", ba.repeat, "Runs per configuration; the best is reported (default 3)")
         ->check(CLI::Range(1, 1000));
+    bench->add_flag("--filter", ba.filter,
+                    "CPU: cost of evaluate_filtered against the point evaluator for footprints of 0.1, 1, 4 and 20 "
+                    "cells (default size 256x256)");
     bench->add_flag("--json", ba.json, "Print one JSON object per configuration, one per line, on stdout");
 
     // ---- fit, compare, pack, serve: listed for the help text; dispatched to their own parsers above ----

@@ -76,6 +76,10 @@ struct CSpot {
     std::vector<CKernel> kernels;
     std::vector<CGaussian> gaussians;
     float support = 0.f;             // max kernel support x max scale, layer cells
+    // The support split for the filtered evaluation: a filtered Gaussian reaches at most
+    // support_center + sqrt(m_max (support_sigma^2 + footprint variance)) along an axis.
+    float support_center = 0.f;      // max |c_i| x max scale, layer cells
+    float support_sigma = 0.f;       // max sigma_i x max scale, layer cells
     // Closed-form statistics of the raw layer value (see moments.hpp).
     double mean = 0.0, stddev = 1.0;
     // Footprint filtering: the bound rho^2 <= campbell / sqrt(det Sigma_f) + field (att + floor)^2 on the
