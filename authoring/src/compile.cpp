@@ -18,6 +18,10 @@ CGaussian compile_gaussian(const Gaussian& g, double alpha) {
     c.pxx = static_cast<float>(a * cr * cr + b * sr * sr);
     c.pxy = static_cast<float>((a - b) * cr * sr);
     c.pyy = static_cast<float>(a * sr * sr + b * cr * cr);
+    c.w00 = static_cast<float>(cr / g.sigma.x);
+    c.w01 = static_cast<float>(sr / g.sigma.x);
+    c.w10 = static_cast<float>(-sr / g.sigma.y);
+    c.w11 = static_cast<float>(cr / g.sigma.y);
     return c;
 }
 
@@ -90,16 +94,24 @@ CSpot compile_spot(const SpotLayer& l, uint32_t seed, glm::ivec2 tile) {
     c.rotation = compile_param(l.rotation);
     c.scale = compile_param(l.scale);
     float max_support = 0.f;
+    double max_center = 0.0, max_sigma = 0.0;
     for (const Kernel& k : l.kernels) {
         CKernel ck;
         ck.first = static_cast<int>(c.gaussians.size());
         ck.count = static_cast<int>(k.gaussians.size());
-        for (const Gaussian& g : k.gaussians) c.gaussians.push_back(compile_gaussian(g, alpha));
+        for (const Gaussian& g : k.gaussians) {
+            c.gaussians.push_back(compile_gaussian(g, alpha));
+            max_center = std::max(max_center, std::hypot(g.center.x, g.center.y));
+            max_sigma = std::max(max_sigma, std::max(g.sigma.x, g.sigma.y));
+        }
         ck.support = static_cast<float>(kernel_support(k, cut_radius(eps)));
         max_support = std::max(max_support, ck.support);
         c.kernels.push_back(ck);
     }
-    c.support = max_support * static_cast<float>(std::max(std::fabs(l.scale.min), std::fabs(l.scale.max)));
+    const double smax = std::max(std::fabs(l.scale.min), std::fabs(l.scale.max));
+    c.support = max_support * static_cast<float>(smax);
+    c.support_center = static_cast<float>(max_center * smax);
+    c.support_sigma = static_cast<float>(max_sigma * smax);
     return c;
 }
 
@@ -111,8 +123,13 @@ CLrp compile_lrp(const LrpLayer& l, uint32_t seed, glm::ivec2 tile) {
         cs.cell_size = s.cell_size;
         cs.period = layer_period(tile, s.cell_size);
         cs.cosines = s.cosines;
-        for (const LrpFrequency& f : s.frequencies)
+        double min_f2 = -1.0;
+        for (const LrpFrequency& f : s.frequencies) {
             cs.freqs.emplace_back(static_cast<float>(f.f.x), static_cast<float>(f.f.y), static_cast<float>(f.amplitude));
+            const double f2 = f.f.x * f.f.x + f.f.y * f.f.y;
+            if (f.amplitude > 0.0 && (min_f2 < 0.0 || f2 < min_f2)) min_f2 = f2;
+        }
+        cs.min_freq2 = static_cast<float>(std::max(min_f2, 0.0));
         c.strata.push_back(std::move(cs));
     }
     return c;

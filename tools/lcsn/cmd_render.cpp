@@ -43,6 +43,13 @@ struct RenderArgs {
     bool json = false;
     bool reference = false;          // per-pixel point evaluator instead of the splat renderer
     int seed_offset = 0;             // realisation: apply_seed_offset (0 = the asset as it is)
+    bool filter = false;             // footprint-filtered evaluation (per pixel)
+    double filter_sigma = 0.0;       // set only when filter_sigma_given (else filtering::kSigma)
+    bool filter_sigma_given = false;
+    double tilt_degrees = 0.0;       // --perspective: set only when perspective_given
+    bool perspective_given = false;
+    int supersample = 1;             // N x N samples per pixel
+    bool supersample_gaussian = false;  // weight them by the footprint Gaussian
 };
 
 std::string fmt_double(double v) {
@@ -129,6 +136,34 @@ int render(const RenderArgs& a, const std::string& backend) {
         throw InputError("--gradient-scale: must be finite and >= 0 (0 = 0.5 / max |g| of the image)");
     rp.threads = a.threads;
     rp.splat = !a.reference;
+    if (a.filter_sigma_given && !a.filter && !a.supersample_gaussian)
+        throw UsageError("--filter-sigma needs --filter or --supersample-gaussian");
+    if (a.supersample_gaussian && a.supersample < 2) throw UsageError("--supersample-gaussian needs --supersample N, N >= 2");
+    rp.supersample_gaussian = a.supersample_gaussian;
+    if (a.filter_sigma_given) {
+        if (!(a.filter_sigma >= 0.0) || !std::isfinite(a.filter_sigma)) {
+            std::ostringstream v;
+            v << a.filter_sigma;
+            throw InputError("--filter-sigma " + v.str() + ": must be finite and >= 0 (footprint standard deviation, pixels)");
+        }
+        rp.filter_sigma = static_cast<float>(a.filter_sigma);
+    }
+    rp.filter = a.filter;
+    if (a.perspective_given) {
+        if (!(a.tilt_degrees >= 0.0 && a.tilt_degrees <= kMaxTiltDegrees)) {
+            std::ostringstream v;
+            v << a.tilt_degrees;
+            throw InputError("--perspective " + v.str() +
+                             ": must be in [0, 63] degrees (the horizon must stay above the image: tan(tilt) < 2)");
+        }
+        rp.tilt_degrees = a.tilt_degrees;
+    }
+    rp.supersample = a.supersample;
+    if (rp.supersample > 1 && rp.filter) throw UsageError("--supersample and --filter are exclusive");
+    if (gl && (rp.filter || a.perspective_given || rp.supersample > 1))
+        throw UsageError("--filter, --perspective and --supersample are CPU-only in this build: use --backend cpu");
+    if (a.reference && (rp.filter || a.perspective_given || rp.supersample > 1))
+        throw UsageError("--filter, --perspective and --supersample already evaluate every pixel: drop --reference");
 
     WriteOptions wo;
     wo.bits = a.bits;
@@ -200,6 +235,7 @@ int render(const RenderArgs& a, const std::string& backend) {
     write_image(img, a.output, wo, &wr);
 
     // 5. Report.
+    const bool per_pixel = rp.filter || rp.tilt_degrees != 0.0 || rp.supersample > 1;  // no splatting
     const double pixels = static_cast<double>(rp.width) * rp.height;
     const double mpix_s = stats.seconds > 0.0 ? pixels / 1e6 / stats.seconds : 0.0;
     const double evals_px = static_cast<double>(stats.gaussian_evals) / pixels;
@@ -218,11 +254,16 @@ int render(const RenderArgs& a, const std::string& backend) {
         j["seconds"] = stats.seconds;
         j["mpix_per_s"] = mpix_s;
         // The point evaluator does not count its evaluations.
-        j["gaussian_evals_per_pixel"] = rp.splat && !gl ? nlohmann::ordered_json(evals_px) : nlohmann::ordered_json(nullptr);
+        j["gaussian_evals_per_pixel"] = rp.splat && !gl && !per_pixel ? nlohmann::ordered_json(evals_px) : nlohmann::ordered_json(nullptr);
         j["min"] = lo;
         j["max"] = hi;
         j["mean"] = mean;
-        j["renderer"] = gl ? "gl" : rp.splat ? "splat" : "point";
+        j["renderer"] = gl ? "gl" : rp.splat && !per_pixel ? "splat" : "point";
+        j["filter"] = rp.filter;
+        if (rp.filter || rp.supersample_gaussian) j["filter_sigma"] = rp.filter_sigma;
+        j["perspective"] = rp.tilt_degrees;
+        j["supersample"] = rp.supersample;
+        j["supersample_gaussian"] = rp.supersample_gaussian;
         j["backend"] = backend;
         if (gl) j["renderer_string"] = gl_renderer;
         j["bits"] = wr.bits;
@@ -234,11 +275,14 @@ int render(const RenderArgs& a, const std::string& backend) {
         s.precision(4);
         s << "wrote " << a.output << ": " << rp.width << "x" << rp.height << " " << channel_name(rp.channel) << ", "
           << (wr.float_data ? (wr.bits == 16 ? "half" : "float") : std::to_string(wr.bits) + "-bit") << ", "
-          << (gl ? "gl (" + gl_renderer + ")" : rp.splat ? "splat" : "point") << " renderer, " << stats.seconds
+          << (gl ? "gl (" + gl_renderer + ")" : rp.splat && !per_pixel ? "splat" : "point") << " renderer"
+          << (rp.filter ? ", filtered" : "") << (rp.tilt_degrees != 0.0 ? ", perspective" : "")
+          << (rp.supersample > 1 ? ", " + std::to_string(rp.supersample) + "x" + std::to_string(rp.supersample) + " supersampled" : "")
+          << ", " << stats.seconds
           << " s (" << mpix_s << " Mpix/s";
         if (!gl) s << ", " << stats.threads << " threads";
         s << ")";
-        if (rp.splat && !gl) s << ", " << evals_px << " Gaussian evals/pixel";
+        if (rp.splat && !gl && !per_pixel) s << ", " << evals_px << " Gaussian evals/pixel";
         s << ", min " << lo << " max " << hi << " mean " << mean;
         if (wr.gradient_encoded) s << ", stored as 0.5 + " << wr.gradient_scale << " g";
         std::cout << s.str() << std::endl;
@@ -285,9 +329,25 @@ int cmd_render(int argc, char** argv) {
     app.add_option("--seed-offset", ra.seed_offset,
                    "Realisation: every layer seed becomes seed ^ hash(offset), as the shaders' "
                    "LCSN_SEED_OFFSET (docs/model.md section 7); default 0 = the asset as it is");
+    app.add_flag("--filter", ra.filter,
+                 "Anti-aliased: each pixel filtered by its footprint Gaussian (docs/model.md section 12)");
+    app.add_option("--filter-sigma", ra.filter_sigma,
+                   "With --filter: the footprint's standard deviation in pixels (default " +
+                       fmt_double(lcsn::filtering::kSigma) + ")");
+    app.add_option("--perspective", ra.tilt_degrees,
+                   "View the texture as a plane tilted by this many degrees, the top receding "
+                   "(0 to 63; camera in docs/model.md section 12)");
+    app.add_option("--supersample", ra.supersample,
+                   "N x N point samples per pixel, averaged (a ground truth; not with --filter)")
+        ->check(CLI::Range(1, 64));
+    app.add_flag("--supersample-gaussian", ra.supersample_gaussian,
+                 "With --supersample: spread the samples over +-2 footprint sigmas and weight them by the "
+                 "footprint Gaussian (--filter-sigma), the numerical form of --filter");
     if (const int exit_code = parse_command_line(app, argc, argv, "render"); exit_code >= 0) return exit_code;
     ra.bump_given = app.count("--bump") > 0;
     ra.scale_given = app.count("--scale") > 0;
+    ra.filter_sigma_given = app.count("--filter-sigma") > 0;
+    ra.perspective_given = app.count("--perspective") > 0;
     return run_command(app, "render", [&] { return render(ra, backend); });
 }
 
