@@ -2,6 +2,7 @@
 // docs/asset-format.md; every default comes from the default member initializers of model.hpp (the
 // reader starts from default-constructed structs and only overwrites the fields a file names).
 #include "lcsn/asset.hpp"
+#include "lcsn/temp_files.hpp"
 
 #include <fcntl.h>
 #include <unistd.h>
@@ -438,6 +439,10 @@ private:
     void read_image(DensityImage& im, const std::string& path) const {
         fs::path p(im.file);
         if (p.is_relative()) p = base_ / p;
+        // A device or pipe (/dev/stdin, /dev/zero) would block or never end: files only.
+        std::error_code ec;
+        if (fs::exists(p, ec) && !fs::is_regular_file(p, ec))
+            fail(path, qstr(im.file) + " cannot be read (" + p.string() + "): not a regular file");
         auto in = OIIO::ImageInput::open(p.string());
         if (!in) {
             std::string err = OIIO::geterror();
@@ -476,20 +481,23 @@ private:
     fs::path base_;
 };
 
-// nlohmann keeps the last of duplicate keys silently: reject them while parsing, with their path.
-class DuplicateKeyCheck {
+// Checks made while parsing, before the document exists: nlohmann keeps the last of duplicate keys
+// silently, so duplicates are rejected here with their path; and the size limits of asset.hpp
+// (nesting, string and array length) stop a hostile file before it costs stack or memory.
+class ParseCheck {
 public:
-    explicit DuplicateKeyCheck(const std::string& file) : file_(file) {}
+    explicit ParseCheck(const std::string& file) : file_(file) {}
 
     bool operator()(int /*depth*/, json::parse_event_t event, json& parsed) {
         switch (event) {
             case json::parse_event_t::object_start:
-                element();
-                frames_.push_back({true, {}, {}, 0});
-                break;
             case json::parse_event_t::array_start:
                 element();
-                frames_.push_back({false, {}, {}, 0});
+                if (frames_.size() >= static_cast<size_t>(limits::kMaxNesting))
+                    throw AssetError(file_, path(),
+                                     "nested deeper than " + std::to_string(limits::kMaxNesting) +
+                                         " levels of arrays and objects (the limit of the format)");
+                frames_.push_back({event == json::parse_event_t::object_start, {}, {}, 0});
                 break;
             case json::parse_event_t::object_end:
             case json::parse_event_t::array_end:
@@ -498,11 +506,23 @@ public:
             case json::parse_event_t::key: {
                 Frame& f = frames_.back();
                 f.key = parsed.get<std::string>();
+                if (f.key.size() > limits::kMaxStringBytes)
+                    throw AssetError(file_, path(), "key of " + std::to_string(f.key.size()) +
+                                                        " bytes; keys and strings must have at most " +
+                                                        std::to_string(limits::kMaxStringBytes));
+                if (++f.count > limits::kMaxArrayLength)
+                    throw AssetError(file_, path(), "object with more than " + std::to_string(limits::kMaxArrayLength) +
+                                                        " members (the limit of the format)");
                 if (!f.seen.insert(f.key).second) throw AssetError(file_, path(), "duplicate key");
                 break;
             }
             case json::parse_event_t::value:
                 element();
+                if (parsed.is_string() && parsed.get_ref<const std::string&>().size() > limits::kMaxStringBytes)
+                    throw AssetError(file_, path(), "string of " +
+                                                        std::to_string(parsed.get_ref<const std::string&>().size()) +
+                                                        " bytes; strings must have at most " +
+                                                        std::to_string(limits::kMaxStringBytes));
                 break;
         }
         return true;
@@ -517,7 +537,14 @@ private:
     };
     // A value starts: inside an array it takes the next index.
     void element() {
-        if (!frames_.empty() && !frames_.back().object) frames_.back().key = std::to_string(frames_.back().count++);
+        if (frames_.empty() || frames_.back().object) return;
+        Frame& f = frames_.back();
+        if (f.count == limits::kMaxArrayLength) {
+            f.key = std::to_string(f.count);  // the path names the element refused
+            throw AssetError(file_, path(), "array with more than " + std::to_string(limits::kMaxArrayLength) +
+                                                " elements (the limit of the format)");
+        }
+        f.key = std::to_string(f.count++);
     }
     std::string path() const {
         std::string s;
@@ -1047,9 +1074,12 @@ std::string overflow_message(const std::string& text, const std::string& what) {
 }  // namespace
 
 Texture parse_asset(const std::string& json_text, const std::string& file) {
+    if (json_text.size() > limits::kMaxAssetBytes)
+        throw AssetError(file, "", std::to_string(json_text.size()) + " bytes; an asset must have at most " +
+                                       std::to_string(limits::kMaxAssetBytes) + " (64 MiB)");
     json root;
     try {
-        DuplicateKeyCheck check(file);
+        ParseCheck check(file);
         root = json::parse(json_text, std::ref(check), /*allow_exceptions=*/true, /*ignore_comments=*/false);
     } catch (const json::parse_error& e) {
         throw AssetError(file, "", "invalid JSON: " + strip_nlohmann_prefix(e.what()));
@@ -1066,15 +1096,27 @@ Texture parse_asset(const std::string& json_text, const std::string& file) {
 Texture load_asset(const std::string& path) {
     std::error_code ec;
     if (fs::is_directory(path, ec)) throw AssetError(path, "", "cannot read: is a directory");
+    const uintmax_t bytes = fs::file_size(path, ec);
+    if (!ec && bytes > limits::kMaxAssetBytes)
+        throw AssetError(path, "", std::to_string(bytes) + " bytes; an asset must have at most " +
+                                       std::to_string(limits::kMaxAssetBytes) + " (64 MiB)");
     std::ifstream in(path, std::ios::binary);
     if (!in) {
         const int err = errno;
         throw AssetError(path, "", std::string("cannot read: ") + (err ? std::strerror(err) : "cannot open file"));
     }
-    std::ostringstream text;
-    text << in.rdbuf();
+    // Read at most one byte over the limit (a pipe or device has no size to check first).
+    std::string text;
+    char chunk[65536];
+    while (in && text.size() <= limits::kMaxAssetBytes) {
+        in.read(chunk, sizeof chunk);
+        text.append(chunk, static_cast<size_t>(in.gcount()));
+    }
     if (in.bad()) throw AssetError(path, "", "cannot read: I/O error");
-    return parse_asset(text.str(), path);
+    if (text.size() > limits::kMaxAssetBytes)
+        throw AssetError(path, "", "more than " + std::to_string(limits::kMaxAssetBytes) +
+                                       " bytes; an asset must have at most that (64 MiB)");
+    return parse_asset(text, path);
 }
 
 void validate(const Texture& texture, const std::string& file) { Validator(texture, file).run(); }
@@ -1106,6 +1148,7 @@ void save_asset(const Texture& texture, const std::string& path) {
     const std::string tmp = path + ".tmp." + std::to_string(::getpid());
     const auto failure = [&](const std::string& what, int err) {
         ::unlink(tmp.c_str());
+        untrack_temp_file(tmp);
         return std::runtime_error("cannot save " + path + ": " + what + ": " + std::strerror(err));
     };
     const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0666);
@@ -1113,6 +1156,7 @@ void save_asset(const Texture& texture, const std::string& path) {
         const int err = errno;
         throw std::runtime_error("cannot save " + path + ": cannot create " + tmp + ": " + std::strerror(err));
     }
+    track_temp_file(tmp);
     size_t done = 0;
     while (done < text.size()) {
         const ssize_t w = ::write(fd, text.data() + done, text.size() - done);
@@ -1131,6 +1175,7 @@ void save_asset(const Texture& texture, const std::string& path) {
     }
     if (::close(fd) != 0) throw failure("closing " + tmp, errno);
     if (std::rename(tmp.c_str(), path.c_str()) != 0) throw failure("renaming " + tmp, errno);
+    untrack_temp_file(tmp);
 }
 
 }  // namespace lcsn

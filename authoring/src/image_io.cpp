@@ -1,4 +1,5 @@
 #include "lcsn/image_io.hpp"
+#include "lcsn/temp_files.hpp"
 
 #include <algorithm>
 #include <atomic>
@@ -69,6 +70,7 @@ std::string create_temp(const std::string& path, const std::string& stem, const 
         const int fd = ::open(tmp.c_str(), O_CREAT | O_EXCL | O_WRONLY | O_CLOEXEC, 0666);
         if (fd >= 0) {
             ::close(fd);
+            track_temp_file(tmp);
             return tmp;
         }
         if (errno != EEXIST)
@@ -190,10 +192,9 @@ void write_image(const Image& image, const std::string& path, const WriteOptions
         }
     }  // the output is closed and destroyed before the temporary file is removed or renamed
     if (error.empty() && std::rename(tmp.c_str(), path.c_str()) != 0) error = std::strerror(errno);
-    if (!error.empty()) {
-        std::remove(tmp.c_str());
-        throw std::runtime_error("cannot write " + path + ": " + error);
-    }
+    if (!error.empty()) std::remove(tmp.c_str());
+    untrack_temp_file(tmp);
+    if (!error.empty()) throw std::runtime_error("cannot write " + path + ": " + error);
     if (report) *report = rep;
 }
 
@@ -201,6 +202,16 @@ Image read_image(const std::string& path) {
     std::unique_ptr<OIIO::ImageInput> in = OIIO::ImageInput::open(path);
     if (!in) throw std::runtime_error("cannot read " + path + ": " + oiio_error(""));
     const OIIO::ImageSpec& spec = in->spec();
+    // The header decides the allocation: a few bytes may claim 65535 x 65535 pixels.
+    const uint64_t values = uint64_t(std::max(spec.width, 0)) * uint64_t(std::max(spec.height, 0)) *
+                            uint64_t(std::max(spec.depth, 1)) * uint64_t(std::max(spec.nchannels, 0));
+    if (spec.width < 1 || spec.height < 1 || spec.nchannels < 1 || spec.depth > 1 || values > kMaxReadValues) {
+        in->close();
+        throw std::runtime_error("cannot read " + path + ": " + std::to_string(spec.width) + " x " +
+                                 std::to_string(spec.height) + " pixels of " + std::to_string(spec.nchannels) +
+                                 " channels; expected a 2D image of at most " + std::to_string(kMaxReadValues) +
+                                 " values (2^28)");
+    }
     Image img;
     img.width = spec.width;
     img.height = spec.height;

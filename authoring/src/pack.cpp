@@ -1,5 +1,6 @@
 // lcsn packed files (pack.hpp; docs/asset-format.md, "Packed layouts").
 #include "lcsn/pack.hpp"
+#include "lcsn/temp_files.hpp"
 
 #include <fcntl.h>
 #include <unistd.h>
@@ -109,6 +110,7 @@ std::string create_temp(const std::string& path) {
         const int fd = ::open(tmp.c_str(), O_CREAT | O_EXCL | O_WRONLY | O_CLOEXEC, 0666);
         if (fd >= 0) {
             ::close(fd);
+            track_temp_file(tmp);
             return tmp;
         }
         if (errno != EEXIST)
@@ -398,6 +400,8 @@ std::vector<PackedFile> write_pack(const GpuData& gpu, const std::string& dir, c
         for (size_t i = 0; i < files.size(); ++i) {
             if (i < renamed) std::remove(files[i].file.path.c_str());
             else if (!files[i].tmp.empty()) std::remove(files[i].tmp.c_str());
+            untrack_temp_file(files[i].tmp);
+            untrack_temp_file(files[i].file.path);
         }
         if (created) {
             std::error_code ec;
@@ -411,14 +415,20 @@ std::vector<PackedFile> write_pack(const GpuData& gpu, const std::string& dir, c
             else write_bytes(p.tmp, p.file.path, p.bytes);
         }
         for (Pending& p : files) {
-            if (std::rename(p.tmp.c_str(), p.file.path.c_str()) != 0)
+            // Until every file is in place, an interruption removes the ones already renamed too.
+            track_temp_file(p.file.path);
+            if (std::rename(p.tmp.c_str(), p.file.path.c_str()) != 0) {
+                untrack_temp_file(p.file.path);
                 throw std::runtime_error("cannot write " + p.file.path + ": " + std::strerror(errno));
+            }
+            untrack_temp_file(p.tmp);
             ++renamed;
         }
     } catch (...) {
         cleanup();
         throw;
     }
+    for (Pending& p : files) untrack_temp_file(p.file.path);
     std::vector<PackedFile> out;
     for (Pending& p : files) {
         std::error_code ec;

@@ -867,3 +867,64 @@ TEST(Asset, DocumentedExampleIsValid) {
     // The writer's canonical form holds the same values as the hand-written layout.
     EXPECT_EQ(json::parse(to_json(t)), json::parse(example));
 }
+
+// ---- Size limits (asset.hpp, lcsn::limits): checked while parsing, with the path where it stopped. ----
+
+TEST(AssetLimits, DeepNestingStopsAtTheLimitWithItsPath) {
+    // 100000 levels used to overflow the stack (issue 12); now the parser stops at level 65.
+    const std::string deep = std::string(100000, '[') + std::string(100000, ']');
+    const AssetError e = expect_error([&] { parse_asset(deep, "deep.lcsn.json"); });
+    std::string path;
+    for (int i = 0; i < limits::kMaxNesting; ++i) path += "[0]";
+    EXPECT_EQ(e.path(), path);
+    EXPECT_EQ(e.message(), "nested deeper than 64 levels of arrays and objects (the limit of the format)");
+    // Inside an asset: the path names the field.
+    std::string nested = "1";
+    for (int i = 0; i < 70; ++i) nested = "[" + nested + "]";
+    const AssetError f = expect_error([&] {
+        parse_asset(R"({"format":"lcsn","version":1,"seed":)" + nested + "}", "n.lcsn.json");
+    });
+    EXPECT_EQ(f.path().rfind("seed[0][0]", 0), 0u) << f.path();
+    EXPECT_NE(std::string(f.what()).find("n.lcsn.json: seed[0]"), std::string::npos) << f.what();
+    // Exactly 64 levels is not a nesting error (the reader then rejects the value's type).
+    std::string at_limit = "{\"a\":" + std::string(63, '[') + std::string(63, ']') + "}";
+    const AssetError g = expect_error([&] { parse_asset(at_limit); });
+    EXPECT_EQ(g.message().find("nested deeper"), std::string::npos) << g.what();
+}
+
+TEST(AssetLimits, LongStringsKeysArraysAndObjects) {
+    const std::string big(limits::kMaxStringBytes + 1, 'x');
+    AssetError e = expect_error([&] { parse_asset(R"({"format":"lcsn","version":1,"name":")" + big + "\"}"); });
+    EXPECT_EQ(e.path(), "name");
+    EXPECT_EQ(e.message(), "string of 65537 bytes; strings must have at most 65536");
+    e = expect_error([&] { parse_asset("{\"" + big + "\": 1}"); });
+    EXPECT_EQ(e.message(), "key of 65537 bytes; keys and strings must have at most 65536");
+    // A string at the limit passes the parser (and is then a valid name).
+    json ok = base();
+    ok["name"] = std::string(limits::kMaxStringBytes, 'y');
+    EXPECT_NO_THROW(parse_asset(ok.dump()));
+    // Arrays: element 65537 (index 65536) is refused, at its path.
+    std::string arr = R"({"format":"lcsn","version":1,"layers":[)";
+    for (size_t i = 0; i <= limits::kMaxArrayLength; ++i) arr += i ? ",0" : "0";
+    arr += "]}";
+    e = expect_error([&] { parse_asset(arr, "a.lcsn.json"); });
+    EXPECT_EQ(e.path(), "layers[65536]");
+    EXPECT_EQ(e.message(), "array with more than 65536 elements (the limit of the format)");
+    std::string obj = "{";
+    for (size_t i = 0; i <= limits::kMaxArrayLength; ++i) obj += (i ? ",\"k" : "\"k") + std::to_string(i) + "\":0";
+    obj += "}";
+    e = expect_error([&] { parse_asset(obj); });
+    EXPECT_EQ(e.message(), "object with more than 65536 members (the limit of the format)");
+}
+
+TEST(AssetLimits, FileSize) {
+    const std::string huge(limits::kMaxAssetBytes + 1, ' ');
+    AssetError e = expect_error([&] { parse_asset(huge, "big.lcsn.json"); });
+    EXPECT_EQ(e.path(), "");
+    EXPECT_EQ(e.message(), "67108865 bytes; an asset must have at most 67108864 (64 MiB)");
+    TempDir dir("asset_limits");
+    write_text(dir.path / "big.lcsn.json", huge);
+    e = expect_error([&] { load_asset((dir.path / "big.lcsn.json").string()); });
+    EXPECT_EQ(e.message(), "67108865 bytes; an asset must have at most 67108864 (64 MiB)");
+    EXPECT_EQ(e.file(), (dir.path / "big.lcsn.json").string());
+}

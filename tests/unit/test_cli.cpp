@@ -408,6 +408,8 @@ TEST_F(Cli, InputErrorsExitOneAndLeaveNothing) {
     write_text(work_ / "bad.lcsn.json", kBadAsset);
     write_text(work_ / "trunc.lcsn.json", std::string(kAsset).substr(0, 120));
     write_text(work_ / "out.png", "previous contents");  // must survive every failed render
+    // 100000 levels of nesting used to overflow the stack (SIGSEGV): the loader stops at 64 (issue 12).
+    write_text(work_ / "deep.lcsn.json", std::string(100000, '[') + std::string(100000, ']'));
     struct Case {
         std::string args;
         std::vector<std::string> err;  // each must appear on stderr
@@ -419,6 +421,8 @@ TEST_F(Cli, InputErrorsExitOneAndLeaveNothing) {
         {"render a.lcsn.json -o no/such/folder/x.png", {"no/such/folder/x.png"}},
         {"render a.lcsn.json -o x.jpg", {".jpg", ".png", ".exr"}},
         {"info bad.lcsn.json", {"bad.lcsn.json", "sigma"}},
+        {"render deep.lcsn.json -o out.png", {"deep.lcsn.json: [0][0]", "nested deeper than 64 levels"}},
+        {"info deep.lcsn.json", {"deep.lcsn.json: [0][0]", "nested deeper than 64 levels"}},
     };
     std::vector<std::string> args;
     for (const Case& c : cases) args.push_back(c.args);
@@ -431,11 +435,11 @@ TEST_F(Cli, InputErrorsExitOneAndLeaveNothing) {
         EXPECT_TRUE(r[i].out.empty()) << r[i].out;
     }
     EXPECT_EQ(read_text(work_ / "out.png"), "previous contents");
-    expect_only({"a.lcsn.json", "bad.lcsn.json", "trunc.lcsn.json", "out.png"});
+    expect_only({"a.lcsn.json", "bad.lcsn.json", "trunc.lcsn.json", "deep.lcsn.json", "out.png"});
     // A successful render replaces it.
     ASSERT_EQ(run("render a.lcsn.json -o out.png --size 8x8").rc, 0);
     EXPECT_EQ(lcsn::read_image((work_ / "out.png").string()).width, 8);
-    expect_only({"a.lcsn.json", "bad.lcsn.json", "trunc.lcsn.json", "out.png"});
+    expect_only({"a.lcsn.json", "bad.lcsn.json", "trunc.lcsn.json", "deep.lcsn.json", "out.png"});
 }
 
 TEST_F(Cli, BenchJson) {

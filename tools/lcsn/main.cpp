@@ -10,6 +10,7 @@
 #include <CLI/CLI.hpp>
 
 #include "cli.hpp"
+#include "lcsn/temp_files.hpp"
 #include "lcsn/render.hpp"
 
 // The project version (CMakeLists.txt project(lcsn VERSION ...)); the build may pass it in.
@@ -92,6 +93,7 @@ namespace lcsn::cli { int cmd_fit(int argc, char** argv); int cmd_compare(int ar
 namespace lcsn::cli { int cmd_pack(int argc, char** argv); }  // cmd_pack.cpp
 namespace lcsn::cli { int cmd_render(const RenderArgs& args, const std::string& backend); }  // cmd_render.cpp
 int main(int argc, char** argv) {
+    lcsn::remove_temp_files_on_interrupt();  // Ctrl-C leaves no temporary file (lcsn/temp_files.hpp)
     if (argc >= 2 && std::string(argv[1]) == "fit") return lcsn::cli::cmd_fit(argc - 1, argv + 1);
     if (argc >= 2 && std::string(argv[1]) == "compare") return lcsn::cli::cmd_compare(argc - 1, argv + 1);
     if (argc >= 2 && std::string(argv[1]) == "pack") return lcsn::cli::cmd_pack(argc - 1, argv + 1);

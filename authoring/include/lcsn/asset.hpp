@@ -1,12 +1,23 @@
 // Asset format v1 (*.lcsn.json): loading with full validation, and writing. See docs/asset-format.md.
 #pragma once
 
+#include <cstddef>
 #include <stdexcept>
 #include <string>
 
 #include "lcsn/model.hpp"
 
 namespace lcsn {
+
+// ---- Limits of the file itself (docs/asset-format.md, "Size limits"), checked while parsing, before any
+// value is read: they bound the memory and stack a hostile file can take. Each is far above what a
+// valid asset needs (the largest legal array is an image profile's 256 x 256 values). ----
+namespace limits {
+constexpr size_t kMaxAssetBytes = size_t{64} << 20;  // bytes of one .lcsn.json file (64 MiB)
+constexpr int kMaxNesting = 64;                      // arrays and objects inside each other
+constexpr size_t kMaxStringBytes = 65536;            // bytes of one string (key or value), as decoded
+constexpr size_t kMaxArrayLength = 65536;            // elements of one array, members of one object
+}  // namespace limits
 
 // A bad asset. what() reads "<file>: <field path>: <value> <what was expected>", for example
 // "fabric.lcsn.json: layers[1].kernels[3].gaussians[0].sigma[0]: -2 must be > 0".

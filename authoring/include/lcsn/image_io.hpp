@@ -22,6 +22,7 @@
 // existing destination is left untouched, and std::runtime_error names the path and the cause.
 #pragma once
 
+#include <cstdint>
 #include <string>
 
 #include "lcsn/render.hpp"
@@ -62,6 +63,9 @@ void write_image(const Image& image, const std::string& path, const WriteOptions
 
 // Reads the first subimage of any file OpenImageIO can read, every channel, as float (integer
 // formats normalised to [0, 1]). Throws std::runtime_error naming the path and OIIO's error.
+// Images larger than this many values (width x height x channels, 2^28 = 1 GiB of floats) are refused
+// from the header, before any pixel is allocated; so are 3D (volume) images.
+constexpr uint64_t kMaxReadValues = uint64_t{1} << 28;
 Image read_image(const std::string& path);
 
 }  // namespace lcsn

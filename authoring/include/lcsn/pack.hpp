@@ -61,6 +61,16 @@ std::string godot3_shader(const GpuData& gpu, const std::string& name);
 std::vector<PackedFile> write_pack(const GpuData& gpu, const std::string& dir, const std::string& name,
                                    const std::vector<PackFormat>& formats);
 
+// Reading packed files back (pack_read.cpp), as an engine's loader does: the JSON description and
+// the binary it names must agree (format, layout_version, byte_order, vec4_count, size_bytes, and
+// for the texture width 256 and height = ceil(vec4_count / 256)); the data's own header must name
+// layout version 1 and vec4_count vectors, and every float must be finite. Returns the vec4 array
+// (texels from vec4_count on dropped) with width, height and features set. Throws
+// std::runtime_error "<what>: <field>: <value> ... expected ..." on the first disagreement; never
+// reads past the bytes given. Inputs over 1 GiB are refused.
+GpuData read_ubo(const std::string& json_text, const std::string& binary, const std::string& what = "ubo");
+GpuData read_texture(const std::string& json_text, const std::string& raw, const std::string& what = "texture");
+
 // NAME for an asset path: its file name without ".lcsn.json" (or ".json", or the last extension).
 std::string pack_name_for(const std::string& asset_path);
 

@@ -1,0 +1,20 @@
+// Temporary files of the all-or-nothing writers (write_image, write_pack, save_asset): each is tracked
+// from its creation until it is renamed or removed, so that an interrupted process (Ctrl-C during a
+// long render or fit, a SIGTERM) leaves none behind. docs/reliability.md, "Faults".
+#pragma once
+
+#include <string>
+
+namespace lcsn {
+
+// Tracks / stops tracking a file to remove on interruption. Thread-safe; at most 64 files at once
+// (more are not tracked). Paths over 4095 bytes are not tracked.
+void track_temp_file(const std::string& path);
+void untrack_temp_file(const std::string& path);
+
+// Installs handlers for SIGINT, SIGTERM and SIGHUP that remove every tracked file, then die of the
+// signal with its default action (so the exit status still says "interrupted"). For a program's
+// main(); async-signal-safe (unlink only).
+void remove_temp_files_on_interrupt();
+
+}  // namespace lcsn
