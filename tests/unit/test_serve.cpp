@@ -5,6 +5,7 @@
 
 #include <arpa/inet.h>
 #include <netinet/in.h>
+#include <poll.h>
 #include <signal.h>
 #include <sys/socket.h>
 #include <sys/wait.h>
@@ -66,8 +67,9 @@ struct Reply {
     }
 };
 
-// One HTTP/1.1 request with Connection: close; the reply read to the end.
-Reply http(int port, const std::string& method, const std::string& target, const std::string& body = "") {
+// Raw bytes to the server, then its reply read to the end (status 0: no reply). `half_close` shuts the
+// sending side after the bytes (the server sees the end of the request).
+Reply raw(int port, const std::string& bytes, bool half_close = true) {
     const int fd = ::socket(AF_INET, SOCK_STREAM, 0);
     sockaddr_in addr{};
     addr.sin_family = AF_INET;
@@ -78,7 +80,40 @@ Reply http(int port, const std::string& method, const std::string& target, const
         ::close(fd);
         return r;
     }
-    std::string req = method + " " + target + " HTTP/1.1\r\nHost: 127.0.0.1\r\nConnection: close\r\n";
+    for (size_t sent = 0; sent < bytes.size();) {
+        const ssize_t n = ::send(fd, bytes.data() + sent, bytes.size() - sent, MSG_NOSIGNAL);
+        if (n <= 0) break;
+        sent += static_cast<size_t>(n);
+    }
+    if (half_close) ::shutdown(fd, SHUT_WR);
+    std::string all;
+    char buf[65536];
+    for (ssize_t n; (n = ::recv(fd, buf, sizeof buf, 0)) > 0;) all.append(buf, static_cast<size_t>(n));
+    ::close(fd);
+    const size_t split = all.find("\r\n\r\n");
+    if (split == std::string::npos || all.compare(0, 9, "HTTP/1.1 ") != 0) return r;
+    r.headers = all.substr(0, split);
+    r.body = all.substr(split + 4);
+    r.status = std::atoi(all.c_str() + 9);
+    return r;
+}
+
+// One HTTP/1.1 request with Connection: close; the reply read to the end. Host names the server
+// (127.0.0.1:PORT) unless `headers` gives one.
+Reply http(int port, const std::string& method, const std::string& target, const std::string& body = "",
+           const std::string& headers = "") {
+    const int fd = ::socket(AF_INET, SOCK_STREAM, 0);
+    sockaddr_in addr{};
+    addr.sin_family = AF_INET;
+    addr.sin_port = htons(static_cast<uint16_t>(port));
+    addr.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+    Reply r;
+    if (::connect(fd, reinterpret_cast<sockaddr*>(&addr), sizeof addr) != 0) {
+        ::close(fd);
+        return r;
+    }
+    std::string req = method + " " + target + " HTTP/1.1\r\nConnection: close\r\n" + headers;
+    if (headers.find("Host:") == std::string::npos) req += "Host: 127.0.0.1:" + std::to_string(port) + "\r\n";
     if (method == "POST") req += "Content-Type: application/json\r\nContent-Length: " + std::to_string(body.size()) + "\r\n";
     req += "\r\n" + body;
     for (size_t sent = 0; sent < req.size();) {
@@ -309,6 +344,182 @@ TEST_F(Serve, BadSetupIsAnInputError) {
     EXPECT_EQ(WEXITSTATUS(status), 1);
     EXPECT_NE(out.find("no index.html"), std::string::npos) << out;
     EXPECT_EQ(WEXITSTATUS(std::system(("'" + cli + "' serve --port 70000 >/dev/null 2>&1").c_str())), 2);
+}
+
+// ---- Hardening (issue 12; serve_server.hpp lists the checks) ----
+
+TEST_F(Serve, AnswersOnlyItsOwnHost) {
+    const int port = start();
+    ASSERT_GT(port, 0);
+    const std::string p = std::to_string(port);
+    EXPECT_EQ(http(port, "GET", "/api/examples", "", "Host: localhost:" + p + "\r\n").status, 200);
+    EXPECT_EQ(http(port, "GET", "/api/examples", "", "Host: 127.0.0.1:" + p + "\r\n").status, 200);
+    // DNS rebinding: evil.example resolving to 127.0.0.1 sends its own name.
+    for (const std::string& host : std::vector<std::string>{"evil.example:" + p, "evil.example", "127.0.0.1", "127.0.0.1:1", "localhost",
+                                   "127.0.0.1:" + p + ".evil.example", ""}) {
+        SCOPED_TRACE("Host: " + host);
+        const Reply r = http(port, "GET", "/api/examples/a.lcsn.json", "", "Host: " + host + "\r\n");
+        EXPECT_EQ(r.status, 421);
+        EXPECT_EQ(r.body.find("\"format\""), std::string::npos) << r.body;  // no example leaks
+        EXPECT_NE(nlohmann::json::parse(r.body)["error"].get<std::string>().find("is not this server"),
+                  std::string::npos) << r.body;
+        EXPECT_EQ(http(port, "POST", "/api/pack", kAsset, "Host: " + host + "\r\n").status, 421);
+    }
+    // No Host at all (HTTP/1.1 requires one).
+    EXPECT_EQ(raw(port, "GET /api/examples HTTP/1.1\r\nConnection: close\r\n\r\n").status, 421);
+}
+
+TEST_F(Serve, RefusesCrossOriginPosts) {
+    const int port = start();
+    ASSERT_GT(port, 0);
+    const std::string p = std::to_string(port);
+    const Reply evil = http(port, "POST", "/api/pack?file=a.lcsn.json", kAsset, "Origin: http://evil.example\r\n");
+    EXPECT_EQ(evil.status, 403);
+    EXPECT_EQ(evil.body.find("texels"), std::string::npos);
+    EXPECT_NE(evil.body.find("cross-origin request from"), std::string::npos) << evil.body;
+    for (const std::string& origin : std::vector<std::string>{"http://127.0.0.1:1", "https://127.0.0.1:" + p, "null", "http://localhost"})
+        EXPECT_EQ(http(port, "POST", "/api/pack", kAsset, "Origin: " + origin + "\r\n").status, 403) << origin;
+    EXPECT_EQ(http(port, "POST", "/api/pack", kAsset, "Sec-Fetch-Site: cross-site\r\n").status, 403);
+    // The editor's own page: same origin, by either name.
+    EXPECT_EQ(http(port, "POST", "/api/pack", kAsset, "Origin: http://127.0.0.1:" + p + "\r\n").status, 200);
+    EXPECT_EQ(http(port, "POST", "/api/pack", kAsset,
+                   "Origin: http://localhost:" + p + "\r\nSec-Fetch-Site: same-origin\r\n").status, 200);
+    // A refused POST with a body does not poison the connection: the server still answers.
+    EXPECT_EQ(http(port, "GET", "/api/examples").status, 200);
+}
+
+TEST_F(Serve, AllowOriginAddsADevServer) {
+    const int port = start({"--allow-origin", "http://localhost:5173"});
+    ASSERT_GT(port, 0);
+    EXPECT_EQ(http(port, "POST", "/api/pack", kAsset, "Host: localhost:5173\r\nOrigin: http://localhost:5173\r\n").status,
+              200);
+    EXPECT_EQ(http(port, "POST", "/api/pack", kAsset, "Origin: http://localhost:5174\r\n").status, 403);
+}
+
+TEST_F(Serve, LoaderLimitsAre422AndOnlyABigBodyIs413) {
+    const int port = start({"--max-body", "65536"});
+    ASSERT_GT(port, 0);
+    // 20 KB of nesting: the loader's depth limit, with its message (it used to read 413).
+    const std::string deep = std::string(10000, '[') + std::string(10000, ']');
+    std::string expected;
+    try {
+        lcsn::parse_asset(deep, "deep.lcsn.json");
+    } catch (const lcsn::AssetError& e) {
+        expected = e.what();
+    }
+    ASSERT_NE(expected.find("nested deeper than 64 levels"), std::string::npos) << expected;
+    const Reply r = http(port, "POST", "/api/pack?file=deep.lcsn.json", deep);
+    EXPECT_EQ(r.status, 422) << r.body;
+    EXPECT_EQ(nlohmann::json::parse(r.body)["error"], expected);
+    // A long string: 422 with the limit's message.
+    const std::string long_name = R"({"format":"lcsn","version":1,"name":")" + std::string(65537, 'n') + "\"}";
+    const Reply s = http(port, "POST", "/api/pack", long_name);
+    EXPECT_EQ(s.status, 413);  // over --max-body: 413, before the loader sees it
+    const Reply big = http(port, "POST", "/api/pack", std::string(65537, ' '));
+    EXPECT_EQ(big.status, 413);
+    EXPECT_NE(big.body.find("request body too large"), std::string::npos);
+}
+
+TEST_F(Serve, LongStringIs422) {
+    const int port = start();
+    ASSERT_GT(port, 0);
+    const std::string long_name = R"({"format":"lcsn","version":1,"name":")" + std::string(65537, 'n') + "\"}";
+    const Reply s = http(port, "POST", "/api/pack", long_name);
+    EXPECT_EQ(s.status, 422);
+    EXPECT_EQ(nlohmann::json::parse(s.body)["message"], "string of 65537 bytes; strings must have at most 65536");
+}
+
+TEST_F(Serve, ConcurrentPacksMatchSequentialOnes) {
+    const int port = start();
+    ASSERT_GT(port, 0);
+    // Three bodies: two valid assets and an invalid one; each reply is fixed by its body alone.
+    nlohmann::json other = nlohmann::json::parse(kAsset);
+    other["seed"] = 8;
+    const std::vector<std::string> bodies = {kAsset, other.dump(), kBadAsset};
+    std::vector<Reply> sequential;
+    for (const std::string& b : bodies) sequential.push_back(http(port, "POST", "/api/pack?file=a.lcsn.json", b));
+    ASSERT_EQ(sequential[0].status, 200);
+    ASSERT_EQ(sequential[1].status, 200);
+    ASSERT_EQ(sequential[2].status, 422);
+    ASSERT_NE(sequential[0].body, sequential[1].body);
+    constexpr int kClients = 32;
+    std::vector<Reply> replies(kClients);
+    std::vector<std::thread> clients;
+    for (int i = 0; i < kClients; ++i)
+        clients.emplace_back([&, i] { replies[i] = http(port, "POST", "/api/pack?file=a.lcsn.json", bodies[i % 3]); });
+    for (std::thread& t : clients) t.join();
+    for (int i = 0; i < kClients; ++i) {
+        SCOPED_TRACE("client " + std::to_string(i));
+        EXPECT_EQ(replies[i].status, sequential[i % 3].status);
+        EXPECT_EQ(replies[i].body, sequential[i % 3].body);
+    }
+    EXPECT_EQ(http(port, "GET", "/api/examples").status, 200);  // still serving
+}
+
+TEST_F(Serve, MalformedHttpGets4xx) {
+    const int port = start();
+    ASSERT_GT(port, 0);
+    const std::string host = "Host: 127.0.0.1:" + std::to_string(port) + "\r\n";
+    const std::vector<std::string> requests = {
+        "GARBAGE\r\n\r\n",
+        "GET\r\n\r\n",
+        "GET / HTTP/9.9\r\n" + host + "\r\n",
+        "GET / HTTP/1.1\r\nno colon here\r\n\r\n",
+        "GET /" + std::string(9000, 'a') + " HTTP/1.1\r\n" + host + "\r\n",
+        "POST /api/pack HTTP/1.1\r\n" + host + "Content-Length: abc\r\n\r\n{}",
+        "POST /api/pack HTTP/1.1\r\n" + host + "Content-Length: 100\r\n\r\n{\"short\": 1}",
+        "POST /api/pack HTTP/1.1\r\n" + host + "Transfer-Encoding: chunked\r\n\r\nzz\r\nxx\r\n",
+        std::string("\0\0\0\0\xff\xfe\r\n\r\n", 10),
+        "GET /%zz%00 HTTP/1.1\r\n" + host + "\r\n",
+        // Found by fuzz_serve: invalid UTF-8 in the Host made the refusal's JSON throw (500).
+        "GET / HTTP/1.1\r\nHost: 127.0.0.1:80\xc8\xc8\r\n\r\n",
+        "GET /\xc8\xc8 HTTP/1.1\r\n" + host + "\r\n",
+    };
+    for (const std::string& req : requests) {
+        SCOPED_TRACE(req.substr(0, 60));
+        const Reply r = raw(port, req);
+        EXPECT_GE(r.status, 400) << r.headers;
+        EXPECT_LT(r.status, 500) << r.headers;
+    }
+    EXPECT_EQ(http(port, "POST", "/api/pack?file=a.lcsn.json", kAsset).status, 200);  // still serving
+    EXPECT_EQ(stop(), 0);
+}
+
+TEST_F(Serve, SlowRequestsAreCutOffAtTheTimeLimit) {
+    const int port = start({"--request-timeout", "1"});
+    ASSERT_GT(port, 0);
+    // One byte every 200 ms: each read is quick, the whole request is not (httplib's own 5 s read
+    // timeout alone would wait forever).
+    const int fd = ::socket(AF_INET, SOCK_STREAM, 0);
+    sockaddr_in addr{};
+    addr.sin_family = AF_INET;
+    addr.sin_port = htons(static_cast<uint16_t>(port));
+    addr.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+    ASSERT_EQ(::connect(fd, reinterpret_cast<sockaddr*>(&addr), sizeof addr), 0);
+    const std::string req = "GET /api/examples HTTP/1.1\r\nX-Padding: " + std::string(200, 'p') + "\r\n\r\n";
+    const auto t0 = std::chrono::steady_clock::now();
+    bool cut = false;
+    for (char c : req) {
+        if (::send(fd, &c, 1, MSG_NOSIGNAL) != 1) {
+            cut = true;
+            break;
+        }
+        pollfd p{fd, POLLIN, 0};
+        if (::poll(&p, 1, 200) > 0) {  // the server answered (and closes): the request was cut off
+            cut = true;
+            break;
+        }
+    }
+    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    std::string all;
+    char buf[4096];
+    for (ssize_t n; (n = ::recv(fd, buf, sizeof buf, 0)) > 0;) all.append(buf, static_cast<size_t>(n));
+    ::close(fd);
+    EXPECT_TRUE(cut) << "the whole slow request went through in " << seconds << " s";
+    EXPECT_LT(seconds, 10.0);  // 1 s limit; the full request would take 46 s
+    EXPECT_TRUE(all.empty() || all.compare(0, 12, "HTTP/1.1 400") == 0 || all.compare(0, 12, "HTTP/1.1 408") == 0)
+        << all.substr(0, 200);
+    EXPECT_EQ(http(port, "GET", "/api/examples").status, 200);
 }
 
 }  // namespace

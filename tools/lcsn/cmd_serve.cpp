@@ -11,7 +11,8 @@
 //                               422 {"error", "path", "message"} when the asset is invalid.
 //   GET  /...                   static files of --root (index.html for /)
 //
-// Binds 127.0.0.1 only. SIGINT / SIGTERM stop it cleanly (exit 0).
+// Binds 127.0.0.1 only, answers only Host 127.0.0.1:PORT / localhost:PORT and same-origin POSTs, with a
+// time limit per request (serve_server.hpp lists the checks). SIGINT / SIGTERM stop it cleanly (exit 0).
 #include <pthread.h>
 #include <signal.h>
 
@@ -27,14 +28,10 @@
 #include <vector>
 
 #include <CLI/CLI.hpp>
-#include <httplib.h>
 #include <nlohmann/json.hpp>
 
 #include "cli.hpp"
-#include "lcsn/asset.hpp"
-#include "lcsn/compiled.hpp"
-#include "lcsn/gpu_pack.hpp"
-#include "lcsn/pack.hpp"
+#include "serve_server.hpp"
 
 // Defaults from the build (tools/CMakeLists.txt): the editor's build output and the repository's examples.
 #ifndef LCSN_WEB_DIST_DIR
@@ -45,122 +42,9 @@
 #endif
 
 namespace lcsn::cli {
-namespace {
 
 namespace fs = std::filesystem;
 using Json = nlohmann::ordered_json;
-
-constexpr const char* kAssetSuffix = ".lcsn.json";
-
-// RFC 4648 base64 with padding.
-std::string base64(const uint8_t* bytes, size_t n) {
-    static const char* kAlphabet = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
-    std::string out;
-    out.reserve((n + 2) / 3 * 4);
-    for (size_t i = 0; i < n; i += 3) {
-        const uint32_t b0 = bytes[i], b1 = i + 1 < n ? bytes[i + 1] : 0u, b2 = i + 2 < n ? bytes[i + 2] : 0u;
-        const uint32_t w = (b0 << 16) | (b1 << 8) | b2;
-        out += kAlphabet[(w >> 18) & 63];
-        out += kAlphabet[(w >> 12) & 63];
-        out += i + 1 < n ? kAlphabet[(w >> 6) & 63] : '=';
-        out += i + 2 < n ? kAlphabet[w & 63] : '=';
-    }
-    return out;
-}
-
-// An asset file name the examples folder may serve: a plain name ending in .lcsn.json (no folder part,
-// so no path can leave the folder).
-bool is_asset_name(const std::string& name) {
-    const std::string suffix = kAssetSuffix;
-    if (name.size() <= suffix.size() || name.compare(name.size() - suffix.size(), suffix.size(), suffix) != 0)
-        return false;
-    return std::all_of(name.begin(), name.end(), [](char c) {
-        return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '-' || c == '_' ||
-               c == '.';
-    }) && name.front() != '.';
-}
-
-bool read_file(const fs::path& path, std::string& text) {
-    std::ifstream f(path, std::ios::binary);
-    if (!f) return false;
-    std::ostringstream s;
-    s << f.rdbuf();
-    text = s.str();
-    return static_cast<bool>(f) || f.eof();
-}
-
-void send_json(httplib::Response& res, int status, const Json& body) {
-    res.status = status;
-    res.set_content(body.dump(), "application/json");
-}
-
-void send_error(httplib::Response& res, int status, const std::string& message) {
-    send_json(res, status, Json{{"error", message}});
-}
-
-Json list_examples(const fs::path& dir) {
-    std::vector<std::string> files;
-    std::error_code ec;
-    for (const auto& entry : fs::directory_iterator(dir, ec))
-        if (entry.is_regular_file() && is_asset_name(entry.path().filename().string()))
-            files.push_back(entry.path().filename().string());
-    std::sort(files.begin(), files.end());
-    Json list = Json::array();
-    for (const std::string& f : files) {
-        // The display name is the asset's own "name" when the file parses as JSON; the list never fails
-        // because of one broken file (loading it reports the error).
-        std::string text, name;
-        if (read_file(dir / f, text)) {
-            const Json j = Json::parse(text, nullptr, false);
-            if (j.is_object() && j.contains("name") && j["name"].is_string()) name = j["name"].get<std::string>();
-        }
-        list.push_back({{"file", f}, {"name", name}});
-    }
-    return Json{{"examples", list}};
-}
-
-// POST /api/pack: validate, compile and pack with the core, exactly as `lcsn pack` / `lcsn render` do.
-// `file` names the asset in error messages; relative image paths (density `file`) resolve against the
-// examples folder, where the editor's assets come from.
-void handle_pack(const httplib::Request& req, httplib::Response& res, const fs::path& examples) {
-    std::string file = req.has_param("file") ? req.get_param_value("file") : "";
-    if (!file.empty() && !is_asset_name(file)) {
-        send_error(res, 400, "file " + Json(file).dump() + ": expected a plain file name ending in .lcsn.json");
-        return;
-    }
-    const std::string display = file.empty() ? std::string("<asset>") : file;
-    Texture model;
-    try {
-        model = parse_asset(req.body, (examples / (file.empty() ? std::string("asset.lcsn.json") : file)).string());
-    } catch (const AssetError& e) {
-        // The core's own message, with the file named as the editor knows it rather than the server's path.
-        const AssetError shown(display, e.path(), e.message());
-        send_json(res, 422, Json{{"error", shown.what()}, {"path", e.path()}, {"message", e.message()}});
-        return;
-    }
-    CompiledTexture tex;
-    GpuData gpu;
-    try {
-        tex = compile(model);
-        gpu = pack_gpu_data(tex);
-    } catch (const std::exception& e) {
-        send_json(res, 422, Json{{"error", display + ": " + e.what()}, {"path", ""}, {"message", e.what()}});
-        return;
-    }
-    // The bytes of `lcsn pack`'s NAME.tex.f32: little-endian float32 texels (a browser's Float32Array
-    // view is little-endian on every platform WebGL runs on).
-    const std::string bytes = texture_raw(gpu);
-    Json body;
-    body["rows"] = gpu.height;
-    body["width"] = gpu.width;
-    body["vec4_count"] = gpu.data.size();
-    body["texels"] = base64(reinterpret_cast<const uint8_t*>(bytes.data()), bytes.size());
-    body["asset"] = Json::parse(to_json(model));
-    body["info"] = texture_info(tex);
-    send_json(res, 200, body);
-}
-
-}  // namespace
 
 int cmd_serve(int argc, char** argv) {
     CLI::App app{"Serve the web editor (integrations/web) on 127.0.0.1: its static files, the example assets, and "
@@ -170,12 +54,24 @@ int cmd_serve(int argc, char** argv) {
     std::string root = LCSN_WEB_DIST_DIR, examples = LCSN_EXAMPLES_DIR;
     size_t max_body = 8u << 20;
     bool json = false;
+    double request_timeout = 10.0;
+    std::vector<std::string> allow_origins;
     app.add_option("--port", port, "TCP port on 127.0.0.1 (default 8080; 0 = any free port, printed)")
         ->check(CLI::Range(0, 65535));
     app.add_option("--root", root, "Folder of the built editor (default: this build's " LCSN_WEB_DIST_DIR ")");
     app.add_option("--examples", examples, "Folder of example assets (default " LCSN_EXAMPLES_DIR ")");
     app.add_option("--max-body", max_body, "Largest accepted request body in bytes (default 8 MiB)")
         ->check(CLI::Range(size_t{1024}, size_t{1} << 30));
+    app.add_option("--request-timeout", request_timeout,
+                   "Seconds a whole request (headers and body) may take to arrive (default 10)")
+        ->check(CLI::Range(0.1, 3600.0));
+    app.add_option("--allow-origin", allow_origins,
+                   "Also accept requests from this origin, e.g. http://localhost:5173 (a dev server's proxy); "
+                   "repeatable")
+        ->each([](const std::string& o) {
+            if (o.rfind("http://", 0) != 0 || o.find('/', 7) != std::string::npos)
+                throw CLI::ValidationError("--allow-origin", o + ": expected http://HOST:PORT");
+        });
     app.add_flag("--json", json, "Print one JSON line on stdout once listening: {\"url\", \"port\", ...}");
     app.footer("Stops on Ctrl-C (SIGINT) or SIGTERM.\n"
                "Exit status: 0 stopped by a signal, 1 bad input (missing folder, port in use), 2 bad usage.");
@@ -204,36 +100,8 @@ int cmd_serve(int argc, char** argv) {
     sigaddset(&stop_signals, SIGTERM);
     pthread_sigmask(SIG_BLOCK, &stop_signals, nullptr);
 
-    httplib::Server svr;
-    svr.set_payload_max_length(max_body);  // larger bodies: 413
-    svr.set_file_extension_and_mimetype_mapping("js", "text/javascript");
-    svr.set_file_extension_and_mimetype_mapping("mjs", "text/javascript");
-    svr.set_file_extension_and_mimetype_mapping("glsl", "text/plain");
-    svr.set_file_extension_and_mimetype_mapping("json", "application/json");
-    const fs::path examples_dir = examples;
-    svr.Get("/api/examples", [&](const httplib::Request&, httplib::Response& res) {
-        send_json(res, 200, list_examples(examples_dir));
-    });
-    svr.Get(R"(/api/examples/([^/]+))", [&](const httplib::Request& req, httplib::Response& res) {
-        const std::string name = req.matches[1];
-        std::string text;
-        if (!is_asset_name(name) || !read_file(examples_dir / name, text)) {
-            send_error(res, 404, "no example " + Json(name).dump() + " in " + examples_dir.string());
-            return;
-        }
-        res.set_content(text, "application/json");
-    });
-    svr.Post("/api/pack", [&](const httplib::Request& req, httplib::Response& res) {
-        handle_pack(req, res, examples_dir);
-    });
-    svr.set_error_handler([](const httplib::Request& req, httplib::Response& res) {
-        if (!res.body.empty()) return;  // a handler already wrote its JSON error
-        const std::string what = res.status == 413   ? "request body too large"
-                                 : res.status == 404 ? "not found: " + req.path
-                                                     : "HTTP " + std::to_string(res.status);
-        send_error(res, res.status, what);
-    });
-    if (!svr.set_mount_point("/", root)) {
+    EditorServer svr(ServeConfig{root, examples, max_body, request_timeout, allow_origins});
+    if (!svr.root_ok()) {
         std::cerr << "lcsn serve: error: --root " << root << ": cannot serve this folder\n";
         return kExitInput;
     }
@@ -249,6 +117,7 @@ int cmd_serve(int argc, char** argv) {
         std::cerr << "lcsn serve: error: cannot listen on " << host << ":" << port << " (port in use?)\n";
         return kExitInput;
     }
+    svr.set_port(bound);
     const std::string url = "http://" + std::string(host) + ":" + std::to_string(bound) + "/";
     if (json) {
         std::cout << Json{{"command", "serve"}, {"url", url}, {"port", bound},
