@@ -14,6 +14,7 @@ PACKAGES=(
   libcpp-httplib-dev                 # lcsn serve (the web editor's local server)
   nodejs chromium godot3             # web editor build and tests, Godot 4 (web export) and Godot 3 tests
   fonts-dejavu-core
+  clang                              # scripts/fuzz.sh: libFuzzer and the sanitizers (ctest label fuzz)
 )
 
 missing=()

@@ -23,7 +23,9 @@ target_include_directories(lcsn_gpu_tests PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/ge
 target_link_libraries(lcsn_gpu_tests PRIVATE lcsn::gl lcsn::core GTest::gtest GTest::gtest_main nlohmann_json::nlohmann_json)
 target_compile_options(lcsn_gpu_tests PRIVATE ${LCSN_STRICT_FP})
 target_compile_definitions(lcsn_gpu_tests PRIVATE LCSN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-gtest_discover_tests(lcsn_gpu_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600 LABELS gpu)
+# Mesa's shader cache goes to the build tree, never to the user's HOME (scripts/test.sh checks).
+gtest_discover_tests(lcsn_gpu_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600 LABELS gpu
+                     ENVIRONMENT "XDG_CACHE_HOME=${CMAKE_CURRENT_BINARY_DIR}/cache")
 # test_render_backend.cpp runs the built `lcsn` binary.
 target_compile_definitions(lcsn_gpu_tests PRIVATE LCSN_CLI="$<TARGET_FILE:lcsn>")
 add_dependencies(lcsn_gpu_tests lcsn)

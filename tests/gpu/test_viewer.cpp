@@ -5,7 +5,8 @@
 // channel values, which may differ by up to 8/255 (the GL and CPU values differ by up to 1e-4 of the
 // range, which can move a value across an 8-bit rounding boundary; 2/255 already covers that, the
 // allowance is for values at a clamp edge where the display path rounds on the GPU).
-// Needs xvfb-run (Debian: xvfb, xauth) and libglfw3: a missing one fails the test.
+// Needs xvfb-run (Debian: xvfb, xauth) and libglfw3: a missing one fails the test. Runs under
+// tests/common/hermetic.sh (a temporary HOME and XDG folders).
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -47,7 +48,8 @@ void compare_view(const std::string& asset, const std::string& channel) {
     const std::string view = "--size 160x120 --origin=1.5,0.25 --scale 0.02 --channel " + channel;
     std::string log;
     ASSERT_EQ(sh("command -v xvfb-run", &log), 0) << "xvfb-run not found (Debian: apt-get install xvfb xauth)";
-    const int rc = sh("cd '" + dir.string() + "' && timeout 300 xvfb-run -a -s '-screen 0 640x480x24' '" LCSN_VIEW "' '" + a +
+    // Its own HOME and XDG folders (tests/common/hermetic.sh): nothing of the user's is read or written.
+    const int rc = sh("cd '" + dir.string() + "' && sh '" LCSN_SOURCE_DIR "/tests/common/hermetic.sh' timeout 300 xvfb-run -a -s '-screen 0 640x480x24' '" LCSN_VIEW "' '" + a +
                           "' " + view + " --screenshot shot.png --frames 3",
                       &log);
     ASSERT_EQ(rc, 0) << log;

@@ -18,20 +18,20 @@ set(LCSN_WEB_NEED_MODULES
 
 # 1. Build into the build tree (the same folder `lcsn serve` serves by default), never the source tree.
 add_test(NAME web.build
-  COMMAND sh -c "${LCSN_WEB_NEED_MODULES} && ${LCSN_NPM} run build --silent -- --outDir '${LCSN_WEB_DIST_DIR}' --emptyOutDir --logLevel warn"
+  COMMAND ${LCSN_HERMETIC} sh -c "${LCSN_WEB_NEED_MODULES} && ${LCSN_NPM} run build --silent -- --outDir '${LCSN_WEB_DIST_DIR}' --emptyOutDir --logLevel warn"
   WORKING_DIRECTORY ${LCSN_WEB_SRC})
 set_tests_properties(web.build PROPERTIES LABELS web FIXTURES_SETUP lcsn_web_dist TIMEOUT 120)
 
 # 2. Unit tests of the pure JS modules.
 add_test(NAME web.vitest
-  COMMAND sh -c "${LCSN_WEB_NEED_MODULES} && ${LCSN_NPM} test --silent"
+  COMMAND ${LCSN_HERMETIC} sh -c "${LCSN_WEB_NEED_MODULES} && ${LCSN_NPM} test --silent"
   WORKING_DIRECTORY ${LCSN_WEB_SRC})
 set_tests_properties(web.vitest PROPERTIES LABELS web TIMEOUT 60)
 
 # 3. The browser test (test/e2e.mjs says what it checks); its screenshots and the CPU renders it
 #    compares them with go to the build tree.
 add_test(NAME web.e2e
-  COMMAND sh -c "${LCSN_WEB_NEED_MODULES} && exec '${LCSN_NODE}' test/e2e.mjs --lcsn '$<TARGET_FILE:lcsn>' --dist '${LCSN_WEB_DIST_DIR}' --out '${CMAKE_CURRENT_BINARY_DIR}/e2e'"
+  COMMAND ${LCSN_HERMETIC} sh -c "${LCSN_WEB_NEED_MODULES} && exec '${LCSN_NODE}' test/e2e.mjs --lcsn '$<TARGET_FILE:lcsn>' --dist '${LCSN_WEB_DIST_DIR}' --out '${CMAKE_CURRENT_BINARY_DIR}/e2e'"
   WORKING_DIRECTORY ${LCSN_WEB_SRC})
 set_tests_properties(web.e2e PROPERTIES LABELS web FIXTURES_REQUIRED lcsn_web_dist TIMEOUT 300
   RESOURCE_LOCK lcsn_web_browser)

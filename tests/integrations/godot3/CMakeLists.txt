@@ -9,7 +9,7 @@ set(lcsn_g3_run ${CMAKE_CURRENT_SOURCE_DIR}/run_godot3.py)
 # lcsn_godot3_test(NAME ASSET [run_godot3.py options])
 function(lcsn_godot3_test name asset)
   add_test(NAME integrations.godot3.${name}
-           COMMAND Python3::Interpreter ${lcsn_g3_run} --lcsn $<TARGET_FILE:lcsn>
+           COMMAND ${LCSN_HERMETIC} ${Python3_EXECUTABLE} ${lcsn_g3_run} --lcsn $<TARGET_FILE:lcsn>
                    --asset ${PROJECT_SOURCE_DIR}/examples/${asset} --work ${CMAKE_CURRENT_BINARY_DIR}/${name} ${ARGN})
   set_tests_properties(integrations.godot3.${name} PROPERTIES LABELS integrations TIMEOUT 180)
 endfunction()
@@ -26,6 +26,10 @@ lcsn_godot3_test(missing_godot3_fails fig6-fabric-weave.lcsn.json)
 set_tests_properties(integrations.godot3.missing_godot3_fails PROPERTIES
                      ENVIRONMENT LCSN_GODOT3=${CMAKE_CURRENT_BINARY_DIR}/no-such-godot3
                      PASS_REGULAR_EXPRESSION "godot3 test: FAIL: godot3 not found")
+
+# The log filter drops only the known lines, by their exact text (a first-run line only before the banner).
+add_test(NAME integrations.godot3.log_filter COMMAND ${Python3_EXECUTABLE} ${lcsn_g3_run} --self-test)
+set_tests_properties(integrations.godot3.log_filter PROPERTIES LABELS integrations TIMEOUT 30)
 
 # The addon's copy of the library is the generated file, byte for byte.
 lcsn_copy_test(godot3_library ${PROJECT_SOURCE_DIR}/shaderlib/godot3/lcsn.godot3.glsl

@@ -31,9 +31,31 @@ import zlib
 HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.normpath(os.path.join(HERE, "..", "..", ".."))
 ADDON = os.path.join(ROOT, "integrations", "godot3", "addons", "lcsn")
-# Log lines Godot prints on every headless machine: no sound card, no locale. Any other error fails.
-NOISE = ("init_device: Condition \"status < 0\" is true", "get_language_code: Invalid locale",
-         "set_locale: Unsupported locale")
+# Log lines Godot 3.2 prints on every headless machine (no sound card; the locale C, which this test
+# sets), matched by their exact text. Any other error or failure line fails the test.
+NOISE = ('ERROR: init_device: Condition "status < 0" is true. Returned: ERR_CANT_OPEN',
+         "WARNING: initialize: All audio drivers failed, falling back to the dummy driver.",
+         "ERROR: get_language_code: Invalid locale 'C'.",
+         "ERROR: set_locale: Unsupported locale 'C', falling back to 'en'.")
+# Printed on a first run (a HOME without Godot's user data folder: always, under the test's own
+# temporary HOME, tests/common/hermetic.sh) before Godot's banner, while it creates that folder
+# (Godot 3.2's make_dir_recursive reports the missing parent it then creates). Exact text, and only
+# before the banner line.
+FIRST_RUN = ("ERROR: make_dir_recursive: Method failed. Returning: err",)
+BANNER = "Godot Engine v3."
+
+
+def engine_errors(log):
+    """The log's error lines less the known ones (NOISE anywhere, FIRST_RUN before the banner)."""
+    errors, started = [], False
+    for line in log.split("\n"):
+        started = started or line.startswith(BANNER)
+        if not ("ERROR" in line or "ailed" in line):
+            continue
+        if line in NOISE or (not started and line in FIRST_RUN):
+            continue
+        errors.append(line)
+    return errors
 
 
 class Failure(Exception):
@@ -182,12 +204,12 @@ def main(argv):
                    "data": "res://lcsn_data/%s.tex.f32" % name,
                    "pack_shader": "res://lcsn_data/%s.godot3.shader" % name if a.pack_shader else ""}, f)
 
+    env = dict(os.environ, LC_ALL="C", LANG="C")  # the locale NOISE expects
     log, seconds = run([xvfb, "-a", godot, "--video-driver", "GLES3", "--path", proj, "-s", "render.gd"],
-                       "godot3", timeout=150)
+                       "godot3", timeout=150, env=env)
     with open(os.path.join(proj, "godot.log"), "w") as f:
         f.write(log)
-    errors = [l for l in log.split("\n") if ("ERROR" in l or "ailed" in l)
-              and not any(n in l for n in NOISE) and "All audio drivers failed" not in l]
+    errors = engine_errors(log)
     if errors:  # (a shader error comes with the whole shader listed: only the error lines here)
         raise Failure("godot3 reported errors (full log: %s/godot.log):\n%s" % (proj, "\n".join(errors)))
     if "LCSN_GODOT3_DONE" not in log:
@@ -223,7 +245,25 @@ def main(argv):
     return 0
 
 
+def self_test():
+    """The log filter drops only the known lines: ctest integrations.godot3.log_filter."""
+    first = FIRST_RUN[0]
+    cases = [(first + "\n   At: core/os/dir_access.cpp:185.\n" + BANNER + "2.3\n" + "\n".join(NOISE), []),
+             (BANNER + "2.3\n" + first, [first]),                       # after the banner: a real error
+             (first + "2", [first + "2"]),                               # not the exact text
+             ("ERROR: get_language_code: Invalid locale 'de'.", ["ERROR: get_language_code: Invalid locale 'de'."]),
+             ("SHADER ERROR: x", ["SHADER ERROR: x"]), ("Compile failed", ["Compile failed"])]
+    for log, want in cases:
+        got = engine_errors(log)
+        if got != want:
+            raise Failure("log filter: %r gives %r, expected %r" % (log, got, want))
+    print("log filter: %d cases as expected" % len(cases))
+    return 0
+
+
 if __name__ == "__main__":
+    if sys.argv[1:] == ["--self-test"]:
+        sys.exit(self_test())
     try:
         sys.exit(main(sys.argv[1:]))
     except Failure as e:

@@ -13,11 +13,11 @@ set(examples ${PROJECT_SOURCE_DIR}/examples)
 # The addon's shaders compile and draw, a broken shader reports a SHADER ERROR, and NORMAL_MAP's
 # green convention is settled by rendering.
 add_test(NAME integrations.godot4.addon
-         COMMAND ${LCSN_NODE} ${godot4_dir}/test_addon.mjs $<TARGET_FILE:lcsn> ${examples}/fig6-fabric-weave.lcsn.json)
+         COMMAND ${LCSN_HERMETIC} ${LCSN_NODE} ${godot4_dir}/test_addon.mjs $<TARGET_FILE:lcsn> ${examples}/fig6-fabric-weave.lcsn.json)
 # The library in Godot against `lcsn render --reference`, pixel for pixel: the fabric over the
 # whole Plane, fig8 (Poisson impulses, kernels chosen by a density layer) in a 16 x 16 block.
 add_test(NAME integrations.godot4.pixels
-         COMMAND ${LCSN_NODE} ${godot4_dir}/test_pixels.mjs $<TARGET_FILE:lcsn>
+         COMMAND ${LCSN_HERMETIC} ${LCSN_NODE} ${godot4_dir}/test_pixels.mjs $<TARGET_FILE:lcsn>
                  ${examples}/fig6-fabric-weave.lcsn.json ${examples}/fig8-two-kernels-density-field.lcsn.json:16)
 # SwiftShader takes every core: the two never run at the same time.
 set_tests_properties(integrations.godot4.addon integrations.godot4.pixels PROPERTIES
