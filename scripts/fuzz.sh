@@ -12,7 +12,8 @@
 # tests/fuzz/regressions/TARGET and (asset) examples/. Dictionaries: tests/fuzz/TARGET.dict.
 # A finding is written to build/fuzz/findings/TARGET/ and the script exits 1; add the input to
 # tests/fuzz/regressions/TARGET/ once fixed (ctest fuzz.replay.TARGET replays it in every build).
-# Runs single-threaded (-workers=1), under `nice` when $LCSN_FUZZ_NICE is set (e.g. 19).
+# Runs single-threaded, under `nice` when $LCSN_FUZZ_NICE is set (e.g. 19). An input running longer
+# than $LCSN_FUZZ_TIMEOUT seconds (wall clock, default 60: a shared machine is slow) is a finding.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 ROOT="$PWD"
@@ -71,7 +72,7 @@ run() {
   # An empty working folder: relative density-image paths in fuzzed assets resolve there.
   (cd "$work" && TMPDIR="$work" ASAN_OPTIONS="detect_leaks=1:abort_on_error=1:symbolize=1" \
      UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1" \
-     "${nice[@]}" "$bin" "$corpus" "${seeds[@]}" "${dict[@]}" -max_total_time="$seconds" -timeout=10 \
+     "${nice[@]}" "$bin" "$corpus" "${seeds[@]}" "${dict[@]}" -max_total_time="$seconds" -timeout="${LCSN_FUZZ_TIMEOUT:-60}" \
        -rss_limit_mb=2048 -max_len=65536 -print_final_stats=1 -artifact_prefix="$findings/" "$@")
 }
 

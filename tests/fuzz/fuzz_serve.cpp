@@ -2,7 +2,8 @@
 // (one or more pipelined HTTP/1.1 requests); EditorServer::handle_bytes runs them through the same
 // server `lcsn serve` runs (httplib's parser, the Host / Origin checks, the routes, the core's
 // loader and packer) without a socket. Findings: a crash, a sanitizer report, or a reply that is not
-// "HTTP/1.1 NNN" with NNN in 200..499 (a 5xx means an exception no handler turned into a reply).
+// "HTTP/1.1 NNN" with NNN in 200..499 (after an optional 100 Continue; a 5xx means an exception no
+// handler turned into a reply).
 // The server serves a temporary root (index.html) and examples folder (one asset), port 8080.
 #include <unistd.h>
 
@@ -47,12 +48,17 @@ extern "C" int LLVMFuzzerInitialize(int*, char***) {
 }
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
-    const std::string reply = g_server->handle_bytes(std::string(reinterpret_cast<const char*>(data), size));
-    // Every reply in the output: status line, headers, Content-Length bytes of body.
-    size_t at = 0;
-    while (at < reply.size()) {
-        if (reply.compare(at, 9, "HTTP/1.1 ") != 0 || reply.size() < at + 12) {
-            std::fprintf(stderr, "fuzz_serve: not a status line at byte %zu: %.60s\n", at, reply.c_str() + at);
+    const auto replies = g_server->handle_bytes(std::string(reinterpret_cast<const char*>(data), size));
+    for (const std::string& reply : replies) {
+        size_t at = 0;
+        // An interim 100 Continue (Expect: 100-continue) precedes the final reply.
+        if (reply.compare(0, 13, "HTTP/1.1 100 ") == 0) {
+            const size_t end = reply.find("\r\n\r\n");
+            at = end == std::string::npos ? reply.size() : end + 4;
+        }
+        if (reply.compare(at, 9, "HTTP/1.1 ") != 0 || reply.size() < at + 12 ||
+            reply.find("\r\n\r\n", at) == std::string::npos) {
+            std::fprintf(stderr, "fuzz_serve: not an HTTP/1.1 reply: %.80s\n", reply.c_str() + at);
             std::abort();
         }
         const int status = std::atoi(reply.c_str() + at + 9);
@@ -60,16 +66,6 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
             std::fprintf(stderr, "fuzz_serve: status %d:\n%.400s\n", status, reply.c_str() + at);
             std::abort();
         }
-        const size_t end = reply.find("\r\n\r\n", at);
-        if (end == std::string::npos) {
-            std::fprintf(stderr, "fuzz_serve: reply headers without an end\n");
-            std::abort();
-        }
-        size_t length = 0;
-        const std::string head = reply.substr(at, end - at);
-        const size_t cl = head.find("Content-Length: ");
-        if (cl != std::string::npos) length = std::strtoul(head.c_str() + cl + 16, nullptr, 10);
-        at = end + 4 + length;
     }
     return 0;
 }

@@ -336,17 +336,19 @@ std::string EditorServer::refusal(const httplib::Request& req, int* status) cons
     return "";
 }
 
-std::string EditorServer::handle_bytes(const std::string& request) {
-    std::string out;
+std::vector<std::string> EditorServer::handle_bytes(const std::string& request) {
+    std::vector<std::string> replies;
     size_t pos = 0;
     for (int n = 0; n < kKeepAliveRequests && pos < request.size(); ++n) {
+        std::string out;
         MemoryStream strm(request, pos, out);
         bool closed = false;
         t_refused = false;
         const bool ok = process_request(strm, n + 1 == kKeepAliveRequests, closed, nullptr);
+        if (!out.empty()) replies.push_back(std::move(out));
         if (!ok || closed || t_refused) break;
     }
-    return out;
+    return replies;
 }
 
 bool EditorServer::process_and_close_socket(socket_t sock) {

@@ -43,9 +43,10 @@ public:
     // The port clients reach the server on: Host and Origin must name it. Set after binding.
     void set_port(int port) { port_ = port; }
 
-    // One exchange without a socket: the raw request bytes in, the raw reply bytes out (what a client
-    // would read). Same checks and routes as over TCP. For the fuzz target and tests.
-    std::string handle_bytes(const std::string& request);
+    // Exchanges without a socket: the raw bytes a client sends (pipelined requests) in, the raw bytes
+    // of each reply out, one string per request processed (what a client would read; a 100 Continue
+    // comes first in its request's string). Same checks and routes as over TCP. For the fuzz target.
+    std::vector<std::string> handle_bytes(const std::string& request);
 
     // The checks made before routing; an empty string when the request may go on, else the reason
     // (status in *status).
