@@ -12,6 +12,7 @@ option(LCSN_BUILD_TESTS "Build the test suite" ON)
 # The lean lcsn: validate, info and pack only, from a C++17 compiler and header-only libraries
 # (GLM, nlohmann-json, CLI11); no OpenImageIO, OpenCV, GL, glslang or tests (docs/building.md).
 option(LCSN_LEAN "Build only the lean lcsn tool (validate, info, pack)" OFF)
+option(LCSN_FUZZ "Build the libFuzzer targets of tests/fuzz (clang; scripts/fuzz.sh)" OFF)
 
 find_package(glm REQUIRED)
 find_package(nlohmann_json 3.10 REQUIRED)
@@ -30,4 +31,6 @@ add_subdirectory(tools)
 if(LCSN_BUILD_TESTS AND NOT LCSN_LEAN)
   enable_testing()
   add_subdirectory(tests)
+elseif(LCSN_FUZZ)
+  add_subdirectory(tests/fuzz)
 endif()

@@ -15,6 +15,7 @@ PACKAGES=(
   nodejs chromium godot3             # web editor build and tests, Godot 4 (web export) and Godot 3 tests
   fonts-dejavu-core
   gimp-data                          # by-example development set: the patterns (tests/common/devset.hpp)
+  clang                              # scripts/fuzz.sh: libFuzzer and the sanitizers (ctest label fuzz)
 )
 
 missing=()

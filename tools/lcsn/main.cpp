@@ -10,6 +10,7 @@
 #include <CLI/CLI.hpp>
 
 #include "cli.hpp"
+#include "lcsn/temp_files.hpp"
 #include "lcsn/render.hpp"
 
 // The project version (CMakeLists.txt project(lcsn VERSION ...)); the build may pass it in.
@@ -50,6 +51,7 @@ const Command* find_command(const std::string& name) {
 // `lcsn COMMAND ...` runs the command (which parses the rest itself). Everything else is the top level:
 // --help, --version, `help [COMMAND]`, or an error.
 int main(int argc, char** argv) {
+    lcsn::remove_temp_files_on_interrupt();  // Ctrl-C leaves no temporary file (lcsn/temp_files.hpp)
     if (argc >= 2)
         if (const Command* c = find_command(argv[1])) return c->run(argc - 1, argv + 1);
 

@@ -6,6 +6,7 @@
 #include <CLI/CLI.hpp>
 
 #include "../lcsn/cli.hpp"
+#include "lcsn/temp_files.hpp"
 
 #ifndef LCSN_VERSION
 #define LCSN_VERSION "0.1.0"
@@ -28,6 +29,7 @@ const char* kUsage =
 }  // namespace
 
 int main(int argc, char** argv) {
+    lcsn::remove_temp_files_on_interrupt();  // Ctrl-C leaves no temporary file (lcsn/temp_files.hpp)
     const std::string cmd = argc >= 2 ? argv[1] : "";
     if (cmd == "validate") return cmd_validate(argc - 1, argv + 1);
     if (cmd == "info") return cmd_info(argc - 1, argv + 1);
