@@ -28,6 +28,7 @@ class DriverIssues : public ::testing::TestWithParam<std::string> {};
 TEST_P(DriverIssues, TwoOutputLayersReadingDensityLayers) {
     const DialectSpec& d = dialect(GetParam());
     const bool llvmpipe = context(d.api).info().renderer.find("llvmpipe") != std::string::npos;
+    ASSERT_EQ(driver_issue_textures().size(), 1u) << "the driver-issue texture is missing";
     for (const TestTexture& t : driver_issue_textures()) {
         const GpuData data = pack_gpu_data(t.compiled);
         const std::vector<Point> pts = grid_points({0.0, 0.0}, t.step, kWidth * 16);

@@ -174,8 +174,10 @@ TEST_P(GpuLayers, LayersDensityFieldsAndEntryPoints) {
         EXPECT_EQ(info[1], static_cast<float>(nl)) << d.name << " " << t.name << ": lcsn_layer_count()";
     }
     // lcsn_normal, on two textures (lcsn_eval_uv, a two-line wrapper, is checked bit-exact in ShaderOnCpu).
+    int normal_cases = 0;
     for (const TestTexture& t : textures()) {
         if (t.name != "fig6-fabric-weave" && t.name != "rotation-scale-random") continue;
+        ++normal_cases;
         const GpuData data = pack_gpu_data(t.compiled);
         const std::vector<Point> pts = grid_points({3.0, -5.0}, t.step, kWidth * 8);
         const std::vector<float> nrm = run_points(d, path, data, kNormal, 0, pts);
@@ -191,14 +193,17 @@ TEST_P(GpuLayers, LayersDensityFieldsAndEntryPoints) {
         EXPECT_LE(en.max_abs, 2e-4) << d.name << " " << t.name << ": lcsn_normal (components in [-1, 1])";
         report(d.key + " " + t.name + ": lcsn_normal err " + fmt(en.max_abs) + " (tol 2.00e-04: 1e-4 of the [-1, 1] range)");
     }
+    EXPECT_EQ(normal_cases, 2) << "lcsn_normal: fig6-fabric-weave or rotation-scale-random is missing from the catalogue";
     print_report("layers, density fields, entry points, " + d.name);
 }
 
 // Tileable mode on the GPU: value(p) == value(p + k * period) bit for bit, far from the origin too.
 TEST_P(GpuParity, TileableRepeatsExactly) {
     const DialectSpec& d = dialect(GetParam());
+    int tiled = 0;
     for (const TestTexture& t : textures()) {
         if (t.compiled.tile_period == glm::ivec2(0)) continue;
+        ++tiled;
         const GpuData data = pack_gpu_data(t.compiled);
         const glm::ivec2 T = t.compiled.tile_period;
         const std::vector<Point> a = grid_points({0.0, 0.0}, t.step, kWidth * 16);
@@ -217,6 +222,7 @@ TEST_P(GpuParity, TileableRepeatsExactly) {
         }
         report(d.key + " " + t.name + ": value and gradient repeat bit for bit under shifts by the tile period (up to 10^6 units)");
     }
+    EXPECT_EQ(tiled, 2) << "tileable textures in the catalogue: expected fig6-fabric-weave and tileable";
     print_report("tileable, " + d.name);
 }
 

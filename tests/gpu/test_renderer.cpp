@@ -20,8 +20,10 @@ TEST(GpuRenderer, MatchesCpuRenderInEveryChannel) {
             o.path = path;
             o.tile = 32;  // several tiles, a partial one included
             gl::GpuRenderer r(ctx, o);
+            int cases = 0;
             for (const TestTexture& t : all_textures()) {
                 if (t.name != "fig6-fabric-weave" && t.name != "tileable") continue;
+                ++cases;
                 r.set_texture(t.compiled);
                 for (Channel ch : {Channel::Value, Channel::Gradient, Channel::Normal}) {
                     RenderParams rp;
@@ -47,6 +49,7 @@ TEST(GpuRenderer, MatchesCpuRenderInEveryChannel) {
                                         << static_cast<int>(ch);
                 }
             }
+            EXPECT_EQ(cases, 2) << "fig6-fabric-weave or tileable is missing from the catalogue";
         }
     }
 }
