@@ -189,7 +189,7 @@ uint64_t render_tile(const CompiledTexture& tex, const RenderParams& rp, Image& 
         for (int b = 0; b < th; ++b)
             for (int a = 0; a < tw; ++a) {
                 const Sample s = pixel_value(tex, rp, i0 + a, j0 + b);
-                write_pixel(tex, rp, img, i0 + a, j0 + b, s.value, s.gradient);
+                write_pixel(rp, img, i0 + a, j0 + b, s.value, s.gradient);
             }
         return 0;
     }
