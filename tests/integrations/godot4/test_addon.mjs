@@ -130,8 +130,12 @@ void fragment() { ALBEDO = vec3(lcsn_eval_uv(UV * 8.0).x); }
       ['lcsn_canvas.gdshader with the fig6 data', withConstData(addon('lcsn_canvas.gdshader'), fabricUbo), { draws: false }],
       // the VisualShader node's code, called as the node writes it (lcsn_spot_noise_node.gd's CALL)
       ['the LCSN Spot Noise node code with the fig6 data', nodeShader(fabricUbo)],
-      // every shipped specialised shader (examples/NAME.gdshader: the data inside, no data file)
-      ...fs.readdirSync(addon('examples')).filter((f) => f.endsWith('.gdshader')).sort()
+      // every shipped specialised shader (examples/NAME.gdshader: the data inside, no data file),
+      // but fig8's: its density layer is evaluated per impulse (~50x the fabric), and one frame of
+      // the whole mesh took over 5 minutes on SwiftShader here (the pixel test draws fig8 in a
+      // 16 x 16 block; its specialised Godot code is held to the CPU reference by the GPU test
+      // Dialects/SpecializedParity/godot)
+      ...fs.readdirSync(addon('examples')).filter((f) => f.endsWith('.gdshader') && !f.startsWith('fig8-')).sort()
         .map((f) => [`examples/${f} (specialised, as shipped)`, shaderFile(addon(`examples/${f}`))]),
     );
     const drawn = {};
