@@ -23,7 +23,8 @@ foreach(name ${LCSN_FUZZ_TARGETS})
 endforeach()
 # The server target runs `lcsn serve`'s own EditorServer (and `lcsn info`'s texture_info).
 target_sources(lcsn_fuzz_serve PRIVATE ${PROJECT_SOURCE_DIR}/tools/lcsn/serve_server.cpp
-                                       ${PROJECT_SOURCE_DIR}/tools/lcsn/cmd_info.cpp)
+                                       ${PROJECT_SOURCE_DIR}/tools/lcsn/cmd_info.cpp
+                                       ${PROJECT_SOURCE_DIR}/tools/lcsn/cli.cpp)
 target_include_directories(lcsn_fuzz_serve PRIVATE ${PROJECT_SOURCE_DIR}/tools/lcsn)
 target_link_libraries(lcsn_fuzz_serve PRIVATE PkgConfig::LCSN_FUZZ_HTTPLIB)
 
