@@ -45,7 +45,7 @@ public:
         const bool summed_any = !tex_.output_layers.empty();
         if (!summed_any) fail("texture", "no output layer with a weight > 0");
         d[L::kHeaderOutput] = glm::vec4(static_cast<float>(tex_.output.mid),
-                                        static_cast<float>(tex_.output_norm * tex_.output.amplitude),
+                                        output_scale(tex_),
                                         tex_.output.clamp ? 1.f : 0.f, static_cast<float>(tex_.output_layers.size()));
         d[L::kHeaderTile] = glm::vec4(static_cast<float>(tex_.tile_period.x), static_cast<float>(tex_.tile_period.y), 0.f, 0.f);
         d[L::kHeaderNeeds] = glm::vec4(static_cast<float>(out_.max_impulses), static_cast<float>(out_.max_gaussians),
@@ -186,7 +186,7 @@ private:
             max_table_ = std::max(max_table_, static_cast<int>(sp.poisson_table.size()));
         }
         out_.max_impulses = std::max(out_.max_impulses, impulses);
-        const float r = sp.support + 1e-4f;
+        const float r = sp.support + kSupportMargin;
         out_.max_cell_span = std::max(out_.max_cell_span, static_cast<int>(std::ceil(2.f * r)) + 1);
         // Kernel indices must stay inside the bank.
         if (sp.select_mode == static_cast<int>(KernelSelectMode::Cell)) {

@@ -9,6 +9,7 @@ shader_type spatial;
 #define LCSN_FETCH_CUSTOM 1
 #define LCSN_ENABLE_LRP 0
 #define LCSN_ENABLE_DENSITY_LAYERS 0
+#define LCSN_ENABLE_DENSITY_MAPS 1
 #define LCSN_MAX_LAYERS 1
 #define LCSN_MAX_GAUSSIANS 1
 #define LCSN_MAX_IMPULSES 98
@@ -27,7 +28,7 @@ shader_type spatial;
 #define LCSN_SPEC_GAUSSIANS 1
 
 const vec4 lcsn_spec_data[84] = vec4[84](
-    vec4(1.0, 1.0, 84.0, 0.0),
+    vec4(1.0, 1.0, 84.0, 4.0),
     vec4(0.5, 0.166666672, 0.0, 1.0),
     vec4(0.0, 0.0, 0.0, 0.0),
     vec4(98.0, 1.0, 2.0, 4.0),
