@@ -138,9 +138,11 @@ GpuData read_texture(const std::string& json_text, const std::string& raw, const
     if (raw.size() != static_cast<size_t>(size))
         fail(what + ".tex.f32", "", std::to_string(raw.size()) + " bytes; the JSON says size_bytes " + std::to_string(size));
     GpuData gpu = read_common(j, "lcsn-texture", raw, count, what + ".tex.f32");
-    // The texels after the array are zero (texture_raw writes them so).
+    // The texels after the array are +0 (texture_raw writes them so): all four bytes zero, so that -0
+    // (equal to 0 as a float) is refused too and an accepted file is exactly what the writer writes.
     for (size_t i = static_cast<size_t>(count) * 4; i < raw.size() / 4; ++i)
-        if (f32(raw, i) != 0.0f) fail(what + ".tex.f32", "", "float " + std::to_string(i) + " after vec4_count is not 0");
+        if (raw.compare(4 * i, 4, std::string(4, '\0')) != 0)
+            fail(what + ".tex.f32", "", "float " + std::to_string(i) + " after vec4_count is not +0");
     gpu.height = static_cast<int>(height);
     return gpu;
 }

@@ -47,16 +47,11 @@ TEST_P(DriverIssues, TwoOutputLayersReadingDensityLayers) {
             }
             EXPECT_LE(e, 1e-4 * std::max(range, 1e-6)) << d.name << " " << t.name << " layer " << li << " alone";
         }
-        if (llvmpipe) {
-            // Asserted both ways: if llvmpipe stops miscompiling this, the test fails and the special
-            // case (and the split textures in textures.cpp) should go.
-            std::printf("%s %s on llvmpipe: value error %.3g (tolerance %.3g): known llvmpipe miscompile "
-                        "(docs/shaderlib.md, Known driver issues)\n", d.key.c_str(), t.name.c_str(), err, tol);
-            EXPECT_GT(err, tol) << d.name << " " << t.name
-                                << ": the known llvmpipe miscompile no longer reproduces; remove this special case";
-        } else {
-            EXPECT_LE(err, tol) << d.name << " " << t.name << " on " << context(d.api).info().renderer;
-        }
+        // The flat cell/impulse loop of 6ba567c made llvmpipe 22.3 drop impulses here (this test then
+        // asserted that the error reproduced); the nested loops of the spot evaluator no longer
+        // trigger it, so every driver is held to the parity tolerance again.
+        EXPECT_LE(err, tol) << d.name << " " << t.name << " on " << context(d.api).info().renderer
+                            << (llvmpipe ? " (the llvmpipe miscompile of the flat loop is back)" : "");
     }
 }
 

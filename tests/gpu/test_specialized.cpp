@@ -78,8 +78,13 @@ TEST_P(SpecializedParity, EveryTextureMatchesTheReference) {
         SCOPED_TRACE(key + " " + t.name);
         std::unique_ptr<gl::Program> prog;
         if (godot3) {
-            const std::string lib = specialized_library(data, ShaderDialect::Godot3, t.name);
+            std::string lib = specialized_library(data, ShaderDialect::Godot3, t.name);
             ASSERT_EQ(lib.find('#'), std::string::npos) << "a directive in the Godot 3 file";
+            // Godot 3's sampler hint (an unset texture reads black) is not GLSL: drop it for the ES run.
+            const std::string hinted = "uniform sampler2D lcsn_data_tex : hint_black;";
+            const size_t at = lib.find(hinted);
+            ASSERT_NE(at, std::string::npos) << "the Godot 3 data texture declaration";
+            lib.replace(at, hinted.size(), "uniform sampler2D lcsn_data_tex;");
             context(gl::Api::ES);
             prog = std::make_unique<gl::Program>(
                 "Godot 3 specialised (as GLSL ES)", std::vector<gl::ShaderPart>{gl::fullscreen_vertex_shader("300 es")},

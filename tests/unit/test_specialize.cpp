@@ -75,7 +75,7 @@ TEST(Specialize, EveryDialectHoldsTheDataAndTheLibrary) {
             EXPECT_EQ(s.find("lcsn_spec_data[" + std::to_string(g.data.size()) + "]") != std::string::npos, d != ShaderDialect::Godot3);
             EXPECT_NE(s.find("vec3 lcsn_eval(") == std::string::npos ? s.find("float3 lcsn_eval(") : 0, std::string::npos);
             if (d == ShaderDialect::Godot3) {
-                EXPECT_NE(s.find("uniform sampler2D lcsn_data_tex;"), std::string::npos) << "the data texture";
+                EXPECT_NE(s.find("uniform sampler2D lcsn_data_tex : hint_black;"), std::string::npos) << "the data texture";
                 EXPECT_EQ(s.find('#'), std::string::npos) << "Godot 3 has no preprocessor";
                 EXPECT_EQ(s.find("struct "), std::string::npos);
             } else {
