@@ -26,6 +26,8 @@ if [ "${LCSN_TEST_SKIP_SANITIZERS:-}" != 1 ]; then
   echo "test.sh: the unit tests under ASan + UBSan (debug preset)"
   cmake --preset debug >/dev/null
   cmake --build --preset debug --target lcsn_unit_tests
+  # Leaks inside third-party libraries only, each with its reason: tests/sanitizers/lsan.supp.
   ASAN_OPTIONS="detect_leaks=1:abort_on_error=1" UBSAN_OPTIONS="halt_on_error=1:print_stacktrace=1" \
+  LSAN_OPTIONS="suppressions=$PWD/tests/sanitizers/lsan.supp:fast_unwind_on_malloc=0" \
     ctest --preset debug -L '^unit$'
 fi
