@@ -15,7 +15,8 @@ PACKAGES=(
   nodejs chromium godot3             # web editor build and tests, Godot 4 (web export) and Godot 3 tests
   fonts-dejavu-core
   gimp-data                          # by-example development set: the patterns (tests/common/devset.hpp)
-  clang                              # scripts/fuzz.sh: libFuzzer and the sanitizers (ctest label fuzz)
+  clang libclang-rt-14-dev           # scripts/fuzz.sh: libFuzzer and the sanitizer runtimes (ctest label fuzz;
+                                     # only recommended by clang, and setup installs no recommends)
 )
 
 missing=()
