@@ -330,10 +330,6 @@ int bench_filter(const BenchArgs& a, RenderParams base) {
 // then --repeat frames, each timed from the draw to glFinish; ms_per_frame is their mean, Mpix/s
 // follows from it. CPU: the splat renderer, --repeat runs, the mean reported the same way.
 
-// The fragment main of a shader path, or an InputError when this build cannot make it.
-// (Both paths exist; an asset too large to specialise fails in specialized_library, before any output.)
-void check_shader_path(const std::string&) {}
-
 nlohmann::ordered_json asset_line(const BenchArgs& a, const std::string& backend, const std::string& shader, int w,
                                   int h, double scale, const CompiledTexture& tex) {
     nlohmann::ordered_json j;
@@ -401,7 +397,6 @@ int bench_asset(const BenchArgs& a, int w, int h) {
     std::vector<std::string> shaders;
     if (a.shader == "all") shaders = {"generic", "specialized"};
     else shaders = {a.shader};
-    for (const std::string& s : shaders) check_shader_path(s);
     const GpuData packed = pack_gpu_data(tex);
     std::string specialized;  // the asset's own library (lcsn pack --format glsl), before any output
     if (std::find(shaders.begin(), shaders.end(), "specialized") != shaders.end()) {
