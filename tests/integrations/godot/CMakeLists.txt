@@ -6,8 +6,9 @@
 set(LCSN_PYVENV ${PROJECT_SOURCE_DIR}/build/pyvenv CACHE PATH "Python virtual environment with gdtoolkit and godot-parser")
 set(godot_src ${PROJECT_SOURCE_DIR}/integrations/godot)
 
+# Under hermetic.sh: gdtoolkit caches its compiled grammar in ~/.cache/gdtoolkit.
 add_test(NAME integrations.godot.files
-         COMMAND ${LCSN_PYVENV}/bin/python ${CMAKE_CURRENT_SOURCE_DIR}/check_godot_files.py
+         COMMAND ${LCSN_HERMETIC} ${LCSN_PYVENV}/bin/python ${CMAKE_CURRENT_SOURCE_DIR}/check_godot_files.py
                  --lcsn $<TARGET_FILE:lcsn> ${PROJECT_SOURCE_DIR}/examples
                  ${godot_src}/addons/lcsn ${godot_src}/demo)
 set_tests_properties(integrations.godot.files PROPERTIES LABELS integrations TIMEOUT 300)
