@@ -159,11 +159,9 @@ private:
 
     void pack_spot(size_t i, const CSpot& sp) {
         const std::string w = layer_name(i);
-        if (sp.affine)  // the shader library has no affine lattice yet (CPU only: docs/model.md section 1)
-            fail(w + ".lattice", "[[" + std::to_string(sp.lattice[0]) + ", " + std::to_string(sp.lattice[1]) + "], [" +
-                                     std::to_string(sp.lattice[2]) + ", " + std::to_string(sp.lattice[3]) +
-                                     "]] is not supported by the GPU data layout yet; expected [[1, 0], [0, 1]] "
-                                     "(render this layer with the CPU renderer)");
+        for (int e = 0; e < 4; ++e)  // exact in float; the shader maps g = M p / cell_size (docs/model.md section 1)
+            check_int(w + ".lattice[" + std::to_string(e / 2) + "][" + std::to_string(e % 2) + "]", sp.lattice[e],
+                      -limits::kMaxLatticeEntry, limits::kMaxLatticeEntry);
         check_int(w + ".cell_size", sp.cell_size, 1, limits::kMaxCellSize);
         check_int(w + ".period[0]", sp.period.x, 0, limits::kMaxTilePeriod);
         check_int(w + ".period[1]", sp.period.y, 0, limits::kMaxTilePeriod);
@@ -214,6 +212,7 @@ private:
         push(glm::vec4(sp.scale.min, sp.scale.range, f(sp.scale.layer), 0.f));
         density_record(sp.density, w + ".density");
         density_record(sp.select_density, w + ".kernel_select.density");
+        push(glm::vec4(f(sp.lattice[0]), f(sp.lattice[1]), f(sp.lattice[2]), f(sp.lattice[3])));
         if (size() - rec != L::kSpotSize) fail(w, "internal error: spot record size");
 
         // Payloads.

@@ -127,7 +127,7 @@
 
 // Packed layout and enum values: GENERATED from shaderlib/src/layout.json (docs/shaderlib.md
 // section 4), the one table the packer (gpu_layout.hpp) is generated from too.
-#define LCSN_LAYOUT_VERSION 1                // layout version (header INFO.x; lcsn_supported checks it)
+#define LCSN_LAYOUT_VERSION 2                // layout version (header INFO.x; lcsn_supported checks it)
 #define LCSN_FEATURE_LRP 1                   // feature bit (header INFO.w): has an LRP layer (needs LCSN_ENABLE_LRP)
 #define LCSN_FEATURE_DENSITY_LAYERS 2        // feature bit (header INFO.w): references a density-role layer (needs LCSN_ENABLE_DENSITY_LAYERS)
 #define LCSN_FEATURE_DENSITY_MAPS 4          // feature bit (header INFO.w): a profile or image density in a keep test or kernel choice (needs LCSN_ENABLE_DENSITY_MAPS)
@@ -149,7 +149,8 @@
 #define LCSN_REC_SPOT_SCALE 8                // (scale.min, scale.range, scale.layer (-1: random), 0)
 #define LCSN_REC_SPOT_DENSITY 9              // density source of the keep test
 #define LCSN_REC_SPOT_SELECT_DENSITY 12      // density source of kernel choice by density
-#define LCSN_REC_SPOT_SIZE 15                // vec4 per spot record
+#define LCSN_REC_SPOT_LATTICE 15             // (lattice M[0][0] (g = M p / cell_size), M[0][1], M[1][0], M[1][1])
+#define LCSN_REC_SPOT_SIZE 16                // vec4 per spot record
 #define LCSN_DSRC_TYPE 0                     // (type (LCSN_DENSITY_*), constant value, period.x (profile, image; else 1), period.y)
 #define LCSN_DSRC_SHAPES 1                   // (profile base, shape count, image size.x, image size.y)
 #define LCSN_DSRC_DATA 2                     // (payload offset (shapes or texels), layer index (LCSN_DENSITY_LAYER) or -1, 0, 0)
@@ -373,6 +374,39 @@ void lcsn_impl_from_layer(ivec2 cell, vec2 local, int cell_size, out ivec2 pcell
     float wy = floor(lky);
     pcell = ivec2(int(uint(cell.x) * uint(cell_size) + uint(int(wx))), int(uint(cell.y) * uint(cell_size) + uint(int(wy))));
     poff = vec2(lkx - wx, lky - wy);
+}
+
+// Texture point (integer cell + offset) -> lattice cell + local position of a spot layer with the
+// affine lattice M = (m.x, m.y; m.z, m.w) (integer entries, det != 0): g = M p / cell_size
+// (docs/model.md section 1). p = c + o: M c is exact in wrapping integers, the cell is floor_div of
+// it by cell_size and the local part (floor_mod + M o) / cell_size, renormalised into [0, 1).
+// Cost: 4 integer and 4 float multiply-adds, 2 divisions; exact cells at any distance.
+void lcsn_impl_to_affine_layer(ivec2 pcell, vec2 poff, ivec4 m, int cell_size, out ivec2 cell, out vec2 local) {
+    int tx = int(uint(m.x) * uint(pcell.x) + uint(m.y) * uint(pcell.y));
+    int ty = int(uint(m.z) * uint(pcell.x) + uint(m.w) * uint(pcell.y));
+    float mox = float(m.x) * poff.x + float(m.y) * poff.y;
+    float moy = float(m.z) * poff.x + float(m.w) * poff.y;
+    float k = float(cell_size);
+    int qx = lcsn_impl_floor_div(tx, cell_size);
+    int qy = lcsn_impl_floor_div(ty, cell_size);
+    float lx = (float(int(uint(tx) - uint(qx) * uint(cell_size))) + mox) / k;
+    float ly = (float(int(uint(ty) - uint(qy) * uint(cell_size))) + moy) / k;
+    float wx = floor(lx);
+    float wy = floor(ly);
+    qx = lcsn_impl_wrap_add(qx, int(wx));
+    qy = lcsn_impl_wrap_add(qy, int(wy));
+    lx = lx - wx;
+    ly = ly - wy;
+    if (!(lx < 1.0)) {    // l - floor(l) can round up to 1: the next cell's 0
+        qx = lcsn_impl_wrap_add(qx, 1);
+        lx = 0.0;
+    }
+    if (!(ly < 1.0)) {
+        qy = lcsn_impl_wrap_add(qy, 1);
+        ly = 0.0;
+    }
+    cell = ivec2(qx, qy);
+    local = vec2(lx, ly);
 }
 
 // Component i (0..3) of v, without dynamic vector indexing.
@@ -623,6 +657,8 @@ struct lcsn_impl_Spot {
     vec3 scale;         // (min, range, layer or -1)
     vec2 rot0;          // (cos, sin) of rotation.min: the rotation when its range is 0
     float inv_scale0;   // 1 / scale.min: the inverse scale when its range is 0
+    ivec4 lattice;      // affine lattice M, row-major (m00, m01, m10, m11): g = M p / cell_size
+    bool affine;        // M != identity
 };
 
 lcsn_impl_Spot lcsn_impl_load_spot(int rec) {
@@ -691,7 +727,32 @@ lcsn_impl_Spot lcsn_impl_load_spot(int rec) {
     }
     p.rot0 = vec2(cos(rp.y), sin(rp.y));
     p.inv_scale0 = 1.0 / sp.x;
+    vec4 lt = lcsn_fetch(rec + LCSN_REC_SPOT_LATTICE);     // (m00, m01, m10, m11)
+    p.lattice = ivec4(int(lt.x), int(lt.y), int(lt.z), int(lt.w));
+    p.affine = p.lattice.x != 1 || p.lattice.y != 0 || p.lattice.z != 0 || p.lattice.w != 1;
     return p;
+}
+
+// Texture point -> the spot layer's lattice cell + local position (square or affine lattice):
+// the spot loop's entry. Cost: one branch on the layer, then lcsn_impl_to_layer or
+// lcsn_impl_to_affine_layer.
+void lcsn_impl_spot_entry(lcsn_impl_Spot p, ivec2 pcell, vec2 poff, out ivec2 cell, out vec2 local) {
+    if (p.affine) {
+        lcsn_impl_to_affine_layer(pcell, poff, p.lattice, p.cell_size, cell, local);
+    } else {
+        lcsn_impl_to_layer(pcell, poff, p.cell_size, cell, local);
+    }
+}
+
+// (value, d/dg) of a spot layer -> (value, M^T d/dg): the gradient back through an affine lattice
+// (the caller then divides by cell_size). The identity lattice returns s unchanged.
+vec3 lcsn_impl_spot_lattice_grad(lcsn_impl_Spot p, vec3 s) {
+    vec3 r = s;
+    if (p.affine) {
+        r.y = float(p.lattice.x) * s.y + float(p.lattice.z) * s.z;
+        r.z = float(p.lattice.y) * s.y + float(p.lattice.w) * s.z;
+    }
+    return r;
 }
 
 // Impulses of a cell before the density test; Poisson layers draw one word from `rng`.
@@ -959,7 +1020,7 @@ vec3 lcsn_impl_spot_0(int rec, ivec2 pcell, vec2 poff) {
     lcsn_impl_Spot p = lcsn_impl_load_spot(rec);
     ivec2 cell;
     vec2 g;
-    lcsn_impl_to_layer(pcell, poff, p.cell_size, cell, g);
+    lcsn_impl_spot_entry(p, pcell, poff, cell, g);
     float r = p.support + LCSN_SUPPORT_MARGIN;
     float r2 = r * r;
     int x0 = int(floor(g.x - r));
@@ -1038,6 +1099,7 @@ vec3 lcsn_impl_spot_0(int rec, ivec2 pcell, vec2 poff) {
             gy = 0;
         }
     }
+    s = lcsn_impl_spot_lattice_grad(p, s);
     s.y = s.y / float(p.cell_size);
     s.z = s.z / float(p.cell_size);
     return s;
@@ -1187,7 +1249,7 @@ vec3 lcsn_impl_spot_1(int rec, ivec2 pcell, vec2 poff) {
     lcsn_impl_Spot p = lcsn_impl_load_spot(rec);
     ivec2 cell;
     vec2 g;
-    lcsn_impl_to_layer(pcell, poff, p.cell_size, cell, g);
+    lcsn_impl_spot_entry(p, pcell, poff, cell, g);
     float r = p.support + LCSN_SUPPORT_MARGIN;
     float r2 = r * r;
     int x0 = int(floor(g.x - r));
@@ -1266,6 +1328,7 @@ vec3 lcsn_impl_spot_1(int rec, ivec2 pcell, vec2 poff) {
             gy = 0;
         }
     }
+    s = lcsn_impl_spot_lattice_grad(p, s);
     s.y = s.y / float(p.cell_size);
     s.z = s.z / float(p.cell_size);
     return s;

@@ -222,6 +222,39 @@ void lcsn_impl_from_layer(ivec2 cell, vec2 local, int cell_size, out ivec2 pcell
     poff = vec2(lkx - wx, lky - wy);
 }
 
+// Texture point (integer cell + offset) -> lattice cell + local position of a spot layer with the
+// affine lattice M = (m.x, m.y; m.z, m.w) (integer entries, det != 0): g = M p / cell_size
+// (docs/model.md section 1). p = c + o: M c is exact in wrapping integers, the cell is floor_div of
+// it by cell_size and the local part (floor_mod + M o) / cell_size, renormalised into [0, 1).
+// Cost: 4 integer and 4 float multiply-adds, 2 divisions; exact cells at any distance.
+void lcsn_impl_to_affine_layer(ivec2 pcell, vec2 poff, ivec4 m, int cell_size, out ivec2 cell, out vec2 local) {
+    int tx = int(uint(m.x) * uint(pcell.x) + uint(m.y) * uint(pcell.y));
+    int ty = int(uint(m.z) * uint(pcell.x) + uint(m.w) * uint(pcell.y));
+    float mox = float(m.x) * poff.x + float(m.y) * poff.y;
+    float moy = float(m.z) * poff.x + float(m.w) * poff.y;
+    float k = float(cell_size);
+    int qx = lcsn_impl_floor_div(tx, cell_size);
+    int qy = lcsn_impl_floor_div(ty, cell_size);
+    float lx = (float(int(uint(tx) - uint(qx) * uint(cell_size))) + mox) / k;
+    float ly = (float(int(uint(ty) - uint(qy) * uint(cell_size))) + moy) / k;
+    float wx = floor(lx);
+    float wy = floor(ly);
+    qx = lcsn_impl_wrap_add(qx, int(wx));
+    qy = lcsn_impl_wrap_add(qy, int(wy));
+    lx = lx - wx;
+    ly = ly - wy;
+    if (!(lx < 1.0)) {    // l - floor(l) can round up to 1: the next cell's 0
+        qx = lcsn_impl_wrap_add(qx, 1);
+        lx = 0.0;
+    }
+    if (!(ly < 1.0)) {
+        qy = lcsn_impl_wrap_add(qy, 1);
+        ly = 0.0;
+    }
+    cell = ivec2(qx, qy);
+    local = vec2(lx, ly);
+}
+
 // Component i (0..3) of v, without dynamic vector indexing.
 float lcsn_impl_component(vec4 v, int i) {
     vec2 h = v.zw;
@@ -442,7 +475,7 @@ float lcsn_impl_lrp_window(float t, out float dw) {
 
 // A spot layer record (pack_gpu), read once per layer and pixel.
 
-void lcsn_impl_load_spot(int rec, out int p_rec, out uint p_seed, out int p_cell_size, out ivec2 p_period, out float p_support, out vec3 p_cut, out int p_distribution, out int p_subdivisions, out float p_jitter, out int p_weights, out int p_poisson_lo, out int p_poisson_size, out int p_poisson_table, out int p_search_steps, out int p_keep, out int p_keep_layer, out int p_select_mode, out int p_select_type, out int p_select_layer, out ivec2 p_grid, out int p_kernels, out int p_kernel_table, out vec3 p_rotation, out vec3 p_scale, out vec2 p_rot0, out float p_inv_scale0) {
+void lcsn_impl_load_spot(int rec, out int p_rec, out uint p_seed, out int p_cell_size, out ivec2 p_period, out float p_support, out vec3 p_cut, out int p_distribution, out int p_subdivisions, out float p_jitter, out int p_weights, out int p_poisson_lo, out int p_poisson_size, out int p_poisson_table, out int p_search_steps, out int p_keep, out int p_keep_layer, out int p_select_mode, out int p_select_type, out int p_select_layer, out ivec2 p_grid, out int p_kernels, out int p_kernel_table, out vec3 p_rotation, out vec3 p_scale, out vec2 p_rot0, out float p_inv_scale0, out ivec4 p_lattice, out bool p_affine) {
     vec4 kd = lcsn_fetch(rec + 0);             // (type, role, summed, cell_size)
     vec4 sd = lcsn_fetch(rec + 1);             // (seed hi, seed lo, mean, stddev)
     vec4 nm = lcsn_fetch(rec + 2);             // (wnorm, mid, amplitude, support)
@@ -507,10 +540,35 @@ void lcsn_impl_load_spot(int rec, out int p_rec, out uint p_seed, out int p_cell
     }
     p_rot0 = vec2(cos(rp.y), sin(rp.y));
     p_inv_scale0 = 1.0 / sp.x;
+    vec4 lt = lcsn_fetch(rec + 15);     // (m00, m01, m10, m11)
+    p_lattice = ivec4(int(lt.x), int(lt.y), int(lt.z), int(lt.w));
+    p_affine = p_lattice.x != 1 || p_lattice.y != 0 || p_lattice.z != 0 || p_lattice.w != 1;
+}
+
+// Texture point -> the spot layer's lattice cell + local position (square or affine lattice):
+// the spot loop's entry. Cost: one branch on the layer, then lcsn_impl_to_layer or
+// lcsn_impl_to_affine_layer.
+void lcsn_impl_spot_entry(int p_rec, uint p_seed, int p_cell_size, ivec2 p_period, float p_support, vec3 p_cut, int p_distribution, int p_subdivisions, float p_jitter, int p_weights, int p_poisson_lo, int p_poisson_size, int p_poisson_table, int p_search_steps, int p_keep, int p_keep_layer, int p_select_mode, int p_select_type, int p_select_layer, ivec2 p_grid, int p_kernels, int p_kernel_table, vec3 p_rotation, vec3 p_scale, vec2 p_rot0, float p_inv_scale0, ivec4 p_lattice, bool p_affine, ivec2 pcell, vec2 poff, out ivec2 cell, out vec2 local) {
+    if (p_affine) {
+        lcsn_impl_to_affine_layer(pcell, poff, p_lattice, p_cell_size, cell, local);
+    } else {
+        lcsn_impl_to_layer(pcell, poff, p_cell_size, cell, local);
+    }
+}
+
+// (value, d/dg) of a spot layer -> (value, M^T d/dg): the gradient back through an affine lattice
+// (the caller then divides by cell_size). The identity lattice returns s unchanged.
+vec3 lcsn_impl_spot_lattice_grad(int p_rec, uint p_seed, int p_cell_size, ivec2 p_period, float p_support, vec3 p_cut, int p_distribution, int p_subdivisions, float p_jitter, int p_weights, int p_poisson_lo, int p_poisson_size, int p_poisson_table, int p_search_steps, int p_keep, int p_keep_layer, int p_select_mode, int p_select_type, int p_select_layer, ivec2 p_grid, int p_kernels, int p_kernel_table, vec3 p_rotation, vec3 p_scale, vec2 p_rot0, float p_inv_scale0, ivec4 p_lattice, bool p_affine, vec3 s) {
+    vec3 r = s;
+    if (p_affine) {
+        r.y = float(p_lattice.x) * s.y + float(p_lattice.z) * s.z;
+        r.z = float(p_lattice.y) * s.y + float(p_lattice.w) * s.z;
+    }
+    return r;
 }
 
 // Impulses of a cell before the density test; Poisson layers draw one word from `rng`.
-int lcsn_impl_impulse_count(int p_rec, uint p_seed, int p_cell_size, ivec2 p_period, float p_support, vec3 p_cut, int p_distribution, int p_subdivisions, float p_jitter, int p_weights, int p_poisson_lo, int p_poisson_size, int p_poisson_table, int p_search_steps, int p_keep, int p_keep_layer, int p_select_mode, int p_select_type, int p_select_layer, ivec2 p_grid, int p_kernels, int p_kernel_table, vec3 p_rotation, vec3 p_scale, vec2 p_rot0, float p_inv_scale0, inout uint rng) {
+int lcsn_impl_impulse_count(int p_rec, uint p_seed, int p_cell_size, ivec2 p_period, float p_support, vec3 p_cut, int p_distribution, int p_subdivisions, float p_jitter, int p_weights, int p_poisson_lo, int p_poisson_size, int p_poisson_table, int p_search_steps, int p_keep, int p_keep_layer, int p_select_mode, int p_select_type, int p_select_layer, ivec2 p_grid, int p_kernels, int p_kernel_table, vec3 p_rotation, vec3 p_scale, vec2 p_rot0, float p_inv_scale0, ivec4 p_lattice, bool p_affine, inout uint rng) {
     int n = p_subdivisions * p_subdivisions;
     if (p_distribution != 0) {
         uint word = lcsn_rng_next(rng);
@@ -553,7 +611,7 @@ ivec2 lcsn_impl_kernel_range(int table, int kernel) {
 
 // Kernel of every impulse of lattice cell `cell` (unwrapped) in select mode 0 (cell): its place in
 // the period grid; 0 in the other modes (they choose per impulse).
-int lcsn_impl_cell_kernel(int p_rec, uint p_seed, int p_cell_size, ivec2 p_period, float p_support, vec3 p_cut, int p_distribution, int p_subdivisions, float p_jitter, int p_weights, int p_poisson_lo, int p_poisson_size, int p_poisson_table, int p_search_steps, int p_keep, int p_keep_layer, int p_select_mode, int p_select_type, int p_select_layer, ivec2 p_grid, int p_kernels, int p_kernel_table, vec3 p_rotation, vec3 p_scale, vec2 p_rot0, float p_inv_scale0, ivec2 cell) {
+int lcsn_impl_cell_kernel(int p_rec, uint p_seed, int p_cell_size, ivec2 p_period, float p_support, vec3 p_cut, int p_distribution, int p_subdivisions, float p_jitter, int p_weights, int p_poisson_lo, int p_poisson_size, int p_poisson_table, int p_search_steps, int p_keep, int p_keep_layer, int p_select_mode, int p_select_type, int p_select_layer, ivec2 p_grid, int p_kernels, int p_kernel_table, vec3 p_rotation, vec3 p_scale, vec2 p_rot0, float p_inv_scale0, ivec4 p_lattice, bool p_affine, ivec2 cell) {
     int kernel = 0;
     if (p_select_mode == 0) {
         kernel = lcsn_impl_floor_mod(cell.x, p_grid.x) + p_grid.x * lcsn_impl_floor_mod(cell.y, p_grid.y);
@@ -563,7 +621,7 @@ int lcsn_impl_cell_kernel(int p_rec, uint p_seed, int p_cell_size, ivec2 p_perio
 
 // Position in its cell of the impulse whose draws follow stream state s0 (words 1 and 2): jittered
 // in sub-cell (kx, ky) = (k % s, k / s), or uniform (Poisson).
-vec2 lcsn_impl_impulse_local(int p_rec, uint p_seed, int p_cell_size, ivec2 p_period, float p_support, vec3 p_cut, int p_distribution, int p_subdivisions, float p_jitter, int p_weights, int p_poisson_lo, int p_poisson_size, int p_poisson_table, int p_search_steps, int p_keep, int p_keep_layer, int p_select_mode, int p_select_type, int p_select_layer, ivec2 p_grid, int p_kernels, int p_kernel_table, vec3 p_rotation, vec3 p_scale, vec2 p_rot0, float p_inv_scale0, uint s0, int kx, int ky) {
+vec2 lcsn_impl_impulse_local(int p_rec, uint p_seed, int p_cell_size, ivec2 p_period, float p_support, vec3 p_cut, int p_distribution, int p_subdivisions, float p_jitter, int p_weights, int p_poisson_lo, int p_poisson_size, int p_poisson_table, int p_search_steps, int p_keep, int p_keep_layer, int p_select_mode, int p_select_type, int p_select_layer, ivec2 p_grid, int p_kernels, int p_kernel_table, vec3 p_rotation, vec3 p_scale, vec2 p_rot0, float p_inv_scale0, ivec4 p_lattice, bool p_affine, uint s0, int kx, int ky) {
     float ux = lcsn_u01(lcsn_impl_pcg_output(s0 * uint(747796405) + uint(-1403630843)));
     float uy = lcsn_u01(lcsn_impl_pcg_output(s0 * uint(-93469191) + uint(1192405134)));
     vec2 local = vec2(ux, uy);
@@ -665,7 +723,7 @@ float lcsn_impl_dlayer_0(int layer, ivec2 pcell, vec2 poff) {
 // `layers`) are evaluated in one loop, once per distinct layer, through ONE call site of the
 // density-layer evaluator: the same field at the same point gives the same value as the
 // reference's separate evaluations, and the shader stays small (one inlined copy).
-void lcsn_impl_impulse_0(int p_rec, uint p_seed, int p_cell_size, ivec2 p_period, float p_support, vec3 p_cut, int p_distribution, int p_subdivisions, float p_jitter, int p_weights, int p_poisson_lo, int p_poisson_size, int p_poisson_table, int p_search_steps, int p_keep, int p_keep_layer, int p_select_mode, int p_select_type, int p_select_layer, ivec2 p_grid, int p_kernels, int p_kernel_table, vec3 p_rotation, vec3 p_scale, vec2 p_rot0, float p_inv_scale0, ivec2 cell, int cell_kernel, uint s0, vec2 local, out float weight,
+void lcsn_impl_impulse_0(int p_rec, uint p_seed, int p_cell_size, ivec2 p_period, float p_support, vec3 p_cut, int p_distribution, int p_subdivisions, float p_jitter, int p_weights, int p_poisson_lo, int p_poisson_size, int p_poisson_table, int p_search_steps, int p_keep, int p_keep_layer, int p_select_mode, int p_select_type, int p_select_layer, ivec2 p_grid, int p_kernels, int p_kernel_table, vec3 p_rotation, vec3 p_scale, vec2 p_rot0, float p_inv_scale0, ivec4 p_lattice, bool p_affine, ivec2 cell, int cell_kernel, uint s0, vec2 local, out float weight,
                           out int kernel, out vec2 rot, out float inv_scale) {
     weight = 1.0;                                          // constant
     if (p_weights != 3) {
@@ -733,10 +791,10 @@ void lcsn_impl_impulse_0(int p_rec, uint p_seed, int p_cell_size, ivec2 p_period
 // cut), so it is skipped before its other words, its density fields, its rotation and its
 // Gaussians are touched. Its stream still advances by 7 draws (one multiply-add).
 vec3 lcsn_impl_spot_0(int rec, ivec2 pcell, vec2 poff) {
-    int p_rec; uint p_seed; int p_cell_size; ivec2 p_period; float p_support; vec3 p_cut; int p_distribution; int p_subdivisions; float p_jitter; int p_weights; int p_poisson_lo; int p_poisson_size; int p_poisson_table; int p_search_steps; int p_keep; int p_keep_layer; int p_select_mode; int p_select_type; int p_select_layer; ivec2 p_grid; int p_kernels; int p_kernel_table; vec3 p_rotation; vec3 p_scale; vec2 p_rot0; float p_inv_scale0; lcsn_impl_load_spot(rec, p_rec, p_seed, p_cell_size, p_period, p_support, p_cut, p_distribution, p_subdivisions, p_jitter, p_weights, p_poisson_lo, p_poisson_size, p_poisson_table, p_search_steps, p_keep, p_keep_layer, p_select_mode, p_select_type, p_select_layer, p_grid, p_kernels, p_kernel_table, p_rotation, p_scale, p_rot0, p_inv_scale0);
+    int p_rec; uint p_seed; int p_cell_size; ivec2 p_period; float p_support; vec3 p_cut; int p_distribution; int p_subdivisions; float p_jitter; int p_weights; int p_poisson_lo; int p_poisson_size; int p_poisson_table; int p_search_steps; int p_keep; int p_keep_layer; int p_select_mode; int p_select_type; int p_select_layer; ivec2 p_grid; int p_kernels; int p_kernel_table; vec3 p_rotation; vec3 p_scale; vec2 p_rot0; float p_inv_scale0; ivec4 p_lattice; bool p_affine; lcsn_impl_load_spot(rec, p_rec, p_seed, p_cell_size, p_period, p_support, p_cut, p_distribution, p_subdivisions, p_jitter, p_weights, p_poisson_lo, p_poisson_size, p_poisson_table, p_search_steps, p_keep, p_keep_layer, p_select_mode, p_select_type, p_select_layer, p_grid, p_kernels, p_kernel_table, p_rotation, p_scale, p_rot0, p_inv_scale0, p_lattice, p_affine);
     ivec2 cell;
     vec2 g;
-    lcsn_impl_to_layer(pcell, poff, p_cell_size, cell, g);
+    lcsn_impl_spot_entry(p_rec, p_seed, p_cell_size, p_period, p_support, p_cut, p_distribution, p_subdivisions, p_jitter, p_weights, p_poisson_lo, p_poisson_size, p_poisson_table, p_search_steps, p_keep, p_keep_layer, p_select_mode, p_select_type, p_select_layer, p_grid, p_kernels, p_kernel_table, p_rotation, p_scale, p_rot0, p_inv_scale0, p_lattice, p_affine, pcell, poff, cell, g);
     float r = p_support + 0.0001;
     float r2 = r * r;
     int x0 = int(floor(g.x - r));
@@ -763,7 +821,7 @@ vec3 lcsn_impl_spot_0(int rec, ivec2 pcell, vec2 poff) {
             int dx = x0 + ix;
             ivec2 c = ivec2(lcsn_impl_wrap_add(cell.x, dx), lcsn_impl_wrap_add(cell.y, dy));
             uint rng = lcsn_cell_seed(ivec2(wx, wy), p_seed);
-            int n = min(lcsn_impl_impulse_count(p_rec, p_seed, p_cell_size, p_period, p_support, p_cut, p_distribution, p_subdivisions, p_jitter, p_weights, p_poisson_lo, p_poisson_size, p_poisson_table, p_search_steps, p_keep, p_keep_layer, p_select_mode, p_select_type, p_select_layer, p_grid, p_kernels, p_kernel_table, p_rotation, p_scale, p_rot0, p_inv_scale0, rng), 512);
+            int n = min(lcsn_impl_impulse_count(p_rec, p_seed, p_cell_size, p_period, p_support, p_cut, p_distribution, p_subdivisions, p_jitter, p_weights, p_poisson_lo, p_poisson_size, p_poisson_table, p_search_steps, p_keep, p_keep_layer, p_select_mode, p_select_type, p_select_layer, p_grid, p_kernels, p_kernel_table, p_rotation, p_scale, p_rot0, p_inv_scale0, p_lattice, p_affine, rng), 512);
             int cell_kernel = 0;
             if (p_select_mode == 0) {
                 cell_kernel = gx + grid.x * gy;
@@ -780,7 +838,7 @@ vec3 lcsn_impl_spot_0(int rec, ivec2 pcell, vec2 poff) {
             int kx = 0;
             int ky = 0;
             for (int k = 0; k < n; ++k) {
-                vec2 local = lcsn_impl_impulse_local(p_rec, p_seed, p_cell_size, p_period, p_support, p_cut, p_distribution, p_subdivisions, p_jitter, p_weights, p_poisson_lo, p_poisson_size, p_poisson_table, p_search_steps, p_keep, p_keep_layer, p_select_mode, p_select_type, p_select_layer, p_grid, p_kernels, p_kernel_table, p_rotation, p_scale, p_rot0, p_inv_scale0, rng, kx, ky);
+                vec2 local = lcsn_impl_impulse_local(p_rec, p_seed, p_cell_size, p_period, p_support, p_cut, p_distribution, p_subdivisions, p_jitter, p_weights, p_poisson_lo, p_poisson_size, p_poisson_table, p_search_steps, p_keep, p_keep_layer, p_select_mode, p_select_type, p_select_layer, p_grid, p_kernels, p_kernel_table, p_rotation, p_scale, p_rot0, p_inv_scale0, p_lattice, p_affine, rng, kx, ky);
                 float ddx = g.x - (float(dx) + local.x);
                 float ddy = g.y - (float(dy) + local.y);
                 if (ddx * ddx + ddy * ddy < r2) {
@@ -788,7 +846,7 @@ vec3 lcsn_impl_spot_0(int rec, ivec2 pcell, vec2 poff) {
                     int kernel;
                     vec2 rot;
                     float inv_scale;
-                    lcsn_impl_impulse_0(p_rec, p_seed, p_cell_size, p_period, p_support, p_cut, p_distribution, p_subdivisions, p_jitter, p_weights, p_poisson_lo, p_poisson_size, p_poisson_table, p_search_steps, p_keep, p_keep_layer, p_select_mode, p_select_type, p_select_layer, p_grid, p_kernels, p_kernel_table, p_rotation, p_scale, p_rot0, p_inv_scale0, c, cell_kernel, rng, local, weight, kernel, rot, inv_scale);
+                    lcsn_impl_impulse_0(p_rec, p_seed, p_cell_size, p_period, p_support, p_cut, p_distribution, p_subdivisions, p_jitter, p_weights, p_poisson_lo, p_poisson_size, p_poisson_table, p_search_steps, p_keep, p_keep_layer, p_select_mode, p_select_type, p_select_layer, p_grid, p_kernels, p_kernel_table, p_rotation, p_scale, p_rot0, p_inv_scale0, p_lattice, p_affine, c, cell_kernel, rng, local, weight, kernel, rot, inv_scale);
                     if (weight != 0.0) {
                         vec2 q = vec2((rot.x * ddx + rot.y * ddy) * inv_scale, (rot.x * ddy - rot.y * ddx) * inv_scale);
                         ivec2 kr = lcsn_impl_kernel_range(p_kernel_table, kernel);
@@ -815,6 +873,7 @@ vec3 lcsn_impl_spot_0(int rec, ivec2 pcell, vec2 poff) {
             gy = 0;
         }
     }
+    s = lcsn_impl_spot_lattice_grad(p_rec, p_seed, p_cell_size, p_period, p_support, p_cut, p_distribution, p_subdivisions, p_jitter, p_weights, p_poisson_lo, p_poisson_size, p_poisson_table, p_search_steps, p_keep, p_keep_layer, p_select_mode, p_select_type, p_select_layer, p_grid, p_kernels, p_kernel_table, p_rotation, p_scale, p_rot0, p_inv_scale0, p_lattice, p_affine, s);
     s.y = s.y / float(p_cell_size);
     s.z = s.z / float(p_cell_size);
     return s;
@@ -849,7 +908,7 @@ float lcsn_impl_dlayer_1(int layer, ivec2 pcell, vec2 poff) {
 // `layers`) are evaluated in one loop, once per distinct layer, through ONE call site of the
 // density-layer evaluator: the same field at the same point gives the same value as the
 // reference's separate evaluations, and the shader stays small (one inlined copy).
-void lcsn_impl_impulse_1(int p_rec, uint p_seed, int p_cell_size, ivec2 p_period, float p_support, vec3 p_cut, int p_distribution, int p_subdivisions, float p_jitter, int p_weights, int p_poisson_lo, int p_poisson_size, int p_poisson_table, int p_search_steps, int p_keep, int p_keep_layer, int p_select_mode, int p_select_type, int p_select_layer, ivec2 p_grid, int p_kernels, int p_kernel_table, vec3 p_rotation, vec3 p_scale, vec2 p_rot0, float p_inv_scale0, ivec2 cell, int cell_kernel, uint s0, vec2 local, out float weight,
+void lcsn_impl_impulse_1(int p_rec, uint p_seed, int p_cell_size, ivec2 p_period, float p_support, vec3 p_cut, int p_distribution, int p_subdivisions, float p_jitter, int p_weights, int p_poisson_lo, int p_poisson_size, int p_poisson_table, int p_search_steps, int p_keep, int p_keep_layer, int p_select_mode, int p_select_type, int p_select_layer, ivec2 p_grid, int p_kernels, int p_kernel_table, vec3 p_rotation, vec3 p_scale, vec2 p_rot0, float p_inv_scale0, ivec4 p_lattice, bool p_affine, ivec2 cell, int cell_kernel, uint s0, vec2 local, out float weight,
                           out int kernel, out vec2 rot, out float inv_scale) {
     weight = 1.0;                                          // constant
     if (p_weights != 3) {
@@ -951,10 +1010,10 @@ void lcsn_impl_impulse_1(int p_rec, uint p_seed, int p_cell_size, ivec2 p_period
 // cut), so it is skipped before its other words, its density fields, its rotation and its
 // Gaussians are touched. Its stream still advances by 7 draws (one multiply-add).
 vec3 lcsn_impl_spot_1(int rec, ivec2 pcell, vec2 poff) {
-    int p_rec; uint p_seed; int p_cell_size; ivec2 p_period; float p_support; vec3 p_cut; int p_distribution; int p_subdivisions; float p_jitter; int p_weights; int p_poisson_lo; int p_poisson_size; int p_poisson_table; int p_search_steps; int p_keep; int p_keep_layer; int p_select_mode; int p_select_type; int p_select_layer; ivec2 p_grid; int p_kernels; int p_kernel_table; vec3 p_rotation; vec3 p_scale; vec2 p_rot0; float p_inv_scale0; lcsn_impl_load_spot(rec, p_rec, p_seed, p_cell_size, p_period, p_support, p_cut, p_distribution, p_subdivisions, p_jitter, p_weights, p_poisson_lo, p_poisson_size, p_poisson_table, p_search_steps, p_keep, p_keep_layer, p_select_mode, p_select_type, p_select_layer, p_grid, p_kernels, p_kernel_table, p_rotation, p_scale, p_rot0, p_inv_scale0);
+    int p_rec; uint p_seed; int p_cell_size; ivec2 p_period; float p_support; vec3 p_cut; int p_distribution; int p_subdivisions; float p_jitter; int p_weights; int p_poisson_lo; int p_poisson_size; int p_poisson_table; int p_search_steps; int p_keep; int p_keep_layer; int p_select_mode; int p_select_type; int p_select_layer; ivec2 p_grid; int p_kernels; int p_kernel_table; vec3 p_rotation; vec3 p_scale; vec2 p_rot0; float p_inv_scale0; ivec4 p_lattice; bool p_affine; lcsn_impl_load_spot(rec, p_rec, p_seed, p_cell_size, p_period, p_support, p_cut, p_distribution, p_subdivisions, p_jitter, p_weights, p_poisson_lo, p_poisson_size, p_poisson_table, p_search_steps, p_keep, p_keep_layer, p_select_mode, p_select_type, p_select_layer, p_grid, p_kernels, p_kernel_table, p_rotation, p_scale, p_rot0, p_inv_scale0, p_lattice, p_affine);
     ivec2 cell;
     vec2 g;
-    lcsn_impl_to_layer(pcell, poff, p_cell_size, cell, g);
+    lcsn_impl_spot_entry(p_rec, p_seed, p_cell_size, p_period, p_support, p_cut, p_distribution, p_subdivisions, p_jitter, p_weights, p_poisson_lo, p_poisson_size, p_poisson_table, p_search_steps, p_keep, p_keep_layer, p_select_mode, p_select_type, p_select_layer, p_grid, p_kernels, p_kernel_table, p_rotation, p_scale, p_rot0, p_inv_scale0, p_lattice, p_affine, pcell, poff, cell, g);
     float r = p_support + 0.0001;
     float r2 = r * r;
     int x0 = int(floor(g.x - r));
@@ -981,7 +1040,7 @@ vec3 lcsn_impl_spot_1(int rec, ivec2 pcell, vec2 poff) {
             int dx = x0 + ix;
             ivec2 c = ivec2(lcsn_impl_wrap_add(cell.x, dx), lcsn_impl_wrap_add(cell.y, dy));
             uint rng = lcsn_cell_seed(ivec2(wx, wy), p_seed);
-            int n = min(lcsn_impl_impulse_count(p_rec, p_seed, p_cell_size, p_period, p_support, p_cut, p_distribution, p_subdivisions, p_jitter, p_weights, p_poisson_lo, p_poisson_size, p_poisson_table, p_search_steps, p_keep, p_keep_layer, p_select_mode, p_select_type, p_select_layer, p_grid, p_kernels, p_kernel_table, p_rotation, p_scale, p_rot0, p_inv_scale0, rng), 512);
+            int n = min(lcsn_impl_impulse_count(p_rec, p_seed, p_cell_size, p_period, p_support, p_cut, p_distribution, p_subdivisions, p_jitter, p_weights, p_poisson_lo, p_poisson_size, p_poisson_table, p_search_steps, p_keep, p_keep_layer, p_select_mode, p_select_type, p_select_layer, p_grid, p_kernels, p_kernel_table, p_rotation, p_scale, p_rot0, p_inv_scale0, p_lattice, p_affine, rng), 512);
             int cell_kernel = 0;
             if (p_select_mode == 0) {
                 cell_kernel = gx + grid.x * gy;
@@ -998,7 +1057,7 @@ vec3 lcsn_impl_spot_1(int rec, ivec2 pcell, vec2 poff) {
             int kx = 0;
             int ky = 0;
             for (int k = 0; k < n; ++k) {
-                vec2 local = lcsn_impl_impulse_local(p_rec, p_seed, p_cell_size, p_period, p_support, p_cut, p_distribution, p_subdivisions, p_jitter, p_weights, p_poisson_lo, p_poisson_size, p_poisson_table, p_search_steps, p_keep, p_keep_layer, p_select_mode, p_select_type, p_select_layer, p_grid, p_kernels, p_kernel_table, p_rotation, p_scale, p_rot0, p_inv_scale0, rng, kx, ky);
+                vec2 local = lcsn_impl_impulse_local(p_rec, p_seed, p_cell_size, p_period, p_support, p_cut, p_distribution, p_subdivisions, p_jitter, p_weights, p_poisson_lo, p_poisson_size, p_poisson_table, p_search_steps, p_keep, p_keep_layer, p_select_mode, p_select_type, p_select_layer, p_grid, p_kernels, p_kernel_table, p_rotation, p_scale, p_rot0, p_inv_scale0, p_lattice, p_affine, rng, kx, ky);
                 float ddx = g.x - (float(dx) + local.x);
                 float ddy = g.y - (float(dy) + local.y);
                 if (ddx * ddx + ddy * ddy < r2) {
@@ -1006,7 +1065,7 @@ vec3 lcsn_impl_spot_1(int rec, ivec2 pcell, vec2 poff) {
                     int kernel;
                     vec2 rot;
                     float inv_scale;
-                    lcsn_impl_impulse_1(p_rec, p_seed, p_cell_size, p_period, p_support, p_cut, p_distribution, p_subdivisions, p_jitter, p_weights, p_poisson_lo, p_poisson_size, p_poisson_table, p_search_steps, p_keep, p_keep_layer, p_select_mode, p_select_type, p_select_layer, p_grid, p_kernels, p_kernel_table, p_rotation, p_scale, p_rot0, p_inv_scale0, c, cell_kernel, rng, local, weight, kernel, rot, inv_scale);
+                    lcsn_impl_impulse_1(p_rec, p_seed, p_cell_size, p_period, p_support, p_cut, p_distribution, p_subdivisions, p_jitter, p_weights, p_poisson_lo, p_poisson_size, p_poisson_table, p_search_steps, p_keep, p_keep_layer, p_select_mode, p_select_type, p_select_layer, p_grid, p_kernels, p_kernel_table, p_rotation, p_scale, p_rot0, p_inv_scale0, p_lattice, p_affine, c, cell_kernel, rng, local, weight, kernel, rot, inv_scale);
                     if (weight != 0.0) {
                         vec2 q = vec2((rot.x * ddx + rot.y * ddy) * inv_scale, (rot.x * ddy - rot.y * ddx) * inv_scale);
                         ivec2 kr = lcsn_impl_kernel_range(p_kernel_table, kernel);
@@ -1033,6 +1092,7 @@ vec3 lcsn_impl_spot_1(int rec, ivec2 pcell, vec2 poff) {
             gy = 0;
         }
     }
+    s = lcsn_impl_spot_lattice_grad(p_rec, p_seed, p_cell_size, p_period, p_support, p_cut, p_distribution, p_subdivisions, p_jitter, p_weights, p_poisson_lo, p_poisson_size, p_poisson_table, p_search_steps, p_keep, p_keep_layer, p_select_mode, p_select_type, p_select_layer, p_grid, p_kernels, p_kernel_table, p_rotation, p_scale, p_rot0, p_inv_scale0, p_lattice, p_affine, s);
     s.y = s.y / float(p_cell_size);
     s.z = s.z / float(p_cell_size);
     return s;
@@ -1051,7 +1111,7 @@ bool lcsn_supported() {
     vec4 nd = lcsn_fetch(3);   // (impulses per cell, Gaussians per kernel, cells per axis, shapes)
     vec4 nd2 = lcsn_fetch(4); // (cosines per cell, strata, frequencies, Poisson table size)
     int features = int(h.w);
-    bool ok = int(h.x) == 1;
+    bool ok = int(h.x) == 2;
     if (1 == 0 && ((features / 1) % 2) == 1) {
         ok = false;
     }
@@ -1172,7 +1232,7 @@ vec3 lcsn_normal(vec3 e, float bump) {
 //   returns  vec3(value, d/dqx, d/dqy)
 //   cost     1.5 fetches and at most one exp per Gaussian
 vec3 lcsn_kernel(int layer, int kernel, vec2 q) {
-    int p_rec; uint p_seed; int p_cell_size; ivec2 p_period; float p_support; vec3 p_cut; int p_distribution; int p_subdivisions; float p_jitter; int p_weights; int p_poisson_lo; int p_poisson_size; int p_poisson_table; int p_search_steps; int p_keep; int p_keep_layer; int p_select_mode; int p_select_type; int p_select_layer; ivec2 p_grid; int p_kernels; int p_kernel_table; vec3 p_rotation; vec3 p_scale; vec2 p_rot0; float p_inv_scale0; lcsn_impl_load_spot(lcsn_impl_layer_record(layer), p_rec, p_seed, p_cell_size, p_period, p_support, p_cut, p_distribution, p_subdivisions, p_jitter, p_weights, p_poisson_lo, p_poisson_size, p_poisson_table, p_search_steps, p_keep, p_keep_layer, p_select_mode, p_select_type, p_select_layer, p_grid, p_kernels, p_kernel_table, p_rotation, p_scale, p_rot0, p_inv_scale0);
+    int p_rec; uint p_seed; int p_cell_size; ivec2 p_period; float p_support; vec3 p_cut; int p_distribution; int p_subdivisions; float p_jitter; int p_weights; int p_poisson_lo; int p_poisson_size; int p_poisson_table; int p_search_steps; int p_keep; int p_keep_layer; int p_select_mode; int p_select_type; int p_select_layer; ivec2 p_grid; int p_kernels; int p_kernel_table; vec3 p_rotation; vec3 p_scale; vec2 p_rot0; float p_inv_scale0; ivec4 p_lattice; bool p_affine; lcsn_impl_load_spot(lcsn_impl_layer_record(layer), p_rec, p_seed, p_cell_size, p_period, p_support, p_cut, p_distribution, p_subdivisions, p_jitter, p_weights, p_poisson_lo, p_poisson_size, p_poisson_table, p_search_steps, p_keep, p_keep_layer, p_select_mode, p_select_type, p_select_layer, p_grid, p_kernels, p_kernel_table, p_rotation, p_scale, p_rot0, p_inv_scale0, p_lattice, p_affine);
     ivec2 kr = lcsn_impl_kernel_range(p_kernel_table, kernel);
     return lcsn_impl_kernel(kr.x, kr.y, p_cut, q);
 }
@@ -1182,9 +1242,9 @@ vec3 lcsn_kernel(int layer, int kernel, vec2 q) {
 //   returns  s*s (jittered) or the Poisson count drawn from the cell's stream
 //   cost     3 hashes, 1 PRNG step and <= 9 fetches
 int lcsn_impulse_count(int layer, ivec2 cell) {
-    int p_rec; uint p_seed; int p_cell_size; ivec2 p_period; float p_support; vec3 p_cut; int p_distribution; int p_subdivisions; float p_jitter; int p_weights; int p_poisson_lo; int p_poisson_size; int p_poisson_table; int p_search_steps; int p_keep; int p_keep_layer; int p_select_mode; int p_select_type; int p_select_layer; ivec2 p_grid; int p_kernels; int p_kernel_table; vec3 p_rotation; vec3 p_scale; vec2 p_rot0; float p_inv_scale0; lcsn_impl_load_spot(lcsn_impl_layer_record(layer), p_rec, p_seed, p_cell_size, p_period, p_support, p_cut, p_distribution, p_subdivisions, p_jitter, p_weights, p_poisson_lo, p_poisson_size, p_poisson_table, p_search_steps, p_keep, p_keep_layer, p_select_mode, p_select_type, p_select_layer, p_grid, p_kernels, p_kernel_table, p_rotation, p_scale, p_rot0, p_inv_scale0);
+    int p_rec; uint p_seed; int p_cell_size; ivec2 p_period; float p_support; vec3 p_cut; int p_distribution; int p_subdivisions; float p_jitter; int p_weights; int p_poisson_lo; int p_poisson_size; int p_poisson_table; int p_search_steps; int p_keep; int p_keep_layer; int p_select_mode; int p_select_type; int p_select_layer; ivec2 p_grid; int p_kernels; int p_kernel_table; vec3 p_rotation; vec3 p_scale; vec2 p_rot0; float p_inv_scale0; ivec4 p_lattice; bool p_affine; lcsn_impl_load_spot(lcsn_impl_layer_record(layer), p_rec, p_seed, p_cell_size, p_period, p_support, p_cut, p_distribution, p_subdivisions, p_jitter, p_weights, p_poisson_lo, p_poisson_size, p_poisson_table, p_search_steps, p_keep, p_keep_layer, p_select_mode, p_select_type, p_select_layer, p_grid, p_kernels, p_kernel_table, p_rotation, p_scale, p_rot0, p_inv_scale0, p_lattice, p_affine);
     uint rng = lcsn_cell_seed(lcsn_impl_wrap_cell(cell, p_period), p_seed);
-    return lcsn_impl_impulse_count(p_rec, p_seed, p_cell_size, p_period, p_support, p_cut, p_distribution, p_subdivisions, p_jitter, p_weights, p_poisson_lo, p_poisson_size, p_poisson_table, p_search_steps, p_keep, p_keep_layer, p_select_mode, p_select_type, p_select_layer, p_grid, p_kernels, p_kernel_table, p_rotation, p_scale, p_rot0, p_inv_scale0, rng);
+    return lcsn_impl_impulse_count(p_rec, p_seed, p_cell_size, p_period, p_support, p_cut, p_distribution, p_subdivisions, p_jitter, p_weights, p_poisson_lo, p_poisson_size, p_poisson_table, p_search_steps, p_keep, p_keep_layer, p_select_mode, p_select_type, p_select_layer, p_grid, p_kernels, p_kernel_table, p_rotation, p_scale, p_rot0, p_inv_scale0, p_lattice, p_affine, rng);
 }
 
 // lcsn_impulse -- impulse k of lattice cell `cell` of spot layer `layer` (debug views, tests).
@@ -1193,19 +1253,19 @@ int lcsn_impulse_count(int layer, ivec2 cell) {
 //   returns    vec4(local.x, local.y, weight (0 when the density test drops it), kernel index)
 //   cost       k + LCSN_IMPULSE_DRAWS stream steps plus one impulse's density evaluations
 vec4 lcsn_impulse(int layer, ivec2 cell, int k, out vec3 transform) {
-    int p_rec; uint p_seed; int p_cell_size; ivec2 p_period; float p_support; vec3 p_cut; int p_distribution; int p_subdivisions; float p_jitter; int p_weights; int p_poisson_lo; int p_poisson_size; int p_poisson_table; int p_search_steps; int p_keep; int p_keep_layer; int p_select_mode; int p_select_type; int p_select_layer; ivec2 p_grid; int p_kernels; int p_kernel_table; vec3 p_rotation; vec3 p_scale; vec2 p_rot0; float p_inv_scale0; lcsn_impl_load_spot(lcsn_impl_layer_record(layer), p_rec, p_seed, p_cell_size, p_period, p_support, p_cut, p_distribution, p_subdivisions, p_jitter, p_weights, p_poisson_lo, p_poisson_size, p_poisson_table, p_search_steps, p_keep, p_keep_layer, p_select_mode, p_select_type, p_select_layer, p_grid, p_kernels, p_kernel_table, p_rotation, p_scale, p_rot0, p_inv_scale0);
+    int p_rec; uint p_seed; int p_cell_size; ivec2 p_period; float p_support; vec3 p_cut; int p_distribution; int p_subdivisions; float p_jitter; int p_weights; int p_poisson_lo; int p_poisson_size; int p_poisson_table; int p_search_steps; int p_keep; int p_keep_layer; int p_select_mode; int p_select_type; int p_select_layer; ivec2 p_grid; int p_kernels; int p_kernel_table; vec3 p_rotation; vec3 p_scale; vec2 p_rot0; float p_inv_scale0; ivec4 p_lattice; bool p_affine; lcsn_impl_load_spot(lcsn_impl_layer_record(layer), p_rec, p_seed, p_cell_size, p_period, p_support, p_cut, p_distribution, p_subdivisions, p_jitter, p_weights, p_poisson_lo, p_poisson_size, p_poisson_table, p_search_steps, p_keep, p_keep_layer, p_select_mode, p_select_type, p_select_layer, p_grid, p_kernels, p_kernel_table, p_rotation, p_scale, p_rot0, p_inv_scale0, p_lattice, p_affine);
     uint rng = lcsn_cell_seed(lcsn_impl_wrap_cell(cell, p_period), p_seed);
-    int n = lcsn_impl_impulse_count(p_rec, p_seed, p_cell_size, p_period, p_support, p_cut, p_distribution, p_subdivisions, p_jitter, p_weights, p_poisson_lo, p_poisson_size, p_poisson_table, p_search_steps, p_keep, p_keep_layer, p_select_mode, p_select_type, p_select_layer, p_grid, p_kernels, p_kernel_table, p_rotation, p_scale, p_rot0, p_inv_scale0, rng);
+    int n = lcsn_impl_impulse_count(p_rec, p_seed, p_cell_size, p_period, p_support, p_cut, p_distribution, p_subdivisions, p_jitter, p_weights, p_poisson_lo, p_poisson_size, p_poisson_table, p_search_steps, p_keep, p_keep_layer, p_select_mode, p_select_type, p_select_layer, p_grid, p_kernels, p_kernel_table, p_rotation, p_scale, p_rot0, p_inv_scale0, p_lattice, p_affine, rng);
     for (int j = 0; j < min(k, 512); ++j) {
         rng = rng * uint(371291773) + uint(457671207);   // skip one impulse (its LCSN_IMPULSE_DRAWS draws)
     }
     int s = max(p_subdivisions, 1);
-    vec2 local = lcsn_impl_impulse_local(p_rec, p_seed, p_cell_size, p_period, p_support, p_cut, p_distribution, p_subdivisions, p_jitter, p_weights, p_poisson_lo, p_poisson_size, p_poisson_table, p_search_steps, p_keep, p_keep_layer, p_select_mode, p_select_type, p_select_layer, p_grid, p_kernels, p_kernel_table, p_rotation, p_scale, p_rot0, p_inv_scale0, rng, k % s, k / s);
+    vec2 local = lcsn_impl_impulse_local(p_rec, p_seed, p_cell_size, p_period, p_support, p_cut, p_distribution, p_subdivisions, p_jitter, p_weights, p_poisson_lo, p_poisson_size, p_poisson_table, p_search_steps, p_keep, p_keep_layer, p_select_mode, p_select_type, p_select_layer, p_grid, p_kernels, p_kernel_table, p_rotation, p_scale, p_rot0, p_inv_scale0, p_lattice, p_affine, rng, k % s, k / s);
     float weight;
     int kernel;
     vec2 rot;
     float inv_scale;
-    lcsn_impl_impulse_1(p_rec, p_seed, p_cell_size, p_period, p_support, p_cut, p_distribution, p_subdivisions, p_jitter, p_weights, p_poisson_lo, p_poisson_size, p_poisson_table, p_search_steps, p_keep, p_keep_layer, p_select_mode, p_select_type, p_select_layer, p_grid, p_kernels, p_kernel_table, p_rotation, p_scale, p_rot0, p_inv_scale0, cell, lcsn_impl_cell_kernel(p_rec, p_seed, p_cell_size, p_period, p_support, p_cut, p_distribution, p_subdivisions, p_jitter, p_weights, p_poisson_lo, p_poisson_size, p_poisson_table, p_search_steps, p_keep, p_keep_layer, p_select_mode, p_select_type, p_select_layer, p_grid, p_kernels, p_kernel_table, p_rotation, p_scale, p_rot0, p_inv_scale0, cell), rng, local, weight, kernel, rot, inv_scale);
+    lcsn_impl_impulse_1(p_rec, p_seed, p_cell_size, p_period, p_support, p_cut, p_distribution, p_subdivisions, p_jitter, p_weights, p_poisson_lo, p_poisson_size, p_poisson_table, p_search_steps, p_keep, p_keep_layer, p_select_mode, p_select_type, p_select_layer, p_grid, p_kernels, p_kernel_table, p_rotation, p_scale, p_rot0, p_inv_scale0, p_lattice, p_affine, cell, lcsn_impl_cell_kernel(p_rec, p_seed, p_cell_size, p_period, p_support, p_cut, p_distribution, p_subdivisions, p_jitter, p_weights, p_poisson_lo, p_poisson_size, p_poisson_table, p_search_steps, p_keep, p_keep_layer, p_select_mode, p_select_type, p_select_layer, p_grid, p_kernels, p_kernel_table, p_rotation, p_scale, p_rot0, p_inv_scale0, p_lattice, p_affine, cell), rng, local, weight, kernel, rot, inv_scale);
     transform = vec3(rot.x, rot.y, inv_scale);
     return vec4(local.x, local.y, weight, float(kernel));
 }

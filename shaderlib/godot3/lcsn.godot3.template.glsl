@@ -126,7 +126,7 @@
 
 // Packed layout and enum values: GENERATED from shaderlib/src/layout.json (docs/shaderlib.md
 // section 4), the one table the packer (gpu_layout.hpp) is generated from too.
-#define LCSN_LAYOUT_VERSION 1                // layout version (header INFO.x; lcsn_supported checks it)
+#define LCSN_LAYOUT_VERSION 2                // layout version (header INFO.x; lcsn_supported checks it)
 #define LCSN_FEATURE_LRP 1                   // feature bit (header INFO.w): has an LRP layer (needs LCSN_ENABLE_LRP)
 #define LCSN_FEATURE_DENSITY_LAYERS 2        // feature bit (header INFO.w): references a density-role layer (needs LCSN_ENABLE_DENSITY_LAYERS)
 #define LCSN_FEATURE_DENSITY_MAPS 4          // feature bit (header INFO.w): a profile or image density in a keep test or kernel choice (needs LCSN_ENABLE_DENSITY_MAPS)
@@ -148,7 +148,8 @@
 #define LCSN_REC_SPOT_SCALE 8                // (scale.min, scale.range, scale.layer (-1: random), 0)
 #define LCSN_REC_SPOT_DENSITY 9              // density source of the keep test
 #define LCSN_REC_SPOT_SELECT_DENSITY 12      // density source of kernel choice by density
-#define LCSN_REC_SPOT_SIZE 15                // vec4 per spot record
+#define LCSN_REC_SPOT_LATTICE 15             // (lattice M[0][0] (g = M p / cell_size), M[0][1], M[1][0], M[1][1])
+#define LCSN_REC_SPOT_SIZE 16                // vec4 per spot record
 #define LCSN_DSRC_TYPE 0                     // (type (LCSN_DENSITY_*), constant value, period.x (profile, image; else 1), period.y)
 #define LCSN_DSRC_SHAPES 1                   // (profile base, shape count, image size.x, image size.y)
 #define LCSN_DSRC_DATA 2                     // (payload offset (shapes or texels), layer index (LCSN_DENSITY_LAYER) or -1, 0, 0)
@@ -373,6 +374,39 @@ void lcsn_impl_from_layer(ivec2 cell, vec2 local, int cell_size, out ivec2 pcell
     poff = vec2(lkx - wx, lky - wy);
 }
 
+// Texture point (integer cell + offset) -> lattice cell + local position of a spot layer with the
+// affine lattice M = (m.x, m.y; m.z, m.w) (integer entries, det != 0): g = M p / cell_size
+// (docs/model.md section 1). p = c + o: M c is exact in wrapping integers, the cell is floor_div of
+// it by cell_size and the local part (floor_mod + M o) / cell_size, renormalised into [0, 1).
+// Cost: 4 integer and 4 float multiply-adds, 2 divisions; exact cells at any distance.
+void lcsn_impl_to_affine_layer(ivec2 pcell, vec2 poff, ivec4 m, int cell_size, out ivec2 cell, out vec2 local) {
+    int tx = int(uint(m.x) * uint(pcell.x) + uint(m.y) * uint(pcell.y));
+    int ty = int(uint(m.z) * uint(pcell.x) + uint(m.w) * uint(pcell.y));
+    float mox = float(m.x) * poff.x + float(m.y) * poff.y;
+    float moy = float(m.z) * poff.x + float(m.w) * poff.y;
+    float k = float(cell_size);
+    int qx = lcsn_impl_floor_div(tx, cell_size);
+    int qy = lcsn_impl_floor_div(ty, cell_size);
+    float lx = (float(int(uint(tx) - uint(qx) * uint(cell_size))) + mox) / k;
+    float ly = (float(int(uint(ty) - uint(qy) * uint(cell_size))) + moy) / k;
+    float wx = floor(lx);
+    float wy = floor(ly);
+    qx = lcsn_impl_wrap_add(qx, int(wx));
+    qy = lcsn_impl_wrap_add(qy, int(wy));
+    lx = lx - wx;
+    ly = ly - wy;
+    if (!(lx < 1.0)) {    // l - floor(l) can round up to 1: the next cell's 0
+        qx = lcsn_impl_wrap_add(qx, 1);
+        lx = 0.0;
+    }
+    if (!(ly < 1.0)) {
+        qy = lcsn_impl_wrap_add(qy, 1);
+        ly = 0.0;
+    }
+    cell = ivec2(qx, qy);
+    local = vec2(lx, ly);
+}
+
 // Component i (0..3) of v, without dynamic vector indexing.
 float lcsn_impl_component(vec4 v, int i) {
     vec2 h = v.zw;
@@ -595,7 +629,7 @@ float lcsn_impl_lrp_window(float t, out float dw) {
 
 // A spot layer record (pack_gpu), read once per layer and pixel.
 
-void lcsn_impl_load_spot(int rec, out int p_rec, out uint p_seed, out int p_cell_size, out ivec2 p_period, out float p_support, out vec3 p_cut, out int p_distribution, out int p_subdivisions, out float p_jitter, out int p_weights, out int p_poisson_lo, out int p_poisson_size, out int p_poisson_table, out int p_search_steps, out int p_keep, out int p_keep_layer, out int p_select_mode, out int p_select_type, out int p_select_layer, out ivec2 p_grid, out int p_kernels, out int p_kernel_table, out vec3 p_rotation, out vec3 p_scale, out vec2 p_rot0, out float p_inv_scale0) {
+void lcsn_impl_load_spot(int rec, out int p_rec, out uint p_seed, out int p_cell_size, out ivec2 p_period, out float p_support, out vec3 p_cut, out int p_distribution, out int p_subdivisions, out float p_jitter, out int p_weights, out int p_poisson_lo, out int p_poisson_size, out int p_poisson_table, out int p_search_steps, out int p_keep, out int p_keep_layer, out int p_select_mode, out int p_select_type, out int p_select_layer, out ivec2 p_grid, out int p_kernels, out int p_kernel_table, out vec3 p_rotation, out vec3 p_scale, out vec2 p_rot0, out float p_inv_scale0, out ivec4 p_lattice, out bool p_affine) {
     vec4 kd = lcsn_fetch(rec + LCSN_REC_KIND);             // (type, role, summed, cell_size)
     vec4 sd = lcsn_fetch(rec + LCSN_REC_SEED);             // (seed hi, seed lo, mean, stddev)
     vec4 nm = lcsn_fetch(rec + LCSN_REC_NORM);             // (wnorm, mid, amplitude, support)
@@ -660,10 +694,35 @@ void lcsn_impl_load_spot(int rec, out int p_rec, out uint p_seed, out int p_cell
     }
     p_rot0 = vec2(cos(rp.y), sin(rp.y));
     p_inv_scale0 = 1.0 / sp.x;
+    vec4 lt = lcsn_fetch(rec + LCSN_REC_SPOT_LATTICE);     // (m00, m01, m10, m11)
+    p_lattice = ivec4(int(lt.x), int(lt.y), int(lt.z), int(lt.w));
+    p_affine = p_lattice.x != 1 || p_lattice.y != 0 || p_lattice.z != 0 || p_lattice.w != 1;
+}
+
+// Texture point -> the spot layer's lattice cell + local position (square or affine lattice):
+// the spot loop's entry. Cost: one branch on the layer, then lcsn_impl_to_layer or
+// lcsn_impl_to_affine_layer.
+void lcsn_impl_spot_entry(int p_rec, uint p_seed, int p_cell_size, ivec2 p_period, float p_support, vec3 p_cut, int p_distribution, int p_subdivisions, float p_jitter, int p_weights, int p_poisson_lo, int p_poisson_size, int p_poisson_table, int p_search_steps, int p_keep, int p_keep_layer, int p_select_mode, int p_select_type, int p_select_layer, ivec2 p_grid, int p_kernels, int p_kernel_table, vec3 p_rotation, vec3 p_scale, vec2 p_rot0, float p_inv_scale0, ivec4 p_lattice, bool p_affine, ivec2 pcell, vec2 poff, out ivec2 cell, out vec2 local) {
+    if (p_affine) {
+        lcsn_impl_to_affine_layer(pcell, poff, p_lattice, p_cell_size, cell, local);
+    } else {
+        lcsn_impl_to_layer(pcell, poff, p_cell_size, cell, local);
+    }
+}
+
+// (value, d/dg) of a spot layer -> (value, M^T d/dg): the gradient back through an affine lattice
+// (the caller then divides by cell_size). The identity lattice returns s unchanged.
+vec3 lcsn_impl_spot_lattice_grad(int p_rec, uint p_seed, int p_cell_size, ivec2 p_period, float p_support, vec3 p_cut, int p_distribution, int p_subdivisions, float p_jitter, int p_weights, int p_poisson_lo, int p_poisson_size, int p_poisson_table, int p_search_steps, int p_keep, int p_keep_layer, int p_select_mode, int p_select_type, int p_select_layer, ivec2 p_grid, int p_kernels, int p_kernel_table, vec3 p_rotation, vec3 p_scale, vec2 p_rot0, float p_inv_scale0, ivec4 p_lattice, bool p_affine, vec3 s) {
+    vec3 r = s;
+    if (p_affine) {
+        r.y = float(p_lattice.x) * s.y + float(p_lattice.z) * s.z;
+        r.z = float(p_lattice.y) * s.y + float(p_lattice.w) * s.z;
+    }
+    return r;
 }
 
 // Impulses of a cell before the density test; Poisson layers draw one word from `rng`.
-int lcsn_impl_impulse_count(int p_rec, uint p_seed, int p_cell_size, ivec2 p_period, float p_support, vec3 p_cut, int p_distribution, int p_subdivisions, float p_jitter, int p_weights, int p_poisson_lo, int p_poisson_size, int p_poisson_table, int p_search_steps, int p_keep, int p_keep_layer, int p_select_mode, int p_select_type, int p_select_layer, ivec2 p_grid, int p_kernels, int p_kernel_table, vec3 p_rotation, vec3 p_scale, vec2 p_rot0, float p_inv_scale0, inout uint rng) {
+int lcsn_impl_impulse_count(int p_rec, uint p_seed, int p_cell_size, ivec2 p_period, float p_support, vec3 p_cut, int p_distribution, int p_subdivisions, float p_jitter, int p_weights, int p_poisson_lo, int p_poisson_size, int p_poisson_table, int p_search_steps, int p_keep, int p_keep_layer, int p_select_mode, int p_select_type, int p_select_layer, ivec2 p_grid, int p_kernels, int p_kernel_table, vec3 p_rotation, vec3 p_scale, vec2 p_rot0, float p_inv_scale0, ivec4 p_lattice, bool p_affine, inout uint rng) {
     int n = p_subdivisions * p_subdivisions;
     if (p_distribution != LCSN_DIST_JITTERED) {
         uint word = lcsn_rng_next(rng);
@@ -706,7 +765,7 @@ ivec2 lcsn_impl_kernel_range(int table, int kernel) {
 
 // Kernel of every impulse of lattice cell `cell` (unwrapped) in select mode 0 (cell): its place in
 // the period grid; 0 in the other modes (they choose per impulse).
-int lcsn_impl_cell_kernel(int p_rec, uint p_seed, int p_cell_size, ivec2 p_period, float p_support, vec3 p_cut, int p_distribution, int p_subdivisions, float p_jitter, int p_weights, int p_poisson_lo, int p_poisson_size, int p_poisson_table, int p_search_steps, int p_keep, int p_keep_layer, int p_select_mode, int p_select_type, int p_select_layer, ivec2 p_grid, int p_kernels, int p_kernel_table, vec3 p_rotation, vec3 p_scale, vec2 p_rot0, float p_inv_scale0, ivec2 cell) {
+int lcsn_impl_cell_kernel(int p_rec, uint p_seed, int p_cell_size, ivec2 p_period, float p_support, vec3 p_cut, int p_distribution, int p_subdivisions, float p_jitter, int p_weights, int p_poisson_lo, int p_poisson_size, int p_poisson_table, int p_search_steps, int p_keep, int p_keep_layer, int p_select_mode, int p_select_type, int p_select_layer, ivec2 p_grid, int p_kernels, int p_kernel_table, vec3 p_rotation, vec3 p_scale, vec2 p_rot0, float p_inv_scale0, ivec4 p_lattice, bool p_affine, ivec2 cell) {
     int kernel = 0;
     if (p_select_mode == LCSN_SELECT_CELL) {
         kernel = lcsn_impl_floor_mod(cell.x, p_grid.x) + p_grid.x * lcsn_impl_floor_mod(cell.y, p_grid.y);
@@ -716,7 +775,7 @@ int lcsn_impl_cell_kernel(int p_rec, uint p_seed, int p_cell_size, ivec2 p_perio
 
 // Position in its cell of the impulse whose draws follow stream state s0 (words 1 and 2): jittered
 // in sub-cell (kx, ky) = (k % s, k / s), or uniform (Poisson).
-vec2 lcsn_impl_impulse_local(int p_rec, uint p_seed, int p_cell_size, ivec2 p_period, float p_support, vec3 p_cut, int p_distribution, int p_subdivisions, float p_jitter, int p_weights, int p_poisson_lo, int p_poisson_size, int p_poisson_table, int p_search_steps, int p_keep, int p_keep_layer, int p_select_mode, int p_select_type, int p_select_layer, ivec2 p_grid, int p_kernels, int p_kernel_table, vec3 p_rotation, vec3 p_scale, vec2 p_rot0, float p_inv_scale0, uint s0, int kx, int ky) {
+vec2 lcsn_impl_impulse_local(int p_rec, uint p_seed, int p_cell_size, ivec2 p_period, float p_support, vec3 p_cut, int p_distribution, int p_subdivisions, float p_jitter, int p_weights, int p_poisson_lo, int p_poisson_size, int p_poisson_table, int p_search_steps, int p_keep, int p_keep_layer, int p_select_mode, int p_select_type, int p_select_layer, ivec2 p_grid, int p_kernels, int p_kernel_table, vec3 p_rotation, vec3 p_scale, vec2 p_rot0, float p_inv_scale0, ivec4 p_lattice, bool p_affine, uint s0, int kx, int ky) {
     float ux = lcsn_u01(lcsn_impl_pcg_output(s0 * LCSN_PCG_MUL_1 + LCSN_PCG_ADD_1));
     float uy = lcsn_u01(lcsn_impl_pcg_output(s0 * LCSN_PCG_MUL_2 + LCSN_PCG_ADD_2));
     vec2 local = vec2(ux, uy);
@@ -820,7 +879,7 @@ float lcsn_impl_dlayer_0(int layer, ivec2 pcell, vec2 poff) {
 // `layers`) are evaluated in one loop, once per distinct layer, through ONE call site of the
 // density-layer evaluator: the same field at the same point gives the same value as the
 // reference's separate evaluations, and the shader stays small (one inlined copy).
-void lcsn_impl_impulse_0(int p_rec, uint p_seed, int p_cell_size, ivec2 p_period, float p_support, vec3 p_cut, int p_distribution, int p_subdivisions, float p_jitter, int p_weights, int p_poisson_lo, int p_poisson_size, int p_poisson_table, int p_search_steps, int p_keep, int p_keep_layer, int p_select_mode, int p_select_type, int p_select_layer, ivec2 p_grid, int p_kernels, int p_kernel_table, vec3 p_rotation, vec3 p_scale, vec2 p_rot0, float p_inv_scale0, ivec2 cell, int cell_kernel, uint s0, vec2 local, out float weight,
+void lcsn_impl_impulse_0(int p_rec, uint p_seed, int p_cell_size, ivec2 p_period, float p_support, vec3 p_cut, int p_distribution, int p_subdivisions, float p_jitter, int p_weights, int p_poisson_lo, int p_poisson_size, int p_poisson_table, int p_search_steps, int p_keep, int p_keep_layer, int p_select_mode, int p_select_type, int p_select_layer, ivec2 p_grid, int p_kernels, int p_kernel_table, vec3 p_rotation, vec3 p_scale, vec2 p_rot0, float p_inv_scale0, ivec4 p_lattice, bool p_affine, ivec2 cell, int cell_kernel, uint s0, vec2 local, out float weight,
                           out int kernel, out vec2 rot, out float inv_scale) {
     weight = 1.0;                                          // constant
     if (p_weights != LCSN_WEIGHTS_CONSTANT) {
@@ -924,10 +983,10 @@ void lcsn_impl_impulse_0(int p_rec, uint p_seed, int p_cell_size, ivec2 p_period
 // cut), so it is skipped before its other words, its density fields, its rotation and its
 // Gaussians are touched. Its stream still advances by 7 draws (one multiply-add).
 vec3 lcsn_impl_spot_0(int rec, ivec2 pcell, vec2 poff) {
-    int p_rec; uint p_seed; int p_cell_size; ivec2 p_period; float p_support; vec3 p_cut; int p_distribution; int p_subdivisions; float p_jitter; int p_weights; int p_poisson_lo; int p_poisson_size; int p_poisson_table; int p_search_steps; int p_keep; int p_keep_layer; int p_select_mode; int p_select_type; int p_select_layer; ivec2 p_grid; int p_kernels; int p_kernel_table; vec3 p_rotation; vec3 p_scale; vec2 p_rot0; float p_inv_scale0; lcsn_impl_load_spot(rec, p_rec, p_seed, p_cell_size, p_period, p_support, p_cut, p_distribution, p_subdivisions, p_jitter, p_weights, p_poisson_lo, p_poisson_size, p_poisson_table, p_search_steps, p_keep, p_keep_layer, p_select_mode, p_select_type, p_select_layer, p_grid, p_kernels, p_kernel_table, p_rotation, p_scale, p_rot0, p_inv_scale0);
+    int p_rec; uint p_seed; int p_cell_size; ivec2 p_period; float p_support; vec3 p_cut; int p_distribution; int p_subdivisions; float p_jitter; int p_weights; int p_poisson_lo; int p_poisson_size; int p_poisson_table; int p_search_steps; int p_keep; int p_keep_layer; int p_select_mode; int p_select_type; int p_select_layer; ivec2 p_grid; int p_kernels; int p_kernel_table; vec3 p_rotation; vec3 p_scale; vec2 p_rot0; float p_inv_scale0; ivec4 p_lattice; bool p_affine; lcsn_impl_load_spot(rec, p_rec, p_seed, p_cell_size, p_period, p_support, p_cut, p_distribution, p_subdivisions, p_jitter, p_weights, p_poisson_lo, p_poisson_size, p_poisson_table, p_search_steps, p_keep, p_keep_layer, p_select_mode, p_select_type, p_select_layer, p_grid, p_kernels, p_kernel_table, p_rotation, p_scale, p_rot0, p_inv_scale0, p_lattice, p_affine);
     ivec2 cell;
     vec2 g;
-    lcsn_impl_to_layer(pcell, poff, p_cell_size, cell, g);
+    lcsn_impl_spot_entry(p_rec, p_seed, p_cell_size, p_period, p_support, p_cut, p_distribution, p_subdivisions, p_jitter, p_weights, p_poisson_lo, p_poisson_size, p_poisson_table, p_search_steps, p_keep, p_keep_layer, p_select_mode, p_select_type, p_select_layer, p_grid, p_kernels, p_kernel_table, p_rotation, p_scale, p_rot0, p_inv_scale0, p_lattice, p_affine, pcell, poff, cell, g);
     float r = p_support + LCSN_SUPPORT_MARGIN;
     float r2 = r * r;
     int x0 = int(floor(g.x - r));
@@ -954,7 +1013,7 @@ vec3 lcsn_impl_spot_0(int rec, ivec2 pcell, vec2 poff) {
             int dx = x0 + ix;
             ivec2 c = ivec2(lcsn_impl_wrap_add(cell.x, dx), lcsn_impl_wrap_add(cell.y, dy));
             uint rng = lcsn_cell_seed(ivec2(wx, wy), p_seed);
-            int n = min(lcsn_impl_impulse_count(p_rec, p_seed, p_cell_size, p_period, p_support, p_cut, p_distribution, p_subdivisions, p_jitter, p_weights, p_poisson_lo, p_poisson_size, p_poisson_table, p_search_steps, p_keep, p_keep_layer, p_select_mode, p_select_type, p_select_layer, p_grid, p_kernels, p_kernel_table, p_rotation, p_scale, p_rot0, p_inv_scale0, rng), LCSN_MAX_IMPULSES);
+            int n = min(lcsn_impl_impulse_count(p_rec, p_seed, p_cell_size, p_period, p_support, p_cut, p_distribution, p_subdivisions, p_jitter, p_weights, p_poisson_lo, p_poisson_size, p_poisson_table, p_search_steps, p_keep, p_keep_layer, p_select_mode, p_select_type, p_select_layer, p_grid, p_kernels, p_kernel_table, p_rotation, p_scale, p_rot0, p_inv_scale0, p_lattice, p_affine, rng), LCSN_MAX_IMPULSES);
             int cell_kernel = 0;
             if (p_select_mode == LCSN_SELECT_CELL) {
                 cell_kernel = gx + grid.x * gy;
@@ -971,7 +1030,7 @@ vec3 lcsn_impl_spot_0(int rec, ivec2 pcell, vec2 poff) {
             int kx = 0;
             int ky = 0;
             for (int k = 0; k < n; ++k) {
-                vec2 local = lcsn_impl_impulse_local(p_rec, p_seed, p_cell_size, p_period, p_support, p_cut, p_distribution, p_subdivisions, p_jitter, p_weights, p_poisson_lo, p_poisson_size, p_poisson_table, p_search_steps, p_keep, p_keep_layer, p_select_mode, p_select_type, p_select_layer, p_grid, p_kernels, p_kernel_table, p_rotation, p_scale, p_rot0, p_inv_scale0, rng, kx, ky);
+                vec2 local = lcsn_impl_impulse_local(p_rec, p_seed, p_cell_size, p_period, p_support, p_cut, p_distribution, p_subdivisions, p_jitter, p_weights, p_poisson_lo, p_poisson_size, p_poisson_table, p_search_steps, p_keep, p_keep_layer, p_select_mode, p_select_type, p_select_layer, p_grid, p_kernels, p_kernel_table, p_rotation, p_scale, p_rot0, p_inv_scale0, p_lattice, p_affine, rng, kx, ky);
                 float ddx = g.x - (float(dx) + local.x);
                 float ddy = g.y - (float(dy) + local.y);
                 if (ddx * ddx + ddy * ddy < r2) {
@@ -979,7 +1038,7 @@ vec3 lcsn_impl_spot_0(int rec, ivec2 pcell, vec2 poff) {
                     int kernel;
                     vec2 rot;
                     float inv_scale;
-                    lcsn_impl_impulse_0(p_rec, p_seed, p_cell_size, p_period, p_support, p_cut, p_distribution, p_subdivisions, p_jitter, p_weights, p_poisson_lo, p_poisson_size, p_poisson_table, p_search_steps, p_keep, p_keep_layer, p_select_mode, p_select_type, p_select_layer, p_grid, p_kernels, p_kernel_table, p_rotation, p_scale, p_rot0, p_inv_scale0, c, cell_kernel, rng, local, weight, kernel, rot, inv_scale);
+                    lcsn_impl_impulse_0(p_rec, p_seed, p_cell_size, p_period, p_support, p_cut, p_distribution, p_subdivisions, p_jitter, p_weights, p_poisson_lo, p_poisson_size, p_poisson_table, p_search_steps, p_keep, p_keep_layer, p_select_mode, p_select_type, p_select_layer, p_grid, p_kernels, p_kernel_table, p_rotation, p_scale, p_rot0, p_inv_scale0, p_lattice, p_affine, c, cell_kernel, rng, local, weight, kernel, rot, inv_scale);
                     if (weight != 0.0) {
                         vec2 q = vec2((rot.x * ddx + rot.y * ddy) * inv_scale, (rot.x * ddy - rot.y * ddx) * inv_scale);
                         ivec2 kr = lcsn_impl_kernel_range(p_kernel_table, kernel);
@@ -1006,6 +1065,7 @@ vec3 lcsn_impl_spot_0(int rec, ivec2 pcell, vec2 poff) {
             gy = 0;
         }
     }
+    s = lcsn_impl_spot_lattice_grad(p_rec, p_seed, p_cell_size, p_period, p_support, p_cut, p_distribution, p_subdivisions, p_jitter, p_weights, p_poisson_lo, p_poisson_size, p_poisson_table, p_search_steps, p_keep, p_keep_layer, p_select_mode, p_select_type, p_select_layer, p_grid, p_kernels, p_kernel_table, p_rotation, p_scale, p_rot0, p_inv_scale0, p_lattice, p_affine, s);
     s.y = s.y / float(p_cell_size);
     s.z = s.z / float(p_cell_size);
     return s;
@@ -1048,7 +1108,7 @@ float lcsn_impl_dlayer_1(int layer, ivec2 pcell, vec2 poff) {
 // `layers`) are evaluated in one loop, once per distinct layer, through ONE call site of the
 // density-layer evaluator: the same field at the same point gives the same value as the
 // reference's separate evaluations, and the shader stays small (one inlined copy).
-void lcsn_impl_impulse_1(int p_rec, uint p_seed, int p_cell_size, ivec2 p_period, float p_support, vec3 p_cut, int p_distribution, int p_subdivisions, float p_jitter, int p_weights, int p_poisson_lo, int p_poisson_size, int p_poisson_table, int p_search_steps, int p_keep, int p_keep_layer, int p_select_mode, int p_select_type, int p_select_layer, ivec2 p_grid, int p_kernels, int p_kernel_table, vec3 p_rotation, vec3 p_scale, vec2 p_rot0, float p_inv_scale0, ivec2 cell, int cell_kernel, uint s0, vec2 local, out float weight,
+void lcsn_impl_impulse_1(int p_rec, uint p_seed, int p_cell_size, ivec2 p_period, float p_support, vec3 p_cut, int p_distribution, int p_subdivisions, float p_jitter, int p_weights, int p_poisson_lo, int p_poisson_size, int p_poisson_table, int p_search_steps, int p_keep, int p_keep_layer, int p_select_mode, int p_select_type, int p_select_layer, ivec2 p_grid, int p_kernels, int p_kernel_table, vec3 p_rotation, vec3 p_scale, vec2 p_rot0, float p_inv_scale0, ivec4 p_lattice, bool p_affine, ivec2 cell, int cell_kernel, uint s0, vec2 local, out float weight,
                           out int kernel, out vec2 rot, out float inv_scale) {
     weight = 1.0;                                          // constant
     if (p_weights != LCSN_WEIGHTS_CONSTANT) {
@@ -1152,10 +1212,10 @@ void lcsn_impl_impulse_1(int p_rec, uint p_seed, int p_cell_size, ivec2 p_period
 // cut), so it is skipped before its other words, its density fields, its rotation and its
 // Gaussians are touched. Its stream still advances by 7 draws (one multiply-add).
 vec3 lcsn_impl_spot_1(int rec, ivec2 pcell, vec2 poff) {
-    int p_rec; uint p_seed; int p_cell_size; ivec2 p_period; float p_support; vec3 p_cut; int p_distribution; int p_subdivisions; float p_jitter; int p_weights; int p_poisson_lo; int p_poisson_size; int p_poisson_table; int p_search_steps; int p_keep; int p_keep_layer; int p_select_mode; int p_select_type; int p_select_layer; ivec2 p_grid; int p_kernels; int p_kernel_table; vec3 p_rotation; vec3 p_scale; vec2 p_rot0; float p_inv_scale0; lcsn_impl_load_spot(rec, p_rec, p_seed, p_cell_size, p_period, p_support, p_cut, p_distribution, p_subdivisions, p_jitter, p_weights, p_poisson_lo, p_poisson_size, p_poisson_table, p_search_steps, p_keep, p_keep_layer, p_select_mode, p_select_type, p_select_layer, p_grid, p_kernels, p_kernel_table, p_rotation, p_scale, p_rot0, p_inv_scale0);
+    int p_rec; uint p_seed; int p_cell_size; ivec2 p_period; float p_support; vec3 p_cut; int p_distribution; int p_subdivisions; float p_jitter; int p_weights; int p_poisson_lo; int p_poisson_size; int p_poisson_table; int p_search_steps; int p_keep; int p_keep_layer; int p_select_mode; int p_select_type; int p_select_layer; ivec2 p_grid; int p_kernels; int p_kernel_table; vec3 p_rotation; vec3 p_scale; vec2 p_rot0; float p_inv_scale0; ivec4 p_lattice; bool p_affine; lcsn_impl_load_spot(rec, p_rec, p_seed, p_cell_size, p_period, p_support, p_cut, p_distribution, p_subdivisions, p_jitter, p_weights, p_poisson_lo, p_poisson_size, p_poisson_table, p_search_steps, p_keep, p_keep_layer, p_select_mode, p_select_type, p_select_layer, p_grid, p_kernels, p_kernel_table, p_rotation, p_scale, p_rot0, p_inv_scale0, p_lattice, p_affine);
     ivec2 cell;
     vec2 g;
-    lcsn_impl_to_layer(pcell, poff, p_cell_size, cell, g);
+    lcsn_impl_spot_entry(p_rec, p_seed, p_cell_size, p_period, p_support, p_cut, p_distribution, p_subdivisions, p_jitter, p_weights, p_poisson_lo, p_poisson_size, p_poisson_table, p_search_steps, p_keep, p_keep_layer, p_select_mode, p_select_type, p_select_layer, p_grid, p_kernels, p_kernel_table, p_rotation, p_scale, p_rot0, p_inv_scale0, p_lattice, p_affine, pcell, poff, cell, g);
     float r = p_support + LCSN_SUPPORT_MARGIN;
     float r2 = r * r;
     int x0 = int(floor(g.x - r));
@@ -1182,7 +1242,7 @@ vec3 lcsn_impl_spot_1(int rec, ivec2 pcell, vec2 poff) {
             int dx = x0 + ix;
             ivec2 c = ivec2(lcsn_impl_wrap_add(cell.x, dx), lcsn_impl_wrap_add(cell.y, dy));
             uint rng = lcsn_cell_seed(ivec2(wx, wy), p_seed);
-            int n = min(lcsn_impl_impulse_count(p_rec, p_seed, p_cell_size, p_period, p_support, p_cut, p_distribution, p_subdivisions, p_jitter, p_weights, p_poisson_lo, p_poisson_size, p_poisson_table, p_search_steps, p_keep, p_keep_layer, p_select_mode, p_select_type, p_select_layer, p_grid, p_kernels, p_kernel_table, p_rotation, p_scale, p_rot0, p_inv_scale0, rng), LCSN_MAX_IMPULSES);
+            int n = min(lcsn_impl_impulse_count(p_rec, p_seed, p_cell_size, p_period, p_support, p_cut, p_distribution, p_subdivisions, p_jitter, p_weights, p_poisson_lo, p_poisson_size, p_poisson_table, p_search_steps, p_keep, p_keep_layer, p_select_mode, p_select_type, p_select_layer, p_grid, p_kernels, p_kernel_table, p_rotation, p_scale, p_rot0, p_inv_scale0, p_lattice, p_affine, rng), LCSN_MAX_IMPULSES);
             int cell_kernel = 0;
             if (p_select_mode == LCSN_SELECT_CELL) {
                 cell_kernel = gx + grid.x * gy;
@@ -1199,7 +1259,7 @@ vec3 lcsn_impl_spot_1(int rec, ivec2 pcell, vec2 poff) {
             int kx = 0;
             int ky = 0;
             for (int k = 0; k < n; ++k) {
-                vec2 local = lcsn_impl_impulse_local(p_rec, p_seed, p_cell_size, p_period, p_support, p_cut, p_distribution, p_subdivisions, p_jitter, p_weights, p_poisson_lo, p_poisson_size, p_poisson_table, p_search_steps, p_keep, p_keep_layer, p_select_mode, p_select_type, p_select_layer, p_grid, p_kernels, p_kernel_table, p_rotation, p_scale, p_rot0, p_inv_scale0, rng, kx, ky);
+                vec2 local = lcsn_impl_impulse_local(p_rec, p_seed, p_cell_size, p_period, p_support, p_cut, p_distribution, p_subdivisions, p_jitter, p_weights, p_poisson_lo, p_poisson_size, p_poisson_table, p_search_steps, p_keep, p_keep_layer, p_select_mode, p_select_type, p_select_layer, p_grid, p_kernels, p_kernel_table, p_rotation, p_scale, p_rot0, p_inv_scale0, p_lattice, p_affine, rng, kx, ky);
                 float ddx = g.x - (float(dx) + local.x);
                 float ddy = g.y - (float(dy) + local.y);
                 if (ddx * ddx + ddy * ddy < r2) {
@@ -1207,7 +1267,7 @@ vec3 lcsn_impl_spot_1(int rec, ivec2 pcell, vec2 poff) {
                     int kernel;
                     vec2 rot;
                     float inv_scale;
-                    lcsn_impl_impulse_1(p_rec, p_seed, p_cell_size, p_period, p_support, p_cut, p_distribution, p_subdivisions, p_jitter, p_weights, p_poisson_lo, p_poisson_size, p_poisson_table, p_search_steps, p_keep, p_keep_layer, p_select_mode, p_select_type, p_select_layer, p_grid, p_kernels, p_kernel_table, p_rotation, p_scale, p_rot0, p_inv_scale0, c, cell_kernel, rng, local, weight, kernel, rot, inv_scale);
+                    lcsn_impl_impulse_1(p_rec, p_seed, p_cell_size, p_period, p_support, p_cut, p_distribution, p_subdivisions, p_jitter, p_weights, p_poisson_lo, p_poisson_size, p_poisson_table, p_search_steps, p_keep, p_keep_layer, p_select_mode, p_select_type, p_select_layer, p_grid, p_kernels, p_kernel_table, p_rotation, p_scale, p_rot0, p_inv_scale0, p_lattice, p_affine, c, cell_kernel, rng, local, weight, kernel, rot, inv_scale);
                     if (weight != 0.0) {
                         vec2 q = vec2((rot.x * ddx + rot.y * ddy) * inv_scale, (rot.x * ddy - rot.y * ddx) * inv_scale);
                         ivec2 kr = lcsn_impl_kernel_range(p_kernel_table, kernel);
@@ -1234,6 +1294,7 @@ vec3 lcsn_impl_spot_1(int rec, ivec2 pcell, vec2 poff) {
             gy = 0;
         }
     }
+    s = lcsn_impl_spot_lattice_grad(p_rec, p_seed, p_cell_size, p_period, p_support, p_cut, p_distribution, p_subdivisions, p_jitter, p_weights, p_poisson_lo, p_poisson_size, p_poisson_table, p_search_steps, p_keep, p_keep_layer, p_select_mode, p_select_type, p_select_layer, p_grid, p_kernels, p_kernel_table, p_rotation, p_scale, p_rot0, p_inv_scale0, p_lattice, p_affine, s);
     s.y = s.y / float(p_cell_size);
     s.z = s.z / float(p_cell_size);
     return s;
@@ -1379,7 +1440,7 @@ vec3 lcsn_normal(vec3 e, float bump) {
 //   returns  vec3(value, d/dqx, d/dqy)
 //   cost     1.5 fetches and at most one exp per Gaussian
 vec3 lcsn_kernel(int layer, int kernel, vec2 q) {
-    int p_rec; uint p_seed; int p_cell_size; ivec2 p_period; float p_support; vec3 p_cut; int p_distribution; int p_subdivisions; float p_jitter; int p_weights; int p_poisson_lo; int p_poisson_size; int p_poisson_table; int p_search_steps; int p_keep; int p_keep_layer; int p_select_mode; int p_select_type; int p_select_layer; ivec2 p_grid; int p_kernels; int p_kernel_table; vec3 p_rotation; vec3 p_scale; vec2 p_rot0; float p_inv_scale0; lcsn_impl_load_spot(lcsn_impl_layer_record(layer), p_rec, p_seed, p_cell_size, p_period, p_support, p_cut, p_distribution, p_subdivisions, p_jitter, p_weights, p_poisson_lo, p_poisson_size, p_poisson_table, p_search_steps, p_keep, p_keep_layer, p_select_mode, p_select_type, p_select_layer, p_grid, p_kernels, p_kernel_table, p_rotation, p_scale, p_rot0, p_inv_scale0);
+    int p_rec; uint p_seed; int p_cell_size; ivec2 p_period; float p_support; vec3 p_cut; int p_distribution; int p_subdivisions; float p_jitter; int p_weights; int p_poisson_lo; int p_poisson_size; int p_poisson_table; int p_search_steps; int p_keep; int p_keep_layer; int p_select_mode; int p_select_type; int p_select_layer; ivec2 p_grid; int p_kernels; int p_kernel_table; vec3 p_rotation; vec3 p_scale; vec2 p_rot0; float p_inv_scale0; ivec4 p_lattice; bool p_affine; lcsn_impl_load_spot(lcsn_impl_layer_record(layer), p_rec, p_seed, p_cell_size, p_period, p_support, p_cut, p_distribution, p_subdivisions, p_jitter, p_weights, p_poisson_lo, p_poisson_size, p_poisson_table, p_search_steps, p_keep, p_keep_layer, p_select_mode, p_select_type, p_select_layer, p_grid, p_kernels, p_kernel_table, p_rotation, p_scale, p_rot0, p_inv_scale0, p_lattice, p_affine);
     ivec2 kr = lcsn_impl_kernel_range(p_kernel_table, kernel);
     return lcsn_impl_kernel(kr.x, kr.y, p_cut, q);
 }
@@ -1389,9 +1450,9 @@ vec3 lcsn_kernel(int layer, int kernel, vec2 q) {
 //   returns  s*s (jittered) or the Poisson count drawn from the cell's stream
 //   cost     3 hashes, 1 PRNG step and <= 9 fetches
 int lcsn_impulse_count(int layer, ivec2 cell) {
-    int p_rec; uint p_seed; int p_cell_size; ivec2 p_period; float p_support; vec3 p_cut; int p_distribution; int p_subdivisions; float p_jitter; int p_weights; int p_poisson_lo; int p_poisson_size; int p_poisson_table; int p_search_steps; int p_keep; int p_keep_layer; int p_select_mode; int p_select_type; int p_select_layer; ivec2 p_grid; int p_kernels; int p_kernel_table; vec3 p_rotation; vec3 p_scale; vec2 p_rot0; float p_inv_scale0; lcsn_impl_load_spot(lcsn_impl_layer_record(layer), p_rec, p_seed, p_cell_size, p_period, p_support, p_cut, p_distribution, p_subdivisions, p_jitter, p_weights, p_poisson_lo, p_poisson_size, p_poisson_table, p_search_steps, p_keep, p_keep_layer, p_select_mode, p_select_type, p_select_layer, p_grid, p_kernels, p_kernel_table, p_rotation, p_scale, p_rot0, p_inv_scale0);
+    int p_rec; uint p_seed; int p_cell_size; ivec2 p_period; float p_support; vec3 p_cut; int p_distribution; int p_subdivisions; float p_jitter; int p_weights; int p_poisson_lo; int p_poisson_size; int p_poisson_table; int p_search_steps; int p_keep; int p_keep_layer; int p_select_mode; int p_select_type; int p_select_layer; ivec2 p_grid; int p_kernels; int p_kernel_table; vec3 p_rotation; vec3 p_scale; vec2 p_rot0; float p_inv_scale0; ivec4 p_lattice; bool p_affine; lcsn_impl_load_spot(lcsn_impl_layer_record(layer), p_rec, p_seed, p_cell_size, p_period, p_support, p_cut, p_distribution, p_subdivisions, p_jitter, p_weights, p_poisson_lo, p_poisson_size, p_poisson_table, p_search_steps, p_keep, p_keep_layer, p_select_mode, p_select_type, p_select_layer, p_grid, p_kernels, p_kernel_table, p_rotation, p_scale, p_rot0, p_inv_scale0, p_lattice, p_affine);
     uint rng = lcsn_cell_seed(lcsn_impl_wrap_cell(cell, p_period), p_seed);
-    return lcsn_impl_impulse_count(p_rec, p_seed, p_cell_size, p_period, p_support, p_cut, p_distribution, p_subdivisions, p_jitter, p_weights, p_poisson_lo, p_poisson_size, p_poisson_table, p_search_steps, p_keep, p_keep_layer, p_select_mode, p_select_type, p_select_layer, p_grid, p_kernels, p_kernel_table, p_rotation, p_scale, p_rot0, p_inv_scale0, rng);
+    return lcsn_impl_impulse_count(p_rec, p_seed, p_cell_size, p_period, p_support, p_cut, p_distribution, p_subdivisions, p_jitter, p_weights, p_poisson_lo, p_poisson_size, p_poisson_table, p_search_steps, p_keep, p_keep_layer, p_select_mode, p_select_type, p_select_layer, p_grid, p_kernels, p_kernel_table, p_rotation, p_scale, p_rot0, p_inv_scale0, p_lattice, p_affine, rng);
 }
 
 // lcsn_impulse -- impulse k of lattice cell `cell` of spot layer `layer` (debug views, tests).
@@ -1400,19 +1461,19 @@ int lcsn_impulse_count(int layer, ivec2 cell) {
 //   returns    vec4(local.x, local.y, weight (0 when the density test drops it), kernel index)
 //   cost       k + LCSN_IMPULSE_DRAWS stream steps plus one impulse's density evaluations
 vec4 lcsn_impulse(int layer, ivec2 cell, int k, out vec3 transform) {
-    int p_rec; uint p_seed; int p_cell_size; ivec2 p_period; float p_support; vec3 p_cut; int p_distribution; int p_subdivisions; float p_jitter; int p_weights; int p_poisson_lo; int p_poisson_size; int p_poisson_table; int p_search_steps; int p_keep; int p_keep_layer; int p_select_mode; int p_select_type; int p_select_layer; ivec2 p_grid; int p_kernels; int p_kernel_table; vec3 p_rotation; vec3 p_scale; vec2 p_rot0; float p_inv_scale0; lcsn_impl_load_spot(lcsn_impl_layer_record(layer), p_rec, p_seed, p_cell_size, p_period, p_support, p_cut, p_distribution, p_subdivisions, p_jitter, p_weights, p_poisson_lo, p_poisson_size, p_poisson_table, p_search_steps, p_keep, p_keep_layer, p_select_mode, p_select_type, p_select_layer, p_grid, p_kernels, p_kernel_table, p_rotation, p_scale, p_rot0, p_inv_scale0);
+    int p_rec; uint p_seed; int p_cell_size; ivec2 p_period; float p_support; vec3 p_cut; int p_distribution; int p_subdivisions; float p_jitter; int p_weights; int p_poisson_lo; int p_poisson_size; int p_poisson_table; int p_search_steps; int p_keep; int p_keep_layer; int p_select_mode; int p_select_type; int p_select_layer; ivec2 p_grid; int p_kernels; int p_kernel_table; vec3 p_rotation; vec3 p_scale; vec2 p_rot0; float p_inv_scale0; ivec4 p_lattice; bool p_affine; lcsn_impl_load_spot(lcsn_impl_layer_record(layer), p_rec, p_seed, p_cell_size, p_period, p_support, p_cut, p_distribution, p_subdivisions, p_jitter, p_weights, p_poisson_lo, p_poisson_size, p_poisson_table, p_search_steps, p_keep, p_keep_layer, p_select_mode, p_select_type, p_select_layer, p_grid, p_kernels, p_kernel_table, p_rotation, p_scale, p_rot0, p_inv_scale0, p_lattice, p_affine);
     uint rng = lcsn_cell_seed(lcsn_impl_wrap_cell(cell, p_period), p_seed);
-    int n = lcsn_impl_impulse_count(p_rec, p_seed, p_cell_size, p_period, p_support, p_cut, p_distribution, p_subdivisions, p_jitter, p_weights, p_poisson_lo, p_poisson_size, p_poisson_table, p_search_steps, p_keep, p_keep_layer, p_select_mode, p_select_type, p_select_layer, p_grid, p_kernels, p_kernel_table, p_rotation, p_scale, p_rot0, p_inv_scale0, rng);
+    int n = lcsn_impl_impulse_count(p_rec, p_seed, p_cell_size, p_period, p_support, p_cut, p_distribution, p_subdivisions, p_jitter, p_weights, p_poisson_lo, p_poisson_size, p_poisson_table, p_search_steps, p_keep, p_keep_layer, p_select_mode, p_select_type, p_select_layer, p_grid, p_kernels, p_kernel_table, p_rotation, p_scale, p_rot0, p_inv_scale0, p_lattice, p_affine, rng);
     for (int j = 0; j < min(k, LCSN_MAX_IMPULSES); ++j) {
         rng = rng * LCSN_PCG_MUL_7 + LCSN_PCG_ADD_7;   // skip one impulse (its LCSN_IMPULSE_DRAWS draws)
     }
     int s = max(p_subdivisions, 1);
-    vec2 local = lcsn_impl_impulse_local(p_rec, p_seed, p_cell_size, p_period, p_support, p_cut, p_distribution, p_subdivisions, p_jitter, p_weights, p_poisson_lo, p_poisson_size, p_poisson_table, p_search_steps, p_keep, p_keep_layer, p_select_mode, p_select_type, p_select_layer, p_grid, p_kernels, p_kernel_table, p_rotation, p_scale, p_rot0, p_inv_scale0, rng, k % s, k / s);
+    vec2 local = lcsn_impl_impulse_local(p_rec, p_seed, p_cell_size, p_period, p_support, p_cut, p_distribution, p_subdivisions, p_jitter, p_weights, p_poisson_lo, p_poisson_size, p_poisson_table, p_search_steps, p_keep, p_keep_layer, p_select_mode, p_select_type, p_select_layer, p_grid, p_kernels, p_kernel_table, p_rotation, p_scale, p_rot0, p_inv_scale0, p_lattice, p_affine, rng, k % s, k / s);
     float weight;
     int kernel;
     vec2 rot;
     float inv_scale;
-    lcsn_impl_impulse_1(p_rec, p_seed, p_cell_size, p_period, p_support, p_cut, p_distribution, p_subdivisions, p_jitter, p_weights, p_poisson_lo, p_poisson_size, p_poisson_table, p_search_steps, p_keep, p_keep_layer, p_select_mode, p_select_type, p_select_layer, p_grid, p_kernels, p_kernel_table, p_rotation, p_scale, p_rot0, p_inv_scale0, cell, lcsn_impl_cell_kernel(p_rec, p_seed, p_cell_size, p_period, p_support, p_cut, p_distribution, p_subdivisions, p_jitter, p_weights, p_poisson_lo, p_poisson_size, p_poisson_table, p_search_steps, p_keep, p_keep_layer, p_select_mode, p_select_type, p_select_layer, p_grid, p_kernels, p_kernel_table, p_rotation, p_scale, p_rot0, p_inv_scale0, cell), rng, local, weight, kernel, rot, inv_scale);
+    lcsn_impl_impulse_1(p_rec, p_seed, p_cell_size, p_period, p_support, p_cut, p_distribution, p_subdivisions, p_jitter, p_weights, p_poisson_lo, p_poisson_size, p_poisson_table, p_search_steps, p_keep, p_keep_layer, p_select_mode, p_select_type, p_select_layer, p_grid, p_kernels, p_kernel_table, p_rotation, p_scale, p_rot0, p_inv_scale0, p_lattice, p_affine, cell, lcsn_impl_cell_kernel(p_rec, p_seed, p_cell_size, p_period, p_support, p_cut, p_distribution, p_subdivisions, p_jitter, p_weights, p_poisson_lo, p_poisson_size, p_poisson_table, p_search_steps, p_keep, p_keep_layer, p_select_mode, p_select_type, p_select_layer, p_grid, p_kernels, p_kernel_table, p_rotation, p_scale, p_rot0, p_inv_scale0, p_lattice, p_affine, cell), rng, local, weight, kernel, rot, inv_scale);
     transform = vec3(rot.x, rot.y, inv_scale);
     return vec4(local.x, local.y, weight, float(kernel));
 }

@@ -32,8 +32,13 @@ constexpr int kPoints = kWidth * 8;  // a 64 x 8 framebuffer per case (512 point
 
 // GLSL 4.50 and GLSL ES 3.00 run every location through every data path; GLSL 3.30 (the same text
 // as 4.50 under another #version), HLSL and Godot run the farthest location through every data path
-// (keeping the suite within ~2 minutes on 2 llvmpipe cores).
+// (keeping the suite within ~2 minutes on 2 llvmpipe cores), and every location for the affine-lattice
+// textures.
+// The affine-lattice textures (issue 11) run every location in every dialect.
 bool full_matrix(const DialectSpec& d) { return d.key == "glsl450" || d.key == "es300"; }
+bool every_location(const DialectSpec& d, const TestTexture& t) {
+    return full_matrix(d) || t.name.rfind("affine-lattice", 0) == 0;
+}
 
 const std::vector<TestTexture>& textures() {
     static const std::vector<TestTexture> t = all_textures();
@@ -87,7 +92,7 @@ TEST_P(GpuParity, EvalAllTexturesAllPaths) {
     for (const TestTexture& t : textures()) {
         const GpuData data = pack_gpu_data(t.compiled);
         for (const Location& loc : kLocations) {
-            if (!full_matrix(d) && std::string(loc.name) != "1e6") continue;
+            if (!every_location(d, t) && std::string(loc.name) != "1e6") continue;
             const Reference ref = reference(t, loc);
             for (gl::DataPath path : d.paths) {
                 const std::vector<float> out = run_points(d, path, data, kEval, 0, ref.points);

@@ -278,6 +278,26 @@ std::vector<TestTexture> targeted_textures() {
         t.output.clamp = true;
         m.emplace_back("composite-clamped", t);
     }
+    {  // Affine lattice (docs/model.md section 1): rotated and sheared, g = M p / 8 with M = [[5, -3], [2, 4]]
+       // (det 26), jittered 2x2, kernel per cell from a 2x1 grid and a profile density in layer coordinates.
+        SpotLayer l = jittered_layer(2, 0.7, {kernel({gauss(1, 0.05, 0, 0.15, 0.06, 0.3)}), kernel({gauss(-0.8, 0, 0, 0.08, 0.12, 0)})});
+        l.cell_size = 8;
+        l.lattice = {5, -3, 2, 4};
+        l.kernel_select.mode = KernelSelectMode::Cell;
+        l.kernel_select.grid = {2, 1};
+        DensityProfile p;
+        p.period = {3, 2};
+        p.base = 0.2;
+        p.shapes = {shape(ShapeKind::Ellipse, 1.0, 1.0, 0.8, 0.5, 0.3, 1.0, 0.5)};
+        l.density = p;
+        m.emplace_back("affine-lattice-rotated-sheared", texture_of({l}));
+    }
+    {  // Affine lattice with cell size 1 and a negative entry, Poisson impulses, random rotation.
+        SpotLayer l = poisson_layer(3, {kernel({gauss(1, 0, 0, 0.2, 0.07, 0.2), gauss(0.4, 0.1, 0.05, 0.05, 0.05, 0)})});
+        l.lattice = {1, 1, -1, 2};
+        l.rotation = {0.0, 2 * pi, ParamSource::Random, -1};
+        m.emplace_back("affine-lattice-poisson", texture_of({l}));
+    }
     {  // Large cells (1000 texture units), negative and far coordinates: integer floor division.
         SpotLayer l = poisson_layer(4, {kernel({gauss(1, 0, 0, 0.3, 0.2, 0.5)})});
         l.cell_size = 1000;

@@ -1,6 +1,6 @@
 // The affine lattice of a spot layer (SpotLayer::lattice, docs/model.md section 1): layer coordinates
 // g = M p / N. Checked against the square lattice (the same layer with M = I, evaluated at M p), the
-// splat renderer against the point evaluator, the GPU packer's refusal; the moments are in
+// splat renderer against the point evaluator, the GPU packer's LATTICE record; the moments are in
 // test_statistics.cpp (Stats.AffineLatticeMoments).
 #include <gtest/gtest.h>
 
@@ -100,16 +100,25 @@ TEST(AffineLattice, SplatMatchesPointEvaluator) {
     }
 }
 
-// The GPU data layout has no affine lattice yet: pack refuses it, naming the layer and the field.
-TEST(AffineLattice, GpuPackRefusesIt) {
-    const CompiledTexture tex = compile(lattice_texture({3, -1, 1, 2}, 8));
+// The GPU data carries the lattice in the spot record's LATTICE vec4 (M row-major, exact integers);
+// the identity is packed as (1, 0, 0, 1). Parity of the shaders: tests/gpu (targeted texture
+// "affine-lattice-rotated-sheared"). An entry past the limit is refused, naming the field.
+TEST(AffineLattice, GpuPackCarriesIt) {
+    namespace L = lcsn::gpu_layout;
+    const auto lattice_of = [](const std::vector<glm::vec4>& d) {
+        const int rec = static_cast<int>(d[L::kHeaderLayers].x);
+        const glm::vec4 v = d[static_cast<size_t>(rec + L::kSpotLattice)];
+        return std::array<float, 4>{v.x, v.y, v.z, v.w};
+    };
+    EXPECT_EQ(lattice_of(lcsn::pack_gpu(compile(lattice_texture({3, -1, 1, 2}, 8)))), (std::array<float, 4>{3, -1, 1, 2}));
+    EXPECT_EQ(lattice_of(lcsn::pack_gpu(compile(lattice_texture({1, 0, 0, 1}, 8)))), (std::array<float, 4>{1, 0, 0, 1}));
+    CompiledTexture bad = compile(lattice_texture({3, -1, 1, 2}, 8));
+    std::get<lcsn::CSpot>(bad.layers[0].body).lattice[2] = 65;
     try {
-        lcsn::pack_gpu(tex);
+        lcsn::pack_gpu(bad);
         ADD_FAILURE() << "no error";
     } catch (const std::invalid_argument& e) {
         const std::string msg = e.what();
-        EXPECT_NE(msg.find("layers[0].lattice"), std::string::npos) << msg;
-        EXPECT_NE(msg.find("[[3, -1], [1, 2]]"), std::string::npos) << msg;
+        EXPECT_NE(msg.find("layers[0].lattice[1][0]"), std::string::npos) << msg;
     }
-    EXPECT_NO_THROW(lcsn::pack_gpu(compile(lattice_texture({1, 0, 0, 1}, 8))));
 }

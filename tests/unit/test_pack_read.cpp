@@ -69,8 +69,8 @@ TEST(PackRead, DisagreementsNameTheField) {
     std::memcpy(&nan[16 * 9], &q, 4);
     EXPECT_NE(error_of([&] { lcsn::read_ubo(ubo.dump(), nan, "x"); }).find("not finite"), std::string::npos);
     std::string version = bin;
-    const float two = 2.0f;
-    std::memcpy(&version[0], &two, 4);
+    const float other = static_cast<float>(lcsn::gpu_layout::kVersion + 1);  // a version this build does not read
+    std::memcpy(&version[0], &other, 4);
     EXPECT_NE(error_of([&] { lcsn::read_ubo(ubo.dump(), version, "x"); }).find("layout version"), std::string::npos);
     // Texels after the array must be zero.
     if (raw.size() > bin.size()) {

@@ -8,7 +8,7 @@
 
 namespace lcsn {
 namespace gpu_layout {
-constexpr int kVersion = 1;          // header INFO.x; the shader checks it (lcsn_supported)
+constexpr int kVersion = 2;          // header INFO.x; the shader checks it (lcsn_supported)
 constexpr int kTexelsPerRow = 256;   // texture data path: vec4 i is texel (i % 256, i / 256)
 
 // Feature bits of header INFO.w: what a texture needs from the shader's compile-time options.
@@ -39,7 +39,8 @@ constexpr int kSpotRotation = 7;         // (kernel table offset, rotation.min, 
 constexpr int kSpotScale = 8;            // (scale.min, scale.range, scale.layer (-1: random), 0)
 constexpr int kSpotDensity = 9;          // density source of the keep test
 constexpr int kSpotSelectDensity = 12;   // density source of kernel choice by density
-constexpr int kSpotSize = 15;            // vec4 per spot record
+constexpr int kSpotLattice = 15;         // (lattice M[0][0] (g = M p / cell_size), M[0][1], M[1][0], M[1][1])
+constexpr int kSpotSize = 16;            // vec4 per spot record
 
 // ---- Density source (3 vec4 inside a spot record) ----
 constexpr int kDensityType = 0;          // (type (LCSN_DENSITY_*), constant value, period.x (profile, image; else 1), period.y)
@@ -140,6 +141,7 @@ inline constexpr Field kFields[] = {
     {"REC_SPOT", "LCSN_REC_SPOT_SCALE", 8, 1, "", {"scale.min", "scale.range", "scale.layer (-1: random)", "0"}},
     {"REC_SPOT", "LCSN_REC_SPOT_DENSITY", 9, 3, "DSRC", {"", "", "", ""}},
     {"REC_SPOT", "LCSN_REC_SPOT_SELECT_DENSITY", 12, 3, "DSRC", {"", "", "", ""}},
+    {"REC_SPOT", "LCSN_REC_SPOT_LATTICE", 15, 1, "", {"lattice M[0][0] (g = M p / cell_size)", "M[0][1]", "M[1][0]", "M[1][1]"}},
     {"DSRC", "LCSN_DSRC_TYPE", 0, 1, "", {"type (LCSN_DENSITY_*)", "constant value", "period.x (profile, image; else 1)", "period.y"}},
     {"DSRC", "LCSN_DSRC_SHAPES", 1, 1, "", {"profile base", "shape count", "image size.x", "image size.y"}},
     {"DSRC", "LCSN_DSRC_DATA", 2, 1, "", {"payload offset (shapes or texels)", "layer index (LCSN_DENSITY_LAYER) or -1", "0", "0"}},

@@ -22,7 +22,7 @@ namespace Lcsn
         public const string ArrayProperty = "lcsn_data";
         public const string ArrayKeyword = "LCSN_USE_ARRAY";
         public const int TexelsPerRow = 256;   // LCSN_DATA_WIDTH
-        public const int LayoutVersion = 1;    // header vec4 0 .x
+        public const int LayoutVersion = 2;    // header vec4 0 .x (gpu_layout::kVersion)
 
         [Serializable]
         private class TexJson

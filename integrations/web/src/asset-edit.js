@@ -21,6 +21,26 @@ export function setIn(asset, path, value) {
   return out;
 }
 
+// The affine lattice of spot layer `layer` (docs/model.md section 1: g = M p / cell_size, M integer,
+// row-major [[m00, m01], [m10, m11]]); the identity when the asset leaves it out (to_json writes it only
+// when it is not the identity).
+export function latticeOf(asset, layer) {
+  const m = asset.layers[layer].lattice;
+  return m ? [[m[0][0], m[0][1]], [m[1][0], m[1][1]]] : [[1, 0], [0, 1]];
+}
+
+// A copy with entry (r, c) of the layer's lattice set to the integer v; the field is dropped when the
+// result is the identity, as the server writes it. Validity (det != 0, |entry| <= 64, no tiling) is the
+// server's check.
+export function setLatticeEntry(asset, layer, r, c, v) {
+  const out = clone(asset);
+  const m = latticeOf(asset, layer);
+  m[r][c] = v;
+  if (m[0][0] === 1 && m[0][1] === 0 && m[1][0] === 0 && m[1][1] === 1) delete out.layers[layer].lattice;
+  else out.layers[layer].lattice = m;
+  return out;
+}
+
 export function spotLayerIndices(asset) {
   return asset.layers.map((l, i) => (l.type === 'spot' ? i : -1)).filter((i) => i >= 0);
 }

@@ -60,6 +60,13 @@ function distributionSection(ctx, layer) {
     rows.push(row('mean per cell', 'Mean number of impulses per cell (0..256]',
       numberInput({ value: d.mean, min: 0.25, max: 64, step: 0.25, name: 'mean', onChange: setter(ctx, [...base, 'mean']) })));
   }
+  const m = edit.latticeOf(ctx.asset, L);
+  const entry = (r, c) => numberInput({ value: m[r][c], min: -8, max: 8, step: 1, integer: true, name: `lattice-${r}${c}`,
+    onChange: (v) => ctx.commit(edit.setLatticeEntry(ctx.asset, L, r, c, v), { structural: false }) });
+  rows.push(
+    row('lattice row 1', 'Affine lattice M (layer cell = M p / cell size): [[1, 0], [0, 1]] is the square lattice; other integer rows rotate, shear or stretch the cells (determinant must not be 0)',
+      el('span', { class: 'pair' }, entry(0, 0), entry(0, 1))),
+    row('lattice row 2', 'Second row of the affine lattice M', el('span', { class: 'pair' }, entry(1, 0), entry(1, 1))));
   return section('Distribution', 'Where the spots are (impulse distribution)', ...rows);
 }
 

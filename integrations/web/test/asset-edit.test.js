@@ -21,6 +21,18 @@ describe('asset edits', () => {
     expect(() => edit.setIn(a, ['layers', 5, 'weight'], 1)).toThrow(/no field layers.5.weight/);
   });
 
+  it('edits the affine lattice: identity when absent, dropped again when set back to the identity', () => {
+    const a = asset();
+    expect(edit.latticeOf(a, 0)).toEqual([[1, 0], [0, 1]]);
+    const b = edit.setLatticeEntry(a, 0, 0, 1, -2);
+    expect(b.layers[0].lattice).toEqual([[1, -2], [0, 1]]);
+    expect(a.layers[0].lattice).toBeUndefined();
+    const c = edit.setLatticeEntry(edit.setLatticeEntry(b, 0, 1, 0, 3), 0, 1, 1, 4);
+    expect(edit.latticeOf(c, 0)).toEqual([[1, -2], [3, 4]]);
+    const d = edit.setLatticeEntry(edit.setLatticeEntry(edit.setLatticeEntry(c, 0, 0, 1, 0), 0, 1, 0, 0), 0, 1, 1, 1);
+    expect(d.layers[0].lattice).toBeUndefined();
+  });
+
   it('adds, edits and removes Gaussians; a kernel keeps at least one', () => {
     let a = edit.addGaussian(asset(), 0, 0);
     expect(a.layers[0].kernels[0].gaussians).toHaveLength(2);

@@ -26,7 +26,7 @@ class_name LcsnLoader
 extends RefCounted
 
 const TEXELS_PER_ROW := 256   # LCSN_DATA_WIDTH
-const LAYOUT_VERSION := 1     # header vec4 0 .x
+const LAYOUT_VERSION := 2     # header vec4 0 .x (gpu_layout::kVersion)
 const EXECUTABLE_SETTING := "lcsn/executable"
 
 
