@@ -3,8 +3,8 @@
 #
 #   bash scripts/fuzz.sh --build            configure + build the fuzz targets only
 #   bash scripts/fuzz.sh [TARGET|all] [SECONDS] [libFuzzer options...]
-#                                           build, then run TARGET (asset, image, pack_read, serve;
-#                                           default all) for SECONDS each (default 60)
+#                                           build, then run TARGET (asset, asset_full, image,
+#                                           pack_read, serve; default all) for SECONDS each (default 60)
 #
 # Builds with Debian's clang into its own folder ($LCSN_FUZZ_BUILD, default build/fuzz), every file
 # compiled with -fsanitize=fuzzer-no-link,address,undefined (UBSan fatal) and the targets linked with
@@ -18,7 +18,7 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 ROOT="$PWD"
 BUILD="${LCSN_FUZZ_BUILD:-$ROOT/build/fuzz}"
-TARGETS=(asset image pack_read serve)
+TARGETS=(asset asset_full image pack_read serve)
 
 build() {
   command -v clang++ >/dev/null || { echo "fuzz.sh: clang++ not found: apt-get install clang (scripts/setup.sh installs it)" >&2; exit 1; }
@@ -60,20 +60,35 @@ run() {
   local bin="$BUILD/tests/fuzz/lcsn_fuzz_$name"
   local corpus="$BUILD/corpus/$name" findings="$BUILD/findings/$name" work="$BUILD/work/$name"
   mkdir -p "$corpus" "$findings" "$work"
-  local seeds=("$ROOT/tests/fuzz/seeds/$name")
-  [ -d "$ROOT/tests/fuzz/regressions/$name" ] && seeds+=("$ROOT/tests/fuzz/regressions/$name")
-  [ "$name" = asset ] && seeds+=("$ROOT/examples")
+  # asset_full: fuzz_asset.cpp without its bound on the models compiled; the asset seeds, dictionary
+  # and corpus (read, not written) seed it.
+  local kind="$name"
+  [ "$name" = asset_full ] && kind=asset
+  local seeds=("$ROOT/tests/fuzz/seeds/$kind")
+  [ -d "$ROOT/tests/fuzz/regressions/$kind" ] && seeds+=("$ROOT/tests/fuzz/regressions/$kind")
+  [ "$kind" = asset ] && seeds+=("$ROOT/examples")
+  [ "$name" = asset_full ] && [ -d "$BUILD/corpus/asset" ] && seeds+=("$BUILD/corpus/asset")
   [ "$name" = image ] && seeds+=("$BUILD/generated-seeds/image")
   local dict=()
-  [ -f "$ROOT/tests/fuzz/$name.dict" ] && dict=(-dict="$ROOT/tests/fuzz/$name.dict")
+  [ -f "$ROOT/tests/fuzz/$kind.dict" ] && dict=(-dict="$ROOT/tests/fuzz/$kind.dict")
   local nice=()
   [ -n "${LCSN_FUZZ_NICE:-}" ] && nice=(nice -n "$LCSN_FUZZ_NICE")
+  # Scratch files ($TMPDIR; fuzz_image rewrites its input file for every input): in a folder of its own
+  # on a tmpfs (/dev/shm) where there is one, removed afterwards.
+  local tmp="$work"
+  if [ -d /dev/shm ] && [ -w /dev/shm ]; then
+    tmp=$(mktemp -d /dev/shm/lcsn-fuzz-$name.XXXXXX)
+    trap 'rm -rf "'"$tmp"'"' EXIT
+  fi
   echo "fuzz.sh: $name for ${seconds} s (corpus $corpus)"
   # An empty working folder: relative density-image paths in fuzzed assets resolve there.
-  (cd "$work" && TMPDIR="$work" ASAN_OPTIONS="detect_leaks=1:abort_on_error=1:symbolize=1" \
+  local rc=0
+  (cd "$work" && TMPDIR="$tmp" ASAN_OPTIONS="detect_leaks=1:abort_on_error=1:symbolize=1" \
      UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1" \
      "${nice[@]}" "$bin" "$corpus" "${seeds[@]}" "${dict[@]}" -max_total_time="$seconds" -timeout="${LCSN_FUZZ_TIMEOUT:-60}" \
-       -rss_limit_mb=2048 -max_len=65536 -print_final_stats=1 -artifact_prefix="$findings/" "$@")
+       -rss_limit_mb=2048 -max_len=65536 -print_final_stats=1 -artifact_prefix="$findings/" "$@") || rc=$?
+  [ "$tmp" = "$work" ] || { rm -rf "$tmp"; trap - EXIT; }
+  return $rc
 }
 
 if [ "${1:-}" = "--build" ]; then

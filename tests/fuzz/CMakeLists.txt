@@ -1,18 +1,24 @@
-# Fuzz targets (docs/reliability.md): asset, image, pack_read, serve (fuzz_NAME.cpp says what each
-# checks). Built two ways:
+# Fuzz targets (docs/reliability.md): asset, asset_full, image, pack_read, serve (fuzz_NAME.cpp says
+# what each checks; asset_full is fuzz_asset.cpp with LCSN_FUZZ_ASSET_FULL: no bound on the models
+# compiled). Built two ways:
 #  - LCSN_FUZZ=ON, by clang (scripts/fuzz.sh: its own build folder build/fuzz, every file compiled with
 #    -fsanitize=fuzzer-no-link,address,undefined): libFuzzer binaries lcsn_fuzz_NAME;
 #  - in the tests build (g++): the same targets with standalone_main.cpp, which replay the seeds and
 #    every kept finding (ctest fuzz.replay.NAME, label fuzz-replay, seconds); and ctest label `fuzz`:
 #    fuzz.build (scripts/fuzz.sh --build) then fuzz.run.NAME (scripts/fuzz.sh NAME 20, 20 s each).
 set(fuzz_dir ${CMAKE_CURRENT_SOURCE_DIR})
-set(LCSN_FUZZ_TARGETS asset image pack_read serve)
+set(LCSN_FUZZ_TARGETS asset asset_full image pack_read serve)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(LCSN_FUZZ_HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
 
 foreach(name ${LCSN_FUZZ_TARGETS})
   set(t lcsn_fuzz_${name})
-  add_executable(${t} ${fuzz_dir}/fuzz_${name}.cpp)
+  if(name STREQUAL "asset_full")
+    add_executable(${t} ${fuzz_dir}/fuzz_asset.cpp)
+    target_compile_definitions(${t} PRIVATE LCSN_FUZZ_ASSET_FULL=1)
+  else()
+    add_executable(${t} ${fuzz_dir}/fuzz_${name}.cpp)
+  endif()
   target_link_libraries(${t} PRIVATE lcsn::core nlohmann_json::nlohmann_json OpenImageIO::OpenImageIO)
   target_compile_options(${t} PRIVATE ${LCSN_STRICT_FP})
   if(LCSN_FUZZ)
@@ -32,8 +38,8 @@ if(NOT LCSN_FUZZ)
   # Replays: the committed seeds, the examples (asset) and every finding kept in regressions/NAME.
   foreach(name ${LCSN_FUZZ_TARGETS})
     set(inputs ${fuzz_dir}/seeds/${name} ${fuzz_dir}/regressions/${name})
-    if(name STREQUAL "asset")
-      list(APPEND inputs ${PROJECT_SOURCE_DIR}/examples)
+    if(name MATCHES "^asset")
+      set(inputs ${fuzz_dir}/seeds/asset ${fuzz_dir}/regressions/asset ${PROJECT_SOURCE_DIR}/examples)
     endif()
     add_test(NAME fuzz.replay.${name} COMMAND lcsn_fuzz_${name} ${inputs})
     set_tests_properties(fuzz.replay.${name} PROPERTIES LABELS fuzz-replay TIMEOUT 300
