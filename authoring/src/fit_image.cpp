@@ -41,7 +41,7 @@ const char* channel_name(int c, int channels) {
     return c < 4 ? rgba[c] : "extra";
 }
 
-// NaN / Inf check over the channels that are fitted (alpha and extra channels are ignored).
+// NaN / Inf / magnitude check over the channels that are fitted (alpha and extra channels are ignored).
 void check_finite(const Image& image, const std::string& name) {
     if (image.width <= 0 || image.height <= 0 || image.channels <= 0)
         throw FitError(name + ": the image is empty (" + std::to_string(image.width) + "x" +
@@ -57,6 +57,13 @@ void check_finite(const Image& image, const std::string& name) {
                     s << name << ": pixel (" << x << ", " << y << ") channel " << channel_name(c, image.channels)
                       << " is " << (std::isnan(v) ? "NaN" : (v > 0 ? "+Inf" : "-Inf"))
                       << "; expected finite values in every pixel";
+                    throw FitError(s.str());
+                }
+                if (std::fabs(double(v)) > kMaxPixelMagnitude) {
+                    std::ostringstream s;
+                    s << name << ": pixel (" << x << ", " << y << ") channel " << channel_name(c, image.channels)
+                      << " is " << v << "; expected values of magnitude at most " << kMaxPixelMagnitude
+                      << " in every pixel";
                     throw FitError(s.str());
                 }
             }

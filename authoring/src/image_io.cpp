@@ -198,6 +198,50 @@ void write_image(const Image& image, const std::string& path, const WriteOptions
     if (report) *report = rep;
 }
 
+namespace {
+
+// A scanline image's values as float. OpenImageIO's read_image, asked for float, stages a scanline
+// image in a buffer of about 64 MiB whatever the image's size (ImageInput::read_scanlines, 2.4: one
+// allocation per read, most of the time of reading a small image). Here: the file's own (native)
+// values, at most kReadChunkBytes of rows at a time, then OpenImageIO's conversion (convert_image, as
+// read_scanlines does), channel by channel where the channels have their own formats. Tiled files are
+// read by read_image, which converts tile by tile.
+constexpr size_t kReadChunkBytes = size_t{1} << 20;
+
+bool read_scanlines_as_float(OIIO::ImageInput& in, const OIIO::ImageSpec& spec, float* out) {
+    const int w = spec.width, nch = spec.nchannels;
+    const size_t pixel_bytes = spec.pixel_bytes(true);
+    const size_t row_bytes = pixel_bytes * static_cast<size_t>(w);
+    const int rows = static_cast<int>(std::clamp<size_t>(kReadChunkBytes / row_bytes, 1, size_t(spec.height)));
+    const OIIO::stride_t fx = OIIO::stride_t(nch) * OIIO::stride_t(sizeof(float)), fy = fx * w;
+    std::vector<unsigned char> buf(row_bytes * static_cast<size_t>(rows));
+    for (int y = 0; y < spec.height; y += rows) {
+        const int n = std::min(rows, spec.height - y);
+        if (!in.read_scanlines(0, 0, spec.y + y, spec.y + y + n, spec.z, 0, nch, OIIO::TypeDesc::UNKNOWN, buf.data()))
+            return false;
+        float* dst = out + static_cast<size_t>(y) * static_cast<size_t>(w) * static_cast<size_t>(nch);
+        if (spec.channelformats.empty()) {
+            if (!OIIO::convert_image(nch, w, n, 1, buf.data(), spec.format, OIIO::AutoStride, OIIO::AutoStride,
+                                     OIIO::AutoStride, dst, OIIO::TypeDesc::FLOAT, fx, fy, OIIO::AutoStride))
+                return false;
+            continue;
+        }
+        if (spec.channelformats.size() != static_cast<size_t>(nch)) return false;
+        size_t offset = 0;
+        for (int c = 0; c < nch; ++c) {
+            const OIIO::TypeDesc f = spec.channelformats[static_cast<size_t>(c)];
+            if (!OIIO::convert_image(1, w, n, 1, buf.data() + offset, f, OIIO::stride_t(pixel_bytes),
+                                     OIIO::stride_t(row_bytes), OIIO::AutoStride, dst + c, OIIO::TypeDesc::FLOAT, fx,
+                                     fy, OIIO::AutoStride))
+                return false;
+            offset += f.size();
+        }
+    }
+    return true;
+}
+
+}  // namespace
+
 Image read_image(const std::string& path) {
     std::unique_ptr<OIIO::ImageInput> in = OIIO::ImageInput::open(path);
     if (!in) throw std::runtime_error("cannot read " + path + ": " + oiio_error(""));
@@ -217,7 +261,10 @@ Image read_image(const std::string& path) {
     img.height = spec.height;
     img.channels = spec.nchannels;
     img.pixels.resize(static_cast<size_t>(spec.width) * spec.height * spec.nchannels);
-    if (!in->read_image(0, 0, 0, spec.nchannels, OIIO::TypeDesc::FLOAT, img.pixels.data())) {
+    const bool ok = spec.tile_width > 0
+                        ? in->read_image(0, 0, 0, spec.nchannels, OIIO::TypeDesc::FLOAT, img.pixels.data())
+                        : read_scanlines_as_float(*in, spec, img.pixels.data());
+    if (!ok) {
         const std::string e = oiio_error(in->geterror());
         in->close();
         throw std::runtime_error("cannot read " + path + ": " + e);

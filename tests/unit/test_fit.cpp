@@ -19,6 +19,7 @@
 #include <vector>
 
 #include <nlohmann/json.hpp>
+#include <OpenImageIO/imageio.h>
 
 #include "lcsn/asset.hpp"
 #include "lcsn/compiled.hpp"
@@ -584,6 +585,63 @@ TEST_F(FitCli, FitsCompareAndWritesAReport) {
 }
 
 // Every bad input: exit 1, a message naming the input and what was expected, and nothing written.
+// read_image reads scanline files in native values, a chunk of rows at a time, and converts them itself
+// (OpenImageIO's own float read stages every scanline image in ~64 MiB): the values are exactly those
+// of OpenImageIO's float read, for integer, half, float and mixed per-channel formats, tiled files and
+// an image of several chunks.
+TEST(FitImage, ReadImageMatchesOpenImageIOsFloatRead) {
+    std::string tmpl = (fs::temp_directory_path() / "lcsn-read-XXXXXX").string();
+    ASSERT_NE(::mkdtemp(tmpl.data()), nullptr);
+    const fs::path dir = tmpl;
+    struct Case {
+        std::string name;
+        int w, h, nch;
+        std::vector<OIIO::TypeDesc> formats;  // one: the file's format; several: one per channel
+        int tile;                             // 0: scanlines
+    };
+    const std::vector<Case> cases = {
+        {"rgba8.png", 512, 1100, 4, {OIIO::TypeDesc::UINT8}, 0},  // 2 KiB rows: 3 chunks of 1 MiB
+        {"grey16.png", 37, 5, 1, {OIIO::TypeDesc::UINT16}, 0},
+        {"rgb8.bmp", 13, 7, 3, {OIIO::TypeDesc::UINT8}, 0},
+        {"float.tif", 20, 30, 3, {OIIO::TypeDesc::FLOAT}, 0},
+        {"tiled16.tif", 40, 33, 2, {OIIO::TypeDesc::UINT16}, 16},
+        {"half.exr", 19, 11, 4, {OIIO::TypeDesc::HALF}, 0},
+        {"mixed.exr", 17, 9, 3, {OIIO::TypeDesc::HALF, OIIO::TypeDesc::FLOAT, OIIO::TypeDesc::HALF}, 0},
+    };
+    Lcg rng(7);
+    for (const Case& c : cases) {
+        SCOPED_TRACE(c.name);
+        const std::string path = (dir / c.name).string();
+        OIIO::ImageSpec spec(c.w, c.h, c.nch, c.formats[0]);
+        if (c.formats.size() > 1) spec.channelformats = c.formats;
+        if (c.tile) spec.tile_width = spec.tile_height = c.tile;
+        std::vector<float> values(size_t(c.w) * c.h * c.nch);
+        for (float& v : values) v = float(0.5 + 0.5 * rng.next());
+        {
+            auto out = OIIO::ImageOutput::create(path);
+            ASSERT_TRUE(out && out->open(path, spec));
+            ASSERT_TRUE(out->write_image(OIIO::TypeDesc::FLOAT, values.data()));
+            ASSERT_TRUE(out->close());
+        }
+        std::vector<float> expected(values.size());
+        {
+            auto in = OIIO::ImageInput::open(path);
+            ASSERT_TRUE(in);
+            EXPECT_EQ(in->spec().tile_width, c.tile);
+            EXPECT_EQ(in->spec().channelformats.size(), c.formats.size() > 1 ? c.formats.size() : 0u);
+            ASSERT_TRUE(in->read_image(0, 0, 0, c.nch, OIIO::TypeDesc::FLOAT, expected.data()));
+        }
+        const lcsn::Image im = lcsn::read_image(path);
+        ASSERT_EQ(im.width, c.w);
+        ASSERT_EQ(im.height, c.h);
+        ASSERT_EQ(im.channels, c.nch);
+        size_t differ = 0;
+        for (size_t i = 0; i < expected.size(); ++i) differ += im.pixels[i] != expected[i];
+        EXPECT_EQ(differ, 0u);
+    }
+    fs::remove_all(dir);
+}
+
 TEST_F(FitCli, BadInputExitsOneAndLeavesNothing) {
     write(generate_test_texture(TestTexture::Noise, 96, 96, 1), "good.png");
     write(generate_test_texture(TestTexture::Noise, 32, 32, 1), "small.png");
@@ -592,11 +650,13 @@ TEST_F(FitCli, BadInputExitsOneAndLeavesNothing) {
         std::ofstream(work_ / "corrupt.png") << "this is not an image";
         const std::string png = slurp(work_ / "good.png");  // a truncated PNG
         std::ofstream(work_ / "truncated.png", std::ios::binary) << png.substr(0, png.size() / 2);
-        Plane nan = generate_test_texture(TestTexture::Noise, 64, 64, 2), inf = nan;
+        Plane nan = generate_test_texture(TestTexture::Noise, 64, 64, 2), inf = nan, huge = nan;
         nan(10, 20) = std::numeric_limits<float>::quiet_NaN();
         inf(5, 6) = std::numeric_limits<float>::infinity();
+        huge(7, 9) = -4.6e30f;  // finite, but its square overflows float (a fuzz_image finding)
         write(nan, "nan.exr");
         write(inf, "inf.exr");
+        write(huge, "huge.exr");
         fs::create_directory(work_ / "folder");
         fs::create_directory(work_ / "notreport");
         std::ofstream(work_ / "notreport" / "keep.txt") << "user data";
@@ -613,6 +673,7 @@ TEST_F(FitCli, BadInputExitsOneAndLeavesNothing) {
         {"fit flat.png -o a.lcsn.json", "flat.png", "constant"},
         {"fit nan.exr -o a.lcsn.json", "nan.exr", "NaN"},
         {"fit inf.exr -o a.lcsn.json", "inf.exr", "Inf"},
+        {"fit huge.exr -o a.lcsn.json", "huge.exr", "pixel (7, 9) channel grey is -4.6e+30; expected values of magnitude at most 1e+12"},
         {"fit good.png -o a.lcsn.json --gaussians 0", "--gaussians", "1..64"},
         {"fit good.png -o a.lcsn.json --gaussians 65", "--gaussians", "1..64"},
         {"fit good.png -o a.lcsn.json --blocks 0x4", "--blocks", "1..16"},
@@ -626,6 +687,7 @@ TEST_F(FitCli, BadInputExitsOneAndLeavesNothing) {
         {"compare good.png small.png", "small.png", "same size"},
         {"compare good.png missing.png", "missing.png", "expected"},
         {"compare nan.exr nan.exr", "nan.exr", "NaN"},
+        {"compare huge.exr huge.exr", "huge.exr", "magnitude at most"},
     };
     std::vector<std::string> args;
     for (const Case& c : cases) args.push_back(c.args);

@@ -58,6 +58,10 @@ constexpr int kStrata = 4;                   // LRP strata (fewer when there are
 constexpr int kCosines = 8;                  // cosines per LRP cell (fewer when a stratum has fewer candidates)
 constexpr double kLrpPeriods = 2.0;          // LRP cell side ~ this many periods of the stratum's RMS frequency
 constexpr double kJitter = 0.1;              // spot impulse jitter (fraction of the cell)
+// Largest pixel magnitude fitted (linear light; HDR highlights are far below it). Squares and their sums
+// over the largest readable image (2^28 values) stay within float range: an HDR file whose exponents
+// claim 4.6e30 overflowed the power spectrum to +Inf (fuzz_image).
+constexpr double kMaxPixelMagnitude = 1e12;
 
 // A bad input (unreadable image, NaN, too small, constant, ...): the message names it and says what was
 // expected. `lcsn fit` exits with status 1.
@@ -117,7 +121,8 @@ struct FitResult {
 };
 
 // Converts an image (1, 2 = grey + alpha, 3, 4 = RGB + alpha channels) to the planes fitted. Throws
-// FitError on NaN / Inf pixels (naming the first one) or an empty image.
+// FitError on NaN / Inf pixels or pixels of magnitude over kMaxPixelMagnitude (naming the first one) or
+// an empty image.
 Plane luminance_plane(const Image& image, const std::string& name);
 std::vector<Plane> colour_planes(const Image& image);  // R, G, B (grey: one plane)
 
