@@ -1,11 +1,13 @@
 // By-example fitting: the HTML report of `lcsn fit --report DIR` (see report.hpp).
 #include "lcsn/fit/report.hpp"
 
+#include <fcntl.h>
 #include <unistd.h>
 
 #include <algorithm>
 #include <atomic>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <iomanip>
@@ -13,6 +15,7 @@
 
 #include "lcsn/fit/spectrum.hpp"
 #include "lcsn/image_io.hpp"
+#include "lcsn/temp_files.hpp"
 
 namespace fs = std::filesystem;
 
@@ -145,7 +148,9 @@ void check_report_target(const std::string& dir) {
 
 void discard_staged(const std::string& staged) {
     std::error_code ec;
-    if (!staged.empty()) fs::remove_all(staged, ec);
+    if (staged.empty()) return;
+    fs::remove_all(staged, ec);
+    untrack_temp_dir(staged);
 }
 
 // The report's images (staged/*.png); returns what the page needs of them.
@@ -398,6 +403,7 @@ std::string write_report_staged(const std::string& dir, const ReportInput& in) {
     std::error_code ec;
     if (!fs::create_directory(staged, ec) || ec)
         throw FitError("--report " + dir + ": cannot create " + staged.string() + ": " + ec.message());
+    track_temp_dir(staged.string());  // an interruption removes it (lcsn/temp_files.hpp)
     try {
         const ReportImages im = write_report_images(staged, in);
 
@@ -424,6 +430,16 @@ void commit_report(const std::string& staged, const std::string& dir) {
     const fs::path target = clean(dir);
     std::error_code ec;
     fs::path old;
+    // An earlier report: swapped with the new one in one step where the file system can (Linux
+    // renameat2 RENAME_EXCHANGE), so that an interruption leaves one of the two in place; the staging
+    // name then holds the earlier report, still tracked, and is removed.
+#ifdef RENAME_EXCHANGE
+    if (fs::is_directory(target, ec) &&
+        ::renameat2(AT_FDCWD, staged.c_str(), AT_FDCWD, target.c_str(), RENAME_EXCHANGE) == 0) {
+        discard_staged(staged);
+        return;
+    }
+#endif
     if (fs::exists(target, ec)) {
         old = parent_of(target) / ("." + target.filename().string() + ".old-" + std::to_string(::getpid()) + "-" +
                                    std::to_string(g_counter++));
@@ -440,6 +456,7 @@ void commit_report(const std::string& staged, const std::string& dir) {
         discard_staged(staged);
         throw FitError("--report " + dir + ": cannot move the report into place: " + msg);
     }
+    untrack_temp_dir(staged);
     if (!old.empty()) fs::remove_all(old, ec);
 }
 

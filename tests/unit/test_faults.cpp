@@ -1,5 +1,6 @@
 // Faults end to end (docs/reliability.md, "Faults"): a full disk, an unwritable output folder and an
-// interruption during `lcsn render`, `lcsn fit` and `lcsn pack` (run as separate processes, LCSN_CLI)
+// interruption during `lcsn render`, `lcsn fit` (with and without --report) and `lcsn pack` (run as
+// separate processes, LCSN_CLI)
 // leave no partial file and no temporary file; the failures exit 1 naming the path.
 // The full disk is a 64 KiB tmpfs where this process may mount one (root), and always also a file
 // size limit (RLIMIT_FSIZE, `ulimit -f`: writes fail with EFBIG, as on a full disk, anywhere).
@@ -65,7 +66,7 @@ std::string joined(const std::vector<std::string>& v) {
 
 const std::string cli() { return std::string("'") + LCSN_CLI + "'"; }
 
-// The three writers, each told to write into `out` (a folder; the commands' inputs live elsewhere).
+// The writers (render, pack, fit, fit with a report), each told to write into `out` (a folder; the commands' inputs live elsewhere).
 struct Writer {
     std::string name, command;
 };
@@ -76,6 +77,8 @@ std::vector<Writer> writers(const fs::path& inputs, const fs::path& out) {
         {"pack", cli() + " pack '" + kExample + "' -o " + o + "/packed --format all"},
         {"fit", cli() + " fit '" + (inputs / "example.png").string() + "' -o " + o +
                     "/fitted.lcsn.json --blocks 2x2 --gaussians 2 --threads 1"},
+        {"fit --report", cli() + " fit '" + (inputs / "example.png").string() + "' -o " + o +
+                             "/fitted.lcsn.json --report " + o + "/report --blocks 2x2 --gaussians 2 --threads 1"},
     };
 }
 
@@ -193,6 +196,43 @@ TEST_F(Faults, SigintWhileWritingRemovesTheTemporaryFile) {
     ASSERT_TRUE(caught) << "the render ended before its temporary file was seen";
     EXPECT_TRUE(WIFSIGNALED(status) && WTERMSIG(status) == SIGINT) << "status " << status;
     EXPECT_TRUE(listing(out).empty()) << joined(listing(out));
+}
+
+// `lcsn fit --report` stages its report in a hidden folder (.report.tmp-PID-N) and writes the assets
+// before moving the report into place: SIGINT the moment the staging folder appears (the first name
+// with ".tmp" in the output folder: nothing is written before) removes the folder and any asset
+// already written. A fit that ends before the signal lands is run again (at most 5 times).
+TEST_F(Faults, SigintWhileAFitReportIsStagedLeavesNothing) {
+    const fs::path out = dir_.path / "sigint3";
+    fs::create_directories(out);
+    bool caught = false;
+    for (int attempt = 0; attempt < 5 && !caught; ++attempt) {
+        const pid_t pid = spawn(out, {"fit", (dir_.path / "example.png").string(), "-o", "fitted.lcsn.json", "--report",
+                                      "report", "--blocks", "2x2", "--gaussians", "2", "--threads", "1"});
+        bool seen = false;
+        int status = 0;
+        const auto give_up = std::chrono::steady_clock::now() + std::chrono::minutes(2);
+        while (std::chrono::steady_clock::now() < give_up) {  // polls every 0.1 ms
+            if (has_temp(out)) {
+                ::kill(pid, SIGINT);
+                seen = true;
+                break;
+            }
+            if (::waitpid(pid, &status, WNOHANG) == pid) break;
+            std::this_thread::sleep_for(std::chrono::microseconds(100));
+        }
+        if (seen) ::waitpid(pid, &status, 0);
+        if (seen && WIFSIGNALED(status)) {
+            caught = true;
+            EXPECT_EQ(WTERMSIG(status), SIGINT);
+            EXPECT_TRUE(listing(out).empty()) << joined(listing(out));
+        } else {
+            std::printf("[ faults ] attempt %d: the fit ended before the signal (status %d)\n", attempt, status);
+            fs::remove_all(out);
+            fs::create_directories(out);
+        }
+    }
+    EXPECT_TRUE(caught) << "every fit ended before its staging folder was seen";
 }
 
 TEST_F(Faults, SigintDuringARenderOrFitLeavesNothing) {

@@ -26,6 +26,7 @@
 #include "lcsn/fit/lattice.hpp"
 #include "lcsn/fit/report.hpp"
 #include "lcsn/fit/testset.hpp"
+#include "lcsn/temp_files.hpp"
 
 namespace fs = std::filesystem;
 
@@ -295,20 +296,29 @@ int cmd_fit(int argc, char** argv) {
             staged = write_report_staged(report, ri);
         }
         bar.update("saving", 0.99);
+        // All or nothing: an asset written is removed again if a later one or the report fails, or on an
+        // interruption (tracked like a temporary file, lcsn/temp_files.hpp) until the report is in place.
         std::vector<std::string> written;
+        const auto untrack_written = [&] {
+            for (const std::string& p : written) untrack_temp_file(p);
+        };
         try {
             // Each asset carries its natural render scale (set by fit_example): `lcsn render` at its
             // default scale reproduces the example's pixel scale.
             save_asset(fit.main.texture, paths[0]);
             written.push_back(paths[0]);
+            track_temp_file(paths[0]);
             for (size_t c = 0; c < fit.channels.size(); ++c) {
                 save_asset(fit.channels[c].texture, paths[c + 1]);
                 written.push_back(paths[c + 1]);
+                track_temp_file(paths[c + 1]);
             }
             if (!staged.empty()) commit_report(staged, report);
+            untrack_written();
         } catch (...) {
             std::error_code ec;
             for (const std::string& p : written) fs::remove(p, ec);
+            untrack_written();
             discard_staged(staged);
             throw;
         }

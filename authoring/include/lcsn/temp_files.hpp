@@ -7,14 +7,20 @@
 
 namespace lcsn {
 
-// Tracks / stops tracking a file to remove on interruption. Thread-safe; at most 64 files at once
-// (more are not tracked). Paths over 4095 bytes are not tracked.
+// Tracks / stops tracking a file to remove on interruption. Thread-safe; at most 64 files and folders at
+// once (more are not tracked). Paths over 4095 bytes are not tracked.
 void track_temp_file(const std::string& path);
 void untrack_temp_file(const std::string& path);
 
+// Tracks / stops tracking a staging folder (`lcsn fit --report`'s `.NAME.tmp-PID-N`): on interruption
+// the files in it are removed, then the folder (after every tracked file). Its files only: a folder in
+// it stays, and so does the staging folder then.
+void track_temp_dir(const std::string& path);
+void untrack_temp_dir(const std::string& path);
+
 // Installs handlers for SIGINT, SIGTERM and SIGHUP that remove every tracked file, then die of the
 // signal with its default action (so the exit status still says "interrupted"). For a program's
-// main(); async-signal-safe (unlink only).
+// main(); async-signal-safe (open, getdents64, unlinkat, rmdir, close).
 void remove_temp_files_on_interrupt();
 
 }  // namespace lcsn
