@@ -63,7 +63,8 @@ HLSL_TYPES = {
     "bvec2": "bool2", "bvec3": "bool3", "bvec4": "bool4",
 }
 # ... and built-in functions (code only).
-HLSL_FUNCS = {"mix": "lerp", "fract": "frac", "inversesqrt": "rsqrt", "dFdx": "ddx", "dFdy": "ddy"}
+HLSL_FUNCS = {"mix": "lerp", "fract": "frac", "inversesqrt": "rsqrt", "dFdx": "ddx", "dFdy": "ddy",
+              "floatBitsToInt": "asint"}
 
 # Identifiers the source must not use: keywords or built-ins of one dialect or another (a name that
 # is fine in GLSL can be reserved in HLSL or Godot, and shadowing a built-in confuses Godot's parser).
@@ -287,7 +288,44 @@ def schema_lines(schema, which, where):
             out += ["#ifndef LCSN_SPEC_" + f["name"],
                     ("#define LCSN_SPEC_%s -1" % f["name"]).ljust(34) + " // " + f["doc"], "#endif"]
         return out
+    if which == "filtering":
+        out = ["// Footprint filtering (docs/model.md section 12): GENERATED from the one copy of the constants,",
+               "// authoring/include/lcsn/model.hpp namespace filtering. LCSN_FILTER_SIGMA is an option."]
+        for name, value, doc in filtering_constants():
+            if name == "LCSN_FILTER_SIGMA":
+                out += ["#ifndef " + name, ("#define %s %s" % (name, value)).ljust(44) + " // " + doc, "#endif"]
+            else:
+                out.append(("#define %s %s" % (name, value)).ljust(44) + " // " + doc)
+        return out
     raise GenError("%s: unknown //@schema %s" % (where, which))
+
+
+MODEL_HPP = os.path.join(HERE, "..", "authoring", "include", "lcsn", "model.hpp")
+FILTERING_NAMES = {"kSigma": "LCSN_FILTER_SIGMA", "kMaxAnisotropy": "LCSN_FILTER_MAX_ANISOTROPY",
+                   "kFadeStart": "LCSN_FILTER_FADE_START", "kFadeEnd": "LCSN_FILTER_FADE_END",
+                   "kMaxReach": "LCSN_FILTER_MAX_REACH"}
+FILTERING_RE = re.compile(r"^constexpr double (k\w+) = ([0-9.]+(?:\s*/\s*[0-9.]+)?);\s*//\s*(.*)$")
+
+
+def filtering_constants():
+    """[(shader macro, value as a float literal, comment)] of model.hpp's namespace filtering."""
+    with open(MODEL_HPP, encoding="utf-8") as f:
+        text = f.read()
+    b = text.find("namespace filtering {")
+    e = text.find("}  // namespace filtering", b)
+    if b < 0 or e < 0:
+        raise GenError("%s: namespace filtering not found" % MODEL_HPP)
+    out = {}
+    for line in text[b:e].split("\n"):
+        m = FILTERING_RE.match(line.strip())
+        if m and m.group(1) in FILTERING_NAMES:
+            num = [float(x) for x in m.group(2).split("/")]
+            v = num[0] / num[1] if len(num) == 2 else num[0]
+            out[m.group(1)] = (FILTERING_NAMES[m.group(1)], repr(v), m.group(3))
+    missing = sorted(set(FILTERING_NAMES) - set(out))
+    if missing:
+        raise GenError("%s: namespace filtering lacks %s" % (MODEL_HPP, ", ".join(missing)))
+    return [out[k] for k in FILTERING_NAMES]
 
 
 def render_layout_header(schema):

@@ -214,6 +214,8 @@ private:
         push(glm::vec4(sp.scale.min, sp.scale.range, f(sp.scale.layer), 0.f));
         density_record(sp.density, w + ".density");
         density_record(sp.select_density, w + ".kernel_select.density");
+        push(glm::vec4(sp.filter_campbell, sp.filter_field, sp.filter_field_freq2, sp.filter_floor));  // FILTER
+        push(glm::vec4(sp.support_center, sp.support_sigma, 0.f, 0.f));                                 // FILTER_SUPPORT
         if (size() - rec != L::kSpotSize) fail(w, "internal error: spot record size");
 
         // Payloads.
@@ -264,7 +266,7 @@ private:
             out_.max_cosines = std::max(out_.max_cosines, st.cosines);
             max_freqs_ = std::max(max_freqs_, static_cast<int>(st.freqs.size()));
             push(glm::vec4(f(st.cell_size), f(st.period.x), f(st.period.y), f(st.cosines)));
-            push(glm::vec4(0.f, f(static_cast<int>(st.freqs.size())), 0.f, 0.f));
+            push(glm::vec4(0.f, f(static_cast<int>(st.freqs.size())), st.min_freq2, 0.f));
         }
         for (int s = 0; s < ns; ++s) {
             const CLrpStratum& st = lr.strata[static_cast<size_t>(s)];

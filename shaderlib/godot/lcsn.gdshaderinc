@@ -84,6 +84,9 @@
 #ifndef LCSN_MAX_CELL_SPAN
 #define LCSN_MAX_CELL_SPAN 19      // lattice cells visited per axis: ceil(2 * support) + 1, support <= 8
 #endif
+#ifndef LCSN_MAX_FILTER_CELL_SPAN
+#define LCSN_MAX_FILTER_CELL_SPAN 34 // lattice cells visited per axis by the filtered evaluation: ceil(2 (support + reach)) + 1, reach <= 8
+#endif
 #ifndef LCSN_MAX_SHAPES
 #define LCSN_MAX_SHAPES 32         // shapes of a density profile
 #endif
@@ -123,6 +126,15 @@
 #ifndef LCSN_SPEC_GAUSSIANS
 #define LCSN_SPEC_GAUSSIANS -1     // Gaussian count of every kernel of every spot layer
 #endif
+// Footprint filtering (docs/model.md section 12): GENERATED from the one copy of the constants,
+// authoring/include/lcsn/model.hpp namespace filtering. LCSN_FILTER_SIGMA is an option.
+#ifndef LCSN_FILTER_SIGMA
+#define LCSN_FILTER_SIGMA 0.5                // footprint standard deviation, pixels (LCSN_FILTER_SIGMA in shaders)
+#endif
+#define LCSN_FILTER_MAX_ANISOTROPY 16.0      // footprint axes ratio cap: the minor axis is widened to major / 16
+#define LCSN_FILTER_FADE_START 0.125         // bound on filtered / unfiltered std at which a layer starts fading to its mean
+#define LCSN_FILTER_FADE_END 0.0625          // at or below this bound the layer returns its mean (nothing is evaluated)
+#define LCSN_FILTER_MAX_REACH 8.0            // layer cells: sqrt(m_max x footprint major variance) is capped at this
 #define LCSN_POISSON_SEARCH_STEPS 9  // binary search steps: ceil(log2(256 + 1)) for a 256-entry table
 
 // Packed layout and enum values: GENERATED from shaderlib/src/layout.json (docs/shaderlib.md
@@ -149,7 +161,9 @@
 #define LCSN_REC_SPOT_SCALE 8                // (scale.min, scale.range, scale.layer (-1: random), 0)
 #define LCSN_REC_SPOT_DENSITY 9              // density source of the keep test
 #define LCSN_REC_SPOT_SELECT_DENSITY 12      // density source of kernel choice by density
-#define LCSN_REC_SPOT_SIZE 15                // vec4 per spot record
+#define LCSN_REC_SPOT_FILTER 15              // (filter_campbell (mean switch bound), filter_field, filter_field_freq2, filter_floor)
+#define LCSN_REC_SPOT_FILTER_SUPPORT 16      // (support_center (cells), support_sigma (cells), 0, 0)
+#define LCSN_REC_SPOT_SIZE 17                // vec4 per spot record
 #define LCSN_DSRC_TYPE 0                     // (type (LCSN_DENSITY_*), constant value, period.x (profile, image; else 1), period.y)
 #define LCSN_DSRC_SHAPES 1                   // (profile base, shape count, image size.x, image size.y)
 #define LCSN_DSRC_DATA 2                     // (payload offset (shapes or texels), layer index (LCSN_DENSITY_LAYER) or -1, 0, 0)
@@ -163,7 +177,7 @@
 #define LCSN_GAUSS_CROSS 2                   // (pxy of 2 i, pyy of 2 i, pxy of 2 i + 1, pyy of 2 i + 1)
 #define LCSN_GAUSS_SIZE 3                    // vec4 per gaussian pair
 #define LCSN_REC_LRP_STRATA 3                // (stratum 0: cell_size, period.x, period.y, cosines)
-#define LCSN_REC_LRP_STRATUM_FREQS 4         // (stratum 0: frequency offset, frequency count, 0, 0)
+#define LCSN_REC_LRP_STRATUM_FREQS 4         // (stratum 0: frequency offset, frequency count, min_freq2 (filter fade bound), 0)
 #define LCSN_REC_LRP_STRATUM_SIZE 2          // vec4 per lrp record
 #define LCSN_LAYER_SPOT 0                    // layer type (record +0.x): spot noise
 #define LCSN_LAYER_LRP 1                     // layer type (record +0.x): cosine LRP
@@ -193,6 +207,7 @@
 #define LCSN_INV_2_24 5.9604644775390625e-08      // 2^-24, exact: u01 = float(word >> 8) * 2^-24
 #define LCSN_SUPPORT_MARGIN 0.0001                 // cell ranges widened by this (reference: kSupportMargin)
 #define LCSN_IMPULSE_DRAWS 7                        // PRNG words one impulse draws (lcsn_impl_impulse_*)
+#define LCSN_TWO_PI2 19.7392088021787172            // 2 pi^2 (the footprint's Fourier transform)
 
 // ---- The data hook ---------------------------------------------------------------------------
 // lcsn_fetch -- vec4 number `index` of the packed texture data (pack_gpu(), docs/shaderlib.md).
@@ -1271,6 +1286,351 @@ vec3 lcsn_impl_spot_1(int rec, ivec2 pcell, vec2 poff) {
     return s;
 }
 
+// ==== Private implementation: footprint filtering (docs/model.md section 12) =================
+// The filtered evaluation reads the same records as lcsn_eval through the same seam
+// (lcsn_impl_load_spot, lcsn_impl_kernel_range, lcsn_layer_count, so LCSN_SPEC_* specialise it too)
+// and the per-layer filter constants of the spot record (LCSN_REC_SPOT_FILTER*) and of each LRP
+// stratum (LCSN_REC_LRP_STRATUM_FREQS.z). Its loops mirror evaluate.cpp's eval_spot_filtered and
+// eval_lrp_filtered.
+
+// The footprint Sigma_f = sigma_f^2 (dpdx dpdx^T + dpdy dpdy^T), texture units^2, its minor axis
+// widened to at least major / LCSN_FILTER_MAX_ANISOTROPY: fs = (xx, xy, yy), fl = (lambda_max,
+// lambda_min, det). Non-finite derivatives (tested on the bits: NaN compares are not reliable in
+// drivers) give the zero footprint, i.e. the unfiltered value.
+void lcsn_impl_footprint(vec2 dpdx, vec2 dpdy, out vec3 fs, out vec3 fl) {
+    fs = vec3(0.0, 0.0, 0.0);
+    fl = vec3(0.0, 0.0, 0.0);
+    ivec4 b = floatBitsToInt(vec4(dpdx.x, dpdx.y, dpdy.x, dpdy.y));
+    bool ok = (b.x & 0x7f800000) != 0x7f800000 && (b.y & 0x7f800000) != 0x7f800000;
+    ok = ok && (b.z & 0x7f800000) != 0x7f800000 && (b.w & 0x7f800000) != 0x7f800000;
+    float s2 = float(LCSN_FILTER_SIGMA) * float(LCSN_FILTER_SIGMA);
+    float xx = s2 * (dpdx.x * dpdx.x + dpdy.x * dpdy.x);
+    float xy = s2 * (dpdx.x * dpdx.y + dpdy.x * dpdy.y);
+    float yy = s2 * (dpdx.y * dpdx.y + dpdy.y * dpdy.y);
+    float cr = s2 * (dpdx.x * dpdy.y - dpdx.y * dpdy.x);   // det = cr^2, without cancellation
+    float hd = 0.5 * (xx - yy);
+    float lmax = 0.5 * (xx + yy) + sqrt(hd * hd + xy * xy);
+    if (ok && lmax > 0.0) {
+        float lmin = cr * cr / lmax;
+        float lfloor = lmax / (float(LCSN_FILTER_MAX_ANISOTROPY) * float(LCSN_FILTER_MAX_ANISOTROPY));
+        if (lmin < lfloor) {           // widen the minor axis: add (lfloor - lmin) I
+            float d = lfloor - lmin;
+            xx = xx + d;
+            yy = yy + d;
+            lmax = lmax + d;
+            lmin = lfloor;
+        }
+        fs = vec3(xx, xy, yy);
+        fl = vec3(lmax, lmin, lmax * lmin);
+    }
+}
+
+// Fade of the mean switch from the bound rho on (filtered std) / (unfiltered std): 1 at or above
+// LCSN_FILTER_FADE_START, 0 at or below LCSN_FILTER_FADE_END, smoothstep between.
+float lcsn_impl_filter_fade(float rho) {
+    float hi = float(LCSN_FILTER_FADE_START);
+    float lo = float(LCSN_FILTER_FADE_END);
+    float t = lcsn_impl_smoothstep01((rho - lo) / (hi - lo));
+    if (rho >= hi) {
+        t = 1.0;
+    }
+    if (rho <= lo) {
+        t = 0.0;
+    }
+    return t;
+}
+
+// The bound rho of a spot layer: fa = its LCSN_REC_SPOT_FILTER vec4 (campbell, field, field_freq2,
+// floor); det_c, lmin_c: the footprint's determinant and minor eigenvalue in layer cells^4, cells^2.
+float lcsn_impl_spot_ratio(vec4 fa, float det_c, float lmin_c) {
+    float r2 = 1.0;
+    if (det_c > 0.0) {
+        r2 = min(1.0, fa.x / sqrt(det_c));
+    }
+    if (fa.y > 0.0) {
+        float att = 1.0;
+        if (fa.z > 0.0) {
+            att = exp(-LCSN_TWO_PI2 * lmin_c * fa.z);
+        }
+        float a = att + fa.w;
+        r2 = r2 + fa.y * a * a;
+    }
+    return sqrt(min(r2, 1.0));
+}
+
+// Filtered kernel value and gradient at q (kernel coordinates): each Gaussian of covariance Sigma
+// convolved with the footprint Sigma_q = a0 a0^T + a1 a1^T (kernel coordinates), in the whitened
+// frame u = W e (W^T W = P, W the Cholesky factor of the packed precision matrix), the taper
+// applied to the result: A c (exp(-m'/2) - alpha + beta m') for m' < m_max, c = 1 / sqrt(det(I + K)).
+vec3 lcsn_impl_kernel_filtered(int block, int count, vec3 cut, vec2 q, vec2 a0, vec2 a1) {
+    vec3 s = vec3(0.0, 0.0, 0.0);
+    int n = min(count, LCSN_MAX_GAUSSIANS);
+    for (int i = 0; i < n; ++i) {
+        int pair = block + LCSN_GAUSS_SIZE * (i / 2);
+        vec4 ga = lcsn_fetch(pair + LCSN_GAUSS_FIRST);
+        vec4 gp = lcsn_fetch(pair + LCSN_GAUSS_CROSS);
+        vec2 pc = gp.xy;
+        if ((i & 1) == 1) {
+            ga = lcsn_fetch(pair + LCSN_GAUSS_SECOND);
+            pc = gp.zw;
+        }
+        // ga = (amp, cx, cy, pxx), pc = (pxy, pyy); W = [[w00, w01], [0, w11]].
+        float w00 = sqrt(ga.w);
+        float w01 = pc.x / w00;
+        float w11 = sqrt(max(pc.y - w01 * w01, 0.0));
+        float ex = q.x - ga.y;
+        float ey = q.y - ga.z;
+        float u0 = w00 * ex + w01 * ey;
+        float u1 = w11 * ey;
+        float h0x = w00 * a0.x + w01 * a0.y;
+        float h0y = w11 * a0.y;
+        float h1x = w00 * a1.x + w01 * a1.y;
+        float h1y = w11 * a1.y;
+        float k00 = h0x * h0x + h1x * h1x;
+        float k11 = h0y * h0y + h1y * h1y;
+        float k01 = h0x * h0y + h1x * h1y;
+        float cr = h0x * h1y - h0y * h1x;
+        float inv = 1.0 / (1.0 + k00 + k11 + cr * cr);
+        float n00 = (1.0 + k11) * inv;
+        float n11 = (1.0 + k00) * inv;
+        float n01 = -k01 * inv;
+        float v0 = n00 * u0 + n01 * u1;
+        float v1 = n01 * u0 + n11 * u1;
+        float m = u0 * v0 + u1 * v1;
+        if (m < cut.x) {
+            float e = exp(-0.5 * m);
+            float amp = ga.x * sqrt(inv);
+            s.x = s.x + amp * (e - cut.y + cut.z * m);
+            float gf = amp * (2.0 * cut.z - e);
+            s.y = s.y + gf * (w00 * v0);
+            s.z = s.z + gf * (w01 * v0 + w11 * v1);
+        }
+    }
+    return s;
+}
+
+// Raw filtered value and gradient (per texture unit) of the spot layer at record `rec` (no fade):
+// the cells of the support widened by the footprint (per axis the smaller of the two bounds of
+// docs/model.md 12.2), each impulse's kernel convolved with the footprint (capped at
+// LCSN_FILTER_MAX_REACH cells). fs, fl: lcsn_impl_footprint's output. Density layers read by the
+// impulses are evaluated unfiltered at the impulse (12.4), as by the reference.
+vec3 lcsn_impl_spot_filtered(int rec, ivec2 pcell, vec2 poff, vec3 fs, vec3 fl) {
+    lcsn_impl_Spot p = lcsn_impl_load_spot(rec);
+    vec4 fb = lcsn_fetch(rec + LCSN_REC_SPOT_FILTER_SUPPORT);   // (support_center, support_sigma, 0, 0)
+    ivec2 cell;
+    vec2 g;
+    lcsn_impl_to_layer(pcell, poff, p.cell_size, cell, g);
+    float k2 = float(p.cell_size) * float(p.cell_size);
+    float reach_max = float(LCSN_FILTER_MAX_REACH);
+    float reach2 = p.cut.x * fl.x / k2;
+    float kappa = 1.0;
+    if (reach2 > reach_max * reach_max) {
+        kappa = reach_max * reach_max / reach2;
+    }
+    float xx = kappa * fs.x / k2;
+    float xy = kappa * fs.y / k2;
+    float yy = kappa * fs.z / k2;
+    float lmax = kappa * fl.x / k2;
+    // Footprint factor F (F F^T = Sigma_f, lower triangular): columns (f00, f10), (0, f11).
+    float f00 = 0.0;
+    float f10 = 0.0;
+    float f11 = 0.0;
+    if (xx > 0.0) {
+        f00 = sqrt(xx);
+        f10 = xy / f00;
+        f11 = sqrt(max(yy - f10 * f10, 0.0));
+    }
+    float ss2 = fb.y * fb.y;
+    float rx = min(p.support + sqrt(p.cut.x * xx), fb.x + sqrt(p.cut.x * (ss2 + xx))) + LCSN_SUPPORT_MARGIN;
+    float ry = min(p.support + sqrt(p.cut.x * yy), fb.x + sqrt(p.cut.x * (ss2 + yy))) + LCSN_SUPPORT_MARGIN;
+    float rf = p.support + sqrt(p.cut.x * lmax) + LCSN_SUPPORT_MARGIN;   // an impulse farther contributes 0
+    float rf2 = rf * rf;
+    int x0 = int(floor(g.x - rx));
+    int x1 = int(floor(g.x + rx));
+    int y0 = int(floor(g.y - ry));
+    int y1 = int(floor(g.y + ry));
+    int nx = min(x1 - x0 + 1, LCSN_MAX_FILTER_CELL_SPAN);
+    int ny = min(y1 - y0 + 1, LCSN_MAX_FILTER_CELL_SPAN);
+    vec3 s = vec3(0.0, 0.0, 0.0);
+    // The cell walk of lcsn_impl_spot_0 / _1 (seeding cell and kernel-grid place stepped along rows and
+    // columns): the same loop shape, which llvmpipe is known to execute correctly (docs/shaderlib.md 7).
+    ivec2 first = ivec2(lcsn_impl_wrap_add(cell.x, x0), lcsn_impl_wrap_add(cell.y, y0));
+    ivec2 w0 = lcsn_impl_wrap_cell(first, p.period);
+    ivec2 grid = max(p.grid, ivec2(1, 1));
+    ivec2 k0 = ivec2(lcsn_impl_floor_mod(first.x, grid.x), lcsn_impl_floor_mod(first.y, grid.y));
+    int wy = w0.y;
+    int gy = k0.y;
+    for (int iy = 0; iy < ny; ++iy) {
+        int dy = y0 + iy;
+        int wx = w0.x;
+        int gx = k0.x;
+        for (int ix = 0; ix < nx; ++ix) {
+            int dx = x0 + ix;
+            ivec2 c = ivec2(lcsn_impl_wrap_add(cell.x, dx), lcsn_impl_wrap_add(cell.y, dy));
+            uint rng = lcsn_cell_seed(ivec2(wx, wy), p.seed);
+            int n = min(lcsn_impl_impulse_count(p, rng), LCSN_MAX_IMPULSES);
+            int cell_kernel = 0;
+            if (p.select_mode == LCSN_SELECT_CELL) {
+                cell_kernel = gx + grid.x * gy;
+            }
+            wx = lcsn_impl_wrap_add(wx, 1);
+            if (wx == p.period.x) {
+                wx = 0;
+            }
+            gx = gx + 1;
+            if (gx == grid.x) {
+                gx = 0;
+            }
+            int kx = 0;
+            int ky = 0;
+            for (int k = 0; k < n; ++k) {
+                vec2 local = lcsn_impl_impulse_local(p, rng, kx, ky);
+                float ddx = g.x - (float(dx) + local.x);
+                float ddy = g.y - (float(dy) + local.y);
+                if (ddx * ddx + ddy * ddy < rf2) {
+                    float weight;
+                    int kernel;
+                    vec2 rot;
+                    float inv_scale;
+                    lcsn_impl_impulse_1(p, c, cell_kernel, rng, local, weight, kernel, rot, inv_scale);
+                    if (weight != 0.0) {
+                        vec2 q = vec2((rot.x * ddx + rot.y * ddy) * inv_scale, (rot.x * ddy - rot.y * ddx) * inv_scale);
+                        // The footprint's columns in kernel coordinates.
+                        vec2 a0 = vec2((rot.x * f00 + rot.y * f10) * inv_scale, (rot.x * f10 - rot.y * f00) * inv_scale);
+                        vec2 a1 = vec2((rot.y * f11) * inv_scale, (rot.x * f11) * inv_scale);
+                        ivec2 kr = lcsn_impl_kernel_range(p.kernel_table, kernel);
+                        vec3 ks = lcsn_impl_kernel_filtered(kr.x, kr.y, p.cut, q, a0, a1);
+                        s.x = s.x + weight * ks.x;
+                        s.y = s.y + weight * (rot.x * ks.y - rot.y * ks.z) * inv_scale;
+                        s.z = s.z + weight * (rot.y * ks.y + rot.x * ks.z) * inv_scale;
+                    }
+                }
+                rng = rng * LCSN_PCG_MUL_7 + LCSN_PCG_ADD_7;    // the impulse's 7 draws in one step
+                kx = kx + 1;
+                if (kx == p.subdivisions) {
+                    kx = 0;
+                    ky = ky + 1;
+                }
+            }
+        }
+        wy = lcsn_impl_wrap_add(wy, 1);
+        if (wy == p.period.y) {
+            wy = 0;
+        }
+        gy = gy + 1;
+        if (gy == grid.y) {
+            gy = 0;
+        }
+    }
+    s.y = s.y / float(p.cell_size);
+    s.z = s.z / float(p.cell_size);
+    return s;
+}
+
+#if LCSN_ENABLE_LRP
+// LRP window along one axis with its first and second derivatives (for the filtered layer).
+float lcsn_impl_lrp_window2(float t, out float dw, out float d2w) {
+    float a = min(abs(t), 1.0);
+    float phi = a * a * (3.0 - 2.0 * a);
+    float dphi = 6.0 * a * (1.0 - a);
+    float d2phi = 0.0;
+    if (a < 1.0) {
+        d2phi = 6.0 - 12.0 * a;
+    }
+    float c = cos(LCSN_HALF_PI * phi);
+    float sn = sin(LCSN_HALF_PI * phi);
+    float sgn = 1.0;
+    if (t < 0.0) {
+        sgn = -1.0;
+    }
+    dw = -sn * LCSN_HALF_PI * dphi * sgn;
+    d2w = -c * (LCSN_HALF_PI * dphi) * (LCSN_HALF_PI * dphi) - sn * LCSN_HALF_PI * d2phi;
+    return c;
+}
+
+// Filtered value and gradient of the LRP layer at record `rec`, each stratum faded to 0 (its mean)
+// by its bound: each windowed cosine W A cos(theta) becomes, to first order in the window's
+// variation over the footprint, a A [W cos(theta) - (grad W . v) sin(theta)] with
+// a = exp(-2 pi^2 f^T Sigma_f f), v = 2 pi Sigma_f f (docs/model.md 12.3).
+vec3 lcsn_impl_lrp_filtered(int rec, ivec2 pcell, vec2 poff, vec3 fs, vec3 fl) {
+    vec3 s = vec3(0.0, 0.0, 0.0);
+    vec4 kind = lcsn_fetch(rec + LCSN_REC_KIND);   // (type, role, summed, strata)
+    vec4 sd = lcsn_fetch(rec + LCSN_REC_SEED);
+    uint seed = lcsn_reseed(lcsn_impl_word(sd.x, sd.y), LCSN_SEED_OFFSET);
+    int nstrata = min(int(kind.w), LCSN_MAX_STRATA);
+    for (int si = 0; si < nstrata; ++si) {
+        uint stratum_seed = seed ^ (uint(si) * 2654435769u);
+        int srec = rec + LCSN_REC_LRP_STRATUM_SIZE * si;
+        vec4 st = lcsn_fetch(srec + LCSN_REC_LRP_STRATA);         // (cell_size, period.x, period.y, cosines)
+        vec4 sf = lcsn_fetch(srec + LCSN_REC_LRP_STRATUM_FREQS);  // (frequency offset, count, min_freq2, 0)
+        int cell_size = int(st.x);
+        float k = float(cell_size);
+        float fmin = max(sqrt(sf.z) - 1.0 / k, 0.0);
+        float t = lcsn_impl_filter_fade(exp(-LCSN_TWO_PI2 * fl.y * fmin * fmin));
+        if (t != 0.0) {
+            ivec2 period = ivec2(int(st.y), int(st.z));
+            int cosines = min(int(st.w), LCSN_MAX_COSINES);
+            int freqs = int(sf.x);
+            uint nf = uint(int(sf.y));
+            ivec2 cell;
+            vec2 g;
+            lcsn_impl_to_layer(pcell, poff, cell_size, cell, g);
+            int bx = 0;
+            int by = 0;
+            if (g.x < 0.5) {
+                bx = -1;
+            }
+            if (g.y < 0.5) {
+                by = -1;
+            }
+            for (int ci = 0; ci < 4; ++ci) {
+                int dx = bx + ci % 2;
+                int dy = by + ci / 2;
+                float tx = g.x - (float(dx) + 0.5);
+                float ty = g.y - (float(dy) + 0.5);
+                float dwx;
+                float dwy;
+                float d2wx;
+                float d2wy;
+                float wx = lcsn_impl_lrp_window2(tx, dwx, d2wx);
+                float wy = lcsn_impl_lrp_window2(ty, dwy, d2wy);
+                float w = wx * wy;
+                if (w != 0.0) {
+                    // grad W and its Hessian, per texture unit.
+                    float gwx = dwx * wy / k;
+                    float gwy = wx * dwy / k;
+                    float hxx = d2wx * wy / (k * k);
+                    float hxy = dwx * dwy / (k * k);
+                    float hyy = wx * d2wy / (k * k);
+                    ivec2 wc = lcsn_impl_wrap_cell(ivec2(lcsn_impl_wrap_add(cell.x, dx), lcsn_impl_wrap_add(cell.y, dy)), period);
+                    uint rng = lcsn_cell_seed(wc, stratum_seed);
+                    float ox = tx * k;
+                    float oy = ty * k;
+                    for (int j = 0; j < cosines; ++j) {
+                        vec4 fr = lcsn_fetch(freqs + int(lcsn_rand_index(lcsn_rng_next(rng), nf)));
+                        float phase = LCSN_TWO_PI * lcsn_u01(lcsn_rng_next(rng));
+                        float vx = LCSN_TWO_PI * (fs.x * fr.x + fs.y * fr.y);
+                        float vy = LCSN_TWO_PI * (fs.y * fr.x + fs.z * fr.y);
+                        float fq = (fr.x * vx + fr.y * vy) / LCSN_TWO_PI;   // f^T Sigma_f f
+                        float b = fr.z * t * exp(-LCSN_TWO_PI2 * fq);
+                        float arg = LCSN_TWO_PI * (fr.x * ox + fr.y * oy) + phase;
+                        float c = cos(arg);
+                        float sn = sin(arg);
+                        float gv = gwx * vx + gwy * vy;                     // grad W . v
+                        float kx = LCSN_TWO_PI * fr.x;
+                        float ky = LCSN_TWO_PI * fr.y;
+                        s.x = s.x + b * (w * c - gv * sn);
+                        s.y = s.y + b * (gwx * c - w * sn * kx - (hxx * vx + hxy * vy) * sn - gv * c * kx);
+                        s.z = s.z + b * (gwy * c - w * sn * ky - (hxy * vx + hyy * vy) * sn - gv * c * ky);
+                    }
+                }
+            }
+        }
+    }
+    return s;
+}
+#endif
+
 // ==== Public API: evaluation =================================================================
 
 // lcsn_supported -- whether the loaded data fits this build: layout version LCSN_LAYOUT_VERSION,
@@ -1392,6 +1752,74 @@ vec3 lcsn_eval(ivec2 cell, vec2 offset) {
 vec3 lcsn_eval_uv(vec2 p) {
     vec2 f = floor(p);
     return lcsn_eval(ivec2(int(f.x), int(f.y)), p - f);
+}
+
+// lcsn_eval_filtered -- lcsn_eval anti-aliased: the texture convolved with the pixel's footprint,
+// the Gaussian of covariance LCSN_FILTER_SIGMA^2 (dpdx dpdx^T + dpdy dpdy^T) (docs/model.md section
+// 12; the CPU reference is evaluate_filtered). Each spot Gaussian is convolved with it in closed
+// form, each LRP cosine attenuated; a layer whose filtered std falls to 1/8 of its own starts fading
+// to its mean and at 1/16 returns it without evaluating anything, so distant surfaces get cheaper.
+//   cell, offset  the point, as in lcsn_eval
+//   dpdx, dpdy    screen derivatives of the point, texture units per pixel: dFdx(p), dFdy(p)
+//                 (ddx/ddy in HLSL) of the continuous texture coordinate; any finite values (zero:
+//                 the unfiltered value to float rounding; the axes ratio is capped at 16)
+//   returns  vec3(value, d/dx, d/dy) as lcsn_eval: the filtered value and the gradient of the
+//            filtered noise for this footprint; NaN or infinite derivatives give the documented
+//            fallback, the unfiltered value (computed as the zero footprint), never NaN
+//   cost     footprints under a cell: about lcsn_eval plus a square root and a division per
+//            Gaussian; per spot layer the cells visited grow with the footprint (up to
+//            (2 (support + 8) + 1)^2) until the mean switch makes the layer one bound; LRP: as
+//            lcsn_eval, strata past the switch skipped
+vec3 lcsn_eval_filtered(ivec2 cell, vec2 offset, vec2 dpdx, vec2 dpdy) {
+    vec3 fs;
+    vec3 fl;
+    lcsn_impl_footprint(dpdx, dpdy, fs, fl);
+    vec4 outp = lcsn_fetch(LCSN_HDR_OUTPUT);   // (mid, scale, clamp, summed layers)
+    int nlayers = lcsn_layer_count();
+    float n = 0.0;
+    vec2 grad = vec2(0.0, 0.0);
+    for (int i = 0; i < min(nlayers, LCSN_MAX_LAYERS); ++i) {
+        int rec = lcsn_impl_layer_record(i);
+        vec4 kd = lcsn_fetch(rec + LCSN_REC_KIND);     // (type, role, summed, cell_size or strata)
+        if (int(kd.z) != 0) {
+            vec4 sd = lcsn_fetch(rec + LCSN_REC_SEED);     // (seed hi, seed lo, mean, stddev)
+            float w = lcsn_fetch(rec + LCSN_REC_NORM).x;   // weight / stddev
+            vec3 raw = vec3(sd.z, 0.0, 0.0);
+            if (int(kd.x) == LCSN_LAYER_SPOT) {
+                float k2 = kd.w * kd.w;
+                float t = lcsn_impl_filter_fade(lcsn_impl_spot_ratio(lcsn_fetch(rec + LCSN_REC_SPOT_FILTER), fl.z / (k2 * k2), fl.y / k2));
+                if (t != 0.0) {        // t == 0: the mean switch, nothing evaluated
+                    vec3 fv = lcsn_impl_spot_filtered(rec, cell, offset, fs, fl);
+                    raw = vec3(sd.z + t * (fv.x - sd.z), t * fv.y, t * fv.z);
+                }
+            } else {
+#if LCSN_ENABLE_LRP
+                raw = lcsn_impl_lrp_filtered(rec, cell, offset, fs, fl);
+#endif
+            }
+            n = n + w * (raw.x - sd.z);
+            grad = grad + vec2(w * raw.y, w * raw.z);
+        }
+    }
+    float value = outp.x + outp.y * n;
+    grad = vec2(outp.y * grad.x, outp.y * grad.y);
+    if (outp.z != 0.0) {
+        if (value <= 0.0 || value >= 1.0) {
+            grad = vec2(0.0, 0.0);
+        }
+        value = min(max(value, 0.0), 1.0);
+    }
+    return vec3(value, grad.x, grad.y);
+}
+
+// lcsn_eval_uv_filtered -- lcsn_eval_filtered at a float point p (texture units), split into
+// floor(p) + fract(p); in a fragment shader: lcsn_eval_uv_filtered(p, dFdx(p), dFdy(p)).
+//   p           texture units (precision as lcsn_eval_uv); dpdx, dpdy  as lcsn_eval_filtered
+//   returns     as lcsn_eval_filtered
+//   cost        as lcsn_eval_filtered
+vec3 lcsn_eval_uv_filtered(vec2 p, vec2 dpdx, vec2 dpdy) {
+    vec2 f = floor(p);
+    return lcsn_eval_filtered(ivec2(int(f.x), int(f.y)), p - f, dpdx, dpdy);
 }
 
 // lcsn_normal -- unit normal of the height field bump * value, from an lcsn_eval result.

@@ -18,6 +18,7 @@ using gl::Dialect;
 // dialect, data path and output type); inputs come from the texture lcsn_test_in, one texel per pixel.
 const char* kGlslMain = R"(// tests/gpu test main (GLSL family)
 uniform ivec4 lcsn_test_mode;            // (mode, arg, sub, 0)
+uniform ivec4 lcsn_test_deriv;           // float bits of (dpdx.x, dpdx.y, dpdy.x, dpdy.y) (LCSN_TEST_DEBUG 2)
 #if LCSN_TEST_UINT
 uniform highp usampler2D lcsn_test_in;   // 4 words per pixel
 out uvec4 lcsn_test_out;
@@ -66,7 +67,13 @@ void main() {
     int mode = lcsn_test_mode.x;
     int arg = lcsn_test_mode.y;
     vec4 r = vec4(0.0, 0.0, 0.0, 0.0);
-#if LCSN_TEST_DEBUG
+#if LCSN_TEST_DEBUG == 2
+    vec2 ddx = vec2(intBitsToFloat(lcsn_test_deriv.x), intBitsToFloat(lcsn_test_deriv.y));
+    vec2 ddy = vec2(intBitsToFloat(lcsn_test_deriv.z), intBitsToFloat(lcsn_test_deriv.w));
+    if (mode == 10) {
+        r = vec4(lcsn_eval_filtered(cell, off, ddx, ddy), 0.0);
+    }
+#elif LCSN_TEST_DEBUG
     if (mode == 2) {
         r = vec4(lcsn_layer_raw(arg, cell, off), 0.0);
     } else if (mode == 3) {
@@ -97,6 +104,7 @@ void main() {
 const char* kHlslMain = R"(// tests/gpu test main (HLSL)
 cbuffer lcsn_test_cb : register(b1) {
     int4 lcsn_test_mode;                 // (mode, arg, sub, 0)
+    int4 lcsn_test_deriv;                // float bits of (dpdx.x, dpdx.y, dpdy.x, dpdy.y) (LCSN_TEST_DEBUG 2)
 };
 #if LCSN_TEST_UINT
 Texture2D<uint4> lcsn_test_in : register(t1);
@@ -144,7 +152,13 @@ float4 main(float4 pos : SV_Position) : SV_Target {
     int mode = lcsn_test_mode.x;
     int arg = lcsn_test_mode.y;
     float4 r = float4(0.0, 0.0, 0.0, 0.0);
-#if LCSN_TEST_DEBUG
+#if LCSN_TEST_DEBUG == 2
+    float2 ddx0 = float2(asfloat(lcsn_test_deriv.x), asfloat(lcsn_test_deriv.y));
+    float2 ddy0 = float2(asfloat(lcsn_test_deriv.z), asfloat(lcsn_test_deriv.w));
+    if (mode == 10) {
+        r = float4(lcsn_eval_filtered(cell, off, ddx0, ddy0), 0.0);
+    }
+#elif LCSN_TEST_DEBUG
     if (mode == 2) {
         r = float4(lcsn_layer_raw(arg, cell, off), 0.0);
     } else if (mode == 3) {
@@ -184,14 +198,15 @@ struct TestProgram {
     bool mode_block = false;
 };
 
-TestProgram& cached_program(const DialectSpec& d, DataPath path, bool uint_out, bool debug = false) {
+TestProgram& cached_program(const DialectSpec& d, DataPath path, bool uint_out, int debug = 0) {
     static std::map<std::string, TestProgram*> cache;  // never destroyed: contexts outlive nothing at exit
-    const std::string key = d.key + "/" + gl::to_string(path) + (uint_out ? "/uint" : debug ? "/debug" : "/float");
+    const std::string key = d.key + "/" + gl::to_string(path) +
+                            (uint_out ? "/uint" : debug == 2 ? "/filtered" : debug ? "/debug" : "/float");
     auto it = cache.find(key);
     if (it != cache.end()) return *it->second;
     auto* tp = new TestProgram();
     gl::Defines defs = gl::data_defines(path, kDataSize);
-    defs.emplace_back("LCSN_TEST_DEBUG", debug ? "1" : "0");
+    defs.emplace_back("LCSN_TEST_DEBUG", std::to_string(debug));
     tp->program = build_test_program(d, defs, uint_out);
     tp->mode_location = tp->program->uniform("lcsn_test_mode");
     if (tp->mode_location < 0) {
@@ -203,18 +218,30 @@ TestProgram& cached_program(const DialectSpec& d, DataPath path, bool uint_out, 
     return *tp;
 }
 
-// Sets (mode, arg, sub); for HLSL the cbuffer is a UBO at binding 1, returned to keep it alive.
-std::unique_ptr<gl::UniformBuffer> set_mode(const TestProgram& tp, int mode, int arg, int sub) {
-    tp.program->use();
-    if (!tp.mode_block) {
-        gl::api().Uniform4i(tp.mode_location, mode, arg, sub, 0);
+// Sets (mode, arg, sub) and the derivatives of the filtered main; for HLSL the cbuffer is a UBO at
+// binding 1, returned to keep it alive.
+std::unique_ptr<gl::UniformBuffer> set_mode(gl::Program& program, GLint mode_location, bool mode_block, int mode, int arg,
+                                            int sub, const Derivatives& dv = {}) {
+    program.use();
+    int32_t v[8] = {mode, arg, sub, 0, 0, 0, 0, 0};
+    const float df[4] = {dv.dpdx.x, dv.dpdx.y, dv.dpdy.x, dv.dpdy.y};
+    std::memcpy(&v[4], df, sizeof df);
+    if (!mode_block) {
+        gl::api().Uniform4i(mode_location, mode, arg, sub, 0);
         gl::check_error("glUniform4i(lcsn_test_mode)");
+        const GLint dl = program.uniform("lcsn_test_deriv");
+        if (dl >= 0) {
+            gl::api().Uniform4i(dl, v[4], v[5], v[6], v[7]);
+            gl::check_error("glUniform4i(lcsn_test_deriv)");
+        }
         return nullptr;
     }
-    const int32_t v[4] = {mode, arg, sub, 0};
     auto buf = std::make_unique<gl::UniformBuffer>(v, sizeof v);
     buf->bind(1);
     return buf;
+}
+std::unique_ptr<gl::UniformBuffer> set_mode(const TestProgram& tp, int mode, int arg, int sub, const Derivatives& dv = {}) {
+    return set_mode(*tp.program, tp.mode_location, tp.mode_block, mode, arg, sub, dv);
 }
 
 }  // namespace
@@ -270,9 +297,9 @@ std::unique_ptr<gl::Program> build_test_program(const DialectSpec& d, const gl::
     return std::make_unique<gl::Program>(d.name, vs, gl::library_fragment(d.dialect, d.version, defines, main_part));
 }
 
-std::unique_ptr<gl::Program> build_specialized_program(const DialectSpec& d, const GpuData& data) {
+std::unique_ptr<gl::Program> build_specialized_program(const DialectSpec& d, const GpuData& data, int debug) {
     context(d.api);
-    const gl::Defines defs = {{"LCSN_TEST_DEBUG", "0"}};
+    const gl::Defines defs = {{"LCSN_TEST_DEBUG", std::to_string(debug)}};
     if (d.dialect == Dialect::Hlsl) {
         const std::string lib = specialized_library(data, ShaderDialect::Hlsl, "test");
         // The specialised text first; the harness's #include "lcsn.hlsl" after it is then empty (include guard).
@@ -295,7 +322,7 @@ std::unique_ptr<gl::Program> build_specialized_program(const DialectSpec& d, con
 }
 
 std::vector<float> run_program(gl::Program& program, const GpuData* data, gl::DataPath path, int mode, int arg,
-                               const std::vector<Point>& points) {
+                               const std::vector<Point>& points, const Derivatives& dv) {
     struct {
         GLint mode_location = -1;
         bool mode_block = false;
@@ -323,15 +350,7 @@ std::vector<float> run_program(gl::Program& program, const GpuData* data, gl::Da
     if (binding) binding->apply(program, 0);
     program.bind_sampler("lcsn_test_in", 1);
     input.bind(1);
-    std::unique_ptr<gl::UniformBuffer> mode_buffer;
-    if (!tp.mode_block) {
-        gl::api().Uniform4i(tp.mode_location, mode, arg, 0, 0);
-        gl::check_error("glUniform4i(lcsn_test_mode)");
-    } else {
-        const int32_t v[4] = {mode, arg, 0, 0};
-        mode_buffer = std::make_unique<gl::UniformBuffer>(v, sizeof v);
-        mode_buffer->bind(1);
-    }
+    const auto mode_buffer = set_mode(program, tp.mode_location, tp.mode_block, mode, arg, 0, dv);
     target.draw();
     std::vector<float> out = target.read_float();
     out.resize(static_cast<size_t>(n) * 4u);
@@ -350,9 +369,14 @@ std::vector<Point> grid_points(glm::dvec2 base, double step, int count) {
 
 std::vector<float> run_points(const DialectSpec& d, DataPath path, const GpuData& data, int mode, int arg,
                               const std::vector<Point>& points, const gl::Defines& extra) {
+    return run_points_filtered(d, path, data, mode, arg, points, {}, extra);
+}
+
+std::vector<float> run_points_filtered(const DialectSpec& d, DataPath path, const GpuData& data, int mode, int arg,
+                                       const std::vector<Point>& points, const Derivatives& dv, const gl::Defines& extra) {
     if (!extra.empty()) throw std::invalid_argument("run_points: extra defines are not cached");
     context(d.api);
-    const bool debug = mode == kLayerRaw || mode == kDensityLayer || mode == kKernel;
+    const int debug = mode == kEvalFiltered ? 2 : (mode == kLayerRaw || mode == kDensityLayer || mode == kKernel) ? 1 : 0;
     TestProgram& tp = cached_program(d, path, false, debug);
     const int n = static_cast<int>(points.size());
     const int h = (n + kWidth - 1) / kWidth;
@@ -370,7 +394,7 @@ std::vector<float> run_points(const DialectSpec& d, DataPath path, const GpuData
     binding.apply(*tp.program, 0);
     tp.program->bind_sampler("lcsn_test_in", 1);
     input.bind(1);
-    const auto mode_buffer = set_mode(tp, mode, arg, 0);
+    const auto mode_buffer = set_mode(tp, mode, arg, 0, dv);
     target.draw();
     std::vector<float> out = target.read_float();
     out.resize(static_cast<size_t>(n) * 4u);

@@ -49,12 +49,22 @@ enum Mode : int {
     kKernel = 6,        // float: lcsn_kernel(arg, cell.x, offset)           -> (value, dqx, dqy)
     kNormal = 8,        // float: lcsn_normal(lcsn_eval(cell, offset), 0.05) -> (nx, ny, nz)
     kInfo = 9,          // float: (lcsn_supported(), lcsn_layer_count(), 0, 0)
+    kEvalFiltered = 10, // float: lcsn_eval_filtered(cell, offset, dpdx, dpdy) -> (value, dx, dy) (LCSN_TEST_DEBUG 2)
+};
+
+// The screen derivatives the filtered test main passes to lcsn_eval_filtered (uniform lcsn_test_deriv).
+struct Derivatives {
+    glm::vec2 dpdx{0.f}, dpdy{0.f};
 };
 
 // Runs the float program of a dialect / data path: inputs are points (cell, offset as float bits).
 // Returns 4 floats per input.
 std::vector<float> run_points(const DialectSpec& d, gl::DataPath path, const GpuData& data, int mode, int arg,
                               const std::vector<Point>& points, const gl::Defines& extra = {});
+// run_points with the derivatives of the filtered main (mode kEvalFiltered).
+std::vector<float> run_points_filtered(const DialectSpec& d, gl::DataPath path, const GpuData& data, int mode, int arg,
+                                       const std::vector<Point>& points, const Derivatives& dv,
+                                       const gl::Defines& extra = {});
 // Runs the uint program (data through the texture path): 4 uint32 inputs and outputs per item.
 std::vector<uint32_t> run_words(const DialectSpec& d, const GpuData* data, int mode, int arg, int sub,
                                 const std::vector<uint32_t>& words);
@@ -71,12 +81,13 @@ std::unique_ptr<gl::Program> build_test_program(const DialectSpec& d, const gl::
 // inputs as in run_points; the data through `path` when `data` is not null (a specialised shader has its
 // own), mode (and arg) in lcsn_test_mode. Returns 4 floats per input.
 std::vector<float> run_program(gl::Program& program, const GpuData* data, gl::DataPath path, int mode, int arg,
-                               const std::vector<Point>& points);
+                               const std::vector<Point>& points, const Derivatives& dv = {});
 
 // The specialised library of `data` (lcsn::specialized_library, what `lcsn pack --format glsl|glsl-es|hlsl|
 // godot` writes) in the dialect of `d` (GLSL 3.30 / 4.50: glsl; ES: glsl-es; HLSL: hlsl through glslang and
 // SPIRV-Cross; godot: the Godot 4 file as GLSL ES) with the float test main (LCSN_TEST_DEBUG 0).
-std::unique_ptr<gl::Program> build_specialized_program(const DialectSpec& d, const GpuData& data);
+// debug 2: the filtered test main (lcsn_eval_filtered; run_program with the derivatives).
+std::unique_ptr<gl::Program> build_specialized_program(const DialectSpec& d, const GpuData& data, int debug = 0);
 
 // Max absolute difference and where.
 struct ErrorStat {

@@ -194,3 +194,50 @@ TEST(ShaderOnCpu, SpecializedValuesReachTheEvaluator) {
 }
 
 }  // namespace
+
+namespace {
+// lcsn_eval_filtered, the library's own logic on the CPU, against evaluate_filtered. Not bit-exact by
+// design: the shader takes each Gaussian's whitening matrix as the Cholesky factor of its packed
+// precision matrix (the reference stores W = diag(1/s) R^T; both give the same m' and det(I + K) in
+// exact arithmetic). Held to the GPU parity tolerances (test_filter_parity.cpp), so that a failure
+// there that passes here is the driver's arithmetic, not the library's logic.
+TEST(ShaderOnCpu, EvalFilteredMatchesTheReference) {
+    int cases = 0;
+    for (const TestTexture& t : all_textures()) {
+        const GpuData data = pack_gpu_data(t.compiled);
+        lcsn_shader::lcsn_test_data = &data.data;
+        int k = 1;
+        for (int i : t.compiled.output_layers) {
+            const CLayer& l = t.compiled.layers[static_cast<size_t>(i)];
+            if (const auto* sp = std::get_if<CSpot>(&l.body)) k = std::max(k, sp->cell_size);
+            else for (const CLrpStratum& st : std::get<CLrp>(l.body).strata) k = std::max(k, st.cell_size);
+        }
+        for (double cells : {0.1, 1.0, 4.0, 20.0}) {
+            for (bool aniso : {false, true}) {
+                const float a = static_cast<float>(cells * k), c = std::cos(0.5235987755982988f), s = std::sin(0.5235987755982988f);
+                const glm::vec2 dx = aniso ? glm::vec2(a * c, a * s) : glm::vec2(a, 0.f);
+                const glm::vec2 dy = aniso ? glm::vec2(-a / 16.f * s, a / 16.f * c) : glm::vec2(0.f, a);
+                std::vector<Sample> ref;
+                std::vector<glm::vec3> out;
+                double glo = 1e300, ghi = -1e300;
+                for (const Point& p : grid_points({-1000000.0, 1000000.0}, t.step, kWidth)) {
+                    ref.push_back(evaluate_filtered(t.compiled, p, dx, dy));
+                    out.push_back(lcsn_shader::lcsn_eval_filtered(p.cell, p.offset, dx, dy));
+                    glo = std::min({glo, double(ref.back().gradient.x), double(ref.back().gradient.y)});
+                    ghi = std::max({ghi, double(ref.back().gradient.x), double(ref.back().gradient.y)});
+                }
+                const double vtol = 1e-4 * 6.0 * t.compiled.output.amplitude, gtol = 1e-4 * std::max(ghi - glo, 1e-6);
+                double ev = 0, eg = 0;
+                for (size_t i = 0; i < ref.size(); ++i) {
+                    ev = std::max(ev, double(std::fabs(out[i].x - ref[i].value)));
+                    eg = std::max({eg, double(std::fabs(out[i].y - ref[i].gradient.x)), double(std::fabs(out[i].z - ref[i].gradient.y))});
+                }
+                EXPECT_LE(ev, vtol) << t.name << " " << cells << " cells" << (aniso ? " aniso" : "");
+                EXPECT_LE(eg, gtol) << t.name << " " << cells << " cells" << (aniso ? " aniso" : "");
+                ++cases;
+            }
+        }
+    }
+    EXPECT_GE(cases, 8 * 20);
+}
+}  // namespace

@@ -363,7 +363,7 @@ TEST_F(Cli, FilterPerspectiveSupersample) {
         "render a.lcsn.json -o out.exr --perspective 70",
         "render a.lcsn.json -o out.exr --filter-sigma 0.5",
         "render a.lcsn.json -o out.exr --filter --supersample 4",
-        "render a.lcsn.json -o out.exr --filter --backend gl",
+        "render a.lcsn.json -o out.exr --supersample 2 --backend gl",
     });
     ASSERT_EQ(r[0].rc, 0) << r[0].err;
     const nlohmann::json j = parse_line(r[0].out);

@@ -46,7 +46,7 @@ struct BenchArgs {
     std::string shader = "generic";  // generic | specialized | all (backend gl)
     std::vector<std::string> defines;  // NAME=VALUE library options (backend gl, --asset)
     std::string features = "asset";  // backend gl: asset (options from the data's feature bits) | all
-    bool filter = false;             // filtered vs unfiltered point evaluation (CPU)
+    bool filter = false;             // filtered vs unfiltered point evaluation (CPU or GL)
 };
 
 struct Result {
@@ -72,12 +72,22 @@ Result measure(const CompiledTexture& tex, const RenderParams& rp, int repeat) {
 // ---- GL backend ---------------------------------------------------------------------------------
 // Per pixel: the point origin + gl_FragCoord.xy * scale (pixel centres), evaluated with lcsn_eval_uv;
 // the value is written to an RGBA32F target (the image stays on the GPU).
+// With LCSN_BENCH_FILTERED 1 (`--filter`): lcsn_eval_uv_filtered, the footprint being the pixel
+// (dpdx = (scale, 0), dpdy = (0, scale)), as the CPU --filter bench.
 const char* kBenchMain = R"(// lcsn bench main
+#ifndef LCSN_BENCH_FILTERED
+#define LCSN_BENCH_FILTERED 0
+#endif
 uniform vec2 lcsn_bench_origin;
 uniform float lcsn_bench_scale;
 out vec4 lcsn_color;
 void main() {
-    vec3 e = lcsn_eval_uv(lcsn_bench_origin + gl_FragCoord.xy * lcsn_bench_scale);
+    vec2 p = lcsn_bench_origin + gl_FragCoord.xy * lcsn_bench_scale;
+#if LCSN_BENCH_FILTERED
+    vec3 e = lcsn_eval_uv_filtered(p, vec2(lcsn_bench_scale, 0.0), vec2(0.0, lcsn_bench_scale));
+#else
+    vec3 e = lcsn_eval_uv(p);
+#endif
     lcsn_color = vec4(e.x, e.y, e.z, 1.0);
 }
 )";
@@ -104,10 +114,11 @@ struct GlBench {
         probe = std::make_unique<gl::Target>(gl::Format::RGBA32F, kProbe, kProbe);
     }
 
-    void use_program_for(const GpuData& data) {
+    void use_program_for(const GpuData& data, bool filtered = false) {
         gl::Defines defines = gl::data_defines(gl::DataPath::Texture, kDataSize);
         if (asset_features)
             for (const auto& d : gl::feature_defines(data)) defines.push_back(d);
+        if (filtered) defines.emplace_back("LCSN_BENCH_FILTERED", "1");
         std::string key;
         for (const auto& d : defines) key += d.first + "=" + d.second + ";";
         auto& p = programs[key];
@@ -129,11 +140,11 @@ struct GlBench {
     // Best seconds of `repeat` frames after one warm-up frame; a negative value -e when a probe frame
     // (kProbe^2 pixels, after its own warm-up) predicts e > max_frame_seconds() per full frame (software
     // rasterisers on assets with density fields): the configuration is then skipped.
-    double measure(const CompiledTexture& tex, glm::dvec2 origin, double scale, int repeat) {
+    double measure(const CompiledTexture& tex, glm::dvec2 origin, double scale, int repeat, bool filtered = false) {
         const GpuData data = pack_gpu_data(tex);
         gl::DataBinding binding(data, gl::DataPath::Texture, kDataSize);
         const gl::Functions& f = gl::api();
-        use_program_for(data);
+        use_program_for(data, filtered);
         program->use();
         binding.apply(*program, 0);
         f.Uniform2f(program->uniform("lcsn_bench_origin"), static_cast<float>(origin.x), static_cast<float>(origin.y));
@@ -324,6 +335,64 @@ int bench_filter(const BenchArgs& a, RenderParams base) {
     return kExitOk;
 }
 
+// `--filter --backend gl`: lcsn_eval_uv_filtered against lcsn_eval_uv on the standard configurations,
+// footprint = pixel = 0.1, 1, 4 and 20 cells, same target, frames timed to glFinish (best of --repeat
+// after a warm-up); the ratio is the filtered frame time over the unfiltered one.
+int bench_filter_gl(const BenchArgs& a, int w, int h) {
+    constexpr double kFootprints[] = {0.1, 1.0, 4.0, 20.0};
+    GlBench gb(w, h, a.features == "asset");
+    const std::string rs = gb.ctx->info().renderer;
+    const double pixels = static_cast<double>(w) * h;
+    if (!a.json)
+        std::printf("lcsn bench --filter: backend gl (%s), %dx%d pixels, best of %d after a warm-up frame; "
+                    "footprint = pixel = N cells, sigma_f %.2f pixels\n",
+                    rs.c_str(), w, h, a.repeat, filtering::kSigma);
+    bool header = false;
+    for (const bench::BenchConfig& c : bench::standard_configs()) {
+        const CompiledTexture tex = compile(c.texture);
+        for (double f : kFootprints) {
+            const double u = gb.measure(tex, {0.0, 0.0}, f, a.repeat, false);
+            const double fl = gb.measure(tex, {0.0, 0.0}, f, a.repeat, true);
+            const double rho = filter_std_ratio(tex, 0, make_footprint(glm::vec2(float(f), 0.f), glm::vec2(0.f, float(f)),
+                                                                      static_cast<float>(filtering::kSigma)));
+            const bool skipped = u < 0.0 || fl < 0.0;
+            if (a.json) {
+                nlohmann::ordered_json j;
+                j["command"] = "bench";
+                j["backend"] = "gl";
+                j["mode"] = "filter";
+                j["renderer_string"] = rs;
+                j["config"] = c.name;
+                j["footprint_cells"] = f;
+                j["width"] = w;
+                j["height"] = h;
+                j["unfiltered_seconds"] = u;
+                j["filtered_seconds"] = fl;
+                j["ratio"] = skipped ? nlohmann::ordered_json(nullptr) : nlohmann::ordered_json(fl / u);
+                if (skipped) j["skipped"] = "estimated frame time over the limit (negative seconds: the estimate)";
+                j["std_ratio_bound"] = rho;
+                std::cout << j.dump() << std::endl;
+                continue;
+            }
+            if (!header) {
+                std::printf("%-9s %9s %9s %9s %12s %12s %8s %8s\n", "distrib", "imp/cell", "gaussians", "footprint",
+                            "unfilt Mpx/s", "filt Mpx/s", "ratio", "rho");
+                header = true;
+            }
+            if (skipped) {
+                std::printf("%-9s %9g %9d %9g skipped: a frame would take about %.0f s (limit %.0f s)\n",
+                            bench::distribution_name(c.distribution), c.impulses_per_cell, c.gaussians, f,
+                            std::max(-u, -fl), GlBench::max_frame_seconds());
+            } else {
+                std::printf("%-9s %9g %9d %9g %12.3f %12.3f %8.2f %8.3f\n", bench::distribution_name(c.distribution),
+                            c.impulses_per_cell, c.gaussians, f, pixels / 1e6 / u, pixels / 1e6 / fl, fl / u, rho);
+            }
+            std::fflush(stdout);
+        }
+    }
+    return kExitOk;
+}
+
 // ---- Asset mode: one asset, measured the way ../shared/peers/glbench.c measures a peer shader ----------
 // GL: the program is built (compile + link timed as compile_ms), two warm-up frames are drawn (the
 // first one timed as first_frame_ms: llvmpipe and most drivers finish compiling at the first draw),
@@ -493,8 +562,8 @@ int run_bench(const BenchArgs& a) {
     base.threads = a.threads;
     const double pixels = static_cast<double>(base.width) * base.height;
     if (a.filter) {
-        if (a.backend != "cpu") throw UsageError("--filter: only --backend cpu in this build (the shaders are not filtered yet)");
         if (a.size.empty()) base.width = base.height = 256;
+        if (a.backend == "gl") return bench_filter_gl(a, base.width, base.height);
         return bench_filter(a, base);
     }
     if (!a.asset.empty()) return bench_asset(a, base.width, base.height);
@@ -594,8 +663,8 @@ int cmd_bench(int argc, char** argv) {
                    "gl::feature_defines; default) or all (every feature compiled in)")
         ->check(CLI::IsMember({"asset", "all"}));
     app.add_flag("--filter", ba.filter,
-                 "CPU: cost of evaluate_filtered against the point evaluator for footprints of 0.1, 1, 4 and 20 "
-                 "cells (default size 256x256)");
+                 "Cost of the filtered evaluation against the unfiltered one for footprints of 0.1, 1, 4 and 20 "
+                 "cells (cpu: evaluate_filtered; gl: lcsn_eval_uv_filtered; default size 256x256)");
     app.add_option("--define", ba.defines,
                    "With --asset --backend gl: a library option NAME=VALUE (e.g. LCSN_ENABLE_LRP=0), repeatable");
     if (const int exit_code = parse_command_line(app, argc, argv, "bench"); exit_code >= 0) return exit_code;

@@ -160,8 +160,8 @@ int render(const RenderArgs& a, const std::string& backend) {
     }
     rp.supersample = a.supersample;
     if (rp.supersample > 1 && rp.filter) throw UsageError("--supersample and --filter are exclusive");
-    if (gl && (rp.filter || a.perspective_given || rp.supersample > 1))
-        throw UsageError("--filter, --perspective and --supersample are CPU-only in this build: use --backend cpu");
+    if (gl && rp.supersample > 1)
+        throw UsageError("--supersample is CPU-only in this build: use --backend cpu (--filter and --perspective run on both)");
     if (a.reference && (rp.filter || a.perspective_given || rp.supersample > 1))
         throw UsageError("--filter, --perspective and --supersample already evaluate every pixel: drop --reference");
 

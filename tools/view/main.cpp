@@ -1,12 +1,14 @@
 // `lcsn-view ASSET`: a window showing an asset rendered by the shader library (GpuRenderer).
 //   drag: pan    wheel: zoom about the cursor    1 / 2 / 3: value / gradient / normal view
-//   S: screenshot (lcsn-view-NNN.png)    R: reset the view    Esc / Q: quit
+//   F: filtered (anti-aliased, lcsn_eval_filtered) / unfiltered    S: screenshot (lcsn-view-NNN.png)
+//   R: reset the view    Esc / Q: quit
 // The asset and the shader library files are polled every frame (mtime) and reloaded when they change;
 // on an error the last good image stays and the error is printed on stderr.
 // Test mode: --screenshot OUT.png --frames N renders N frames, saves the window's contents and exits.
 //
 // Options: --size WxH (window, default 768x768), --origin X,Y and --scale S (as lcsn render: texture
-// point at the top-left corner, texture units per pixel), --bump B (normal view).
+// point at the top-left corner, texture units per pixel), --bump B (normal view), --filter (start filtered:
+// each pixel's footprint is its pixel, docs/model.md section 12).
 //
 // The window's context is created through EGL (GLFW_EGL_CONTEXT_API), so lcsn::gl's entry points
 // (loaded with eglGetProcAddress when the headless bootstrap context is created) serve it too.
@@ -42,8 +44,8 @@ namespace {
 
 const char* kUsage =
     "usage: lcsn-view ASSET [--size WxH] [--origin X,Y] [--scale S] [--bump B] [--channel value|gradient|normal]\n"
-    "                 [--screenshot OUT.png --frames N]\n"
-    "keys: drag pan, wheel zoom, 1/2/3 value/gradient/normal, S screenshot, R reset, Esc/Q quit\n";
+    "                 [--filter] [--screenshot OUT.png --frames N]\n"
+    "keys: drag pan, wheel zoom, 1/2/3 value/gradient/normal, F filtered on/off, S screenshot, R reset, Esc/Q quit\n";
 
 const char* kDisplayMain = R"(#version 330 core
 uniform sampler2D lcsn_view_image;
@@ -78,6 +80,11 @@ void key_cb(GLFWwindow* w, int key, int, int action, int) {
         case GLFW_KEY_1: v.rp.channel = lcsn::Channel::Value; v.dirty = true; break;
         case GLFW_KEY_2: v.rp.channel = lcsn::Channel::Gradient; v.dirty = true; break;
         case GLFW_KEY_3: v.rp.channel = lcsn::Channel::Normal; v.dirty = true; break;
+        case GLFW_KEY_F:
+            v.rp.filter = !v.rp.filter;
+            v.dirty = true;
+            std::fprintf(stderr, "lcsn-view: %s\n", v.rp.filter ? "filtered (anti-aliased)" : "unfiltered");
+            break;
         case GLFW_KEY_S: v.screenshot_key = true; break;
         case GLFW_KEY_R: v.rp.origin = v.origin0; v.rp.scale = v.scale0; v.dirty = true; break;
         case GLFW_KEY_ESCAPE:
@@ -210,6 +217,8 @@ Options parse_options(int argc, char** argv, View& v) {
         } else if (a == "--channel") {
             const std::string c = next();
             v.rp.channel = c == "gradient" ? lcsn::Channel::Gradient : c == "normal" ? lcsn::Channel::Normal : lcsn::Channel::Value;
+        } else if (a == "--filter") {
+            v.rp.filter = true;
         } else if (a == "--screenshot") {
             o.screenshot = next();
         } else if (a == "--frames") {

@@ -39,7 +39,9 @@ constexpr int kSpotRotation = 7;         // (kernel table offset, rotation.min, 
 constexpr int kSpotScale = 8;            // (scale.min, scale.range, scale.layer (-1: random), 0)
 constexpr int kSpotDensity = 9;          // density source of the keep test
 constexpr int kSpotSelectDensity = 12;   // density source of kernel choice by density
-constexpr int kSpotSize = 15;            // vec4 per spot record
+constexpr int kSpotFilter = 15;          // (filter_campbell (mean switch bound), filter_field, filter_field_freq2, filter_floor)
+constexpr int kSpotFilterSupport = 16;   // (support_center (cells), support_sigma (cells), 0, 0)
+constexpr int kSpotSize = 17;            // vec4 per spot record
 
 // ---- Density source (3 vec4 inside a spot record) ----
 constexpr int kDensityType = 0;          // (type (LCSN_DENSITY_*), constant value, period.x (profile, image; else 1), period.y)
@@ -61,7 +63,7 @@ constexpr int kGaussianPairSize = 3;     // vec4 per gaussian pair
 
 // ---- LRP record (relative to the record's offset, after +0..+2; stratum s at +3 + 2 s) ----
 constexpr int kLrpStrata = 3;            // (stratum 0: cell_size, period.x, period.y, cosines)
-constexpr int kLrpStratumFreqs = 4;      // (stratum 0: frequency offset, frequency count, 0, 0)
+constexpr int kLrpStratumFreqs = 4;      // (stratum 0: frequency offset, frequency count, min_freq2 (filter fade bound), 0)
 constexpr int kLrpStratumSize = 2;       // vec4 per lrp record
 
 // ---- Enum values as packed (static_asserts below tie them to the model's enums) ----
@@ -92,6 +94,7 @@ constexpr int kShaderMaxLayers = 16;     // LCSN_MAX_LAYERS: layers of a texture
 constexpr int kShaderMaxGaussians = 64;  // LCSN_MAX_GAUSSIANS: Gaussians per kernel
 constexpr int kShaderMaxImpulses = 512;  // LCSN_MAX_IMPULSES: impulses per lattice cell (jittered: s*s <= 64; Poisson: lo + table <= 512)
 constexpr int kShaderMaxCellSpan = 19;   // LCSN_MAX_CELL_SPAN: lattice cells visited per axis: ceil(2 * support) + 1, support <= 8
+constexpr int kShaderMaxFilterCellSpan = 34; // LCSN_MAX_FILTER_CELL_SPAN: lattice cells visited per axis by the filtered evaluation: ceil(2 (support + reach)) + 1, reach <= 8
 constexpr int kShaderMaxShapes = 32;     // LCSN_MAX_SHAPES: shapes of a density profile
 constexpr int kShaderMaxStrata = 16;     // LCSN_MAX_STRATA: strata of an LRP layer
 constexpr int kShaderMaxCosines = 64;    // LCSN_MAX_COSINES: cosines per LRP cell
@@ -140,6 +143,8 @@ inline constexpr Field kFields[] = {
     {"REC_SPOT", "LCSN_REC_SPOT_SCALE", 8, 1, "", {"scale.min", "scale.range", "scale.layer (-1: random)", "0"}},
     {"REC_SPOT", "LCSN_REC_SPOT_DENSITY", 9, 3, "DSRC", {"", "", "", ""}},
     {"REC_SPOT", "LCSN_REC_SPOT_SELECT_DENSITY", 12, 3, "DSRC", {"", "", "", ""}},
+    {"REC_SPOT", "LCSN_REC_SPOT_FILTER", 15, 1, "", {"filter_campbell (mean switch bound)", "filter_field", "filter_field_freq2", "filter_floor"}},
+    {"REC_SPOT", "LCSN_REC_SPOT_FILTER_SUPPORT", 16, 1, "", {"support_center (cells)", "support_sigma (cells)", "0", "0"}},
     {"DSRC", "LCSN_DSRC_TYPE", 0, 1, "", {"type (LCSN_DENSITY_*)", "constant value", "period.x (profile, image; else 1)", "period.y"}},
     {"DSRC", "LCSN_DSRC_SHAPES", 1, 1, "", {"profile base", "shape count", "image size.x", "image size.y"}},
     {"DSRC", "LCSN_DSRC_DATA", 2, 1, "", {"payload offset (shapes or texels)", "layer index (LCSN_DENSITY_LAYER) or -1", "0", "0"}},
@@ -150,7 +155,7 @@ inline constexpr Field kFields[] = {
     {"GAUSS", "LCSN_GAUSS_SECOND", 1, 1, "", {"amp of 2 i + 1", "center.x", "center.y", "pxx"}},
     {"GAUSS", "LCSN_GAUSS_CROSS", 2, 1, "", {"pxy of 2 i", "pyy of 2 i", "pxy of 2 i + 1", "pyy of 2 i + 1"}},
     {"REC_LRP", "LCSN_REC_LRP_STRATA", 3, 1, "", {"stratum 0: cell_size", "period.x", "period.y", "cosines"}},
-    {"REC_LRP", "LCSN_REC_LRP_STRATUM_FREQS", 4, 1, "", {"stratum 0: frequency offset", "frequency count", "0", "0"}},
+    {"REC_LRP", "LCSN_REC_LRP_STRATUM_FREQS", 4, 1, "", {"stratum 0: frequency offset", "frequency count", "min_freq2 (filter fade bound)", "0"}},
 };
 }  // namespace gpu_layout
 
@@ -177,6 +182,7 @@ static_assert(gpu_layout::kShapeStripe == static_cast<int>(ShapeKind::Stripe), "
 static_assert(gpu_layout::kShaderMaxLayers >= limits::kMaxLayers, "LCSN_MAX_LAYERS below the model's limit");
 static_assert(gpu_layout::kShaderMaxGaussians >= limits::kMaxGaussians, "LCSN_MAX_GAUSSIANS below the model's limit");
 static_assert(gpu_layout::kShaderMaxCellSpan >= 2 * static_cast<int>(limits::kMaxSupport) + 2, "LCSN_MAX_CELL_SPAN below the model's limit");
+static_assert(gpu_layout::kShaderMaxFilterCellSpan >= 2 * static_cast<int>(limits::kMaxSupport + filtering::kMaxReach) + 2, "LCSN_MAX_FILTER_CELL_SPAN below the model's limit");
 static_assert(gpu_layout::kShaderMaxShapes >= limits::kMaxProfileShapes, "LCSN_MAX_SHAPES below the model's limit");
 static_assert(gpu_layout::kShaderMaxStrata >= limits::kMaxStrata, "LCSN_MAX_STRATA below the model's limit");
 static_assert(gpu_layout::kShaderMaxCosines >= limits::kMaxCosines, "LCSN_MAX_COSINES below the model's limit");

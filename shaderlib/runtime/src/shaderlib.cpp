@@ -86,13 +86,24 @@ void require_tool(const std::string& tool, const std::string& package) {
 const char* kGodotHint = R"(^(\s*uniform\s+[^:;]*?)\s*:\s*[^;]*;)";
 
 const char* kRenderMain = R"(// GpuRenderer's main: one exact point per pixel from lcsn_points.
+#ifndef LCSN_RENDER_FILTERED
+#define LCSN_RENDER_FILTERED 0          // 1: lcsn_eval_filtered with the pixel's derivatives from lcsn_derivs
+#endif
 uniform highp isampler2D lcsn_points;   // (cell.x, cell.y, float bits of offset.x, offset.y)
+#if LCSN_RENDER_FILTERED
+uniform highp sampler2D lcsn_derivs;    // (dpdx.x, dpdx.y, dpdy.x, dpdy.y), texture units per pixel
+#endif
 uniform int lcsn_channel;               // 0 value, 1 gradient, 2 normal
 uniform float lcsn_bump;
 out vec4 lcsn_color;
 void main() {
     ivec4 q = texelFetch(lcsn_points, ivec2(gl_FragCoord.xy), 0);
+#if LCSN_RENDER_FILTERED
+    vec4 dv = texelFetch(lcsn_derivs, ivec2(gl_FragCoord.xy), 0);
+    vec3 e = lcsn_eval_filtered(q.xy, vec2(intBitsToFloat(q.z), intBitsToFloat(q.w)), dv.xy, dv.zw);
+#else
     vec3 e = lcsn_eval(q.xy, vec2(intBitsToFloat(q.z), intBitsToFloat(q.w)));
+#endif
     if (lcsn_channel == 0) {
         lcsn_color = vec4(e.x, 0.0, 0.0, 1.0);
     } else if (lcsn_channel == 1) {
@@ -286,17 +297,25 @@ GpuRenderer::GpuRenderer(const Context& context, Options options) : options_(std
     build_program({});
 }
 
-void GpuRenderer::build_program(const Defines& features) {
+std::unique_ptr<Program> GpuRenderer::make_program(const Defines& features, const Defines& more) const {
     const bool es = api_ == Api::ES;
     Defines defines = data_defines(options_.path, options_.data_size);
     defines.insert(defines.end(), features.begin(), features.end());
     defines.insert(defines.end(), options_.extra_defines.begin(), options_.extra_defines.end());
+    defines.insert(defines.end(), more.begin(), more.end());
     ShaderPart main_part{"GpuRenderer main", kRenderMain, 1};
     const std::string version = es ? "300 es" : "330 core";
-    program_ = std::make_unique<Program>(es ? "GLSL ES 3.00" : "GLSL 3.30", std::vector<ShaderPart>{fullscreen_vertex_shader(version)},
-                                         library_fragment(es ? Dialect::Es : Dialect::Glsl, version, defines, main_part));
+    return std::make_unique<Program>(es ? "GLSL ES 3.00" : "GLSL 3.30", std::vector<ShaderPart>{fullscreen_vertex_shader(version)},
+                                     library_fragment(es ? Dialect::Es : Dialect::Glsl, version, defines, main_part));
+}
+
+void GpuRenderer::build_program(const Defines& features) {
+    program_ = make_program(features, {});
     program_features_.clear();
     for (const auto& [n, v] : features) program_features_ += n + "=" + v + ";";
+    features_ = features;
+    filtered_.reset();
+    filtered_key_.clear();
 }
 
 GpuRenderer::~GpuRenderer() = default;
@@ -330,18 +349,50 @@ Image GpuRenderer::render(const RenderParams& rp) {
     img.pixels.assign(static_cast<size_t>(img.width) * img.height * img.channels, 0.f);
     const int tile = std::max(1, options_.tile);
     Target target(Format::RGBA32F, tile, tile);
-    binding_->apply(*program_, 0);
-    program_->use();
-    f.Uniform1i(program_->uniform("lcsn_channel"), rp.channel == Channel::Value ? 0 : rp.channel == Channel::Gradient ? 1 : 2);
-    f.Uniform1f(program_->uniform("lcsn_bump"), rp.bump);
-    program_->bind_sampler("lcsn_points", 1);
+    // Perspective or filtered: each pixel's point and derivatives from pixel_point (the CPU renderer's
+    // mapping); filtered: the program with LCSN_RENDER_FILTERED 1 and LCSN_FILTER_SIGMA = filter_sigma.
+    const bool per_pixel = rp.filter || rp.tilt_degrees != 0.0;
+    if (rp.filter && !(rp.filter_sigma >= 0.f && std::isfinite(rp.filter_sigma)))
+        throw std::invalid_argument("filter sigma must be finite and >= 0 (pixels)");
+    if (!(rp.tilt_degrees >= 0.0 && rp.tilt_degrees <= kMaxTiltDegrees))
+        throw std::invalid_argument("perspective tilt must be in [0, 63] degrees");
+    Program* program = program_.get();
+    if (rp.filter) {
+        char sigma[64];
+        std::snprintf(sigma, sizeof sigma, "%.9g", static_cast<double>(rp.filter_sigma));
+        std::string lit = sigma;
+        if (lit.find_first_of(".e") == std::string::npos) lit += ".0";
+        if (!filtered_ || filtered_key_ != lit) {
+            filtered_ = make_program(features_, {{"LCSN_RENDER_FILTERED", "1"}, {"LCSN_FILTER_SIGMA", lit}});
+            filtered_key_ = lit;
+        }
+        program = filtered_.get();
+    }
+    binding_->apply(*program, 0);
+    program->use();
+    f.Uniform1i(program->uniform("lcsn_channel"), rp.channel == Channel::Value ? 0 : rp.channel == Channel::Gradient ? 1 : 2);
+    f.Uniform1f(program->uniform("lcsn_bump"), rp.bump);
+    program->bind_sampler("lcsn_points", 1);
+    if (rp.filter) program->bind_sampler("lcsn_derivs", 2);
     std::vector<int32_t> pts(static_cast<size_t>(tile) * tile * 4u, 0);
+    std::vector<float> derivs(rp.filter ? static_cast<size_t>(tile) * tile * 4u : 0u, 0.f);
     for (int j0 = 0; j0 < rp.height; j0 += tile) {
         for (int i0 = 0; i0 < rp.width; i0 += tile) {
             const int tw = std::min(tile, rp.width - i0), th = std::min(tile, rp.height - j0);
             for (int b = 0; b < th; ++b)
                 for (int a = 0; a < tw; ++a) {
-                    const glm::dvec2 p = rp.origin + glm::dvec2(i0 + a + 0.5, j0 + b + 0.5) * rp.scale;
+                    glm::dvec2 p = rp.origin + glm::dvec2(i0 + a + 0.5, j0 + b + 0.5) * rp.scale;
+                    if (per_pixel) {
+                        const PixelPoint pp = pixel_point(rp, i0 + a + 0.5, j0 + b + 0.5);
+                        p = pp.p;
+                        if (rp.filter) {
+                            float* d = derivs.data() + (static_cast<size_t>(b) * tile + a) * 4u;
+                            d[0] = static_cast<float>(pp.dpdx.x);
+                            d[1] = static_cast<float>(pp.dpdx.y);
+                            d[2] = static_cast<float>(pp.dpdy.x);
+                            d[3] = static_cast<float>(pp.dpdy.y);
+                        }
+                    }
                     const Point q = split_point(p);
                     int32_t* t = pts.data() + (static_cast<size_t>(b) * tile + a) * 4u;
                     t[0] = q.cell.x;
@@ -351,7 +402,12 @@ Image GpuRenderer::render(const RenderParams& rp) {
                 }
             Texture2D points(Format::RGBA32I, tile, tile, pts.data());
             points.bind(1);
-            binding_->apply(*program_, 0);
+            std::unique_ptr<Texture2D> dtex;
+            if (rp.filter) {
+                dtex = std::make_unique<Texture2D>(Format::RGBA32F, tile, tile, derivs.data());
+                dtex->bind(2);
+            }
+            binding_->apply(*program, 0);
             target.draw();
             const std::vector<float> px = target.read_float();
             for (int b = 0; b < th; ++b)

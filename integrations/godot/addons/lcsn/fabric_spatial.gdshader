@@ -9,6 +9,7 @@ shader_type spatial;
 #define LCSN_DATA_TEXTURE 1
 #include "res://addons/lcsn/lcsn.gdshaderinc"
 
+uniform bool anti_alias = true;             // false: point-sampled (shimmers at a distance)
 uniform float lcsn_uv_scale = 8.0;          // texture units per UV unit (fig6: tile period 8)
 uniform float lcsn_bump = 0.02;             // normal = normalize(-bump dv/dx, -bump dv/dy, 1)
 uniform float lcsn_normal_depth = 1.0;      // NORMAL_MAP_DEPTH
@@ -19,7 +20,12 @@ uniform float thread_roughness = 0.75;
 uniform float gap_roughness = 0.95;
 
 void fragment() {
-    vec3 e = lcsn_eval_uv(UV * lcsn_uv_scale);     // (value, d/dx, d/dy), x right, y down
+    vec2 p = UV * lcsn_uv_scale;                   // the texture point, x right, y down
+    // anti_alias: filtered by the pixel's footprint (lcsn_eval_filtered, docs/model.md section 12);
+    // off: the zero footprint, the point-sampled value.
+    vec2 dpdx = anti_alias ? dFdx(p) : vec2(0.0);
+    vec2 dpdy = anti_alias ? dFdy(p) : vec2(0.0);
+    vec3 e = lcsn_eval_uv_filtered(p, dpdx, dpdy);  // (value, d/dx, d/dy)
     float t = clamp((e.x - 0.5) * contrast + 0.5, 0.0, 1.0);
     ALBEDO = mix(gap_color, thread_color, t);
     ROUGHNESS = mix(gap_roughness, thread_roughness, t);

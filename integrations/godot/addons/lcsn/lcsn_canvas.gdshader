@@ -12,6 +12,7 @@ uniform int seed_offset : hint_range(0, 1000) = 0;          // 0: the asset as p
 #define LCSN_SEED_OFFSET seed_offset
 #include "res://addons/lcsn/lcsn.gdshaderinc"
 
+uniform bool anti_alias = true;                             // false: point-sampled (shimmers when minified)
 uniform float uv_scale : hint_range(0.25, 64.0) = 8.0;     // texture units per UV unit
 uniform float contrast : hint_range(0.0, 8.0) = 1.5;
 uniform float center : hint_range(-1.0, 2.0) = 0.5;
@@ -27,7 +28,12 @@ uniform vec4 unsupported_color : source_color = vec4(1.0, 0.0, 1.0, 1.0);
 void fragment() {
     float alpha = texture(TEXTURE, UV).a;
     if (lcsn_supported()) {
-        vec3 e = lcsn_eval_uv(UV * uv_scale);
+        vec2 p = UV * uv_scale;                               // the texture point, y down like UV
+        // anti_alias: filtered by the pixel's footprint (docs/model.md section 12); off: the zero
+        // footprint, which is the point-sampled value (one inlined evaluator either way).
+        vec2 dpdx = anti_alias ? dFdx(p) : vec2(0.0);
+        vec2 dpdy = anti_alias ? dFdy(p) : vec2(0.0);
+        vec3 e = lcsn_eval_uv_filtered(p, dpdx, dpdy);        // (value, d/dx, d/dy)
         float t = clamp((e.x - center) * contrast + 0.5, 0.0, 1.0);
         vec4 c = use_color_ramp ? texture(color_ramp, vec2(t, 0.5)) : mix(color_low, color_high, t);
         vec3 n = lcsn_normal(e, bump_strength);               // y down, like UV and light_direction

@@ -12,6 +12,7 @@ uniform int seed_offset : hint_range(0, 1000) = 0;          // 0: the asset as p
 #define LCSN_SEED_OFFSET seed_offset
 #include "res://addons/lcsn/lcsn.gdshaderinc"
 
+uniform bool anti_alias = true;                             // false: point-sampled (shimmers when minified)
 uniform float uv_scale : hint_range(0.25, 64.0) = 8.0;     // texture units per UV unit (fig6: 8 = one tile)
 uniform float contrast : hint_range(0.0, 8.0) = 1.5;       // value remap around `center` before colouring
 uniform float center : hint_range(-1.0, 2.0) = 0.5;        // the value that maps to the middle of the ramp
@@ -26,7 +27,12 @@ uniform vec3 unsupported_color : source_color = vec3(1.0, 0.0, 1.0);
 
 void fragment() {
     if (lcsn_supported()) {
-        vec3 e = lcsn_eval_uv(UV * uv_scale);                 // (value, d/dx, d/dy), y down like UV
+        vec2 p = UV * uv_scale;                               // the texture point, y down like UV
+        // anti_alias: filtered by the pixel's footprint (docs/model.md section 12); off: the zero
+        // footprint, which is the point-sampled value (one inlined evaluator either way).
+        vec2 dpdx = anti_alias ? dFdx(p) : vec2(0.0);
+        vec2 dpdy = anti_alias ? dFdy(p) : vec2(0.0);
+        vec3 e = lcsn_eval_uv_filtered(p, dpdx, dpdy);        // (value, d/dx, d/dy)
         float t = clamp((e.x - center) * contrast + 0.5, 0.0, 1.0);
         ALBEDO = use_color_ramp ? texture(color_ramp, vec2(t, 0.5)).rgb : mix(color_low, color_high, t);
         ROUGHNESS = mix(roughness_low, roughness_high, t);

@@ -16,6 +16,9 @@
 //                          global vector array (Material.SetVectorArray("lcsn_data", ...)).
 //   LCSN_DATA_SIZE [256]   vec4 of the array path (at least the asset's vec4_count). Unity caps
 //                          a material vector array at 1023 entries; mobile GPUs often at 256 or less.
+//   LCSN_ANTI_ALIAS [1]    1: the entry points filter the noise by the pixel's footprint
+//                          (lcsn_eval_filtered with ddx/ddy of the texture point; docs/model.md
+//                          section 12): fragment stage only. 0: point-sampled (vertex stage too).
 //   every other option of lcsn.hlsl (LCSN_ENABLE_LRP, LCSN_MAX_*, ...) passes through.
 // Both paths are declared here (LCSN_FETCH_CUSTOM 1) rather than by lcsn.hlsl, without explicit
 // register(...) bindings: Unity assigns the registers and its own constant buffers stay intact.
@@ -48,15 +51,36 @@ float4 lcsn_fetch(int index) {
 #define LCSN_FETCH_CUSTOM 1         // lcsn_fetch is the one above
 #include "lcsn.hlsl"
 
+#ifndef LCSN_ANTI_ALIAS
+#define LCSN_ANTI_ALIAS 1
+#endif
+
+// The entry points' evaluation at a float point and at cell + offset (filtered or not, above). The
+// cell form's footprint comes from the derivatives of Cell and Offset taken apart (each exact).
+float3 lcsn_sg_eval_uv(float2 p) {
+#if LCSN_ANTI_ALIAS
+    return lcsn_eval_uv_filtered(p, ddx(p), ddy(p));
+#else
+    return lcsn_eval_uv(p);
+#endif
+}
+float3 lcsn_sg_eval_cell(float2 cell, float2 offset) {
+#if LCSN_ANTI_ALIAS
+    return lcsn_eval_filtered(int2(int(cell.x), int(cell.y)), offset, ddx(cell) + ddx(offset), ddy(cell) + ddy(offset));
+#else
+    return lcsn_eval(int2(int(cell.x), int(cell.y)), offset);
+#endif
+}
+
 // UV * Scale in texture units; precision degrades far from the origin (use LcsnEvalCell there).
 void LcsnEval_float(float2 UV, float Scale, out float Value, out float2 Gradient) {
-    float3 e = lcsn_eval_uv(UV * Scale);
+    float3 e = lcsn_sg_eval_uv(UV * Scale);
     Value = e.x;
     Gradient = e.yz;
 }
 
 void LcsnEval_half(half2 UV, half Scale, out half Value, out half2 Gradient) {
-    float3 e = lcsn_eval_uv(float2(UV) * float(Scale));
+    float3 e = lcsn_sg_eval_uv(float2(UV) * float(Scale));
     Value = half(e.x);
     Gradient = half2(e.y, e.z);
 }
@@ -64,13 +88,13 @@ void LcsnEval_half(half2 UV, half Scale, out half Value, out half2 Gradient) {
 // Tangent-space normal for a Normal (Tangent Space) slot: normalize(-Bump dv/dx, -Bump dv/dy, 1),
 // derivatives per texture unit (x right, y down in texture space; flip Normal.y if your UVs run up).
 void LcsnNormal_float(float2 UV, float Scale, float Bump, out float Value, out float3 Normal) {
-    float3 e = lcsn_eval_uv(UV * Scale);
+    float3 e = lcsn_sg_eval_uv(UV * Scale);
     Value = e.x;
     Normal = lcsn_normal(e, Bump);
 }
 
 void LcsnNormal_half(half2 UV, half Scale, half Bump, out half Value, out half3 Normal) {
-    float3 e = lcsn_eval_uv(float2(UV) * float(Scale));
+    float3 e = lcsn_sg_eval_uv(float2(UV) * float(Scale));
     float3 n = lcsn_normal(e, float(Bump));
     Value = half(e.x);
     Normal = half3(n.x, n.y, n.z);
@@ -80,13 +104,13 @@ void LcsnNormal_half(half2 UV, half Scale, half Bump, out half Value, out half3 
 // Offset = the fraction in [0, 1). Split the world position on the CPU or in a double-precision
 // script and pass both.
 void LcsnEvalCell_float(float2 Cell, float2 Offset, out float Value, out float2 Gradient) {
-    float3 e = lcsn_eval(int2(int(Cell.x), int(Cell.y)), Offset);
+    float3 e = lcsn_sg_eval_cell(Cell, Offset);
     Value = e.x;
     Gradient = e.yz;
 }
 
 void LcsnEvalCell_half(float2 Cell, half2 Offset, out half Value, out half2 Gradient) {
-    float3 e = lcsn_eval(int2(int(Cell.x), int(Cell.y)), float2(Offset));
+    float3 e = lcsn_sg_eval_cell(Cell, float2(Offset));
     Value = half(e.x);
     Gradient = half2(e.y, e.z);
 }

@@ -124,13 +124,19 @@ public:
     // asset never reaches the GPU (the previous texture stays bound).
     void set_model(const Texture& model, const std::string& file = "");
     // Channels as lcsn::render: Value 1, Gradient 2, Normal 3 (N * 0.5 + 0.5). Honours width,
-    // height, origin, scale, channel and bump of `params`; the rest is ignored.
+    // height, origin, scale, channel, bump, tilt_degrees (pixel_point's perspective) and filter /
+    // filter_sigma (lcsn_eval_filtered with each pixel's derivatives; LCSN_FILTER_SIGMA = filter_sigma,
+    // one more program per sigma); supersample and the splatting options are ignored.
     Image render(const RenderParams& params);
     const GpuData& data() const { return gpu_; }
 
 private:
     void build_program(const Defines& features);
+    std::unique_ptr<Program> make_program(const Defines& features, const Defines& more) const;
     Options options_;
+    Defines features_;                  // the feature options of program_
+    std::unique_ptr<Program> filtered_; // LCSN_RENDER_FILTERED 1, built on first use
+    std::string filtered_key_;          // its LCSN_FILTER_SIGMA
     Api api_;
     std::string program_features_;   // the feature options program_ was built with ("" = all on)
     std::unique_ptr<Program> program_;
