@@ -400,13 +400,12 @@ Image GpuRenderer::render(const RenderParams& rp) {
                     std::memcpy(&t[2], &q.offset.x, 4);
                     std::memcpy(&t[3], &q.offset.y, 4);
                 }
+            // Both textures created before either is bound (creating one binds it to the active unit).
             Texture2D points(Format::RGBA32I, tile, tile, pts.data());
-            points.bind(1);
             std::unique_ptr<Texture2D> dtex;
-            if (rp.filter) {
-                dtex = std::make_unique<Texture2D>(Format::RGBA32F, tile, tile, derivs.data());
-                dtex->bind(2);
-            }
+            if (rp.filter) dtex = std::make_unique<Texture2D>(Format::RGBA32F, tile, tile, derivs.data());
+            points.bind(1);
+            if (dtex) dtex->bind(2);
             binding_->apply(*program, 0);
             target.draw();
             const std::vector<float> px = target.read_float();
