@@ -198,6 +198,30 @@ float spot_std_ratio(const CSpot& spot, float det_c, float lmin_c) {
     return std::sqrt(std::min(r2, 1.f));
 }
 
+// The footprint of a spot layer with an affine lattice, mapped by M: the layer sees g = M p / N, so
+// its footprint in layer cells is M Sigma_f M^T / N^2. Returned scaled by N^2 (as a texture-unit
+// footprint of a square lattice), so that every use below divides by N^2 as for square lattices.
+}  // namespace
+
+Footprint lattice_footprint(const CSpot& spot, const Footprint& fp) {
+    if (!spot.affine || !(fp.lmax > 0.f)) return fp;
+    const float a = static_cast<float>(spot.lattice[0]), b = static_cast<float>(spot.lattice[1]);
+    const float c = static_cast<float>(spot.lattice[2]), d = static_cast<float>(spot.lattice[3]);
+    Footprint f;
+    f.xx = a * a * fp.xx + 2.f * a * b * fp.xy + b * b * fp.yy;
+    f.xy = a * c * fp.xx + (a * d + b * c) * fp.xy + b * d * fp.yy;
+    f.yy = c * c * fp.xx + 2.f * c * d * fp.xy + d * d * fp.yy;
+    const float dm = a * d - b * c;
+    const float half_diff = 0.5f * (f.xx - f.yy);
+    f.lmax = 0.5f * (f.xx + f.yy) + std::sqrt(half_diff * half_diff + f.xy * f.xy);
+    f.det = dm * dm * fp.det;
+    f.lmin = f.lmax > 0.f ? f.det / f.lmax : 0.f;
+    return f;
+}
+
+namespace {
+
+
 // A windowed cosine's spectrum is the window's spread around f, about 1 / cell_size wide: the stratum's
 // estimate uses the lowest candidate frequency less that width.
 float lrp_stratum_ratio(const CLrpStratum& st, const Footprint& fp) {
@@ -221,7 +245,10 @@ namespace {
 Sample eval_spot_filtered(const CompiledTexture& tex, const CSpot& spot, Point p, const Footprint& fp) {
     glm::ivec2 cell;
     glm::vec2 g;
-    to_layer(p, spot.cell_size, cell, g);
+    if (spot.affine)  // fp is lattice_footprint's: already mapped by M
+        to_affine_layer(p, spot.lattice, spot.cell_size, cell, g);
+    else
+        to_layer(p, spot.cell_size, cell, g);
     const float k2 = static_cast<float>(spot.cell_size) * static_cast<float>(spot.cell_size);
     // Reach cap: sqrt(m_max lmax) <= kMaxReach cells (the footprint shrinks; documented under-filtering).
     const float kappa = filter_reach_scale(spot, fp);
@@ -287,6 +314,11 @@ Sample eval_spot_filtered(const CompiledTexture& tex, const CSpot& spot, Point p
                 s.gradient.y += imp.weight * (imp.sin_r * kg.x + imp.cos_r * kg.y) * is;
             });
         }
+    }
+    if (spot.affine) {  // d/dp = M^T d/dg / N
+        const glm::vec2 gg = s.gradient;
+        s.gradient.x = static_cast<float>(spot.lattice[0]) * gg.x + static_cast<float>(spot.lattice[2]) * gg.y;
+        s.gradient.y = static_cast<float>(spot.lattice[1]) * gg.x + static_cast<float>(spot.lattice[3]) * gg.y;
     }
     s.gradient /= static_cast<float>(spot.cell_size);
     return s;
@@ -389,7 +421,8 @@ double filter_std_ratio(const CompiledTexture& tex, int index, const Footprint& 
     const CLayer& layer = tex.layers[static_cast<size_t>(index)];
     if (const auto* sp = std::get_if<CSpot>(&layer.body)) {
         const float k2 = static_cast<float>(sp->cell_size) * static_cast<float>(sp->cell_size);
-        return spot_std_ratio(*sp, fp.det / (k2 * k2), fp.lmin / k2);
+        const Footprint lf = lattice_footprint(*sp, fp);
+        return spot_std_ratio(*sp, lf.det / (k2 * k2), lf.lmin / k2);
     }
     float r = 0.f;
     for (const CLrpStratum& st : std::get<CLrp>(layer.body).strata) r = std::max(r, lrp_stratum_ratio(st, fp));
@@ -417,12 +450,13 @@ Sample eval_layer_filtered(const CompiledTexture& tex, int index, Point p, const
     const CLayer& layer = tex.layers[static_cast<size_t>(index)];
     if (const auto* sp = std::get_if<CSpot>(&layer.body)) {
         const float k2 = static_cast<float>(sp->cell_size) * static_cast<float>(sp->cell_size);
-        const float t = filter_fade(spot_std_ratio(*sp, fp.det / (k2 * k2), fp.lmin / k2));
+        const Footprint lf = lattice_footprint(*sp, fp);
+        const float t = filter_fade(spot_std_ratio(*sp, lf.det / (k2 * k2), lf.lmin / k2));
         const float mean = static_cast<float>(sp->mean);
         Sample s;
         s.value = mean;
         if (t == 0.f) return s;  // the mean switch: nothing to evaluate
-        const Sample f = eval_spot_filtered(tex, *sp, p, fp);
+        const Sample f = eval_spot_filtered(tex, *sp, p, lf);
         s.value = mean + t * (f.value - mean);
         s.gradient = t * f.gradient;
         return s;

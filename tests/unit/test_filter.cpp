@@ -50,6 +50,11 @@ std::vector<Case> catalogue() {
     SpotLayer d = spot({kernel({gaussian(0.15, 0.15)})}, jittered(2, 0.8), WeightMode::AbsoluteUniform);
     d.density = ellipse_profile();
     cs.push_back({"built-in jittered + density profile", texture({d})});
+    SpotLayer a = spot({kernel({gaussian(0.2, 0.07, 0.4, {0.1, 0.0}), gaussian(0.08, 0.12, 0.0, {-0.12, 0.05})})},
+                       jittered(2, 0.9), WeightMode::SignedUniform);
+    a.cell_size = 6;
+    a.lattice = {5, -3, 2, 4};  // rotated, sheared and non-square (det 26)
+    cs.push_back({"built-in affine lattice", texture({a})});
     LrpLayer l = lrp(4, 4, {{{0.31, 0.05}, 1.0}, {{0.07, 0.42}, 0.6}, {{-0.2, 0.2}, 0.8}});
     LrpStratum s2;
     s2.cell_size = 16;
@@ -79,9 +84,13 @@ double finest_feature(const CompiledTexture& tex) {
     for (int i : tex.output_layers) {
         const CLayer& l = tex.layers[static_cast<size_t>(i)];
         if (const auto* sp = std::get_if<CSpot>(&l.body)) {
+            // Texture units per layer cell along the lattice's shortest direction: cell_size / ||M||_2.
+            const double m0 = sp->lattice[0], m1 = sp->lattice[1], m2 = sp->lattice[2], m3 = sp->lattice[3];
+            const double t = m0 * m0 + m1 * m1 + m2 * m2 + m3 * m3, d = m0 * m3 - m1 * m2;
+            const double norm = std::sqrt(0.5 * (t + std::sqrt(std::max(t * t - 4.0 * d * d, 0.0))));
             for (const CGaussian& g : sp->gaussians) {
                 const double a = 1.0 / std::hypot(double(g.w00), double(g.w01)), b = 1.0 / std::hypot(double(g.w10), double(g.w11));
-                f = std::min(f, std::min(a, b) * sp->scale.min * sp->cell_size);
+                f = std::min(f, std::min(a, b) * sp->scale.min * sp->cell_size / norm);
             }
         } else {
             for (const CLrpStratum& st : std::get<CLrp>(l.body).strata)
@@ -146,8 +155,11 @@ Footprint scaled(Footprint f, float k) {
 // from each pair's covariance S = s^2 R Sigma R^T + Sigma_f (layer cells).
 double taper_bound(const CompiledTexture& tex, const CSpot& sp, glm::dvec2 p, const Footprint& fp, double* rms = nullptr) {
     const double k = sp.cell_size;
-    const glm::dvec2 g = p / k;
-    const double fxx = fp.xx / (k * k), fxy = fp.xy / (k * k), fyy = fp.yy / (k * k), flmax = fp.lmax / (k * k);
+    // Layer cells: g = M p / k (the identity for square lattices), the footprint M Sigma_f M^T / k^2.
+    const glm::dvec2 g = sp.affine ? glm::dvec2(sp.lattice[0] * p.x + sp.lattice[1] * p.y, sp.lattice[2] * p.x + sp.lattice[3] * p.y) / k
+                                   : p / k;
+    const Footprint lf = lattice_footprint(sp, fp);
+    const double fxx = lf.xx / (k * k), fxy = lf.xy / (k * k), fyy = lf.yy / (k * k), flmax = lf.lmax / (k * k);
     const double reach = sp.support + 7.0 * std::sqrt(flmax) + 1.0;
     const glm::ivec2 c0(static_cast<int>(std::floor(g.x - reach)), static_cast<int>(std::floor(g.y - reach)));
     const glm::ivec2 c1(static_cast<int>(std::floor(g.x + reach)), static_cast<int>(std::floor(g.y + reach)));
@@ -196,7 +208,7 @@ struct FootprintCase {
 //  - both: 5 x the mean switch's RMS bound, 3 |full - half| (quadrature) and 2e-5 (float32).
 TEST(Filter, MatchesBruteForce) {
     const std::vector<Case> cases = catalogue();
-    ASSERT_GE(cases.size(), 13u) << "the catalogue lost textures";
+    ASSERT_GE(cases.size(), 14u) << "the catalogue lost textures";
     const FootprintCase fcs[] = {{"iso 0.1", 0.1, 1.0}, {"iso 1", 1.0, 1.0}, {"iso 4", 4.0, 1.0}, {"iso 20", 20.0, 1.0},
                                  {"aniso 0.1", 0.1, 0.1}, {"aniso 1", 1.0, 0.1}, {"aniso 4", 4.0, 0.1}, {"aniso 20", 20.0, 0.1}};
     int compared = 0, switched = 0, capped = 0, spot_layers = 0, lrp_layers = 0;
@@ -217,7 +229,7 @@ TEST(Filter, MatchesBruteForce) {
             for (int li : tex.output_layers) {
                 const CLayer& l = tex.layers[static_cast<size_t>(li)];
                 const auto* sp = std::get_if<CSpot>(&l.body);
-                const float kappa = sp ? filter_reach_scale(*sp, fp) : 1.f;
+                const float kappa = sp ? filter_reach_scale(*sp, lattice_footprint(*sp, fp)) : 1.f;
                 const Footprint fl = scaled(fp, kappa);
                 capped += kappa < 1.f && filter_switch_rms(tex, li, fp) == 0.0 ? 1 : 0;
                 glm::dvec2 e0, e1;

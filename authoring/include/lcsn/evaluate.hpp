@@ -102,8 +102,12 @@ Footprint make_footprint(glm::vec2 dpdx, glm::vec2 dpdy, float sigma, bool* fini
 // gradient t grad n_f (the footprint held fixed).
 Sample eval_layer_filtered(const CompiledTexture& tex, int index, Point p, const Footprint& fp);
 
-// The reach cap of a spot layer: its footprint is scaled by this factor (<= 1) so that
-// sqrt(m_max lmax) <= filtering::kMaxReach layer cells (beyond, the layer is under-filtered).
+// The footprint of a spot layer with an affine lattice M: M Sigma_f M^T (the layer's footprint in cells
+// times cell_size^2, so it is used as a square lattice's); fp itself for the square lattice.
+Footprint lattice_footprint(const CSpot& spot, const Footprint& fp);
+
+// The reach cap of a spot layer: its footprint (lattice_footprint's) is scaled by this factor (<= 1) so
+// that sqrt(m_max lmax) <= filtering::kMaxReach layer cells (beyond, the layer is under-filtered).
 float filter_reach_scale(const CSpot& spot, const Footprint& fp);
 
 // The layer's bound rho on (filtered std) / (unfiltered std), in [0, 1] (spot layers; for LRP layers the
