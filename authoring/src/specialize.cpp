@@ -1,8 +1,11 @@
 // Specialised shaders (specialize.hpp; docs/shaderlib.md section 9).
 #include "lcsn/specialize.hpp"
 
+#include "lcsn/compiled.hpp"
+
 #include <algorithm>
 #include <cctype>
+#include <cmath>
 #include <cstdio>
 #include <map>
 #include <sstream>
@@ -57,6 +60,19 @@ public:
         return v < 0 ? -1 : v;
     }
 
+    // The cells per axis every spot layer visits (ceil(2 (support + margin)) + 1, as pack_gpu's
+    // NEEDS.z), or -1: a layer with a smaller span would visit the larger one's cells in vain.
+    int uniform_span() const {
+        int v = -2;
+        for (int rec : spots_) {
+            const float rr = at(rec + L::kLayerNorm).w + kSupportMargin;
+            const int span = static_cast<int>(std::ceil(2.f * rr)) + 1;
+            if (v == -2) v = span;
+            else if (span != v) return -1;
+        }
+        return v < 0 ? -1 : v;
+    }
+
 private:
     const std::vector<glm::vec4>& d_;
     std::vector<int> spots_;
@@ -73,6 +89,14 @@ int spec_value(const Reader& r, const std::string& name) {
     if (name == "KEEP") return r.uniform(L::kSpotDensity + L::kDensityType, 0);
     if (name == "SELECT_TYPE") return r.uniform(L::kSpotSelectDensity + L::kDensityType, 0);
     if (name == "GAUSSIANS") return r.uniform_gaussians();
+    if (name == "CELL_SPAN") {   // only for light cells: a heavy cell visited in vain costs more than the loop
+        const int impulses = as_int(r.at(L::kHeaderNeeds).x);
+        return impulses <= 16 ? r.uniform_span() : -1;
+    }
+    if (name == "POISSON_SCAN") {                                       // small tables: compile-time indices
+        const int table = as_int(r.at(L::kHeaderNeeds2).w);
+        return table >= 1 && table <= 16 ? table : -1;
+    }
     throw std::logic_error("specialize: the schema's LCSN_SPEC_" + name + " has no rule in specialize.cpp");
 }
 

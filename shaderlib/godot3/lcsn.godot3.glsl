@@ -54,11 +54,13 @@
 //   LCSN_MAX_SHAPES 32
 //   LCSN_MAX_STRATA 16
 //   LCSN_SEED_OFFSET 0
+//   LCSN_SPEC_CELL_SPAN -1
 //   LCSN_SPEC_DISTRIBUTION -1
 //   LCSN_SPEC_GAUSSIANS -1
 //   LCSN_SPEC_KEEP -1
 //   LCSN_SPEC_KERNELS -1
 //   LCSN_SPEC_LAYERS -1
+//   LCSN_SPEC_POISSON_SCAN -1
 //   LCSN_SPEC_SELECT_MODE -1
 //   LCSN_SPEC_SELECT_TYPE -1
 //   LCSN_SPEC_SUBDIVISIONS -1
@@ -518,7 +520,23 @@ int lcsn_impl_impulse_count(int p_rec, uint p_seed, int p_cell_size, ivec2 p_per
         // (the table is non-decreasing).
         int lo = 0;
         int hi = p_poisson_size;
-        for (int it = 0; it < p_search_steps; ++it) {
+        int steps = p_search_steps;
+        if (-1 >= 0) {
+            // Specialised, small tables: the entries <= word counted one by one, a compile-time trip
+            // count and compile-time fetch indices (the same count as the binary search).
+            steps = 0;
+            for (int t = 0; t < -1; ++t) {
+                vec4 te = lcsn_fetch(p_poisson_table + (t >> 1));
+                vec2 thw = te.xy;
+                if ((t & 1) == 1) {
+                    thw = te.zw;
+                }
+                if (t < p_poisson_size && lcsn_impl_word(thw.x, thw.y) <= word) {
+                    lo = lo + 1;
+                }
+            }
+        }
+        for (int it = 0; it < steps; ++it) {
             int mid = min((lo + hi) >> 1, max(p_poisson_size - 1, 0));   // lo, hi >= 0
             vec4 e = lcsn_fetch(p_poisson_table + (mid >> 1));
             vec2 hw = e.xy;
@@ -745,6 +763,12 @@ vec3 lcsn_impl_spot_0(int rec, ivec2 pcell, vec2 poff) {
     int y1 = int(floor(g.y + r));
     int nx = min(x1 - x0 + 1, 19);
     int ny = min(y1 - y0 + 1, 19);
+    if (-1 >= 0) {
+        // Specialised: always the asset's span, a compile-time trip count. Exact: an impulse of a
+        // cell past x1 (y1) is farther than r from the point, so the disc test below skips it.
+        nx = min(-1, 19);
+        ny = nx;
+    }
     vec3 s = vec3(0.0, 0.0, 0.0);
     // The first visited cell's seeding cell (wrapped by the tile period) and place in the kernel
     // grid (select mode cell); both are then stepped along rows and columns, so the integer
@@ -783,14 +807,19 @@ vec3 lcsn_impl_spot_0(int rec, ivec2 pcell, vec2 poff) {
                 vec2 local = lcsn_impl_impulse_local(p_rec, p_seed, p_cell_size, p_period, p_support, p_cut, p_distribution, p_subdivisions, p_jitter, p_weights, p_poisson_lo, p_poisson_size, p_poisson_table, p_search_steps, p_keep, p_keep_layer, p_select_mode, p_select_type, p_select_layer, p_grid, p_kernels, p_kernel_table, p_rotation, p_scale, p_rot0, p_inv_scale0, rng, kx, ky);
                 float ddx = g.x - (float(dx) + local.x);
                 float ddy = g.y - (float(dy) + local.y);
-                if (ddx * ddx + ddy * ddy < r2) {
+                // Specialised without density tests or density layers: no branch (the impulse's work
+                // is a few words, and past the support its Gaussians give exact zeros).
+                if (ddx * ddx + ddy * ddy < r2 || (-1 >= 0 && 1 == 0 && -1 == 0 && -1 >= 0 && -1 != 2)) {
                     float weight;
                     int kernel;
                     vec2 rot;
                     float inv_scale;
                     lcsn_impl_impulse_0(p_rec, p_seed, p_cell_size, p_period, p_support, p_cut, p_distribution, p_subdivisions, p_jitter, p_weights, p_poisson_lo, p_poisson_size, p_poisson_table, p_search_steps, p_keep, p_keep_layer, p_select_mode, p_select_type, p_select_layer, p_grid, p_kernels, p_kernel_table, p_rotation, p_scale, p_rot0, p_inv_scale0, c, cell_kernel, rng, local, weight, kernel, rot, inv_scale);
-                    if (weight != 0.0) {
+                    if (weight != 0.0 || (-1 >= 0 && 1 == 0 && -1 == 0 && -1 >= 0 && -1 != 2)) {
                         vec2 q = vec2((rot.x * ddx + rot.y * ddy) * inv_scale, (rot.x * ddy - rot.y * ddx) * inv_scale);
+                        if (p_kernels == 1) {
+                            kernel = 0;    // the only index a one-kernel bank has: compile-time when specialised
+                        }
                         ivec2 kr = lcsn_impl_kernel_range(p_kernel_table, kernel);
                         vec3 ks = lcsn_impl_kernel(kr.x, kr.y, p_cut, q);
                         s.x = s.x + weight * ks.x;
@@ -963,6 +992,12 @@ vec3 lcsn_impl_spot_1(int rec, ivec2 pcell, vec2 poff) {
     int y1 = int(floor(g.y + r));
     int nx = min(x1 - x0 + 1, 19);
     int ny = min(y1 - y0 + 1, 19);
+    if (-1 >= 0) {
+        // Specialised: always the asset's span, a compile-time trip count. Exact: an impulse of a
+        // cell past x1 (y1) is farther than r from the point, so the disc test below skips it.
+        nx = min(-1, 19);
+        ny = nx;
+    }
     vec3 s = vec3(0.0, 0.0, 0.0);
     // The first visited cell's seeding cell (wrapped by the tile period) and place in the kernel
     // grid (select mode cell); both are then stepped along rows and columns, so the integer
@@ -1001,14 +1036,19 @@ vec3 lcsn_impl_spot_1(int rec, ivec2 pcell, vec2 poff) {
                 vec2 local = lcsn_impl_impulse_local(p_rec, p_seed, p_cell_size, p_period, p_support, p_cut, p_distribution, p_subdivisions, p_jitter, p_weights, p_poisson_lo, p_poisson_size, p_poisson_table, p_search_steps, p_keep, p_keep_layer, p_select_mode, p_select_type, p_select_layer, p_grid, p_kernels, p_kernel_table, p_rotation, p_scale, p_rot0, p_inv_scale0, rng, kx, ky);
                 float ddx = g.x - (float(dx) + local.x);
                 float ddy = g.y - (float(dy) + local.y);
-                if (ddx * ddx + ddy * ddy < r2) {
+                // Specialised without density tests or density layers: no branch (the impulse's work
+                // is a few words, and past the support its Gaussians give exact zeros).
+                if (ddx * ddx + ddy * ddy < r2 || (-1 >= 0 && 1 == 0 && -1 == 0 && -1 >= 0 && -1 != 2)) {
                     float weight;
                     int kernel;
                     vec2 rot;
                     float inv_scale;
                     lcsn_impl_impulse_1(p_rec, p_seed, p_cell_size, p_period, p_support, p_cut, p_distribution, p_subdivisions, p_jitter, p_weights, p_poisson_lo, p_poisson_size, p_poisson_table, p_search_steps, p_keep, p_keep_layer, p_select_mode, p_select_type, p_select_layer, p_grid, p_kernels, p_kernel_table, p_rotation, p_scale, p_rot0, p_inv_scale0, c, cell_kernel, rng, local, weight, kernel, rot, inv_scale);
-                    if (weight != 0.0) {
+                    if (weight != 0.0 || (-1 >= 0 && 1 == 0 && -1 == 0 && -1 >= 0 && -1 != 2)) {
                         vec2 q = vec2((rot.x * ddx + rot.y * ddy) * inv_scale, (rot.x * ddy - rot.y * ddx) * inv_scale);
+                        if (p_kernels == 1) {
+                            kernel = 0;    // the only index a one-kernel bank has: compile-time when specialised
+                        }
                         ivec2 kr = lcsn_impl_kernel_range(p_kernel_table, kernel);
                         vec3 ks = lcsn_impl_kernel(kr.x, kr.y, p_cut, q);
                         s.x = s.x + weight * ks.x;

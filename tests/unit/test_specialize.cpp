@@ -37,7 +37,7 @@ GpuData packed(const std::string& name) { return pack_gpu_data(compile(load_asse
 std::map<std::string, std::string> as_map(const ShaderDefines& d) { return {d.begin(), d.end()}; }
 
 TEST(Specialize, DefinesFollowTheAsset) {
-    int examples = 0;
+    int examples = 0, scanned = 0, searched = 0;
     for (const char* name : kExamples) {
         SCOPED_TRACE(name);
         ++examples;
@@ -52,8 +52,18 @@ TEST(Specialize, DefinesFollowTheAsset) {
         EXPECT_EQ(m.at("LCSN_SPEC_LAYERS"), std::to_string(static_cast<int>(g.data[gpu_layout::kHeaderInfo].y)));
         for (const gpu_layout::SpecField& f : gpu_layout::kSpecFields)
             EXPECT_EQ(m.count(std::string("LCSN_SPEC_") + f.name), 1u) << f.name;
+        // Compile-time trip counts: the asset's span; the linear Poisson scan only for small tables.
+        // fig8's density layer and output layer have different supports: no common span; cells of
+        // more than 16 impulses keep the point's own span.
+        const bool span = std::string(name).rfind("fig8", 0) != 0 && g.max_impulses <= 16;
+        EXPECT_EQ(m.at("LCSN_SPEC_CELL_SPAN"), span ? std::to_string(g.max_cell_span) : "-1");
+        const int table = static_cast<int>(g.data[gpu_layout::kHeaderNeeds2].w);
+        EXPECT_EQ(m.at("LCSN_SPEC_POISSON_SCAN"), table >= 1 && table <= 16 ? std::to_string(table) : "-1");
+        (table >= 1 && table <= 16 ? scanned : searched) += table >= 1 ? 1 : 0;
     }
     EXPECT_EQ(examples, 10);
+    EXPECT_GT(scanned, 0) << "an example whose Poisson table is scanned (so the parity tests run the scan)";
+    EXPECT_GT(searched, 0) << "an example whose Poisson table is searched";
     // A one-layer asset: its structure is compile-time, the values its spot record holds.
     const GpuData g = packed("fig2a-two-gaussian-spot");
     const auto m = as_map(specialization_defines(g));

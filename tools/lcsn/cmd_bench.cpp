@@ -7,6 +7,7 @@
 #include <chrono>
 #include <cstdlib>
 #include <dirent.h>
+#include <fstream>
 #include <memory>
 #include <cstdio>
 #include <iostream>
@@ -402,6 +403,15 @@ int bench_asset(const BenchArgs& a, int w, int h) {
     if (std::find(shaders.begin(), shaders.end(), "specialized") != shaders.end()) {
         try {
             specialized = specialized_library(packed, ShaderDialect::Glsl, a.asset);
+            // Measuring where the time goes: LCSN_BENCH_SPECIALIZED_FILE replaces the asset's specialised
+            // source by a file (an edited copy of `lcsn pack --format glsl`'s output, parts removed).
+            if (const char* file = std::getenv("LCSN_BENCH_SPECIALIZED_FILE")) {
+                std::ifstream in(file, std::ios::binary);
+                if (!in) throw InputError(std::string("LCSN_BENCH_SPECIALIZED_FILE: cannot read ") + file);
+                std::ostringstream ss;
+                ss << in.rdbuf();
+                specialized = ss.str();
+            }
         } catch (const std::invalid_argument& e) {
             throw InputError(a.asset + ": --shader specialized: " + e.what());
         }

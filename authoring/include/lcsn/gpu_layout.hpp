@@ -111,6 +111,8 @@ inline constexpr SpecField kSpecFields[] = {
     {"SELECT_TYPE", "kernel-choice density type of every spot layer (LCSN_DENSITY_*)"},
     {"KERNELS", "kernel bank size of every spot layer"},
     {"GAUSSIANS", "Gaussian count of every kernel of every spot layer"},
+    {"CELL_SPAN", "cells visited per axis by every spot layer (ceil(2 r) + 1, the same for all), a compile-time trip count"},
+    {"POISSON_SCAN", "Poisson tables of at most this many entries (1..16) counted by a linear scan, not a binary search"},
 };
 
 // ---- Every field, for describe_gpu_data() and tests: record prefix, shader constant, vec4 offset, span, x/y/z/w ----

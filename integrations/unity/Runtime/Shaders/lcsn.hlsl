@@ -120,6 +120,12 @@
 #ifndef LCSN_SPEC_GAUSSIANS
 #define LCSN_SPEC_GAUSSIANS -1     // Gaussian count of every kernel of every spot layer
 #endif
+#ifndef LCSN_SPEC_CELL_SPAN
+#define LCSN_SPEC_CELL_SPAN -1     // cells visited per axis by every spot layer (ceil(2 r) + 1, the same for all), a compile-time trip count
+#endif
+#ifndef LCSN_SPEC_POISSON_SCAN
+#define LCSN_SPEC_POISSON_SCAN -1  // Poisson tables of at most this many entries (1..16) counted by a linear scan, not a binary search
+#endif
 #define LCSN_POISSON_SEARCH_STEPS 9  // binary search steps: ceil(log2(256 + 1)) for a 256-entry table
 
 // Packed layout and enum values: GENERATED from shaderlib/src/layout.json (docs/shaderlib.md
@@ -706,7 +712,23 @@ int lcsn_impl_impulse_count(lcsn_impl_Spot p, inout uint rng) {
         // (the table is non-decreasing).
         int lo = 0;
         int hi = p.poisson_size;
-        [loop] for (int it = 0; it < p.search_steps; ++it) {
+        int steps = p.search_steps;
+        if (LCSN_SPEC_POISSON_SCAN >= 0) {
+            // Specialised, small tables: the entries <= word counted one by one, a compile-time trip
+            // count and compile-time fetch indices (the same count as the binary search).
+            steps = 0;
+            [loop] for (int t = 0; t < LCSN_SPEC_POISSON_SCAN; ++t) {
+                float4 te = lcsn_fetch(p.poisson_table + (t >> 1));
+                float2 thw = te.xy;
+                if ((t & 1) == 1) {
+                    thw = te.zw;
+                }
+                if (t < p.poisson_size && lcsn_impl_word(thw.x, thw.y) <= word) {
+                    lo = lo + 1;
+                }
+            }
+        }
+        [loop] for (int it = 0; it < steps; ++it) {
             int mid = min((lo + hi) >> 1, max(p.poisson_size - 1, 0));   // lo, hi >= 0
             float4 e = lcsn_fetch(p.poisson_table + (mid >> 1));
             float2 hw = e.xy;
@@ -971,6 +993,12 @@ float3 lcsn_impl_spot_0(int rec, int2 pcell, float2 poff) {
     int y1 = int(floor(g.y + r));
     int nx = min(x1 - x0 + 1, LCSN_MAX_CELL_SPAN);
     int ny = min(y1 - y0 + 1, LCSN_MAX_CELL_SPAN);
+    if (LCSN_SPEC_CELL_SPAN >= 0) {
+        // Specialised: always the asset's span, a compile-time trip count. Exact: an impulse of a
+        // cell past x1 (y1) is farther than r from the point, so the disc test below skips it.
+        nx = min(LCSN_SPEC_CELL_SPAN, LCSN_MAX_CELL_SPAN);
+        ny = nx;
+    }
     float3 s = float3(0.0, 0.0, 0.0);
     // The first visited cell's seeding cell (wrapped by the tile period) and place in the kernel
     // grid (select mode cell); both are then stepped along rows and columns, so the integer
@@ -1009,14 +1037,19 @@ float3 lcsn_impl_spot_0(int rec, int2 pcell, float2 poff) {
                 float2 local = lcsn_impl_impulse_local(p, rng, kx, ky);
                 float ddx = g.x - (float(dx) + local.x);
                 float ddy = g.y - (float(dy) + local.y);
-                if (ddx * ddx + ddy * ddy < r2) {
+                // Specialised without density tests or density layers: no branch (the impulse's work
+                // is a few words, and past the support its Gaussians give exact zeros).
+                if (ddx * ddx + ddy * ddy < r2 || (LCSN_SPEC_CELL_SPAN >= 0 && LCSN_ENABLE_DENSITY_LAYERS == 0 && LCSN_SPEC_KEEP == LCSN_DENSITY_NONE && LCSN_SPEC_SELECT_MODE >= 0 && LCSN_SPEC_SELECT_MODE != LCSN_SELECT_DENSITY)) {
                     float weight;
                     int kernel;
                     float2 rot;
                     float inv_scale;
                     lcsn_impl_impulse_0(p, c, cell_kernel, rng, local, weight, kernel, rot, inv_scale);
-                    if (weight != 0.0) {
+                    if (weight != 0.0 || (LCSN_SPEC_CELL_SPAN >= 0 && LCSN_ENABLE_DENSITY_LAYERS == 0 && LCSN_SPEC_KEEP == LCSN_DENSITY_NONE && LCSN_SPEC_SELECT_MODE >= 0 && LCSN_SPEC_SELECT_MODE != LCSN_SELECT_DENSITY)) {
                         float2 q = float2((rot.x * ddx + rot.y * ddy) * inv_scale, (rot.x * ddy - rot.y * ddx) * inv_scale);
+                        if (p.kernels == 1) {
+                            kernel = 0;    // the only index a one-kernel bank has: compile-time when specialised
+                        }
                         int2 kr = lcsn_impl_kernel_range(p.kernel_table, kernel);
                         float3 ks = lcsn_impl_kernel(kr.x, kr.y, p.cut, q);
                         s.x = s.x + weight * ks.x;
@@ -1199,6 +1232,12 @@ float3 lcsn_impl_spot_1(int rec, int2 pcell, float2 poff) {
     int y1 = int(floor(g.y + r));
     int nx = min(x1 - x0 + 1, LCSN_MAX_CELL_SPAN);
     int ny = min(y1 - y0 + 1, LCSN_MAX_CELL_SPAN);
+    if (LCSN_SPEC_CELL_SPAN >= 0) {
+        // Specialised: always the asset's span, a compile-time trip count. Exact: an impulse of a
+        // cell past x1 (y1) is farther than r from the point, so the disc test below skips it.
+        nx = min(LCSN_SPEC_CELL_SPAN, LCSN_MAX_CELL_SPAN);
+        ny = nx;
+    }
     float3 s = float3(0.0, 0.0, 0.0);
     // The first visited cell's seeding cell (wrapped by the tile period) and place in the kernel
     // grid (select mode cell); both are then stepped along rows and columns, so the integer
@@ -1237,14 +1276,19 @@ float3 lcsn_impl_spot_1(int rec, int2 pcell, float2 poff) {
                 float2 local = lcsn_impl_impulse_local(p, rng, kx, ky);
                 float ddx = g.x - (float(dx) + local.x);
                 float ddy = g.y - (float(dy) + local.y);
-                if (ddx * ddx + ddy * ddy < r2) {
+                // Specialised without density tests or density layers: no branch (the impulse's work
+                // is a few words, and past the support its Gaussians give exact zeros).
+                if (ddx * ddx + ddy * ddy < r2 || (LCSN_SPEC_CELL_SPAN >= 0 && LCSN_ENABLE_DENSITY_LAYERS == 0 && LCSN_SPEC_KEEP == LCSN_DENSITY_NONE && LCSN_SPEC_SELECT_MODE >= 0 && LCSN_SPEC_SELECT_MODE != LCSN_SELECT_DENSITY)) {
                     float weight;
                     int kernel;
                     float2 rot;
                     float inv_scale;
                     lcsn_impl_impulse_1(p, c, cell_kernel, rng, local, weight, kernel, rot, inv_scale);
-                    if (weight != 0.0) {
+                    if (weight != 0.0 || (LCSN_SPEC_CELL_SPAN >= 0 && LCSN_ENABLE_DENSITY_LAYERS == 0 && LCSN_SPEC_KEEP == LCSN_DENSITY_NONE && LCSN_SPEC_SELECT_MODE >= 0 && LCSN_SPEC_SELECT_MODE != LCSN_SELECT_DENSITY)) {
                         float2 q = float2((rot.x * ddx + rot.y * ddy) * inv_scale, (rot.x * ddy - rot.y * ddx) * inv_scale);
+                        if (p.kernels == 1) {
+                            kernel = 0;    // the only index a one-kernel bank has: compile-time when specialised
+                        }
                         int2 kr = lcsn_impl_kernel_range(p.kernel_table, kernel);
                         float3 ks = lcsn_impl_kernel(kr.x, kr.y, p.cut, q);
                         s.x = s.x + weight * ks.x;
