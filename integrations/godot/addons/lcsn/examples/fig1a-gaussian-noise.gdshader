@@ -26,6 +26,8 @@ shader_type spatial;
 #define LCSN_SPEC_SELECT_TYPE 0
 #define LCSN_SPEC_KERNELS 1
 #define LCSN_SPEC_GAUSSIANS 1
+#define LCSN_SPEC_CELL_SPAN -1
+#define LCSN_SPEC_POISSON_SCAN -1
 
 const vec4 lcsn_spec_data[52] = vec4[52](
     vec4(1.0, 1.0, 52.0, 0.0),

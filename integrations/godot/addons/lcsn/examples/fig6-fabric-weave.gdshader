@@ -26,6 +26,8 @@ shader_type spatial;
 #define LCSN_SPEC_SELECT_TYPE 0
 #define LCSN_SPEC_KERNELS 4
 #define LCSN_SPEC_GAUSSIANS 3
+#define LCSN_SPEC_CELL_SPAN 3
+#define LCSN_SPEC_POISSON_SCAN -1
 
 const vec4 lcsn_spec_data[60] = vec4[60](
     vec4(1.0, 2.0, 60.0, 1.0),
