@@ -766,8 +766,8 @@ vec3 lcsn_impl_spot_0(int rec, ivec2 pcell, vec2 poff) {
     if (-1 >= 0) {
         // Specialised: always the asset's span, a compile-time trip count. Exact: an impulse of a
         // cell past x1 (y1) is farther than r from the point, so the disc test below skips it.
-        nx = min(-1, 19);
-        ny = nx;
+        nx = -1;      // <= LCSN_MAX_CELL_SPAN: both from the same asset
+        ny = -1;
     }
     vec3 s = vec3(0.0, 0.0, 0.0);
     // The first visited cell's seeding cell (wrapped by the tile period) and place in the kernel
@@ -995,8 +995,8 @@ vec3 lcsn_impl_spot_1(int rec, ivec2 pcell, vec2 poff) {
     if (-1 >= 0) {
         // Specialised: always the asset's span, a compile-time trip count. Exact: an impulse of a
         // cell past x1 (y1) is farther than r from the point, so the disc test below skips it.
-        nx = min(-1, 19);
-        ny = nx;
+        nx = -1;      // <= LCSN_MAX_CELL_SPAN: both from the same asset
+        ny = -1;
     }
     vec3 s = vec3(0.0, 0.0, 0.0);
     // The first visited cell's seeding cell (wrapped by the tile period) and place in the kernel
