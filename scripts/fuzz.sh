@@ -80,10 +80,16 @@ run() {
     tmp=$(mktemp -d /dev/shm/lcsn-fuzz-$name.XXXXXX)
     trap 'rm -rf "'"$tmp"'"' EXIT
   fi
+  # Leaks inside third-party libraries only (tests/sanitizers/lsan.supp, as in test.sh's ASan run): the
+  # image target reaches OpenImageIO 2.4's PNG leak on truncated files (libpng longjmps out of its read
+  # callback). OpenImageIO has no frame pointers, so the suppression matches only with the slow unwinder,
+  # which halves that target's rate; the other targets keep the fast one.
+  local lsan="suppressions=$ROOT/tests/sanitizers/lsan.supp"
+  [ "$name" = image ] && lsan="$lsan:fast_unwind_on_malloc=0"
   echo "fuzz.sh: $name for ${seconds} s (corpus $corpus)"
   # An empty working folder: relative density-image paths in fuzzed assets resolve there.
   local rc=0
-  (cd "$work" && TMPDIR="$tmp" ASAN_OPTIONS="detect_leaks=1:abort_on_error=1:symbolize=1" \
+  (cd "$work" && TMPDIR="$tmp" ASAN_OPTIONS="detect_leaks=1:abort_on_error=1:symbolize=1" LSAN_OPTIONS="$lsan" \
      UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1" \
      "${nice[@]}" "$bin" "$corpus" "${seeds[@]}" "${dict[@]}" -max_total_time="$seconds" -timeout="${LCSN_FUZZ_TIMEOUT:-60}" \
        -rss_limit_mb=2048 -max_len=65536 -print_final_stats=1 -artifact_prefix="$findings/" "$@") || rc=$?

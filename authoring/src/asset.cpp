@@ -595,8 +595,8 @@ public:
                 fail("render_scale", num(*t_.render_scale) + " must be <= " + num(limits::kMaxRenderScale) +
                                          " texture units per pixel (omit it for the renderer's default)");
         }
-        finite(t_.output.mid, "output.mid");
-        finite(t_.output.amplitude, "output.amplitude");
+        magnitude(t_.output.mid, "output.mid");
+        magnitude(t_.output.amplitude, "output.amplitude");
         const size_t n = t_.layers.size();
         if (n < 1 || n > static_cast<size_t>(limits::kMaxLayers))
             fail("layers", num(n) + " layers; must have 1.." + num(limits::kMaxLayers));
@@ -623,6 +623,13 @@ private:
     void finite(double x, const std::string& path) const {
         if (!std::isfinite(x)) fail(path, num(x) + " must be a finite number");
     }
+    // A real without a range of its own: finite and within +-limits::kMaxMagnitude.
+    void magnitude(double x, const std::string& path) const {
+        finite(x, path);
+        if (std::fabs(x) > limits::kMaxMagnitude)
+            fail(path, num(x) + " must be within [-" + num(limits::kMaxMagnitude) + ", " + num(limits::kMaxMagnitude) +
+                           "] (evaluated in float32)");
+    }
     void closed(double x, double lo, double hi, const std::string& path) const {
         finite(x, path);
         if (x < lo || x > hi) fail(path, num(x) + " must be in [" + num(lo) + ", " + num(hi) + "]");
@@ -642,11 +649,6 @@ private:
         if (n < static_cast<size_t>(lo) || n > static_cast<size_t>(hi))
             fail(path, num(n) + " " + what + "; must have " + num(lo) + ".." + num(hi));
     }
-    void vec_finite(glm::dvec2 v, const std::string& path) const {
-        finite(v.x, idx(path, 0));
-        finite(v.y, idx(path, 1));
-    }
-
     static LayerRole role(const Layer& l) {
         if (const auto* s = std::get_if<SpotLayer>(&l)) return s->role;
         return std::get<LrpLayer>(l).role;
@@ -683,7 +685,7 @@ private:
                     closed(s.center[a], 0.0, p->period[a], idx(key(sp, "center"), static_cast<size_t>(a)));
                 for (int a = 0; a < 2; ++a)
                     closed(s.size[a], limits::kMinShapeSize, limits::kMaxProfilePeriod, idx(key(sp, "size"), static_cast<size_t>(a)));
-                finite(s.rotation, key(sp, "rotation"));
+                magnitude(s.rotation, key(sp, "rotation"));
                 closed(s.amplitude, -1.0, 1.0, key(sp, "amplitude"));
                 closed(s.softness, 0.0, 1.0, key(sp, "softness"));
             }
@@ -705,8 +707,8 @@ private:
     }
 
     void param(const ImpulseParam& p, int self, const std::string& path) const {
-        finite(p.min, key(path, "min"));
-        finite(p.max, key(path, "max"));
+        magnitude(p.min, key(path, "min"));
+        magnitude(p.max, key(path, "max"));
         if (p.max < p.min) fail(key(path, "max"), num(p.max) + " must be >= min (" + num(p.min) + ")");
         if (p.source == ParamSource::Layer) {
             reference(p.layer, self, key(path, "layer"));
@@ -718,6 +720,7 @@ private:
     void density_map(const DensityMap& m, const std::string& path) const {
         closed(m.mid, 0.0, 1.0, key(path, "mid"));
         at_least(m.amplitude, 0.0, key(path, "amplitude"));
+        magnitude(m.amplitude, key(path, "amplitude"));
     }
 
     // The affine lattice M (g = M p / cell_size): integer entries within +-kMaxLatticeEntry, det != 0.
@@ -745,6 +748,7 @@ private:
 
     void spot(const SpotLayer& l, int self, const std::string& path) const {
         at_least(l.weight, 0.0, key(path, "weight"));
+        magnitude(l.weight, key(path, "weight"));
         irange(l.cell_size, 1, limits::kMaxCellSize, key(path, "cell_size"));
         lattice(l, path);
         closed(l.cutoff, limits::kMinCutoff, limits::kMaxCutoff, key(path, "cutoff"));
@@ -794,7 +798,7 @@ private:
             for (size_t i = 0; i < kernel.gaussians.size(); ++i) {
                 const Gaussian& g = kernel.gaussians[i];
                 const std::string gp = idx(key(kp, "gaussians"), i);
-                finite(g.amplitude, key(gp, "amplitude"));
+                magnitude(g.amplitude, key(gp, "amplitude"));
                 for (int a = 0; a < 2; ++a)
                     closed(g.center[a], -limits::kMaxCenter, limits::kMaxCenter,
                            idx(key(gp, "center"), static_cast<size_t>(a)));
@@ -807,7 +811,7 @@ private:
                     fail(key(gp, "sigma"), "[" + num(g.sigma.x) + ", " + num(g.sigma.y) +
                                                "] is too anisotropic; the larger sigma must be at most " +
                                                num(limits::kMaxAnisotropy) + " x the smaller");
-                finite(g.rotation, key(gp, "rotation"));
+                magnitude(g.rotation, key(gp, "rotation"));
             }
             const double support = kernel_support(kernel, reach);
             if (support * l.scale.max > limits::kMaxSupport)
@@ -819,6 +823,7 @@ private:
 
     void lrp(const LrpLayer& l, const std::string& path) const {
         at_least(l.weight, 0.0, key(path, "weight"));
+        magnitude(l.weight, key(path, "weight"));
         density_map(l.density_map, key(path, "density_map"));
         count(l.strata.size(), 1, limits::kMaxStrata, key(path, "strata"), "strata");
         for (size_t s = 0; s < l.strata.size(); ++s) {
@@ -830,8 +835,10 @@ private:
             bool any = false;
             for (size_t i = 0; i < st.frequencies.size(); ++i) {
                 const std::string fp = idx(key(sp, "frequencies"), i);
-                vec_finite(st.frequencies[i].f, key(fp, "f"));
+                magnitude(st.frequencies[i].f.x, idx(key(fp, "f"), 0));
+                magnitude(st.frequencies[i].f.y, idx(key(fp, "f"), 1));
                 at_least(st.frequencies[i].amplitude, 0.0, key(fp, "amplitude"));
+                magnitude(st.frequencies[i].amplitude, key(fp, "amplitude"));
                 any = any || st.frequencies[i].amplitude > 0.0;
             }
             if (!any) fail(key(sp, "frequencies"), "every amplitude is 0; at least one must be > 0");

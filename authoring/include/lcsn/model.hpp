@@ -84,6 +84,9 @@ constexpr int kMaxFrequencies = 256;        // candidate frequencies per stratum
 constexpr int kMaxTilePeriod = 1 << 20;     // texture units
 constexpr int kMaxLatticeEntry = 64;        // |entry| of a spot layer's lattice matrix
 constexpr double kMaxRenderScale = 65536.0; // texture units per pixel, the asset's natural render scale
+constexpr double kMaxMagnitude = 1e6;       // |x| of the unbounded reals (amplitudes, weights, output mid and
+                                            // amplitude, angles, LRP frequencies): evaluated in float32, so a
+                                            // larger one overflows to inf (a fuzz finding, docs/reliability.md)
 }  // namespace limits
 
 // ---- Footprint filtering (docs/model.md section 12): the constants every backend uses. ----
