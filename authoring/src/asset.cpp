@@ -1205,12 +1205,13 @@ void save_asset(const Texture& texture, const std::string& path) {
         untrack_temp_file(tmp);
         return std::runtime_error("cannot save " + path + ": " + what + ": " + std::strerror(err));
     };
+    track_temp_file(tmp);  // before open(): a signal right after it must find the file
     const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0666);
     if (fd < 0) {
         const int err = errno;
+        untrack_temp_file(tmp);
         throw std::runtime_error("cannot save " + path + ": cannot create " + tmp + ": " + std::strerror(err));
     }
-    track_temp_file(tmp);
     size_t done = 0;
     while (done < text.size()) {
         const ssize_t w = ::write(fd, text.data() + done, text.size() - done);

@@ -401,9 +401,13 @@ std::string write_report_staged(const std::string& dir, const ReportInput& in) {
     const fs::path staged = parent_of(target) / ("." + target.filename().string() + ".tmp-" +
                                                  std::to_string(::getpid()) + "-" + std::to_string(g_counter++));
     std::error_code ec;
-    if (!fs::create_directory(staged, ec) || ec)
+    // Tracked before it exists (an interruption removes it, lcsn/temp_files.hpp): a signal right after
+    // create_directory must find it.
+    track_temp_dir(staged.string());
+    if (!fs::create_directory(staged, ec) || ec) {
+        untrack_temp_dir(staged.string());
         throw FitError("--report " + dir + ": cannot create " + staged.string() + ": " + ec.message());
-    track_temp_dir(staged.string());  // an interruption removes it (lcsn/temp_files.hpp)
+    }
     try {
         const ReportImages im = write_report_images(staged, in);
 

@@ -61,25 +61,6 @@ std::string oiio_error(const std::string& primary) {
     return e.empty() ? std::string("unknown OpenImageIO error") : e;
 }
 
-// Creates a new, empty, uniquely named file "<stem>.tmp-<pid>-<n><ext>" and returns its name.
-std::string create_temp(const std::string& path, const std::string& stem, const std::string& ext) {
-    static std::atomic<unsigned> counter{0};
-    for (int attempt = 0; attempt < 100; ++attempt) {
-        const std::string tmp = stem + ".tmp-" + std::to_string(static_cast<long>(::getpid())) + "-" +
-                                std::to_string(counter.fetch_add(1)) + ext;
-        const int fd = ::open(tmp.c_str(), O_CREAT | O_EXCL | O_WRONLY | O_CLOEXEC, 0666);
-        if (fd >= 0) {
-            ::close(fd);
-            track_temp_file(tmp);
-            return tmp;
-        }
-        if (errno != EEXIST)
-            throw std::runtime_error("cannot write " + path + ": cannot create a temporary file " + tmp + ": " +
-                                     std::strerror(errno));
-    }
-    throw std::runtime_error("cannot write " + path + ": cannot find a free temporary file name");
-}
-
 }  // namespace
 
 ImageFormat image_format_for(const std::string& path) {
@@ -178,7 +159,7 @@ void write_image(const Image& image, const std::string& path, const WriteOptions
 
     std::string stem, ext;
     split_extension(path, stem, ext);
-    const std::string tmp = create_temp(path, stem, ext);
+    const std::string tmp = create_temp_file(path, stem, ext);
     std::string error;
     {
         std::unique_ptr<OIIO::ImageOutput> out = OIIO::ImageOutput::create(tmp);

@@ -101,26 +101,11 @@ void split_extension(const std::string& path, std::string& stem, std::string& ex
     ext = path.substr(dot);
 }
 
-// A new, empty temporary file next to `path`, the real extension kept last (OpenImageIO picks the
-// format from it).
+// A new, empty temporary file next to `path`, tracked (lcsn/temp_files.hpp).
 std::string create_temp(const std::string& path) {
-    static std::atomic<unsigned> counter{0};
     std::string stem, ext;
     split_extension(path, stem, ext);
-    for (int attempt = 0; attempt < 100; ++attempt) {
-        const std::string tmp = stem + ".tmp-" + std::to_string(static_cast<long>(::getpid())) + "-" +
-                                std::to_string(counter.fetch_add(1)) + ext;
-        const int fd = ::open(tmp.c_str(), O_CREAT | O_EXCL | O_WRONLY | O_CLOEXEC, 0666);
-        if (fd >= 0) {
-            ::close(fd);
-            track_temp_file(tmp);
-            return tmp;
-        }
-        if (errno != EEXIST)
-            throw std::runtime_error("cannot write " + path + ": cannot create a temporary file: " +
-                                     std::strerror(errno));
-    }
-    throw std::runtime_error("cannot write " + path + ": cannot find a free temporary file name");
+    return create_temp_file(path, stem, ext);
 }
 
 void write_bytes(const std::string& tmp, const std::string& path, const std::string& bytes) {

@@ -7,8 +7,11 @@
 #include <unistd.h>
 
 #include <atomic>
+#include <cerrno>
 #include <cstddef>
 #include <cstring>
+#include <stdexcept>
+#include <string>
 
 namespace lcsn {
 namespace {
@@ -87,6 +90,26 @@ void track_temp_file(const std::string& path) { track(path, 2); }
 void untrack_temp_file(const std::string& path) { untrack(path, 2); }
 void track_temp_dir(const std::string& path) { track(path, 3); }
 void untrack_temp_dir(const std::string& path) { untrack(path, 3); }
+
+std::string create_temp_file(const std::string& path, const std::string& stem, const std::string& ext) {
+    static std::atomic<unsigned> counter{0};
+    for (int attempt = 0; attempt < 100; ++attempt) {
+        const std::string tmp = stem + ".tmp-" + std::to_string(static_cast<long>(::getpid())) + "-" +
+                                std::to_string(counter.fetch_add(1)) + ext;
+        track_temp_file(tmp);  // first: a signal right after open() must find it
+        const int fd = ::open(tmp.c_str(), O_CREAT | O_EXCL | O_WRONLY | O_CLOEXEC, 0666);
+        if (fd >= 0) {
+            ::close(fd);
+            return tmp;
+        }
+        const int err = errno;
+        untrack_temp_file(tmp);
+        if (err != EEXIST)
+            throw std::runtime_error("cannot write " + path + ": cannot create a temporary file " + tmp + ": " +
+                                     std::strerror(err));
+    }
+    throw std::runtime_error("cannot write " + path + ": cannot find a free temporary file name");
+}
 
 void remove_temp_files_on_interrupt() {
     struct sigaction sa {};

@@ -18,6 +18,11 @@ void untrack_temp_file(const std::string& path);
 void track_temp_dir(const std::string& path);
 void untrack_temp_dir(const std::string& path);
 
+// Creates a new, empty, uniquely named file "<stem>.tmp-<pid>-<n><ext>" (the real extension kept last:
+// OpenImageIO picks the format from it) and returns its name, tracked. It is tracked before it is
+// created, so that an interruption between the two cannot leave it behind. Throws std::runtime_error
+// "cannot write PATH: ..." when no such file can be created.
+std::string create_temp_file(const std::string& path, const std::string& stem, const std::string& ext);
 // Installs handlers for SIGINT, SIGTERM and SIGHUP that remove every tracked file, then die of the
 // signal with its default action (so the exit status still says "interrupted"). For a program's
 // main(); async-signal-safe (open, getdents64, unlinkat, rmdir, close).

@@ -18,6 +18,7 @@ the folder holding project.godot above a file, else the addon layout (res://addo
 integrations/godot/addons/lcsn/). With --lcsn, `lcsn pack --format godot-project` output for an
 example is checked too (the files lcsn writes for users). Exit 1 naming file and problem.
 """
+import json
 import os
 import re
 import subprocess
@@ -30,6 +31,9 @@ import godot_parser
 from godot_parser.objects import ExtResource, GDObject, SubResource
 
 HERE = os.path.dirname(os.path.abspath(__file__))
+# The packed layout's version, from the one schema (shaderlib/src/layout.json).
+with open(os.path.join(HERE, "..", "..", "..", "shaderlib", "src", "layout.json")) as _f:
+    LAYOUT_VERSION = int(json.load(_f)["version"])
 ADDON = os.path.normpath(os.path.join(HERE, "../../../integrations/godot/addons/lcsn"))
 # Scripts that must not use the global class name LcsnLoader (resolved late on a first open).
 NO_GLOBAL_CLASS = {"lcsn_plugin.gd", "lcsn_import_plugin.gd", "main.gd"}
@@ -194,8 +198,8 @@ def check_resource(path):
                     m = re.search(r"^#define LCSN_DATA_SIZE (\d+)", code, re.M)
                     if not m or int(m.group(1)) < len(data.args) // 4:
                         problem(path, f"shader_parameter/lcsn_data: {len(data.args) // 4} vec4 but the shader's LCSN_DATA_SIZE is {m.group(1) if m else 'unset'}")
-                    elif int(data.args[0]) != 1:
-                        problem(path, f"shader_parameter/lcsn_data: layout version {data.args[0]}, expected 1")
+                    elif int(data.args[0]) != LAYOUT_VERSION:
+                        problem(path, f"shader_parameter/lcsn_data: layout version {data.args[0]}, expected {LAYOUT_VERSION}")
 
 
 def check_project(path):
