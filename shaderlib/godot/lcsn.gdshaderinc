@@ -1408,8 +1408,9 @@ void lcsn_impl_footprint(vec2 dpdx, vec2 dpdy, out vec3 fs, out vec3 fl) {
     fs = vec3(0.0, 0.0, 0.0);
     fl = vec3(0.0, 0.0, 0.0);
     ivec4 b = floatBitsToInt(vec4(dpdx.x, dpdx.y, dpdy.x, dpdy.y));
-    bool ok = (b.x & 0x7f800000) != 0x7f800000 && (b.y & 0x7f800000) != 0x7f800000;
-    ok = ok && (b.z & 0x7f800000) != 0x7f800000 && (b.w & 0x7f800000) != 0x7f800000;
+    // 2139095040 = 0x7f800000, the exponent bits of inf and NaN (decimal: Godot 3 reads no hex literal).
+    bool ok = (b.x & 2139095040) != 2139095040 && (b.y & 2139095040) != 2139095040;
+    ok = ok && (b.z & 2139095040) != 2139095040 && (b.w & 2139095040) != 2139095040;
     float s2 = float(LCSN_FILTER_SIGMA) * float(LCSN_FILTER_SIGMA);
     float xx = s2 * (dpdx.x * dpdx.x + dpdy.x * dpdy.x);
     float xy = s2 * (dpdx.x * dpdx.y + dpdy.x * dpdy.y);

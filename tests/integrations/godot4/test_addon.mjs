@@ -201,9 +201,13 @@ void fragment() { ALBEDO = vec3(lcsn_eval_uv(UV * 8.0).x); }
   const fabric = fs.readFileSync(addon('fabric_spatial.gdshader'), 'utf8');
   const flipLine = 'NORMAL_MAP = vec3(n.x, -n.y, n.z) * 0.5 + 0.5;';
   if (!fabric.includes(flipLine)) throw new Error(`${addon('fabric_spatial.gdshader')}: expected the line '${flipLine}'`);
+  // Point-sampled (anti_alias off): the probe is about the normal's convention, and the footprint
+  // filter (on by default) smooths the bump at this distance to under 1 byte.
+  const aaLine = 'uniform bool anti_alias = true;';
+  if (!fabric.includes(aaLine)) throw new Error(`${addon('fabric_spatial.gdshader')}: expected the line '${aaLine}'`);
   const variant = (replacement) => {
     const f = path.join(work, 'fabric_variant.gdshader');
-    fs.writeFileSync(f, fabric.replace(flipLine, replacement));
+    fs.writeFileSync(f, fabric.replace(flipLine, replacement).replace(aaLine, 'uniform bool anti_alias = false;'));
     return withConstData(f, fabricUbo);
   };
   const renders = {};
