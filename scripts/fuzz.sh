@@ -14,6 +14,7 @@
 # tests/fuzz/regressions/TARGET/ once fixed (ctest fuzz.replay.TARGET replays it in every build).
 # Runs single-threaded, under `nice` when $LCSN_FUZZ_NICE is set (e.g. 19). An input running longer
 # than $LCSN_FUZZ_TIMEOUT seconds (wall clock, default 60: a shared machine is slow) is a finding.
+# $LCSN_FUZZ_DETECT_LEAKS=0 runs without LeakSanitizer (see run() below).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 ROOT="$PWD"
@@ -84,12 +85,16 @@ run() {
   # image target reaches OpenImageIO 2.4's PNG leak on truncated files (libpng longjmps out of its read
   # callback). OpenImageIO has no frame pointers, so the suppression matches only with the slow unwinder,
   # which halves that target's rate; the other targets keep the fast one.
+  # LCSN_FUZZ_DETECT_LEAKS=0 turns leak detection off (ASan and UBSan stay on) and keeps the fast
+  # unwinder everywhere: 7 to 8 times the image target's rate, for long runs that hunt crashes; the
+  # ctest runs and short runs keep it on.
+  local leaks="${LCSN_FUZZ_DETECT_LEAKS:-1}"
   local lsan="suppressions=$ROOT/tests/sanitizers/lsan.supp"
-  [ "$name" = image ] && lsan="$lsan:fast_unwind_on_malloc=0"
+  [ "$name" = image ] && [ "$leaks" = 1 ] && lsan="$lsan:fast_unwind_on_malloc=0"
   echo "fuzz.sh: $name for ${seconds} s (corpus $corpus)"
   # An empty working folder: relative density-image paths in fuzzed assets resolve there.
   local rc=0
-  (cd "$work" && TMPDIR="$tmp" ASAN_OPTIONS="detect_leaks=1:abort_on_error=1:symbolize=1" LSAN_OPTIONS="$lsan" \
+  (cd "$work" && TMPDIR="$tmp" ASAN_OPTIONS="detect_leaks=$leaks:abort_on_error=1:symbolize=1" LSAN_OPTIONS="$lsan" \
      UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1" \
      "${nice[@]}" "$bin" "$corpus" "${seeds[@]}" "${dict[@]}" -max_total_time="$seconds" -timeout="${LCSN_FUZZ_TIMEOUT:-60}" \
        -rss_limit_mb=2048 -max_len=65536 -print_final_stats=1 -artifact_prefix="$findings/" "$@") || rc=$?
