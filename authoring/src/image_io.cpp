@@ -1,5 +1,6 @@
 #include "lcsn/image_io.hpp"
 #include "lcsn/temp_files.hpp"
+#include "oiio_write.hpp"
 
 #include <algorithm>
 #include <atomic>
@@ -53,14 +54,10 @@ float clamp01(float v) {
     return v < 1.f ? v : 1.f;
 }
 
-std::string oiio_error(const std::string& primary) {
-    std::string e = primary;
-    const std::string global = OIIO::geterror();
-    if (!global.empty()) e += e.empty() ? global : "; " + global;
-    while (!e.empty() && (e.back() == '\n' || e.back() == ' ')) e.pop_back();
-    return e.empty() ? std::string("unknown OpenImageIO error") : e;
-}
+}  // namespace
 
+namespace {
+using detail::oiio_error;
 }  // namespace
 
 ImageFormat image_format_for(const std::string& path) {
@@ -160,18 +157,7 @@ void write_image(const Image& image, const std::string& path, const WriteOptions
     std::string stem, ext;
     split_extension(path, stem, ext);
     const std::string tmp = create_temp_file(path, stem, ext);
-    std::string error;
-    {
-        std::unique_ptr<OIIO::ImageOutput> out = OIIO::ImageOutput::create(tmp);
-        if (!out) {
-            error = oiio_error("");
-        } else if (!out->open(tmp, spec)) {
-            error = oiio_error(out->geterror());
-        } else {
-            if (!out->write_image(OIIO::TypeDesc::FLOAT, src)) error = oiio_error(out->geterror());
-            if (!out->close() && error.empty()) error = oiio_error(out->geterror());
-        }
-    }  // the output is closed and destroyed before the temporary file is removed or renamed
+    std::string error = detail::oiio_write_float_image(tmp, spec, src);
     if (error.empty() && std::rename(tmp.c_str(), path.c_str()) != 0) error = std::strerror(errno);
     if (!error.empty()) std::remove(tmp.c_str());
     untrack_temp_file(tmp);

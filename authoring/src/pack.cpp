@@ -1,6 +1,7 @@
 // lcsn packed files (pack.hpp; docs/asset-format.md, "Packed layouts").
 #include "lcsn/pack.hpp"
 #include "lcsn/temp_files.hpp"
+#include "oiio_write.hpp"
 
 #include <fcntl.h>
 #include <unistd.h>
@@ -116,12 +117,6 @@ void write_bytes(const std::string& tmp, const std::string& path, const std::str
     if (!f) throw std::runtime_error("cannot write " + path + ": write failed");
 }
 
-std::string oiio_error(const std::string& e) {
-    if (!e.empty()) return e;
-    const std::string g = OIIO::geterror();
-    return g.empty() ? std::string("unknown OpenImageIO error") : g;
-}
-
 void write_exr(const std::string& tmp, const std::string& path, const GpuData& gpu) {
     const std::vector<float> texels = gpu_texture_texels(gpu);
     OIIO::ImageSpec spec(gpu.width, gpu.height, 4, OIIO::TypeDesc::FLOAT);
@@ -130,18 +125,7 @@ void write_exr(const std::string& tmp, const std::string& path, const GpuData& g
     spec.attribute("compression", "zip");  // lossless
     spec.attribute("Software", "lcsn pack");
     spec.attribute("lcsn:vec4_count", vec4_count(gpu));
-    std::string error;
-    {
-        std::unique_ptr<OIIO::ImageOutput> out = OIIO::ImageOutput::create(tmp);
-        if (!out) {
-            error = oiio_error("");
-        } else if (!out->open(tmp, spec)) {
-            error = oiio_error(out->geterror());
-        } else {
-            if (!out->write_image(OIIO::TypeDesc::FLOAT, texels.data())) error = oiio_error(out->geterror());
-            if (!out->close() && error.empty()) error = oiio_error(out->geterror());
-        }
-    }
+    const std::string error = detail::oiio_write_float_image(tmp, spec, texels.data());
     if (!error.empty()) throw std::runtime_error("cannot write " + path + ": " + error);
 }
 
