@@ -169,6 +169,18 @@ TEST_F(RenderBackend, BenchAssetPrintsOneLinePerShaderPath) {
             if (line.find(std::string("\"shader\":\"") + s + "\"") != std::string::npos) shaders.push_back(s);
     }
     EXPECT_EQ(shaders, (std::vector<std::string>{"generic", "specialized"}));
+    EXPECT_EQ(r.out.find("\"outputs\":\"value\""), std::string::npos) << "the default is value+gradient";
+    EXPECT_NE(r.out.find("\"outputs\":\"value+gradient\""), std::string::npos) << r.out;
+    // --outputs value: lcsn_eval_value_uv, said in the line; GL asset mode only.
+    const CliRun v = run_cli(dir_, "bench --backend gl --asset '" + a + "' --size 24x16 --scale 0.05 --repeat 1 --shader all --outputs value --json");
+    ASSERT_EQ(v.rc, 0) << v.err;
+    for (const char* s : {"generic", "specialized"}) {
+        const size_t at = v.out.find(std::string("\"shader\":\"") + s + "\"");
+        ASSERT_NE(at, std::string::npos) << s;
+        const size_t eol = v.out.find('\n', at);
+        EXPECT_NE(v.out.substr(at, eol - at).find("\"outputs\":\"value\""), std::string::npos) << s << ": " << v.out;
+    }
+    EXPECT_EQ(run_cli(dir_, "bench --backend cpu --asset '" + a + "' --size 8x8 --outputs value").rc, 2);
     const CliRun c = run_cli(dir_, "bench --backend cpu --asset '" + a + "' --size 24x16 --repeat 1 --json");
     ASSERT_EQ(c.rc, 0) << c.err;
     EXPECT_NE(c.out.find("\"backend\":\"cpu\""), std::string::npos) << c.out;

@@ -60,6 +60,7 @@ TEST(ShaderOnCpu, EvalUvMatchesTheReferenceAtTheFloatPoint) {
             const glm::vec3 s = lcsn_shader::lcsn_eval_uv(fp);
             const Sample r = evaluate(t.compiled, split_point(glm::dvec2(fp)));
             ASSERT_EQ(bits(s.x), bits(r.value)) << t.name;
+            ASSERT_EQ(bits(lcsn_shader::lcsn_eval_value_uv(fp)), bits(r.value)) << t.name << " (value-only entry)";
             ASSERT_EQ(bits(s.y), bits(r.gradient.x)) << t.name;
         }
     }
@@ -152,6 +153,7 @@ TEST(ShaderOnCpu, SpecializedStructureIsBitExactOnEveryTexture) {
             const glm::vec3 s = lcsn_shader::lcsn_eval(p.cell, p.offset);
             const Sample r = evaluate(t.compiled, p);
             ASSERT_EQ(bits(s.x), bits(r.value)) << t.name;
+            ASSERT_EQ(bits(lcsn_shader::lcsn_eval_value(p.cell, p.offset)), bits(r.value)) << t.name << " (value-only entry)";
             ASSERT_EQ(bits(s.y), bits(r.gradient.x)) << t.name;
             ASSERT_EQ(bits(s.z), bits(r.gradient.y)) << t.name;
             ++checked;

@@ -48,6 +48,7 @@ struct BenchArgs {
     std::vector<std::string> defines;  // NAME=VALUE library options (backend gl, --asset)
     std::string features = "asset";  // backend gl: asset (options from the data's feature bits) | all
     bool filter = false;             // filtered vs unfiltered point evaluation (CPU or GL)
+    std::string outputs = "value+gradient";  // --asset --backend gl: lcsn_eval_uv | value: lcsn_eval_value_uv
 };
 
 struct Result {
@@ -79,6 +80,9 @@ const char* kBenchMain = R"(// lcsn bench main
 #ifndef LCSN_BENCH_FILTERED
 #define LCSN_BENCH_FILTERED 0
 #endif
+#ifndef LCSN_BENCH_VALUE_ONLY
+#define LCSN_BENCH_VALUE_ONLY 0
+#endif
 uniform vec2 lcsn_bench_origin;
 uniform float lcsn_bench_scale;
 out vec4 lcsn_color;
@@ -86,6 +90,8 @@ void main() {
     vec2 p = lcsn_bench_origin + gl_FragCoord.xy * lcsn_bench_scale;
 #if LCSN_BENCH_FILTERED
     vec3 e = lcsn_eval_uv_filtered(p, vec2(lcsn_bench_scale, 0.0), vec2(0.0, lcsn_bench_scale));
+#elif LCSN_BENCH_VALUE_ONLY
+    vec3 e = vec3(lcsn_eval_value_uv(p), 0.0, 0.0);   // --outputs value
 #else
     vec3 e = lcsn_eval_uv(p);
 #endif
@@ -498,6 +504,8 @@ int bench_asset(const BenchArgs& a, int w, int h) {
         gl::Defines defines = gl::data_defines(gl::DataPath::Texture, GlBench::kDataSize);
         if (a.features == "asset")
             for (const auto& d : gl::feature_defines(data)) defines.push_back(d);
+        const bool value_only = a.outputs == "value";
+        if (value_only) defines.emplace_back("LCSN_BENCH_VALUE_ONLY", "1");
         for (const std::string& d : a.defines) {
             const size_t eq = d.find('=');
             if (eq == std::string::npos || eq == 0 || d.compare(0, 5, "LCSN_") != 0)
@@ -508,6 +516,7 @@ int bench_asset(const BenchArgs& a, int w, int h) {
         if (shader == "specialized") {
             // The specialised library holds its data and options; only --define applies on top.
             std::string prelude = "#version 330 core\n";
+            if (value_only) prelude += "#define LCSN_BENCH_VALUE_ONLY 1\n";
             for (const std::string& d : a.defines) {
                 const size_t eq = d.find('=');
                 prelude += "#define " + d.substr(0, eq) + " " + d.substr(eq + 1) + "\n";
@@ -540,6 +549,7 @@ int bench_asset(const BenchArgs& a, int w, int h) {
         const double mean = total / a.repeat;
         nlohmann::ordered_json j = asset_line(a, "gl", shader, w, h, scale, tex);
         j["features"] = shader == "specialized" ? "asset" : a.features;
+        j["outputs"] = a.outputs;
         j["frames"] = a.repeat;
         j["mpix_per_s"] = pixels / 1e6 / mean;
         j["ms_per_frame"] = mean * 1e3;
@@ -571,6 +581,8 @@ int run_bench(const BenchArgs& a) {
     base.channel = Channel::Value;
     base.threads = a.threads;
     const double pixels = static_cast<double>(base.width) * base.height;
+    if (a.outputs != "value+gradient" && (a.filter || a.asset.empty() || a.backend != "gl"))
+        throw UsageError("--outputs applies to --asset --backend gl only (without --filter)");
     if (a.filter) {
         if (a.size.empty()) base.width = base.height = 256;
         if (a.backend == "gl") return bench_filter_gl(a, base.width, base.height);
@@ -675,6 +687,11 @@ int cmd_bench(int argc, char** argv) {
     app.add_flag("--filter", ba.filter,
                  "Cost of the filtered evaluation against the unfiltered one for footprints of 0.1, 1, 4 and 20 "
                  "cells (cpu: evaluate_filtered; gl: lcsn_eval_uv_filtered; default size 256x256)");
+    app.add_option("--outputs", ba.outputs,
+                   "With --asset --backend gl: value+gradient (lcsn_eval_uv, what a material with a normal map "
+                   "calls; default) or value (lcsn_eval_value_uv: the value alone, the peer gn-perf's work); "
+                   "the JSON line's \"outputs\" says which")
+        ->check(CLI::IsMember({"value+gradient", "value"}));
     app.add_option("--define", ba.defines,
                    "With --asset --backend gl: a library option NAME=VALUE (e.g. LCSN_ENABLE_LRP=0), repeatable");
     if (const int exit_code = parse_command_line(app, argc, argv, "bench"); exit_code >= 0) return exit_code;

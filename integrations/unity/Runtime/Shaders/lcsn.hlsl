@@ -1093,7 +1093,14 @@ float3 lcsn_impl_spot_0(int rec, int2 pcell, float2 poff) {
             int dx = x0 + ix;
             int2 c = int2(lcsn_impl_wrap_add(cell.x, dx), lcsn_impl_wrap_add(cell.y, dy));
             uint rng = lcsn_cell_seed(int2(wx, wy), p.seed);
-            int n = min(lcsn_impl_impulse_count(p, rng), LCSN_MAX_IMPULSES);
+            int n = lcsn_impl_impulse_count(p, rng);
+            if (LCSN_SPEC_POISSON_SCAN < 0) {
+                // Specialised with a scanned table, the count is at most lo + table size, which is
+                // LCSN_MAX_IMPULSES's own bound: no clamp, so the compilers see no constant trip count
+                // bound and keep a dynamic loop (Mesa unrolled the value-only Poisson 1 loop to its
+                // 12 iterations: 4x slower on llvmpipe).
+                n = min(n, LCSN_MAX_IMPULSES);
+            }
             int cell_kernel = 0;
             if (p.select_mode == LCSN_SELECT_CELL) {
                 cell_kernel = gx + grid.x * gy;
@@ -1333,7 +1340,14 @@ float3 lcsn_impl_spot_1(int rec, int2 pcell, float2 poff) {
             int dx = x0 + ix;
             int2 c = int2(lcsn_impl_wrap_add(cell.x, dx), lcsn_impl_wrap_add(cell.y, dy));
             uint rng = lcsn_cell_seed(int2(wx, wy), p.seed);
-            int n = min(lcsn_impl_impulse_count(p, rng), LCSN_MAX_IMPULSES);
+            int n = lcsn_impl_impulse_count(p, rng);
+            if (LCSN_SPEC_POISSON_SCAN < 0) {
+                // Specialised with a scanned table, the count is at most lo + table size, which is
+                // LCSN_MAX_IMPULSES's own bound: no clamp, so the compilers see no constant trip count
+                // bound and keep a dynamic loop (Mesa unrolled the value-only Poisson 1 loop to its
+                // 12 iterations: 4x slower on llvmpipe).
+                n = min(n, LCSN_MAX_IMPULSES);
+            }
             int cell_kernel = 0;
             if (p.select_mode == LCSN_SELECT_CELL) {
                 cell_kernel = gx + grid.x * gy;
@@ -1889,6 +1903,26 @@ float3 lcsn_eval(int2 cell, float2 offset) {
 float3 lcsn_eval_uv(float2 p) {
     float2 f = floor(p);
     return lcsn_eval(int2(int(f.x), int(f.y)), p - f);
+}
+
+// lcsn_eval_value -- the texture's output value alone at a point: lcsn_eval(cell, offset).x, bit for
+// bit. Call it where no gradient is needed (a colour, a mask): the gradient sums become dead code
+// that the shader compiler removes after inlining (no second evaluator to keep in step).
+//   cell, offset  the point, as in lcsn_eval
+//   returns  the value of lcsn_eval (clamped as it is)
+//   cost     lcsn_eval less the two gradient sums per Gaussian and their per-impulse rotation
+//            (llvmpipe, specialised, same work as gn-perf: about 1.2x lcsn_eval's speed; see
+//            docs/benchmarks.md, "Shader speed")
+float lcsn_eval_value(int2 cell, float2 offset) {
+    return lcsn_eval(cell, offset).x;
+}
+
+// lcsn_eval_value_uv -- lcsn_eval_value at a float point p (texture units), as lcsn_eval_uv.
+//   p        texture units (precision as lcsn_eval_uv)
+//   returns  lcsn_eval_uv(p).x, bit for bit
+//   cost     as lcsn_eval_value
+float lcsn_eval_value_uv(float2 p) {
+    return lcsn_eval_uv(p).x;
 }
 
 // lcsn_eval_filtered -- lcsn_eval anti-aliased: the texture convolved with the pixel's footprint,
