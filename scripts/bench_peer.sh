@@ -1,7 +1,9 @@
 #!/usr/bin/env bash
 # Same work, side by side in one run: the peer shader (gn-perf, timed by PEERS/run-gnperf.sh) and lcsn
 # (`lcsn bench --backend gl --asset`) on PEERS/same-work/*.lcsn.json at 32 pixels per cell
-# (--scale 0.03125), SIZE x SIZE pixels, FRAMES timed frames each (docs/benchmarks.md, "Same work").
+# (--scale 0.03125), SIZE x SIZE pixels, FRAMES timed frames each (docs/benchmarks.md, "Same work"),
+# lcsn once per output set: value+gradient (lcsn_eval_uv) and value (lcsn_eval_value_uv, the value
+# alone, as the peer computes).
 # Not a test: the numbers go to docs/benchmarks.md.
 #   scripts/bench_peer.sh [PEERS (default ../shared/peers)] [SIZE (1200)] [FRAMES (3)] [SHADER (all)]
 #   env LCSN (default build/release/tools/lcsn)
@@ -24,7 +26,9 @@ echo "# $(date -u +%Y-%m-%dT%H:%MZ), $(nproc) cores, ${size}x${size}, $frames fr
 echo "# peer: $peers/run-gnperf.sh $size $frames"
 bash "$peers/run-gnperf.sh" "$size" "$frames"
 for asset in "$peers"/same-work/*.lcsn.json; do
-  echo "# lcsn: $lcsn bench --backend gl --asset $asset --scale 0.03125 --size ${size}x${size} --repeat $frames --shader $shader --json"
-  "$lcsn" bench --backend gl --asset "$asset" --scale 0.03125 --size "${size}x${size}" --repeat "$frames" \
-    --shader "$shader" --json
+  for outputs in value+gradient value; do
+    echo "# lcsn: $lcsn bench --backend gl --asset $asset --scale 0.03125 --size ${size}x${size} --repeat $frames --shader $shader --outputs $outputs --json"
+    "$lcsn" bench --backend gl --asset "$asset" --scale 0.03125 --size "${size}x${size}" --repeat "$frames" \
+      --shader "$shader" --outputs "$outputs" --json
+  done
 done
