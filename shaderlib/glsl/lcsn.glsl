@@ -1095,10 +1095,10 @@ vec3 lcsn_impl_spot_0(int rec, ivec2 pcell, vec2 poff) {
             uint rng = lcsn_cell_seed(ivec2(wx, wy), p.seed);
             int n = lcsn_impl_impulse_count(p, rng);
             if (LCSN_SPEC_POISSON_SCAN < 0) {
-                // Specialised with a scanned table, the count is at most lo + table size, which is
-                // LCSN_MAX_IMPULSES's own bound: no clamp, so the compilers see no constant trip count
-                // bound and keep a dynamic loop (Mesa unrolled the value-only Poisson 1 loop to its
-                // 12 iterations: 4x slower on llvmpipe).
+                // Clamped, except when specialised with a scanned Poisson table: there the count is at
+                // most lo + table size, LCSN_MAX_IMPULSES's own value, and without the clamp the
+                // compiler sees no constant bound to unroll the impulse loop to (with it, Mesa unrolled
+                // the value-only Poisson 1 loop to its 12 iterations: about 4x slower on llvmpipe).
                 n = min(n, LCSN_MAX_IMPULSES);
             }
             int cell_kernel = 0;
@@ -1342,10 +1342,10 @@ vec3 lcsn_impl_spot_1(int rec, ivec2 pcell, vec2 poff) {
             uint rng = lcsn_cell_seed(ivec2(wx, wy), p.seed);
             int n = lcsn_impl_impulse_count(p, rng);
             if (LCSN_SPEC_POISSON_SCAN < 0) {
-                // Specialised with a scanned table, the count is at most lo + table size, which is
-                // LCSN_MAX_IMPULSES's own bound: no clamp, so the compilers see no constant trip count
-                // bound and keep a dynamic loop (Mesa unrolled the value-only Poisson 1 loop to its
-                // 12 iterations: 4x slower on llvmpipe).
+                // Clamped, except when specialised with a scanned Poisson table: there the count is at
+                // most lo + table size, LCSN_MAX_IMPULSES's own value, and without the clamp the
+                // compiler sees no constant bound to unroll the impulse loop to (with it, Mesa unrolled
+                // the value-only Poisson 1 loop to its 12 iterations: about 4x slower on llvmpipe).
                 n = min(n, LCSN_MAX_IMPULSES);
             }
             int cell_kernel = 0;

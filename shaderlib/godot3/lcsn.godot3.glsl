@@ -848,10 +848,10 @@ vec3 lcsn_impl_spot_0(int rec, ivec2 pcell, vec2 poff) {
             uint rng = lcsn_cell_seed(ivec2(wx, wy), p_seed);
             int n = lcsn_impl_impulse_count(p_rec, p_seed, p_cell_size, p_period, p_support, p_cut, p_distribution, p_subdivisions, p_jitter, p_weights, p_poisson_lo, p_poisson_size, p_poisson_table, p_search_steps, p_keep, p_keep_layer, p_select_mode, p_select_type, p_select_layer, p_grid, p_kernels, p_kernel_table, p_rotation, p_scale, p_rot0, p_inv_scale0, p_lattice, p_affine, rng);
             if (-1 < 0) {
-                // Specialised with a scanned table, the count is at most lo + table size, which is
-                // LCSN_MAX_IMPULSES's own bound: no clamp, so the compilers see no constant trip count
-                // bound and keep a dynamic loop (Mesa unrolled the value-only Poisson 1 loop to its
-                // 12 iterations: 4x slower on llvmpipe).
+                // Clamped, except when specialised with a scanned Poisson table: there the count is at
+                // most lo + table size, LCSN_MAX_IMPULSES's own value, and without the clamp the
+                // compiler sees no constant bound to unroll the impulse loop to (with it, Mesa unrolled
+                // the value-only Poisson 1 loop to its 12 iterations: about 4x slower on llvmpipe).
                 n = min(n, 512);
             }
             int cell_kernel = 0;
@@ -1085,10 +1085,10 @@ vec3 lcsn_impl_spot_1(int rec, ivec2 pcell, vec2 poff) {
             uint rng = lcsn_cell_seed(ivec2(wx, wy), p_seed);
             int n = lcsn_impl_impulse_count(p_rec, p_seed, p_cell_size, p_period, p_support, p_cut, p_distribution, p_subdivisions, p_jitter, p_weights, p_poisson_lo, p_poisson_size, p_poisson_table, p_search_steps, p_keep, p_keep_layer, p_select_mode, p_select_type, p_select_layer, p_grid, p_kernels, p_kernel_table, p_rotation, p_scale, p_rot0, p_inv_scale0, p_lattice, p_affine, rng);
             if (-1 < 0) {
-                // Specialised with a scanned table, the count is at most lo + table size, which is
-                // LCSN_MAX_IMPULSES's own bound: no clamp, so the compilers see no constant trip count
-                // bound and keep a dynamic loop (Mesa unrolled the value-only Poisson 1 loop to its
-                // 12 iterations: 4x slower on llvmpipe).
+                // Clamped, except when specialised with a scanned Poisson table: there the count is at
+                // most lo + table size, LCSN_MAX_IMPULSES's own value, and without the clamp the
+                // compiler sees no constant bound to unroll the impulse loop to (with it, Mesa unrolled
+                // the value-only Poisson 1 loop to its 12 iterations: about 4x slower on llvmpipe).
                 n = min(n, 512);
             }
             int cell_kernel = 0;
