@@ -1646,8 +1646,8 @@ vec3 lcsn_eval_uv(vec2 p) {
 //   cell, offset  the point, as in lcsn_eval
 //   returns  the value of lcsn_eval (clamped as it is)
 //   cost     lcsn_eval less the two gradient sums per Gaussian and their per-impulse rotation
-//            (llvmpipe, specialised, same work as gn-perf: about 1.2x lcsn_eval's speed; see
-//            docs/benchmarks.md, "Shader speed")
+//            (llvmpipe, specialised, same work as gn-perf: 1.1x (Poisson 1) to 1.2x (jittered 4)
+//            lcsn_eval's speed; see docs/benchmarks.md, "Shader speed")
 float lcsn_eval_value(ivec2 cell, vec2 offset) {
     return lcsn_eval(cell, offset).x;
 }
