@@ -751,6 +751,12 @@ FLOAT_RE = re.compile(r"(?<![\w.])(\d+\.\d*(?:[eE][-+]?\d+)?|\d+[eE][-+]?\d+)(?!
 OUTPARAM_RE = re.compile(r"\b(inout|out)\s+([A-Za-z_]\w*)\s+([A-Za-z_]\w*)")
 
 
+# A for header "for (init; cond; step)" (the library's loops have no ';' or ')' in init or step), and
+# a condition whose bound is a literal or the enclosing loop's counter (unrolled by the driver).
+LOOP_RE = re.compile(r"\bfor \(([^;]*);([^;]*);([^)]*)\)")
+LITERAL_BOUND_RE = re.compile(r"<=?\s*(\d+|j)\s*$")
+
+
 def render_cpp(glsl_text):
     """The desktop GLSL dialect as C++17 over glm, for tests/gpu's shader-on-CPU check: it runs the
     library's own logic (float32, the same operation order) without any GPU driver. Not shipped."""
@@ -763,7 +769,12 @@ def render_cpp(glsl_text):
            "template <class V> auto lcsn_swz_yzw(const V& v) { return vec<3, typename V::value_type>(v.y, v.z, v.w); }",
            "// The packed array lcsn_fetch reads (LCSN_FETCH_CUSTOM 1): set by the test before a call.",
            "inline const std::vector<vec4>* lcsn_test_data = nullptr;",
-           "inline vec4 lcsn_fetch(int index) { return lcsn_test_data->at(static_cast<size_t>(index)); }", ""]
+           "inline vec4 lcsn_fetch(int index) { return lcsn_test_data->at(static_cast<size_t>(index)); }",
+           "// Completed iterations of the library's loops whose trip count is not a literal (the loops a",
+           "// driver cannot unroll), summed over every call since the test last reset it: Mesa llvmpipe",
+           "// ends every loop of an invocation after 65535 such iterations in all (LP_MAX_TGSI_LOOP_ITERATIONS,",
+           "// one counter per shader; tests/gpu/test_driver_issues.cpp).",
+           "inline long long lcsn_loop_iterations = 0;", ""]
     spec = []
     for line in glsl_text.split("\n"):
         code, comment = split_comment(line)
@@ -786,6 +797,8 @@ def render_cpp(glsl_text):
         code = SWIZZLE_RE.sub(lambda m: "lcsn_swz_%s(%s)" % (m.group(2), m.group(1)), code)
         code = FLOAT_RE.sub(lambda m: m.group(1) + "f", code)
         code = re.sub(r"\bhighp\s+", "", code)
+        code = LOOP_RE.sub(lambda m: m.group(0) if LITERAL_BOUND_RE.search(m.group(2)) else
+                           "for (%s;%s;%s, ++lcsn_loop_iterations)" % (m.group(1), m.group(2), m.group(3)), code)
         out.append(code + comment)
     out.append("// The variable of LCSN_SPEC_<name> (nullptr for another name).")
     out.append("inline int* lcsn_spec_variable(const char* name) {")

@@ -18,8 +18,16 @@
 // matrix (the reference stores W = diag(1/s) R^T); both give the same m' and det(I + K) in exact
 // arithmetic, so what differs is float rounding, as for the driver's exp / cos / sin.
 //
-// Not asserted: textures whose impulses read density layers (a known, open Mesa llvmpipe issue; the
-// library's logic is checked for them on the CPU by ShaderOnCpu.EvalFilteredMatchesTheReference).
+// Mesa llvmpipe ends every loop of an invocation once 65535 loop iterations have run in all
+// (LP_MAX_TGSI_LOOP_ITERATIONS; LlvmpipeLimits.LoopIterationLimitOf65535PerInvocation), and the
+// filtered loop of textures whose impulses read density layers runs more (each impulse in the widened
+// support evaluates the density layers, loops of their own). Each case's iterations are counted on the
+// CPU rendition of the library (lcsn_shader.hpp, lcsn_loop_iterations; the most over its points). On
+// llvmpipe a case is held to the tolerance when even 8 SIMD lanes (256 bits) of its most iterations
+// stay under the limit; a case whose points each need more than the limit must be wrong there (so a
+// driver that lifts the limit is noticed); the cases between depend on how the lanes' loops overlap
+// and are counted, not run. On llvmpipe (CI time) these textures run in GLSL 4.50 at 10^6 only.
+// Any other driver: every case of every texture to the tolerance.
 // The generic programs compile the texture's unused features out (as GpuRenderer does).
 //
 // Non-finite derivatives: the documented fallback, the unfiltered value (lcsn_eval's, against the
@@ -34,6 +42,7 @@
 
 #include "harness.hpp"
 #include "lcsn/specialize.hpp"
+#include "lcsn_shader.hpp"  // the CPU rendition of the library: its loop iterations
 #include "textures.hpp"
 
 using namespace lcsn;
@@ -169,26 +178,64 @@ TEST_P(GpuFilterParity, EvalFilteredAllTexturesFootprints) {
     int cases = 0;
     double worst_v = 0, worst_g = 0;
     const std::vector<TestTexture> catalogue = all_textures();
-    int density_layer_textures = 0;
+    const bool llvmpipe = context(d.api).info().renderer.find("llvmpipe") != std::string::npos;
+    constexpr long long kLimit = 65535, kLanes = 8;
+    int over_limit = 0, between = 0, skipped = 0, skipped_locations = 0;
     for (const TestTexture& t : catalogue) {
         const GpuData data = pack_gpu_data(t.compiled);
-        // KNOWN OPEN ISSUE: textures whose impulses read density layers are mis-executed by Mesa
-        // llvmpipe 22.3 in the filtered loop (errors 4e-4 to 0.4 where ShaderOnCpu.EvalFiltered*, the
-        // same source as C++, matches the reference): not asserted here until that is resolved.
-        if (data.features & gpu_layout::kFeatureDensityLayers) {
-            ++density_layer_textures;
+        const bool density_layers = (data.features & gpu_layout::kFeatureDensityLayers) != 0;
+        // On llvmpipe (CI time) the density-layer textures run in GLSL 4.50 at 10^6 only.
+        const bool few = llvmpipe && density_layers;
+        if (few && d.key != "glsl450") {
+            ++skipped;
             continue;
         }
         const double k = reference_cell(t.compiled);
         for (const Location& loc : kLocations) {
-            if (!full_matrix(d.key) && std::string(loc.name) != "1e6") continue;
+            if ((!full_matrix(d.key) || few) && std::string(loc.name) != "1e6") {
+                if (full_matrix(d.key)) skipped_locations += static_cast<int>(footprints().size());
+                continue;
+            }
             const std::vector<Point> pts = grid_points(loc.base, t.step, kPoints);
             const double ur = unfiltered_range(t, pts);
             for (const Footprint& f : footprints()) {
                 const Derivatives dv = derivatives(f, k);
+                const std::string what = d.key + " " + t.name + " @" + loc.name + " " + f.name;
+                long long most = 0, least = -1;
+                if (few) {
+                    lcsn_shader::lcsn_test_data = &data.data;
+                    for (const Point& p : pts) {
+                        lcsn_shader::lcsn_loop_iterations = 0;
+                        lcsn_shader::lcsn_eval_filtered(p.cell, p.offset, dv.dpdx, dv.dpdy);
+                        most = std::max(most, lcsn_shader::lcsn_loop_iterations);
+                        least = least < 0 ? lcsn_shader::lcsn_loop_iterations : std::min(least, lcsn_shader::lcsn_loop_iterations);
+                    }
+                    if (most * kLanes > kLimit && least <= kLimit) {   // near the limit: counted, not run
+                        report(what + ": " + std::to_string(least) + " to " + std::to_string(most) +
+                               " loop iterations per point, near llvmpipe's limit " + std::to_string(kLimit) + " (not run)");
+                        ++between;
+                        ++cases;
+                        continue;
+                    }
+                }
                 const std::vector<Sample> ref = filtered_reference(t, pts, dv);
                 const std::vector<float> out = run_filtered(d, data, pts, dv);
-                const auto [v, g] = check(out, ref, t, d.key + " " + t.name + " @" + loc.name + " " + f.name, ur);
+                if (few) {
+                    if (most * kLanes > kLimit) {
+                        double err = 0.0;
+                        for (size_t i = 0; i < ref.size(); ++i) err = std::max(err, static_cast<double>(std::fabs(out[i * 4] - ref[i].value)));
+                        const double vtol = 1e-4 * 6.0 * t.compiled.output.amplitude;
+                        EXPECT_GT(err, vtol) << what << ": every point runs " << least << "+ loop iterations, past llvmpipe's "
+                                             << kLimit << ", yet the value is exact: has llvmpipe lifted its loop limit?";
+                        ++over_limit;
+                        report(what + ": " + std::to_string(least) + " to " + std::to_string(most) +
+                               " loop iterations per point (llvmpipe limit " + std::to_string(kLimit) + "), value err " + fmt(err) +
+                               " (asserted > tol)");
+                        ++cases;
+                        continue;
+                    }
+                }
+                const auto [v, g] = check(out, ref, t, what, ur);
                 worst_v = std::max(worst_v, v);
                 worst_g = std::max(worst_g, g);
                 ++cases;
@@ -196,10 +243,18 @@ TEST_P(GpuFilterParity, EvalFilteredAllTexturesFootprints) {
         }
     }
     const int locations = full_matrix(d.key) ? 3 : 1;
-    EXPECT_EQ(cases, static_cast<int>((catalogue.size() - density_layer_textures) * footprints().size()) * locations)
+    EXPECT_EQ(cases + skipped_locations, static_cast<int>((catalogue.size() - skipped) * footprints().size()) * locations)
         << "every case ran";
-    EXPECT_LE(density_layer_textures, 4) << "only the density-layer textures are left out";
+    EXPECT_LE(skipped, 3) << "only the density-layer textures are left to GLSL 4.50";
+    if (llvmpipe && d.key == "glsl450") {
+        // fig8 and density-layers at 4 and 20 cells (measured 2026-12-17: 120 000 to 600 000
+        // iterations per point) exceed the limit at every point.
+        EXPECT_GE(over_limit, 8) << "the cases past llvmpipe's loop limit";
+    }
     EXPECT_GE(catalogue.size(), 20u);
+    if (llvmpipe) report(d.key + ": on llvmpipe " + std::to_string(over_limit) + " cases past its loop limit (asserted wrong), " +
+                         std::to_string(between) + " near it (not run), " + std::to_string(skipped) +
+                         " density-layer textures left to GLSL 4.50");
     report(d.key + ": " + std::to_string(cases) + " cases x " + std::to_string(kPoints) + " points, worst value error " +
            fmt(worst_v) + " x tol, worst gradient error " + fmt(worst_g) + " x tol");
     print_report("lcsn_eval_filtered parity, " + d.name);
