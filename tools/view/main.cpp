@@ -4,7 +4,9 @@
 //   R: reset the view    Esc / Q: quit
 // The asset and the shader library files are polled every frame (mtime) and reloaded when they change;
 // on an error the last good image stays and the error is printed on stderr.
-// Test mode: --screenshot OUT.png --frames N renders N frames, saves the window's contents and exits.
+// Test mode: --screenshot OUT.png --frames N renders N frames, saves the window's contents and exits;
+// --keys KEYS (e.g. F) presses those keys, one per frame from the second frame on, through the same key
+// callback as the keyboard (so a test drives the key handling without an X input event).
 //
 // Options: --size WxH (window, default 768x768), --origin X,Y and --scale S (as lcsn render: texture
 // point at the top-left corner, texture units per pixel), --bump B (normal view), --filter (start filtered:
@@ -22,6 +24,7 @@
 #include <sys/stat.h>
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -44,7 +47,7 @@ namespace {
 
 const char* kUsage =
     "usage: lcsn-view ASSET [--size WxH] [--origin X,Y] [--scale S] [--bump B] [--channel value|gradient|normal]\n"
-    "                 [--filter] [--screenshot OUT.png --frames N]\n"
+    "                 [--filter] [--screenshot OUT.png --frames N [--keys KEYS]]\n"
     "keys: drag pan, wheel zoom, 1/2/3 value/gradient/normal, F filtered on/off, S screenshot, R reset, Esc/Q quit\n";
 
 const char* kDisplayMain = R"(#version 330 core
@@ -182,6 +185,7 @@ bool parse_pair(const char* s, double& a, double& b, char sep) {
 // The command line (see kUsage). `help`: -h / --help was given (usage printed, exit 0).
 struct Options {
     std::string asset, screenshot;
+    std::vector<int> keys;              // --keys: GLFW key codes, pressed one per frame from frame 1
     int frames = 0, width = 768, height = 768;
     bool help = false;
 };
@@ -224,6 +228,14 @@ Options parse_options(int argc, char** argv, View& v) {
         } else if (a == "--frames") {
             o.frames = std::atoi(next());
             if (o.frames < 1) throw std::invalid_argument("--frames: must be >= 1");
+        } else if (a == "--keys") {
+            for (const char* k = next(); *k; ++k) {
+                const char c = char(std::toupper(static_cast<unsigned char>(*k)));
+                if (c == '1' || c == '2' || c == '3') o.keys.push_back(GLFW_KEY_1 + (c - '1'));
+                else if (c == 'F') o.keys.push_back(GLFW_KEY_F);
+                else if (c == 'R') o.keys.push_back(GLFW_KEY_R);
+                else throw std::invalid_argument(std::string("--keys: unknown key '") + *k + "' (expected 1, 2, 3, F or R)");
+            }
         } else if (a == "-h" || a == "--help") {
             o.help = true;
             return o;
@@ -237,6 +249,7 @@ Options parse_options(int argc, char** argv, View& v) {
     }
     if (o.asset.empty()) throw std::invalid_argument("an asset is required");
     if (!o.screenshot.empty() && o.frames == 0) o.frames = 1;
+    if (!o.keys.empty() && o.screenshot.empty()) throw std::invalid_argument("--keys: only with --screenshot (test mode)");
     v.origin0 = v.rp.origin;
     v.scale0 = v.rp.scale;
     return o;
@@ -362,6 +375,7 @@ void draw(Scene& sc, View& v, int fw, int fh) {
 void frame_loop(GLFWwindow* win, Scene& sc, View& v, const Options& o) {
     for (int frame = 0; !glfwWindowShouldClose(win) && !v.quit; ++frame) {
         glfwPollEvents();
+        if (frame >= 1 && size_t(frame - 1) < o.keys.size()) key_cb(win, o.keys[size_t(frame - 1)], 0, GLFW_PRESS, 0);
         reload_changed(sc, v);
         int fw = 0, fh = 0;
         glfwGetFramebufferSize(win, &fw, &fh);
