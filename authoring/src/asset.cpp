@@ -289,7 +289,7 @@ private:
         if (!v.is_object()) fail(path, describe(v) + " must be an object");
         if (type(v, path, "type", {"spot", "lrp"}) == "spot") {
             keys(v, path, {"type", "name", "role", "weight", "seed", "cell_size", "lattice", "cutoff", "distribution",
-                           "weights", "density", "kernel_select", "rotation", "scale", "density_map", "kernels"});
+                           "weights", "density", "kernel_select", "rotation", "scale", "density_map", "bake", "kernels"});
             SpotLayer l;
             opt_string(v, path, "name", l.name);
             opt_enum(v, path, "role", kRoleNames, l.role);
@@ -324,6 +324,12 @@ private:
             param(v, path, "rotation", l.rotation);
             param(v, path, "scale", l.scale);
             density_map(v, path, l.density_map);
+            if (const json* b = object_field(v, path, "bake", {"period", "texels_per_cell"})) {
+                const std::string bp = key(path, "bake");
+                if (b->find("period") == b->end()) fail(key(bp, "period"), "missing; expected [PX, PY] cells of this layer");
+                opt_ivec2(*b, bp, "period", l.bake.period);
+                opt_int(*b, bp, "texels_per_cell", l.bake.texels_per_cell);
+            }
             if (const json* a = array_field(v, path, "kernels")) {
                 for (size_t k = 0; k < a->size(); ++k) {
                     const std::string kp = idx(key(path, "kernels"), k);
@@ -789,6 +795,7 @@ private:
         if (l.scale.max > kMaxScale)
             fail(key(key(path, "scale"), "max"), num(l.scale.max) + " must be <= " + num(kMaxScale));
         density_map(l.density_map, key(path, "density_map"));
+        bake(l, self, path);
 
         const double reach = cut_radius(l.cutoff);  // Mahalanobis radius of the cut
         for (size_t k = 0; k < nk; ++k) {
@@ -818,6 +825,58 @@ private:
                 fail(kp, "support radius " + approx(support) + " x max scale " + num(l.scale.max) + " = " +
                              approx(support * l.scale.max) + " must be <= " + num(limits::kMaxSupport) +
                              " layer cells (support = |center| + sqrt(2 ln(1/cutoff)) x max sigma)");
+        }
+    }
+
+    // The baked density mode (docs/model.md section 5): a density-role layer with a square lattice; the grid
+    // (period x texels_per_cell per axis) fits an image density; every layer that reads it as a density or
+    // kernel-choice source has a whole number of its own cells per baked period; none reads it as a
+    // rotation or scale source (those read the exact layer); with tiling, the layer's tile is a whole
+    // number of baked periods.
+    void bake(const SpotLayer& l, int self, const std::string& path) const {
+        if (!l.bake.enabled()) return;
+        const std::string bp = key(path, "bake");
+        if (l.role != LayerRole::Density)
+            fail(bp, std::string("is only for a layer with role \"density\" (this layer has role \"") + enum_name(kRoleNames, l.role) +
+                         "\"); remove it");
+        const bool identity = l.lattice[0] == 1 && l.lattice[1] == 0 && l.lattice[2] == 0 && l.lattice[3] == 1;
+        if (!identity) fail(bp, "a baked layer must have the square lattice; expected lattice [[1, 0], [0, 1]] or no bake");
+        const int r = l.bake.texels_per_cell;
+        irange(r, 1, limits::kMaxBakeTexelsPerCell, key(bp, "texels_per_cell"));
+        for (int a = 0; a < 2; ++a) {
+            const std::string pp = idx(key(bp, "period"), static_cast<size_t>(a));
+            irange(l.bake.period[a], 1, limits::kMaxProfileImage, pp);
+            if (l.bake.period[a] * r > limits::kMaxProfileImage)
+                fail(pp, num(l.bake.period[a]) + " cells x texels_per_cell " + num(r) + " = " + num(l.bake.period[a] * r) +
+                             " texels; must be <= " + num(limits::kMaxProfileImage) + " per axis");
+        }
+        const glm::ivec2 span = l.bake.period * l.cell_size;  // texture units of one baked period
+        if (t_.tile_period.x > 0) {
+            const glm::ivec2 cells = t_.tile_period / l.cell_size;
+            if (cells.x % l.bake.period.x != 0 || cells.y % l.bake.period.y != 0)
+                fail(key(bp, "period"), vec(l.bake.period) + " must divide the tile period in this layer's cells (" +
+                                            vec(cells) + ", tile_period " + vec(t_.tile_period) + ")");
+        }
+        for (size_t j = 0; j < t_.layers.size(); ++j) {
+            const auto* s = std::get_if<SpotLayer>(&t_.layers[j]);
+            if (!s || static_cast<int>(j) == self) continue;
+            const std::string lj = idx("layers", j);
+            const auto reads = [&](const DensitySource& d) {
+                const auto* dl = std::get_if<DensityLayer>(&d);
+                return dl && dl->layer == self;
+            };
+            if (reads(s->density) || reads(s->kernel_select.density)) {
+                if (span.x % s->cell_size != 0 || span.y % s->cell_size != 0)
+                    fail(key(bp, "period"), vec(l.bake.period) + " cells of cell_size " + num(l.cell_size) + " = " +
+                                                vec(span) + " texture units must be a multiple of " +
+                                                key(lj, "cell_size") + " (" + num(s->cell_size) +
+                                                "), which reads this layer");
+            }
+            for (const auto* prm : {&s->rotation, &s->scale})
+                if (prm->source == ParamSource::Layer && prm->layer == self)
+                    fail(bp, "this layer is read by " + lj + (prm == &s->rotation ? ".rotation" : ".scale") +
+                                 ", which always reads the exact layer; a baked layer serves density and kernel_select "
+                                 "sources only (remove bake, or read rotation/scale from another density layer)");
         }
     }
 
@@ -975,6 +1034,12 @@ ojson layer_json(const Layer& layer) {
         j["rotation"] = param_json(s->rotation);
         j["scale"] = param_json(s->scale);
         j["density_map"] = density_map_json(s->density_map);
+        if (s->bake.enabled()) {  // written only when set
+            ojson b;
+            b["period"] = ivec(s->bake.period);
+            b["texels_per_cell"] = s->bake.texels_per_cell;
+            j["bake"] = std::move(b);
+        }
         j["kernels"] = ojson::array();
         for (const Kernel& k : s->kernels) {
             ojson kj;

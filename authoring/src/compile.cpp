@@ -3,6 +3,7 @@
 #include <stdexcept>
 
 #include "lcsn/compiled.hpp"
+#include "lcsn/evaluate.hpp"
 #include "lcsn/moments.hpp"
 #include "lcsn/prng.hpp"
 
@@ -76,6 +77,10 @@ CSpot compile_spot(const SpotLayer& l, uint32_t seed, glm::ivec2 tile) {
     for (int i = 0; i < 4; ++i) c.lattice[i] = l.lattice[static_cast<size_t>(i)];
     c.affine = !(l.lattice[0] == 1 && l.lattice[1] == 0 && l.lattice[2] == 0 && l.lattice[3] == 1);
     c.period = layer_period(tile, l.cell_size);
+    if (l.role == LayerRole::Density && l.bake.enabled()) {
+        c.bake_period = l.bake.period;
+        c.bake_texels = l.bake.texels_per_cell;
+    }
     const double eps = l.cutoff;
     const double m_max = 2.0 * std::log(1.0 / eps);
     const double alpha = eps * (1.0 + 0.5 * m_max);
@@ -135,6 +140,56 @@ CLrp compile_lrp(const LrpLayer& l, uint32_t seed, glm::ivec2 tile) {
     return c;
 }
 
+// The baked density mode (docs/model.md section 5). Each density-role spot layer with a bake is
+// evaluated, tiled with its bake period P (its own cells), at the centres ((i + 0.5) / R, (j + 0.5) / R)
+// cells of a (P R) x (P R) grid, by the reference itself (eval_density_layer: normalised, mapped by
+// density_map, clamped). Every density or kernel-choice source that reads the layer becomes an image
+// density over that grid, whose period is P x cell_size / the reader's cell_size reader cells (whole,
+// validated): its texel centres are the same points, and its periodic bilinear read is the one every
+// backend already has. Runs after the moments, which keep the exact source's view; the seed offset
+// (apply_seed_offset, LCSN_SEED_OFFSET) leaves the grid as it is, like any other packed data.
+void bake_density_layers(CompiledTexture& c) {
+    for (size_t i = 0; i < c.layers.size(); ++i) {
+        auto* sp = std::get_if<CSpot>(&c.layers[i].body);
+        if (!sp || c.layers[i].role != LayerRole::Density || sp->bake_period.x <= 0) continue;
+        const int r = sp->bake_texels;
+        const glm::ivec2 size = sp->bake_period * r;
+        const glm::ivec2 saved = sp->period;
+        sp->period = sp->bake_period;  // the layer tiled with the bake period
+        std::vector<float> texels(static_cast<size_t>(size.x) * static_cast<size_t>(size.y));
+        for (int y = 0; y < size.y; ++y)
+            for (int x = 0; x < size.x; ++x) {
+                const glm::ivec2 cell(x / r, y / r);
+                const glm::vec2 local((static_cast<float>(x % r) + 0.5f) / static_cast<float>(r),
+                                      (static_cast<float>(y % r) + 0.5f) / static_cast<float>(r));
+                Point p;  // the texel centre in texture units: (cell + local) x cell_size
+                const float k = static_cast<float>(sp->cell_size);
+                for (int a = 0; a < 2; ++a) {
+                    const float lk = local[a] * k;
+                    const float whole = std::floor(lk);
+                    p.cell[a] = cell[a] * sp->cell_size + static_cast<int>(whole);
+                    p.offset[a] = lk - whole;
+                }
+                texels[static_cast<size_t>(y) * static_cast<size_t>(size.x) + static_cast<size_t>(x)] =
+                    eval_density_layer(c, static_cast<int>(i), p);
+            }
+        sp->period = saved;
+        const int layer_cells = sp->cell_size;
+        for (CLayer& reader : c.layers) {
+            auto* rs = std::get_if<CSpot>(&reader.body);
+            if (!rs) continue;
+            for (CDensity* d : {&rs->density, &rs->select_density}) {
+                if (d->type != CDensity::Layer || d->layer != static_cast<int>(i)) continue;
+                d->type = CDensity::Image;
+                d->baked = true;
+                d->period = sp->bake_period * layer_cells / rs->cell_size;
+                d->size = size;
+                d->texels = texels;
+            }
+        }
+    }
+}
+
 }  // namespace
 
 void poisson_table(double mean, int& lo, std::vector<uint32_t>& table) {
@@ -188,6 +243,7 @@ CompiledTexture compile(const Texture& t) {
     if (sum_w2 <= 0.0) throw std::invalid_argument("texture has no output layer with a weight > 0");
     c.output_norm = 1.0 / std::sqrt(sum_w2);
     compute_moments(c);
+    bake_density_layers(c);
     return c;
 }
 

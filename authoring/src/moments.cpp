@@ -166,7 +166,7 @@ struct DensityView {
     double constant = 1.0;
     DensityView() = default;
     DensityView(const CompiledTexture& t, const CDensity& dens, int cs, bool& exact) : tex(&t), d(&dens), cell_size(cs) {
-        switch (dens.type) {
+        switch (dens.baked ? static_cast<int>(CDensity::Layer) : dens.type) {  // a baked layer: as its layer
             case CDensity::None: constant = 1.0; break;
             case CDensity::Constant: constant = dens.value; break;
             case CDensity::Profile:
@@ -1011,8 +1011,8 @@ void set_filter_bounds(const CompiledTexture& tex, CSpot& sp, const LayerMoments
         long px = 1, py = 1;
         bool periodic = sp.rotation.layer < 0 && sp.scale.layer < 0;
         const auto add = [&](const CDensity& d) {
-            if (d.type == CDensity::Layer) periodic = false;
-            if (d.type == CDensity::Profile || d.type == CDensity::Image) {
+            if (d.type == CDensity::Layer || d.baked) periodic = false;  // a baked layer: as its layer
+            if (!d.baked && (d.type == CDensity::Profile || d.type == CDensity::Image)) {
                 px = std::lcm(px, long(d.period.x));
                 py = std::lcm(py, long(d.period.y));
             }

@@ -250,6 +250,26 @@ std::vector<TestTexture> targeted_textures() {
         b.kernel_select.density = DensityLayer{1};
         m.emplace_back("density-layer-kernel-select", texture_of({b, lrp_density_layer()}));
     }
+    {  // The baked density mode (docs/model.md section 5): a spot density layer (cell 4) baked with
+       // period 4 x 3 cells at 5 texels per cell drives the keep test of a cell-2 layer (the grid read as
+       // an image density of period 8 x 6 reader cells) and the kernel choice of a cell-1 layer.
+        SpotLayer a = poisson_layer(6, {kernel({gauss(1, 0, 0, 0.15, 0.06, 0.4)})});
+        a.cell_size = 2;
+        a.weights = WeightMode::AbsoluteUniform;
+        a.density = DensityLayer{2};
+        SpotLayer b = poisson_layer(5, {kernel({gauss(1, 0, 0, 0.1, 0.1, 0)}), kernel({gauss(1, 0, 0, 0.28, 0.05, 0.8)})});
+        b.weights = WeightMode::AbsoluteUniform;
+        b.kernel_select.mode = KernelSelectMode::Density;
+        b.kernel_select.density = DensityLayer{2};
+        b.weight = 0.8;
+        SpotLayer dl = poisson_layer(3, {kernel({gauss(1, 0, 0, 0.45, 0.45, 0)})});
+        dl.role = LayerRole::Density;
+        dl.cell_size = 4;
+        dl.density_map = {0.5, 0.45};
+        dl.bake.period = {4, 3};
+        dl.bake.texels_per_cell = 5;
+        m.emplace_back("density-layer-baked", texture_of({a, b, dl}));
+    }
     {  // The cosine LRP layer, two strata.
         m.emplace_back("lrp-two-strata", texture_of({lrp_layer()}));
     }

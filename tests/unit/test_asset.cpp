@@ -693,6 +693,37 @@ TEST(Asset, EachRuleHasItsError) {
          "layers[2].strata[0].frequencies", "at least one must be > 0"},
         {"frequency key", [](json& j) { j["layers"][2]["strata"][0]["frequencies"][0]["phase"] = 0; },
          "layers[2].strata[0].frequencies[0].phase", "allowed keys here: f, amplitude"},
+        // The baked density mode (docs/model.md section 5).
+        {"bake on output layer", [](json& j) { j["layers"][0]["bake"] = {{"period", {4, 4}}}; }, "layers[0].bake",
+         "is only for a layer with role \"density\" (this layer has role \"output\")"},
+        {"bake without period", [](json& j) { j["layers"][1]["bake"] = {{"texels_per_cell", 4}}; },
+         "layers[1].bake.period", "missing; expected [PX, PY] cells of this layer"},
+        {"bake key", [](json& j) { j["layers"][1]["bake"] = {{"period", {4, 4}}, {"texels", 4}}; }, "layers[1].bake.texels",
+         "allowed keys here: period, texels_per_cell"},
+        {"bake period 0", [](json& j) { j["layers"][1]["bake"] = {{"period", {4, 0}}}; }, "layers[1].bake.period[1]",
+         "0 must be in 1..256"},
+        {"bake texels 0", [](json& j) { j["layers"][1]["bake"] = {{"period", {4, 4}}, {"texels_per_cell", 0}}; },
+         "layers[1].bake.texels_per_cell", "0 must be in 1..64"},
+        {"bake grid too big", [](json& j) { j["layers"][1]["bake"] = {{"period", {65, 4}}, {"texels_per_cell", 4}}; },
+         "layers[1].bake.period[0]", "65 cells x texels_per_cell 4 = 260 texels; must be <= 256 per axis"},
+        {"bake lattice", [](json& j) { j["layers"][1]["bake"] = {{"period", {4, 4}}}; j["layers"][1]["lattice"] = {{1, 1}, {0, 1}}; },
+         "layers[1].bake", "a baked layer must have the square lattice"},
+        {"bake reader cells",
+         [](json& j) {
+             j["layers"][1]["bake"] = {{"period", {3, 4}}};
+             j["layers"][1]["cell_size"] = 2;
+             j["layers"][0]["cell_size"] = 4;
+             j["layers"][0]["density"] = {{"type", "layer"}, {"layer", 1}};
+         },
+         "layers[1].bake.period", "[3, 4] cells of cell_size 2 = [6, 8] texture units must be a multiple of layers[0].cell_size (4)"},
+        {"bake read as rotation",
+         [](json& j) { j["layers"][1]["bake"] = {{"period", {4, 4}}}; j["layers"][0]["rotation"] = {{"source", "layer"}, {"layer", 1}}; },
+         "layers[1].bake", "this layer is read by layers[0].rotation, which always reads the exact layer"},
+        {"bake and tiling",
+         [](json& j) { j["layers"][1]["bake"] = {{"period", {3, 4}}}; j["tile_period"] = {8, 8}; },
+         "layers[1].bake.period", "[3, 4] must divide the tile period in this layer's cells ([8, 8], tile_period [8, 8])"},
+        {"bake on lrp", [](json& j) { j["layers"][2]["bake"] = {{"period", {4, 4}}}; }, "layers[2].bake",
+         "allowed keys here"},
     };
     for (const BadCase& c : cases) {
         json j = base();

@@ -48,7 +48,10 @@ struct CDensity {
     std::vector<CShape> shapes;      // Profile
     glm::ivec2 size{0, 0};           // Image texels
     std::vector<float> texels;       // Image, row-major
-    int layer = -1;                  // Layer
+    int layer = -1;                  // Layer; for a baked one (type Image), the layer it was baked from
+    // A baked density layer (docs/model.md section 5, the approximate mode): type Image holding the grid
+    // bake_density_layers() evaluated from `layer`. The moments still see the Layer source it replaces.
+    bool baked = false;
 };
 
 struct CParam {
@@ -62,6 +65,8 @@ struct CSpot {
     bool affine = false;             // lattice != identity (SpotLayer::lattice)
     int lattice[4] = {1, 0, 0, 1};   // M, row-major: g = M p / cell_size
     glm::ivec2 period{0, 0};         // tile period in layer cells; 0 = not tiled
+    glm::ivec2 bake_period{0, 0};    // Density role, baked mode: the baked period (layer cells); 0 = exact
+    int bake_texels = 0;             // texels per cell and axis of the baked grid
     float m_max = 0.f;               // squared Mahalanobis radius of the cut, 2 ln(1/cutoff)
     float alpha = 0.f, beta = 0.f;   // taper: alpha = eps (1 + m_max/2), beta = eps/2
     int distribution = 0;            // DistributionType

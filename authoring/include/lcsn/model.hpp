@@ -78,6 +78,8 @@ constexpr int kMaxProfileShapes = 32;
 constexpr double kMinShapeSize = 1e-4;      // profile shape radii / half extents, layer cells
 constexpr int kMaxProfileImage = 256;       // texels per axis of an image profile
 constexpr int kMaxProfilePeriod = 4096;     // layer cells per axis
+constexpr int kMaxBakeTexelsPerCell = 64;   // a baked density layer's texels per cell and axis (bake.texels_per_cell);
+                                            // bake.period x texels_per_cell <= kMaxProfileImage per axis
 constexpr int kMaxStrata = 16;              // LRP strata
 constexpr int kMaxCosines = 64;             // cosines per LRP cell
 constexpr int kMaxFrequencies = 256;        // candidate frequencies per stratum
@@ -188,6 +190,16 @@ struct DensityMap {
     double amplitude = 0.25;         // d change per standard deviation; d is clamped to [0, 1]
 };
 
+// The approximate density mode of a Density-role spot layer (docs/model.md section 5): the layer is
+// evaluated once, tiled with `period` (its own cells), on texels_per_cell x texels_per_cell texels per
+// cell, and every density or kernel-choice source that reads it reads that grid by periodic bilinear
+// interpolation instead (an image density). period [0, 0] (the default): exact, no bake.
+struct DensityBake {
+    glm::ivec2 period{0, 0};
+    int texels_per_cell = 4;
+    bool enabled() const { return period.x > 0 || period.y > 0; }
+};
+
 // ---- Spot layer (Eq. 2 / Eq. 5). ----
 struct SpotLayer {
     std::string name;
@@ -207,6 +219,7 @@ struct SpotLayer {
     ImpulseParam rotation{0.0, 0.0}; // radians
     ImpulseParam scale{1.0, 1.0};    // multiplies the kernel, (0, 8]
     DensityMap density_map;          // used when role = Density
+    DensityBake bake;                // role = Density only: the baked (approximate) density mode
     std::vector<Kernel> kernels;     // the bank, 1..256 kernels
 };
 
