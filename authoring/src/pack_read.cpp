@@ -2,6 +2,7 @@
 // what an engine's loader checks before it uploads the data. Fuzzed by tests/fuzz/fuzz_pack_read.cpp.
 #include <cmath>
 #include <cstdint>
+#include <cstdio>
 #include <cstring>
 #include <stdexcept>
 #include <string>
@@ -64,6 +65,12 @@ void string_is(const Json& j, const char* field, const std::string& expected, co
         fail(what, field, it->dump().substr(0, 40) + " must be \"" + expected + "\"");
 }
 
+std::string number_text(float v) {
+    char b[32];
+    std::snprintf(b, sizeof b, "%.9g", static_cast<double>(v));
+    return b;
+}
+
 float f32(const std::string& bytes, size_t i) {
     uint32_t w = 0;
     for (int b = 3; b >= 0; --b) w = (w << 8) | static_cast<unsigned char>(bytes[4 * i + static_cast<size_t>(b)]);
@@ -89,6 +96,17 @@ GpuData read_common(const Json& j, const char* format, const std::string& bytes,
     const glm::vec4 info = gpu.data[L::kHeaderInfo];
     if (info.x != static_cast<float>(L::kVersion))
         fail(what, "data[0].x", "layout version " + std::to_string(info.x) + " must be " + std::to_string(L::kVersion));
+    // The layer count and the layer table: whole numbers the shader (and needs_json) may cast to int.
+    if (!(info.y >= 1.f && info.y <= static_cast<float>(limits::kMaxLayers)) || info.y != std::floor(info.y))
+        fail(what, "data[0].y", "the layer count " + number_text(info.y) + " must be a whole number in 1.." +
+                                    std::to_string(limits::kMaxLayers));
+    for (int i = 0; i < static_cast<int>(info.y); ++i) {
+        const float at = gpu.data[static_cast<size_t>(L::kHeaderLayers + i / 4)][i % 4];
+        if (!(at >= static_cast<float>(L::kHeaderSize) && at < static_cast<float>(count)) || at != std::floor(at))
+            fail(what, "data[" + std::to_string(L::kHeaderLayers + i / 4) + "]." + std::string(1, "xyzw"[i % 4]),
+                 "layer " + std::to_string(i) + "'s record offset " + number_text(at) + " must be a whole number in " +
+                     std::to_string(L::kHeaderSize) + ".." + std::to_string(count - 1));
+    }
     if (info.z != static_cast<float>(count))
         fail(what, "data[0].z", "the header's vec4 count " + std::to_string(info.z) + " must equal vec4_count " +
                                     std::to_string(count));

@@ -72,6 +72,22 @@ TEST(PackRead, DisagreementsNameTheField) {
     const float other = static_cast<float>(lcsn::gpu_layout::kVersion + 1);  // a version this build does not read
     std::memcpy(&version[0], &other, 4);
     EXPECT_NE(error_of([&] { lcsn::read_ubo(ubo.dump(), version, "x"); }).find("layout version"), std::string::npos);
+    // The layer count and the layer table are whole numbers in range (a fuzzed header's layer count of
+    // 3.3e35 reached an int conversion: tests/fuzz/regressions/pack_read/layer-count-overflows-int).
+    const auto with_word = [&](size_t word, float v) {
+        std::string b = bin;
+        std::memcpy(&b[4 * word], &v, 4);
+        return b;
+    };
+    for (const float count : {3.32307e35f, 0.f, 17.f, 1.5f, -1.f})
+        EXPECT_NE(error_of([&] { lcsn::read_ubo(ubo.dump(), with_word(1, count), "x"); }).find("x.ubo.bin: data[0].y: the layer count"),
+                  std::string::npos)
+            << count;
+    const size_t table = 4 * static_cast<size_t>(lcsn::gpu_layout::kHeaderLayers);  // layer 0's record offset
+    for (const float at : {0.f, 8.f, 2.5f, static_cast<float>(gpu.data.size()), 1e30f})
+        EXPECT_NE(error_of([&] { lcsn::read_ubo(ubo.dump(), with_word(table, at), "x"); }).find("data[5].x: layer 0's record offset"),
+                  std::string::npos)
+            << at;
     // Texels after the array must be zero.
     if (raw.size() > bin.size()) {
         std::string tail = raw;
