@@ -387,6 +387,17 @@ std::vector<PixelGaussian> fit_lm(const FitWindow& w, int J, FitStats* stats) {
         std::vector<Params> one{to_params(g)};
         project(one[0], w);
         levenberg_marquardt(w, res.data(), one, 8, nullptr, nullptr);
+        // A region of thin connected lines (a mortar network) gives moments far wider than any one line:
+        // such a Gaussian fits worse than none and the refinement drives its amplitude to zero, leaving
+        // the residual, and so the next peak, unchanged. Start again from a small round Gaussian there.
+        if (!(std::fabs(to_gaussian(one[0]).amplitude) > 0.01 * std::fabs(peak))) {
+            PixelGaussian s0 = from_sigma(peak, w.x0 + w.pitch * pi + 0.5, w.y0 + w.pitch * pj + 0.5,
+                                          std::max(w.sigma_min, 1.0), std::max(w.sigma_min, 1.0), 0.0);
+            clamp_shape(s0, w.sigma_min, w.sigma_max);
+            one[0] = to_params(s0);
+            project(one[0], w);
+            levenberg_marquardt(w, res.data(), one, 8, nullptr, nullptr);
+        }
         ps.push_back(one[0]);
         // Subtract it from the residual.
         const PixelGaussian fg = to_gaussian(one[0]);

@@ -135,20 +135,50 @@ Lattice detect_lattice(const Plane& example) {
         const double lp = glm::dot(p.lag, p.lag), lq = glm::dot(q.lag, q.lag);
         return lp != lq ? lp < lq : (p.lag.y != q.lag.y ? p.lag.y < q.lag.y : p.lag.x < q.lag.x);
     });
+    // Among the pairs of strong candidates in different directions, the one spanning the smallest cell
+    // (ties: the shorter pair) whose reduced vectors are both peaks along their own direction (see
+    // dips_halfway below). A spurious candidate on a ridge (a running bond's row shift: the horizontal
+    // mortar lines align at any horizontal offset) spans a smaller cell that fails that test.
+    const auto dips_halfway = [&](glm::dvec2 v) {
+        return bilinear(ac, v.x, v.y) - bilinear(ac, 0.5 * v.x, 0.5 * v.y) >= kLatticeMinProminence;
+    };
     glm::dvec2 a = strong[0].lag, b{0.0, 0.0};
-    bool have_b = false;
+    bool have_b = false, have_pair = false;
     const double sin_min = std::sin(12.0 * 3.14159265358979323846 / 180.0);
-    for (size_t i = 1; i < strong.size() && !have_b; ++i)
-        if (std::fabs(cross(a, strong[i].lag)) >= sin_min * glm::length(a) * glm::length(strong[i].lag)) {
-            b = strong[i].lag;
+    const size_t ns = std::min<size_t>(strong.size(), 24);
+    double best_area = 1e30, best_len = 1e30;
+    for (size_t i = 0; i < ns; ++i)
+        for (size_t k = i + 1; k < ns; ++k) {
+            const glm::dvec2 p = strong[i].lag, q = strong[k].lag;
+            const double area = std::fabs(cross(p, q));
+            if (area < sin_min * glm::length(p) * glm::length(q)) continue;
             have_b = true;
+            glm::dvec2 ra = p, rb = q;
+            reduce_basis(ra, rb);
+            if (!win.inside(ra.x, ra.y) || !win.inside(rb.x, rb.y)) continue;
+            if (!dips_halfway(ra) || !dips_halfway(rb)) continue;
+            const double len = glm::length(ra) + glm::length(rb);
+            if (area < best_area * (1.0 - 1e-6) || (area <= best_area * (1.0 + 1e-6) && len < best_len)) {
+                best_area = area;
+                best_len = len;
+                a = ra;
+                b = rb;
+                have_pair = true;
+            }
         }
     if (!have_b) {
         out.reason = "one period only (stripes), no second period vector";
         out.a = a;
         return out;
     }
-    reduce_basis(a, b);
+    if (!have_pair) {  // as before: the shortest strong candidate and the shortest one in another direction
+        for (size_t i = 1; i < strong.size(); ++i)
+            if (std::fabs(cross(a, strong[i].lag)) >= sin_min * glm::length(a) * glm::length(strong[i].lag)) {
+                b = strong[i].lag;
+                break;
+            }
+        reduce_basis(a, b);
+    }
 
     // 3. Refinement by least squares over the lattice points found.
     const double reach = 0.25 * std::min(glm::length(a), glm::length(b));
@@ -200,9 +230,6 @@ Lattice detect_lattice(const Plane& example) {
     }
     // A lattice peak is a peak along its own direction too: the autocorrelation at half a period vector
     // lies clearly below the one at the vector (stripes: the second vector runs along a ridge, no dip).
-    const auto dips_halfway = [&](glm::dvec2 v) {
-        return bilinear(ac, v.x, v.y) - bilinear(ac, 0.5 * v.x, 0.5 * v.y) >= kLatticeMinProminence;
-    };
     const bool ok_a = dips_halfway(a), ok_b = dips_halfway(b);
     if (!ok_a || !ok_b) {
         out.reason = ok_a || ok_b ? "one period only (stripes), no second period vector"

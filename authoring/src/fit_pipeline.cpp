@@ -12,6 +12,8 @@
 #include "lcsn/fit/fit.hpp"
 #include "lcsn/fit/spectrum.hpp"
 
+#include "fit_lattice_path.hpp"
+
 namespace lcsn::fit {
 
 namespace {
@@ -271,6 +273,7 @@ void image_stats(const Image& im, double& m, double& v) {
 
 struct ChannelData {
     Plane example;                      // cropped channel
+    Plane tile;                         // lattice path: the channel's mean tile
     Plane structure;                    // its structure image on R
     Plane remainder;                    // power outside R
     double structure_energy = 0.0, total_energy = 0.0;
@@ -319,6 +322,10 @@ struct FitContext {
     int w = 0, h = 0;          // analysed crop, pixels
     int threads = 1;
     BlockGeom geom;
+    // Lattice path: the lattice model and the one cell kernel (pixel frame centred on its cell centre).
+    const detail::LatticeModel* lattice = nullptr;
+    std::vector<PixelGaussian> cell_kernel;
+    int cell_pitch = 1;
 
     explicit FitContext(const FitOptions& options) : o(options) {}
     void progress(const char* stage, double f) const {
@@ -442,6 +449,145 @@ std::vector<ChannelData> prepare_channels(const Image& image, const FitContext& 
     return chans;
 }
 
+// ---- lattice path (fit_lattice_path.hpp): the mean tile's lattice-periodic image is the structure ----
+// The remainder's spectral envelope: its power spectrum averaged over a (2 kEnvelopeRadius + 1)^2 periodic
+// box (DC out, total kept), so that the grain is a noise of that smooth envelope rather than a few
+// sharp frequencies (the brick-to-brick tone changes of a wall sit in narrow lobes around the lattice's
+// harmonics and came back as streaks).
+constexpr int kEnvelopeRadius = 2;
+Plane smooth_envelope(Plane p) {
+    const int W = p.width, H = p.height;
+    p.v[0] = 0.f;
+    double total = 0.0;
+    for (float v : p.v) total += v;
+    Plane s(W, H);
+    for (int y = 0; y < H; ++y)
+        for (int x = 0; x < W; ++x) {
+            double a = 0.0;
+            for (int dy = -kEnvelopeRadius; dy <= kEnvelopeRadius; ++dy)
+                for (int dx = -kEnvelopeRadius; dx <= kEnvelopeRadius; ++dx) a += p.wrapped(x + dx, y + dy);
+            s(x, y) = static_cast<float>(a);
+        }
+    s.v[0] = 0.f;
+    double st = 0.0;
+    for (float v : s.v) st += v;
+    if (st > 0.0)
+        for (float& v : s.v) v = static_cast<float>(v * (total / st));
+    return s;
+}
+
+// One channel: its mean tile over the lattice cells, the tile's periodic image, and the remainder
+// (example minus mean minus periodic image) whose power goes to the grain.
+ChannelData lattice_channel(const FitContext& fc, const Plane& example) {
+    const detail::LatticeModel& lm = *fc.lattice;
+    ChannelData d;
+    d.example = example;
+    d.tile = detail::mean_tile(example, lm);
+    d.structure = detail::periodic_part(d.tile, lm, fc.w, fc.h);
+    const double mu = mean(example);
+    Plane r(fc.w, fc.h);
+    for (size_t i = 0; i < r.size(); ++i) r.v[i] = static_cast<float>(example.v[i] - mu - d.structure.v[i]);
+    d.remainder = smooth_envelope(power_spectrum(r, true));
+    d.structure_energy = variance(d.structure);
+    double rem = 0.0;
+    for (size_t i = 1; i < d.remainder.size(); ++i) rem += d.remainder.v[i];
+    d.total_energy = d.structure_energy + rem;
+    return d;
+}
+
+// The one cell kernel: min(64, kLatticeGaussiansPerJ J) Gaussians fitted to the tile's periodic image
+// times the partition-of-unity window of one lattice cell; for the report, the kernel on every lattice
+// point (the reconstruction), per-block PSNR against the periodic image, and the kernel at every block
+// centre (the kernel atlas).
+void fit_cell(FitContext& fc, const ChannelData& d, FitResult& res) {
+    const detail::LatticeModel& lm = *fc.lattice;
+    const FitOptions& o = fc.o;
+    const int Jl = std::min(limits::kMaxGaussians, kLatticeGaussiansPerJ * fc.J);
+    const double side = 2.0 * std::max(std::fabs(lm.L[0].x) + std::fabs(lm.L[1].x), std::fabs(lm.L[0].y) + std::fabs(lm.L[1].y));
+    const int pitch = o.method == Method::Lm ? std::max(1, static_cast<int>(side / 64.0)) : 1;
+    fc.progress("fitting the lattice cell", 0.05);
+    const detail::CellTarget ct = detail::cell_target(d.tile, lm, pitch);
+    fc.cell_kernel = fit_gaussians(ct.window, Jl, o.method);
+    fc.cell_pitch = pitch;
+    res.fit_pitch = pitch;
+    fc.progress("fitting the lattice cell", 0.75);
+
+    const int GX = fc.GX, B = fc.B, nb = fc.nb;
+    res.kernels.assign(nb, {});
+    for (int b = 0; b < nb; ++b)
+        for (PixelGaussian g : fc.cell_kernel) {
+            g.cx += ((b % GX) + 0.5) * B;
+            g.cy += ((b / GX) + 0.5) * B;
+            res.kernels[b].push_back(g);
+        }
+    res.reconstruction = Plane(fc.w, fc.h);
+    double ulo = 1e30, uhi = -1e30, vlo = 1e30, vhi = -1e30;
+    for (int c = 0; c < 4; ++c) {
+        const glm::dvec2 g = lm.Linv * (glm::dvec2((c & 1) ? fc.w : 0, (c & 2) ? fc.h : 0) - lm.origin);
+        ulo = std::min(ulo, g.x);
+        uhi = std::max(uhi, g.x);
+        vlo = std::min(vlo, g.y);
+        vhi = std::max(vhi, g.y);
+    }
+    std::vector<PixelGaussian> placed;
+    for (int m = int(std::floor(vlo)) - 2; m <= int(std::ceil(vhi)) + 2; ++m)
+        for (int n = int(std::floor(ulo)) - 2; n <= int(std::ceil(uhi)) + 2; ++n) {
+            const glm::dvec2 c = lm.origin + lm.L * (glm::dvec2(n, m) + lm.centre);
+            for (PixelGaussian g : fc.cell_kernel) {
+                g.cx += c.x;
+                g.cy += c.y;
+                placed.push_back(g);
+            }
+        }
+    draw_gaussians(placed, res.reconstruction, false);
+    res.block_psnr.resize(nb);
+    for (int b = 0; b < nb; ++b)
+        res.block_psnr[b] = block_psnr(res.structure, res.reconstruction, (b % GX) * B, (b / GX) * B, B, B);
+    res.mean_block_psnr = std::accumulate(res.block_psnr.begin(), res.block_psnr.end(), 0.0) / nb;
+    res.min_block_psnr = *std::min_element(res.block_psnr.begin(), res.block_psnr.end());
+}
+
+// The lattice path's structure layer: the detected lattice (integer M, cell_size N), the jitter measured
+// from the cells' offsets, one kernel (the luminance's shapes; a colour channel refits the amplitudes
+// against its own tile).
+SpotLayer lattice_layer(const FitContext& fc, const ChannelData& d, size_t c, double& amax) {
+    const detail::LatticeModel& lm = *fc.lattice;
+    std::vector<PixelGaussian> k = fc.cell_kernel;
+    if (c > 0) {
+        const detail::CellTarget ct = detail::cell_target(d.tile, lm, 1);
+        solve_amplitudes(ct.window, k);
+    }
+    SpotLayer spot;
+    spot.name = "structure";
+    spot.seed = 1;
+    spot.cell_size = lm.N;
+    spot.lattice = lm.M;
+    spot.cutoff = kFitCutoff;
+    spot.distribution.type = DistributionType::Jittered;
+    spot.distribution.subdivisions = 1;
+    spot.distribution.jitter = lm.jitter;
+    spot.weights = WeightMode::Constant;
+    spot.kernel_select.mode = KernelSelectMode::Cell;
+    spot.kernel_select.grid = glm::ivec2(1, 1);
+    amax = 0.0;
+    for (const PixelGaussian& g : k) amax = std::max(amax, std::fabs(g.amplitude));
+    Kernel kr;
+    for (const PixelGaussian& g : k) {
+        if (!(std::fabs(g.amplitude) > 1e-9 * amax)) continue;
+        Gaussian m = to_model(detail::to_cell_frame(g, lm), 0.0, 0.0, 1.0);
+        m.sigma = glm::clamp(m.sigma, glm::dvec2(1e-4), glm::dvec2(4.0));
+        kr.gaussians.push_back(m);
+    }
+    if (kr.gaussians.empty()) {
+        Gaussian z;
+        z.amplitude = 0.0;
+        z.sigma = glm::dvec2(0.1, 0.1);
+        kr.gaussians.push_back(z);
+    }
+    spot.kernels.push_back(std::move(kr));
+    return spot;
+}
+
 // The layers of one channel's texture, before measurement: indices -1 when absent.
 struct Assembled {
     Texture t;
@@ -507,7 +653,7 @@ Assembled assemble(const FitContext& fc, const FitResult& res, const LrpPlan& pl
     cf.remainder_energy = std::max(d.total_energy - d.structure_energy, 0.0);
 
     double amax = 0.0;
-    const SpotLayer spot = structure_layer(fc, res, d, c, amax);
+    const SpotLayer spot = fc.lattice ? lattice_layer(fc, d, c, amax) : structure_layer(fc, res, d, c, amax);
     LrpLayer lrp;
     const bool has_lrp = cf.remainder_energy > 0.0 && make_lrp(plan, d.remainder, fc.B, lrp);
     const bool has_spot = amax > 0.0 && cf.structure_energy > 0.0;
@@ -520,7 +666,7 @@ Assembled assemble(const FitContext& fc, const FitResult& res, const LrpPlan& pl
         s << "Fitted by lcsn fit from " << src << " (" << (c == 0 ? cf.label : std::string("channel ") + cf.label)
           << "; " << fc.w << "x" << fc.h << " px analysed, " << fc.GX << "x" << fc.GY << " blocks of " << fc.B
           << " px, J = " << fc.J << ", method " << method_name(o.method) << ", r = " << o.ratio
-          << "). One block = " << kUnitsPerBlock << " texture units: render_scale " << res.render_scale
+          << "; " << res.path << " path: " << res.path_reason << "). One block = " << kUnitsPerBlock << " texture units: render_scale " << res.render_scale
           << " (the default scale of lcsn render) is the example's pixel size.";
         t.description = s.str();
     }
@@ -598,11 +744,60 @@ FitResult fit_example(const Image& image, const FitOptions& o) {
     FitContext fc(o);
     FitResult res;
     const StructureSplit split = analyse(image, fc, res);
-    fit_blocks(fc, split, res);
 
-    fc.progress("grain", 0.76);
-    const LrpPlan plan = plan_lrp(split.remainder_power, fc.B);
-    const std::vector<ChannelData> chans = prepare_channels(image, fc, split, res);
+    // The path: the lattice path when a lattice is found with enough periods, else lattice-free.
+    detail::LatticeModel lm;
+    bool use_lattice = false;
+    if (std::min(fc.w, fc.h) < 16) {
+        res.lattice.reason = "not analysed: the analysed image is smaller than 16x16 pixels";
+        res.path_reason = "lattice " + res.lattice.reason;
+    } else {
+        res.lattice = detect_lattice(res.example);
+        if (!o.lattice) {
+            res.path_reason = "the lattice path is off (--no-lattice)";
+        } else {
+            std::string why;
+            use_lattice = plan_lattice(res.example, res.lattice, double(fc.B) / kUnitsPerBlock, lm, why);
+            res.path_reason = why;
+        }
+    }
+    LrpPlan plan;
+    std::vector<ChannelData> chans;
+    if (use_lattice) {
+        res.path = "lattice";
+        res.lattice_matrix = lm.M;
+        res.lattice_cell_size = lm.N;
+        res.lattice_cells = lm.cells;
+        res.lattice_offset_cells = static_cast<int>(lm.cell_index.size());
+        res.lattice_jitter = lm.jitter;
+        {
+            std::ostringstream s;
+            s << "a lattice of (" << res.lattice.a.x << ", " << res.lattice.a.y << ") and (" << res.lattice.b.x
+              << ", " << res.lattice.b.y << ") px, mean tile over " << lm.cells << " cells, jitter " << lm.jitter
+              << " from " << lm.cell_index.size() << " cells' offsets";
+            res.path_reason = s.str();
+        }
+        fc.lattice = &lm;
+        fc.threads = o.threads > 0 ? o.threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+        ChannelData d = lattice_channel(fc, res.example);
+        res.structure = d.structure;
+        res.remainder_power = d.remainder;
+        res.structure_fraction = d.total_energy > 0.0 ? d.structure_energy / d.total_energy : 0.0;
+        fit_cell(fc, d, res);
+        fc.progress("grain", 0.76);
+        plan = plan_lrp(d.remainder, fc.B);
+        chans.push_back(std::move(d));
+        if (res.colour)
+            for (const Plane& p : colour_planes(image)) {
+                res.example_channels.push_back(crop(p, res.crop_x, res.crop_y, fc.w, fc.h));
+                chans.push_back(lattice_channel(fc, res.example_channels.back()));
+            }
+    } else {
+        fit_blocks(fc, split, res);
+        fc.progress("grain", 0.76);
+        plan = plan_lrp(split.remainder_power, fc.B);
+        chans = prepare_channels(image, fc, split, res);
+    }
     for (size_t c = 0; c < chans.size(); ++c) {
         fc.progress("assembling", 0.78 + 0.2 * double(c) / chans.size());
         ChannelFit cf;

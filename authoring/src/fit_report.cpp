@@ -266,6 +266,7 @@ void html_settings(std::ostringstream& h, const ReportInput& in) {
                         (fit.width != fit.source_width || fit.height != fit.source_height
                              ? " (centred crop to whole square blocks)"
                              : ""));
+    row("path", html_escape(fit.path + " (" + fit.path_reason + ")"));
     row("blocks", std::to_string(GX) + " x " + std::to_string(GY) + " of " + std::to_string(fit.block_px) +
                       " px");
     row("Gaussians per block (J)", std::to_string(o.gaussians));

@@ -222,6 +222,9 @@ int cmd_fit(int argc, char** argv) {
         ->check(CLI::IsMember({"lm", "ellipse"}));
     app.add_option("--kernel-select", select, "cell (default: the kernel of the matching block) or random")
         ->check(CLI::IsMember({"cell", "random"}));
+    bool no_lattice = false;
+    app.add_flag("--no-lattice", no_lattice,
+                 "Always take the lattice-free path (default: the lattice path when a lattice is detected)");
     app.add_option("--report", report, "Write an HTML report (index.html + PNGs) into this folder");
     app.add_option("--threads", o.threads, "Worker threads (default 0 = all hardware threads)")
         ->check(CLI::Range(0, 4096));
@@ -231,6 +234,7 @@ int cmd_fit(int argc, char** argv) {
 
     if (const int exit_code = parse_command_line(app, argc, argv, "fit"); exit_code >= 0) return exit_code;
 
+    o.lattice = !no_lattice;
     Progress bar;
     try {
         parse_blocks(blocks, o.blocks_x, o.blocks_y);
@@ -276,11 +280,7 @@ int cmd_fit(int argc, char** argv) {
             sm.psd_distance = psd_distance(fit.example, syn_lum);
             sm.psd_distance_random_phase = psd_distance(fit.example, rp);
         }
-        Lattice lattice;
-        if (std::min(fit.width, fit.height) >= 16)
-            lattice = detect_lattice(fit.example);
-        else
-            lattice.reason = "not analysed: the analysed image is smaller than 16x16 pixels";
+        const Lattice& lattice = fit.lattice;  // detect_lattice on the analysed crop, run by fit_example
 
         std::string staged;
         if (!report.empty()) {
@@ -365,6 +365,14 @@ int cmd_fit(int argc, char** argv) {
             }
             lj["reason"] = lattice.reason;
             j["lattice"] = lj;
+            j["path"] = fit.path;
+            j["path_reason"] = fit.path_reason;
+            if (fit.path == "lattice") {
+                const auto& M = fit.lattice_matrix;
+                j["lattice_matrix"] = {{M[0], M[1]}, {M[2], M[3]}};
+                j["lattice_cell_size"] = fit.lattice_cell_size;
+                j["lattice_jitter"] = fit.lattice_jitter;
+            }
             j["fit_seconds"] = fit.seconds;
             j["seconds"] = seconds;
             if (!report.empty()) j["report"] = report;
@@ -391,6 +399,7 @@ int cmd_fit(int argc, char** argv) {
                           << lattice.b.y << ") px, strength " << lattice.strength << "\n";
             else
                 std::cout << lattice.reason << "\n";
+            std::cout << "  path: " << fit.path << " (" << fit.path_reason << ")\n";
             std::cout << "  render_scale " << std::defaultfloat << std::setprecision(6) << fit.render_scale
                       << std::fixed << std::setprecision(2)
                       << " (the example's pixel size, written in the asset: lcsn render's default); " << seconds

@@ -36,6 +36,7 @@
 // colour image.
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <functional>
 #include <stdexcept>
@@ -43,6 +44,7 @@
 #include <vector>
 
 #include "lcsn/fit/gaussians.hpp"
+#include "lcsn/fit/lattice.hpp"
 #include "lcsn/fit/metrics.hpp"
 #include "lcsn/fit/plane.hpp"
 #include "lcsn/model.hpp"
@@ -58,6 +60,11 @@ constexpr int kStrata = 4;                   // LRP strata (fewer when there are
 constexpr int kCosines = 8;                  // cosines per LRP cell (fewer when a stratum has fewer candidates)
 constexpr double kLrpPeriods = 2.0;          // LRP cell side ~ this many periods of the stratum's RMS frequency
 constexpr double kJitter = 0.1;              // spot impulse jitter (fraction of the cell)
+// The lattice path (docs/by-example.md section 11): taken when detect_lattice finds a lattice and the
+// analysed crop holds at least kLatticeMinPeriods x kLatticeMinPeriods of its cells.
+constexpr int kLatticeMinPeriods = 2;
+constexpr int kLatticeGaussiansPerJ = 4;     // Gaussians of the one lattice-cell kernel: min(64, 4 J)
+constexpr double kLatticeMaxBasisError = 0.02;  // relative error of the integer lattice M allowed
 // Largest pixel magnitude fitted (linear light; HDR highlights are far below it). Squares and their sums
 // over the largest readable image (2^28 values) stay within float range: an HDR file whose exponents
 // claim 4.6e30 overflowed the power spectrum to +Inf (fuzz_image).
@@ -76,6 +83,7 @@ struct FitOptions {
     Method method = Method::Lm;
     KernelSelectMode kernel_select = KernelSelectMode::Cell;  // Cell or Random
     int threads = 0;                         // 0 = all hardware threads
+    bool lattice = true;                     // allow the lattice path (false: always lattice-free)
     std::string name = "example";            // names the input in errors and the asset
     // Called from the calling thread with a stage name and the fraction of the whole fit done.
     std::function<void(const char* stage, double fraction)> progress;
@@ -114,6 +122,19 @@ struct FitResult {
     std::vector<double> block_psnr;          // per block (row-major), dB
     double mean_block_psnr = 0.0;
     double min_block_psnr = 0.0;
+
+    // Which path the fit took: "lattice" (the structure is the mean tile over the detected lattice's
+    // cells, one kernel per lattice cell) or "lattice-free" (the block pipeline); path_reason says why.
+    std::string path = "lattice-free";
+    std::string path_reason;
+    Lattice lattice;                         // detect_lattice on the analysed crop (reason when not run)
+    // Lattice path only: the spot layer's integer lattice M and cell_size N, the cells the tile was
+    // averaged over, the cells whose offsets were measured, and the jitter estimated from them.
+    std::array<int, 4> lattice_matrix{1, 0, 0, 1};
+    int lattice_cell_size = kUnitsPerBlock;
+    int lattice_cells = 0;
+    int lattice_offset_cells = 0;
+    double lattice_jitter = 0.0;
 
     ChannelFit main;                         // the luminance (or grey) asset
     std::vector<ChannelFit> channels;        // colour: R, G, B

@@ -1,0 +1,321 @@
+// By-example fitting: the lattice path (see fit_lattice_path.hpp).
+#include "fit_lattice_path.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+
+#include <glm/geometric.hpp>
+#include <glm/matrix.hpp>
+
+#include "lcsn/fit/fit.hpp"
+#include "lcsn/model.hpp"
+
+namespace lcsn::fit::detail {
+
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+constexpr double kOverlap = 0.25;         // partition-of-unity ramp half width, cells (as the block path)
+constexpr double kMaxOffset = 0.3;        // offsets searched, cells
+constexpr double kOffsetStep = 0.05;      // search step, cells
+constexpr int kMinOffsetCells = 4;        // cells needed to realign the tile and estimate the jitter
+
+double pou(double t) {
+    const double a = std::fabs(t);
+    if (a <= 0.5 - kOverlap) return 1.0;
+    if (a >= 0.5 + kOverlap) return 0.0;
+    const double c = std::cos(0.5 * kPi * (a - 0.5 + kOverlap) / (2.0 * kOverlap));
+    return c * c;
+}
+
+// Bilinear sample of a plane at pixel-centre coordinates (x, y) (pixel i has its centre at i + 0.5),
+// clamped to the edge.
+double sample(const Plane& p, double x, double y) {
+    x = std::clamp(x - 0.5, 0.0, double(p.width - 1));
+    y = std::clamp(y - 0.5, 0.0, double(p.height - 1));
+    const int x0 = std::min(static_cast<int>(x), p.width - 2 < 0 ? 0 : p.width - 2);
+    const int y0 = std::min(static_cast<int>(y), p.height - 2 < 0 ? 0 : p.height - 2);
+    const int x1 = std::min(x0 + 1, p.width - 1), y1 = std::min(y0 + 1, p.height - 1);
+    const double fx = x - x0, fy = y - y0;
+    return (1 - fx) * (1 - fy) * p(x0, y0) + fx * (1 - fy) * p(x1, y0) + (1 - fx) * fy * p(x0, y1) +
+           fx * fy * p(x1, y1);
+}
+
+// Periodic bilinear sample of a tile at lattice coordinates (u, v) (sample (i, j) at ((i + 0.5) / tu, ...)).
+double tile_at(const Plane& t, double u, double v) {
+    const double x = u * t.width - 0.5, y = v * t.height - 0.5;
+    const int x0 = static_cast<int>(std::floor(x)), y0 = static_cast<int>(std::floor(y));
+    const double fx = x - x0, fy = y - y0;
+    return (1 - fx) * (1 - fy) * t.wrapped(x0, y0) + fx * (1 - fy) * t.wrapped(x0 + 1, y0) +
+           (1 - fx) * fy * t.wrapped(x0, y0 + 1) + fx * fy * t.wrapped(x0 + 1, y0 + 1);
+}
+
+bool inside(const Plane& p, glm::dvec2 x) { return x.x >= 0.5 && x.y >= 0.5 && x.x <= p.width - 0.5 && x.y <= p.height - 0.5; }
+
+// Range of lattice cells that can meet the crop.
+void cell_range(const LatticeModel& lm, int w, int h, int& n0, int& n1, int& m0, int& m1) {
+    double ulo = 1e30, uhi = -1e30, vlo = 1e30, vhi = -1e30;
+    for (int c = 0; c < 4; ++c) {
+        const glm::dvec2 x((c & 1) ? w : 0, (c & 2) ? h : 0);
+        const glm::dvec2 g = lm.Linv * (x - lm.origin);
+        ulo = std::min(ulo, g.x);
+        uhi = std::max(uhi, g.x);
+        vlo = std::min(vlo, g.y);
+        vhi = std::max(vhi, g.y);
+    }
+    n0 = static_cast<int>(std::floor(ulo)) - 1;
+    n1 = static_cast<int>(std::ceil(uhi)) + 1;
+    m0 = static_cast<int>(std::floor(vlo)) - 1;
+    m1 = static_cast<int>(std::ceil(vhi)) + 1;
+}
+
+// Mean tile over every cell sample inside the crop; cells listed with offsets when given.
+Plane average_tile(const Plane& ex, const LatticeModel& lm, const std::vector<glm::ivec2>* idx,
+                   const std::vector<glm::dvec2>* off, int* cells_used) {
+    Plane sum(lm.tu, lm.tv, 0.f);
+    std::vector<int> count(sum.size(), 0);
+    const auto add_cell = [&](int n, int m, glm::dvec2 d) {
+        bool any = false;
+        for (int j = 0; j < lm.tv; ++j)
+            for (int i = 0; i < lm.tu; ++i) {
+                const glm::dvec2 g(n + (i + 0.5) / lm.tu + d.x, m + (j + 0.5) / lm.tv + d.y);
+                const glm::dvec2 x = lm.origin + lm.L * g;
+                if (!inside(ex, x)) continue;
+                sum(i, j) += static_cast<float>(sample(ex, x.x, x.y));
+                ++count[size_t(j) * lm.tu + i];
+                any = true;
+            }
+        return any;
+    };
+    int used = 0;
+    if (idx) {
+        for (size_t k = 0; k < idx->size(); ++k) used += add_cell((*idx)[k].x, (*idx)[k].y, (*off)[k]);
+    } else {
+        int n0, n1, m0, m1;
+        cell_range(lm, ex.width, ex.height, n0, n1, m0, m1);
+        for (int m = m0; m <= m1; ++m)
+            for (int n = n0; n <= n1; ++n) used += add_cell(n, m, {0.0, 0.0});
+    }
+    double s = 0.0;
+    for (size_t k = 0; k < sum.size(); ++k) {
+        sum.v[k] = count[k] ? sum.v[k] / float(count[k]) : 0.f;
+        s += sum.v[k];
+    }
+    const float m = static_cast<float>(s / double(sum.size()));
+    for (float& v : sum.v) v -= m;
+    if (cells_used) *cells_used = used;
+    return sum;
+}
+
+// Offset of cell (n, m) against the tile: the minimum over a grid of offsets of the sum of squared
+// differences, refined by a parabola along each axis.
+glm::dvec2 cell_offset(const Plane& ex, double mu, const Plane& tile, const LatticeModel& lm, int n, int m) {
+    const int K = static_cast<int>(std::lround(kMaxOffset / kOffsetStep));
+    const int S = 2 * K + 1;
+    std::vector<double> ssd(size_t(S) * S, 0.0);
+    for (int q = 0; q < S; ++q)
+        for (int p = 0; p < S; ++p) {
+            const glm::dvec2 d((p - K) * kOffsetStep, (q - K) * kOffsetStep);
+            double e = 0.0;
+            for (int j = 0; j < lm.tv; ++j)
+                for (int i = 0; i < lm.tu; ++i) {
+                    const glm::dvec2 g(n + (i + 0.5) / lm.tu + d.x, m + (j + 0.5) / lm.tv + d.y);
+                    const glm::dvec2 x = lm.origin + lm.L * g;
+                    const double r = sample(ex, x.x, x.y) - mu - tile(i, j);
+                    e += r * r;
+                }
+            ssd[size_t(q) * S + p] = e;
+        }
+    const size_t best = size_t(std::min_element(ssd.begin(), ssd.end()) - ssd.begin());
+    const int bp = int(best % S), bq = int(best / S);
+    const auto para = [](double l, double c, double r) {
+        const double d = l - 2.0 * c + r;
+        return d > 0.0 ? std::clamp(0.5 * (l - r) / d, -0.5, 0.5) : 0.0;
+    };
+    double fp = 0.0, fq = 0.0;
+    if (bp > 0 && bp < S - 1) fp = para(ssd[size_t(bq) * S + bp - 1], ssd[best], ssd[size_t(bq) * S + bp + 1]);
+    if (bq > 0 && bq < S - 1) fq = para(ssd[size_t(bq - 1) * S + bp], ssd[best], ssd[size_t(bq + 1) * S + bp]);
+    return {(bp - K + fp) * kOffsetStep, (bq - K + fq) * kOffsetStep};
+}
+
+}  // namespace
+
+bool plan_lattice(const Plane& ex, const Lattice& lat, double unit_px, LatticeModel& lm, std::string& reason) {
+    std::ostringstream why;
+    const glm::dvec2 a = lat.a, b = lat.b;
+    const double la = glm::length(a), lb = glm::length(b);
+    const double det = a.x * b.y - a.y * b.x;
+    if (!lat.found) {
+        reason = "no lattice: " + lat.reason;
+        return false;
+    }
+    if (!(la >= kLatticeMinPeriod && lb >= kLatticeMinPeriod) || !(std::fabs(det) >= 0.2 * la * lb)) {
+        why << "degenerate lattice (period vectors (" << a.x << ", " << a.y << ") and (" << b.x << ", " << b.y
+            << ") px); expected two independent periods of at least " << kLatticeMinPeriod << " px";
+        reason = why.str();
+        return false;
+    }
+    // At least kLatticeMinPeriods x kLatticeMinPeriods cells: the parallelogram spanned by k a, k b fits.
+    const double k = kLatticeMinPeriods;
+    const double bw = k * (std::fabs(a.x) + std::fabs(b.x)), bh = k * (std::fabs(a.y) + std::fabs(b.y));
+    if (bw > ex.width || bh > ex.height) {
+        why << "too few periods: the " << ex.width << "x" << ex.height << " crop holds fewer than "
+            << kLatticeMinPeriods << " x " << kLatticeMinPeriods << " cells of the lattice (" << a.x << ", " << a.y
+            << "), (" << b.x << ", " << b.y << ") px; expected an example of at least " << std::ceil(bw) << "x"
+            << std::ceil(bh);
+        reason = why.str();
+        return false;
+    }
+    lm.L = glm::dmat2(a, b);
+    lm.Linv = glm::inverse(lm.L);
+    // The integer lattice: period vectors N M^-1 (texture units) closest to (a, b) / unit_px, entries of M
+    // within +-kMaxLatticeEntry.
+    {
+        const glm::dmat2 T = lm.L / unit_px;
+        const glm::dmat2 Tinv = glm::inverse(T);
+        double best = 1e30;
+        for (int N = 1; N <= 65536; ++N) {
+            const glm::dmat2 Mf = Tinv * double(N);
+            const double mx = std::max({std::fabs(Mf[0][0]), std::fabs(Mf[0][1]), std::fabs(Mf[1][0]), std::fabs(Mf[1][1])});
+            if (mx > limits::kMaxLatticeEntry + 0.5) break;
+            // glm is column-major: Mf[col][row]; the model's M is row-major.
+            const std::array<int, 4> M{int(std::lround(Mf[0][0])), int(std::lround(Mf[1][0])),
+                                       int(std::lround(Mf[0][1])), int(std::lround(Mf[1][1]))};
+            if (std::abs(M[0]) > limits::kMaxLatticeEntry || std::abs(M[1]) > limits::kMaxLatticeEntry ||
+                std::abs(M[2]) > limits::kMaxLatticeEntry || std::abs(M[3]) > limits::kMaxLatticeEntry)
+                continue;
+            if (M[0] * M[3] - M[1] * M[2] == 0) continue;
+            const glm::dmat2 Mi{double(M[0]), double(M[2]), double(M[1]), double(M[3])};
+            const glm::dmat2 Le = glm::inverse(Mi) * (double(N) * unit_px);
+            const double err = std::max(glm::length(Le[0] - a) / la, glm::length(Le[1] - b) / lb);
+            if (err < best - 1e-12) {
+                best = err;
+                lm.N = N;
+                lm.M = M;
+            }
+        }
+        lm.basis_error = best;
+        if (!(best <= kLatticeMaxBasisError)) {
+            why << "the lattice (" << a.x << ", " << a.y << "), (" << b.x << ", " << b.y
+                << ") px has no integer lattice matrix with entries within +-" << limits::kMaxLatticeEntry
+                << " closer than " << best * 100 << " %; expected " << kLatticeMaxBasisError * 100 << " %";
+            reason = why.str();
+            return false;
+        }
+    }
+    lm.origin = {0.0, 0.0};
+    lm.tu = std::max(8, static_cast<int>(std::ceil(la)));
+    lm.tv = std::max(8, static_cast<int>(std::ceil(lb)));
+    const double mu = mean(ex);
+    Plane tile0 = average_tile(ex, lm, nullptr, nullptr, &lm.cells);
+    // Cells with room for the offset search: [n - 0.35, n + 1.35] x [m - 0.35, m + 1.35] inside the crop.
+    int n0, n1, m0, m1;
+    cell_range(lm, ex.width, ex.height, n0, n1, m0, m1);
+    lm.cell_index.clear();
+    lm.cell_offset.clear();
+    for (int m = m0; m <= m1; ++m)
+        for (int n = n0; n <= n1; ++n) {
+            const double e = kMaxOffset + 0.05;
+            bool ok = true;
+            for (int c = 0; c < 4 && ok; ++c) {
+                const glm::dvec2 g(n + ((c & 1) ? 1.0 + e : -e), m + ((c & 2) ? 1.0 + e : -e));
+                ok = inside(ex, lm.origin + lm.L * g);
+            }
+            if (ok) lm.cell_index.push_back({n, m});
+        }
+    lm.jitter = 0.0;
+    if (lm.cell_index.size() >= size_t(kMinOffsetCells)) {
+        glm::dvec2 sum(0.0);
+        for (const glm::ivec2& c : lm.cell_index) {
+            lm.cell_offset.push_back(cell_offset(ex, mu, tile0, lm, c.x, c.y));
+            sum += lm.cell_offset.back();
+        }
+        const glm::dvec2 mo = sum / double(lm.cell_offset.size());
+        double vu = 0.0, vv = 0.0;
+        for (glm::dvec2& d : lm.cell_offset) {
+            d -= mo;
+            vu += d.x * d.x;
+            vv += d.y * d.y;
+        }
+        const double n = double(lm.cell_offset.size());
+        // Uniform jitter j in a cell: variance j^2 / 12 per axis.
+        lm.jitter = std::clamp(std::sqrt(12.0 * 0.5 * (vu + vv) / n), 0.0, 1.0);
+    } else {
+        lm.cell_index.clear();
+    }
+    // The kernel's cell centre: where the (realigned) tile, smoothed, is largest, so that the brightest
+    // element sits in the middle of the kernel's window rather than across its ramps.
+    const Plane tile = mean_tile(ex, lm);
+    double bestv = -1e30;
+    for (int j = 0; j < lm.tv; ++j)
+        for (int i = 0; i < lm.tu; ++i) {
+            double s = 0.0;
+            for (int dj = -2; dj <= 2; ++dj)
+                for (int di = -2; di <= 2; ++di) s += tile.wrapped(i + di, j + dj);
+            if (s > bestv) {
+                bestv = s;
+                lm.centre = {(i + 0.5) / lm.tu, (j + 0.5) / lm.tv};
+            }
+        }
+    reason = "lattice";
+    return true;
+}
+
+Plane mean_tile(const Plane& ex, const LatticeModel& lm) {
+    if (lm.cell_index.size() >= size_t(kMinOffsetCells))
+        return average_tile(ex, lm, &lm.cell_index, &lm.cell_offset, nullptr);
+    return average_tile(ex, lm, nullptr, nullptr, nullptr);
+}
+
+Plane periodic_part(const Plane& tile, const LatticeModel& lm, int w, int h) {
+    Plane p(w, h);
+    for (int y = 0; y < h; ++y)
+        for (int x = 0; x < w; ++x) {
+            const glm::dvec2 g = lm.Linv * (glm::dvec2(x + 0.5, y + 0.5) - lm.origin);
+            p(x, y) = static_cast<float>(tile_at(tile, g.x - std::floor(g.x), g.y - std::floor(g.y)));
+        }
+    return p;
+}
+
+CellTarget cell_target(const Plane& tile, const LatticeModel& lm, int pitch) {
+    const glm::dvec2 a = lm.L[0], b = lm.L[1];
+    const double hx = std::fabs(a.x) + std::fabs(b.x), hy = std::fabs(a.y) + std::fabs(b.y);
+    CellTarget ct;
+    FitWindow& w = ct.window;
+    w.pitch = pitch;
+    w.width = static_cast<int>(std::ceil(2.0 * hx / pitch));
+    w.height = static_cast<int>(std::ceil(2.0 * hy / pitch));
+    w.x0 = -0.5 * w.width * pitch;
+    w.y0 = -0.5 * w.height * pitch;
+    ct.t.assign(size_t(w.width) * w.height, 0.f);
+    for (int j = 0; j < w.height; ++j)
+        for (int i = 0; i < w.width; ++i) {
+            const glm::dvec2 x(w.x0 + pitch * i + 0.5, w.y0 + pitch * j + 0.5);
+            const glm::dvec2 g = lm.Linv * x;
+            const double win = pou(g.x) * pou(g.y);
+            if (win == 0.0) continue;
+            ct.t[size_t(j) * w.width + i] = static_cast<float>(win * tile_at(tile, lm.centre.x + g.x, lm.centre.y + g.y));
+        }
+    w.target = ct.t.data();
+    w.sigma_min = std::max(0.5, 0.5 * pitch);
+    w.sigma_max = std::max(0.5 * std::max(glm::length(a), glm::length(b)), w.sigma_min);
+    return ct;
+}
+
+PixelGaussian to_cell_frame(const PixelGaussian& g, const LatticeModel& lm) {
+    // x = L u: m = (x - c)^T P (x - c) = (u - L^-1 c)^T L^T P L (u - L^-1 c).
+    const glm::dmat2 P(g.pxx, g.pxy, g.pxy, g.pyy);
+    const glm::dmat2 Pg = glm::transpose(lm.L) * P * lm.L;
+    const glm::dvec2 c = lm.Linv * glm::dvec2(g.cx, g.cy);
+    PixelGaussian o;
+    o.amplitude = g.amplitude;
+    o.cx = c.x;
+    o.cy = c.y;
+    o.pxx = Pg[0][0];
+    o.pxy = 0.5 * (Pg[0][1] + Pg[1][0]);
+    o.pyy = Pg[1][1];
+    return o;
+}
+
+}  // namespace lcsn::fit::detail

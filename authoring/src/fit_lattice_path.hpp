@@ -1,0 +1,65 @@
+// By-example fitting, internal: the lattice path of the fit (docs/by-example.md section 11).
+//
+// When detect_lattice finds two period vectors a, b (pixels of the analysed crop) and the crop holds at
+// least kLatticeMinPeriods x kLatticeMinPeriods cells, the structure is the *mean tile*: the example
+// resampled in lattice coordinates (u, v), x = origin + u a + v b, and averaged over every lattice cell
+// inside the crop (a tile of tu x tv samples over the unit cell). Its lattice-periodic image is the
+// structure (the lattice's harmonics); the rest of the example goes to the grain. The cells' offsets
+// against the tile (the minimum of the sum of squared differences over offsets within +-0.3 cell, with a
+// parabola for the sub-step) give the spot layer's jitter, and the tile is averaged again with each cell
+// realigned by its offset.
+#pragma once
+
+#include <array>
+#include <string>
+#include <vector>
+
+#include <glm/mat2x2.hpp>
+#include <glm/vec2.hpp>
+
+#include "lcsn/fit/gaussians.hpp"
+#include "lcsn/fit/lattice.hpp"
+#include "lcsn/fit/plane.hpp"
+
+namespace lcsn::fit::detail {
+
+struct LatticeModel {
+    glm::dmat2 L{1.0};                // columns a, b (pixels)
+    glm::dmat2 Linv{1.0};
+    glm::dvec2 origin{0.0, 0.0};      // pixel position of lattice coordinates (0, 0)
+    int tu = 8, tv = 8;               // tile samples along a and b
+    int N = 1;                        // the spot layer's cell_size (texture units)
+    std::array<int, 4> M{1, 0, 0, 1}; // its integer lattice (row-major), period vectors N M^-1 texture units
+    double basis_error = 0.0;         // relative error of unit_px N M^-1 against (a, b)
+    double jitter = 0.0;              // the spot layer's jitter (cells)
+    int cells = 0;                    // cells (whole or partial) the first tile averaged
+    std::vector<glm::ivec2> cell_index;    // cells whose offsets were measured
+    std::vector<glm::dvec2> cell_offset;   // their offsets, lattice units (mean removed)
+    glm::dvec2 centre{0.5, 0.5};      // lattice coordinates of the kernel's cell centre, in [0, 1)^2
+};
+
+// Decides whether the lattice path can be taken; fills lm (tile layout, integer lattice, offsets,
+// jitter, centre) from the luminance. False with `reason` when it cannot (too few periods, degenerate
+// or unrepresentable lattice).
+bool plan_lattice(const Plane& example, const Lattice& lattice, double unit_px, LatticeModel& lm,
+                  std::string& reason);
+
+// The mean tile of a plane (the luminance or a colour channel) over the measured cells, each realigned
+// by its offset (every cell, unaligned, when fewer than 4 were measured); mean removed.
+Plane mean_tile(const Plane& example, const LatticeModel& lm);
+
+// The tile's lattice-periodic image over a w x h crop.
+Plane periodic_part(const Plane& tile, const LatticeModel& lm, int w, int h);
+
+// The fit window of the one cell kernel: the tile's periodic image times the partition-of-unity window
+// in lattice coordinates around the kernel's cell centre, in a pixel frame whose origin is that centre.
+struct CellTarget {
+    std::vector<float> t;
+    FitWindow window;                 // target points into t
+};
+CellTarget cell_target(const Plane& tile, const LatticeModel& lm, int pitch);
+
+// A Gaussian of the pixel frame of cell_target in the layer's cell coordinates g = L^-1 x.
+PixelGaussian to_cell_frame(const PixelGaussian& g, const LatticeModel& lm);
+
+}  // namespace lcsn::fit::detail
