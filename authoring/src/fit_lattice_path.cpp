@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <map>
 #include <sstream>
 
 #include <glm/geometric.hpp>
@@ -244,6 +245,27 @@ bool plan_lattice(const Plane& ex, const Lattice& lat, double unit_px, LatticeMo
     } else {
         lm.cell_index.clear();
     }
+    // Tile variants by the cells' mean brightness (aligned samples).
+    lm.variants = 1;
+    lm.cell_variant.assign(lm.cell_index.size(), 0);
+    const int K = std::min<int>(kLatticeVariants, static_cast<int>(lm.cell_index.size()) / kMinOffsetCells);
+    if (K >= 2) {
+        std::vector<std::pair<double, size_t>> bright;
+        for (size_t c = 0; c < lm.cell_index.size(); ++c) {
+            double s = 0.0;
+            for (int j = 0; j < lm.tv; ++j)
+                for (int i = 0; i < lm.tu; ++i) {
+                    const glm::dvec2 g(lm.cell_index[c].x + (i + 0.5) / lm.tu + lm.cell_offset[c].x,
+                                       lm.cell_index[c].y + (j + 0.5) / lm.tv + lm.cell_offset[c].y);
+                    const glm::dvec2 x = lm.origin + lm.L * g;
+                    s += sample(ex, x.x, x.y);
+                }
+            bright.push_back({s, c});
+        }
+        std::stable_sort(bright.begin(), bright.end());
+        for (size_t r = 0; r < bright.size(); ++r) lm.cell_variant[bright[r].second] = int(r * size_t(K) / bright.size());
+        lm.variants = K;
+    }
     // The kernel's cell centre: where the (realigned) tile, smoothed, is largest, so that the brightest
     // element sits in the middle of the kernel's window rather than across its ramps.
     const Plane tile = mean_tile(ex, lm);
@@ -266,6 +288,62 @@ Plane mean_tile(const Plane& ex, const LatticeModel& lm) {
     if (lm.cell_index.size() >= size_t(kMinOffsetCells))
         return average_tile(ex, lm, &lm.cell_index, &lm.cell_offset, nullptr);
     return average_tile(ex, lm, nullptr, nullptr, nullptr);
+}
+
+std::vector<Plane> variant_tiles(const Plane& ex, const LatticeModel& lm) {
+    std::vector<Plane> out;
+    if (lm.variants < 2) {
+        out.push_back(mean_tile(ex, lm));
+        return out;
+    }
+    std::vector<double> means;
+    for (int k = 0; k < lm.variants; ++k) {
+        std::vector<glm::ivec2> idx;
+        std::vector<glm::dvec2> off;
+        for (size_t c = 0; c < lm.cell_index.size(); ++c)
+            if (lm.cell_variant[c] == k) {
+                idx.push_back(lm.cell_index[c]);
+                off.push_back(lm.cell_offset[c]);
+            }
+        // average_tile removes the tile's mean; put it back, then remove the variants' common mean.
+        Plane sum(lm.tu, lm.tv, 0.f);
+        double tot = 0.0;
+        int n = 0;
+        for (size_t c = 0; c < idx.size(); ++c)
+            for (int j = 0; j < lm.tv; ++j)
+                for (int i = 0; i < lm.tu; ++i) {
+                    const glm::dvec2 g(idx[c].x + (i + 0.5) / lm.tu + off[c].x, idx[c].y + (j + 0.5) / lm.tv + off[c].y);
+                    const glm::dvec2 x = lm.origin + lm.L * g;
+                    const double v = sample(ex, x.x, x.y);
+                    sum(i, j) += static_cast<float>(v / double(idx.size()));
+                    tot += v;
+                    ++n;
+                }
+        means.push_back(n ? tot / n : 0.0);
+        out.push_back(std::move(sum));
+    }
+    double m = 0.0;
+    for (double v : means) m += v;
+    m /= double(means.size());
+    for (Plane& t : out)
+        for (float& v : t.v) v = static_cast<float>(v - m);
+    return out;
+}
+
+Plane variant_image(const std::vector<Plane>& tiles, const Plane& mean, const LatticeModel& lm, int w, int h) {
+    std::map<std::pair<int, int>, int> var;
+    for (size_t c = 0; c < lm.cell_index.size(); ++c)
+        var[{lm.cell_index[c].x, lm.cell_index[c].y}] = lm.variants >= 2 ? lm.cell_variant[c] : 0;
+    Plane p(w, h);
+    for (int y = 0; y < h; ++y)
+        for (int x = 0; x < w; ++x) {
+            const glm::dvec2 g = lm.Linv * (glm::dvec2(x + 0.5, y + 0.5) - lm.origin);
+            const double fu = std::floor(g.x), fv = std::floor(g.y);
+            const auto it = var.find({int(fu), int(fv)});
+            const Plane& t = it == var.end() ? mean : tiles[size_t(it->second)];
+            p(x, y) = static_cast<float>(tile_at(t, g.x - fu, g.y - fv));
+        }
+    return p;
 }
 
 Plane periodic_part(const Plane& tile, const LatticeModel& lm, int w, int h) {

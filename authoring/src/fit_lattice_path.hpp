@@ -36,7 +36,20 @@ struct LatticeModel {
     std::vector<glm::ivec2> cell_index;    // cells whose offsets were measured
     std::vector<glm::dvec2> cell_offset;   // their offsets, lattice units (mean removed)
     glm::dvec2 centre{0.5, 0.5};      // lattice coordinates of the kernel's cell centre, in [0, 1)^2
+    // Tile variants: the measured cells ranked by their mean brightness and cut into `variants` groups of
+    // equal size (cell_variant, per measured cell); 1 when there are fewer than 4 cells per variant.
+    int variants = 1;
+    std::vector<int> cell_variant;
 };
+
+constexpr int kLatticeVariants = 4;        // tile variants at most (kernels, drawn at random per cell)
+
+// The tile of variant k: the mean over that variant's cells (realigned), minus `offset` (the mean of the
+// variants' means, so that the variants average to zero).
+std::vector<Plane> variant_tiles(const Plane& example, const LatticeModel& lm);
+
+// The variant image: each pixel from the tile of its cell's variant (cells not measured: `mean`).
+Plane variant_image(const std::vector<Plane>& tiles, const Plane& mean, const LatticeModel& lm, int w, int h);
 
 // Decides whether the lattice path can be taken; fills lm (tile layout, integer lattice, offsets,
 // jitter, centre) from the luminance. False with `reason` when it cannot (too few periods, degenerate

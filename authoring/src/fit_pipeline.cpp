@@ -274,6 +274,7 @@ void image_stats(const Image& im, double& m, double& v) {
 struct ChannelData {
     Plane example;                      // cropped channel
     Plane tile;                         // lattice path: the channel's mean tile
+    std::vector<Plane> variants;        // lattice path: its tile variants
     Plane structure;                    // its structure image on R
     Plane remainder;                    // power outside R
     double structure_energy = 0.0, total_energy = 0.0;
@@ -325,6 +326,7 @@ struct FitContext {
     // Lattice path: the lattice model and the one cell kernel (pixel frame centred on its cell centre).
     const detail::LatticeModel* lattice = nullptr;
     std::vector<PixelGaussian> cell_kernel;
+    std::vector<std::vector<PixelGaussian>> variant_kernels;  // one per tile variant (the layer's kernels)
     int cell_pitch = 1;
 
     explicit FitContext(const FitOptions& options) : o(options) {}
@@ -483,7 +485,8 @@ ChannelData lattice_channel(const FitContext& fc, const Plane& example) {
     ChannelData d;
     d.example = example;
     d.tile = detail::mean_tile(example, lm);
-    d.structure = detail::periodic_part(d.tile, lm, fc.w, fc.h);
+    d.variants = detail::variant_tiles(example, lm);
+    d.structure = detail::variant_image(d.variants, d.tile, lm, fc.w, fc.h);
     const double mu = mean(example);
     Plane r(fc.w, fc.h);
     for (size_t i = 0; i < r.size(); ++i) r.v[i] = static_cast<float>(example.v[i] - mu - d.structure.v[i]);
@@ -508,6 +511,19 @@ void fit_cell(FitContext& fc, const ChannelData& d, FitResult& res) {
     fc.progress("fitting the lattice cell", 0.05);
     const detail::CellTarget ct = detail::cell_target(d.tile, lm, pitch);
     fc.cell_kernel = fit_gaussians(ct.window, Jl, o.method);
+    fc.variant_kernels.clear();
+    if (d.variants.size() >= 2) {
+        fc.variant_kernels.resize(d.variants.size());
+        parallel_for(
+            static_cast<int>(d.variants.size()), std::min<int>(fc.threads, static_cast<int>(d.variants.size())),
+            [&](int k) {
+                const detail::CellTarget vt = detail::cell_target(d.variants[size_t(k)], lm, pitch);
+                fc.variant_kernels[size_t(k)] = fit_gaussians(vt.window, Jl, o.method);
+            },
+            nullptr);
+    } else {
+        fc.variant_kernels.push_back(fc.cell_kernel);
+    }
     fc.cell_pitch = pitch;
     res.fit_pitch = pitch;
     fc.progress("fitting the lattice cell", 0.75);
@@ -552,11 +568,13 @@ void fit_cell(FitContext& fc, const ChannelData& d, FitResult& res) {
 // against its own tile).
 SpotLayer lattice_layer(const FitContext& fc, const ChannelData& d, size_t c, double& amax) {
     const detail::LatticeModel& lm = *fc.lattice;
-    std::vector<PixelGaussian> k = fc.cell_kernel;
-    if (c > 0) {
-        const detail::CellTarget ct = detail::cell_target(d.tile, lm, 1);
-        solve_amplitudes(ct.window, k);
-    }
+    std::vector<std::vector<PixelGaussian>> ks = fc.variant_kernels;
+    if (c > 0)
+        for (size_t v = 0; v < ks.size(); ++v) {
+            const detail::CellTarget ct =
+                detail::cell_target(ks.size() >= 2 ? d.variants[v] : d.tile, lm, 1);
+            solve_amplitudes(ct.window, ks[v]);
+        }
     SpotLayer spot;
     spot.name = "structure";
     spot.seed = 1;
@@ -567,24 +585,29 @@ SpotLayer lattice_layer(const FitContext& fc, const ChannelData& d, size_t c, do
     spot.distribution.subdivisions = 1;
     spot.distribution.jitter = lm.jitter;
     spot.weights = WeightMode::Constant;
-    spot.kernel_select.mode = KernelSelectMode::Cell;
+    // One variant: the kernel of every cell; several: each cell draws one at random (the variants hold
+    // equally many cells).
+    spot.kernel_select.mode = ks.size() >= 2 ? KernelSelectMode::Random : KernelSelectMode::Cell;
     spot.kernel_select.grid = glm::ivec2(1, 1);
     amax = 0.0;
-    for (const PixelGaussian& g : k) amax = std::max(amax, std::fabs(g.amplitude));
-    Kernel kr;
-    for (const PixelGaussian& g : k) {
-        if (!(std::fabs(g.amplitude) > 1e-9 * amax)) continue;
-        Gaussian m = to_model(detail::to_cell_frame(g, lm), 0.0, 0.0, 1.0);
-        m.sigma = glm::clamp(m.sigma, glm::dvec2(1e-4), glm::dvec2(4.0));
-        kr.gaussians.push_back(m);
+    for (const auto& k : ks)
+        for (const PixelGaussian& g : k) amax = std::max(amax, std::fabs(g.amplitude));
+    for (const auto& k : ks) {
+        Kernel kr;
+        for (const PixelGaussian& g : k) {
+            if (!(std::fabs(g.amplitude) > 1e-9 * amax)) continue;
+            Gaussian m = to_model(detail::to_cell_frame(g, lm), 0.0, 0.0, 1.0);
+            m.sigma = glm::clamp(m.sigma, glm::dvec2(1e-4), glm::dvec2(4.0));
+            kr.gaussians.push_back(m);
+        }
+        if (kr.gaussians.empty()) {
+            Gaussian z;
+            z.amplitude = 0.0;
+            z.sigma = glm::dvec2(0.1, 0.1);
+            kr.gaussians.push_back(z);
+        }
+        spot.kernels.push_back(std::move(kr));
     }
-    if (kr.gaussians.empty()) {
-        Gaussian z;
-        z.amplitude = 0.0;
-        z.sigma = glm::dvec2(0.1, 0.1);
-        kr.gaussians.push_back(z);
-    }
-    spot.kernels.push_back(std::move(kr));
     return spot;
 }
 
@@ -774,13 +797,13 @@ FitResult fit_example(const Image& image, const FitOptions& o) {
             std::ostringstream s;
             s << "a lattice of (" << res.lattice.a.x << ", " << res.lattice.a.y << ") and (" << res.lattice.b.x
               << ", " << res.lattice.b.y << ") px, mean tile over " << lm.cells << " cells, jitter " << lm.jitter
-              << " from " << lm.cell_index.size() << " cells' offsets";
+              << " from " << lm.cell_index.size() << " cells' offsets, " << lm.variants << " tile variant" << (lm.variants > 1 ? "s" : "");
             res.path_reason = s.str();
         }
         fc.lattice = &lm;
         fc.threads = o.threads > 0 ? o.threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
         ChannelData d = lattice_channel(fc, res.example);
-        res.structure = d.structure;
+        res.structure = detail::periodic_part(d.tile, lm, fc.w, fc.h);  // the report's: the mean tile's
         res.remainder_power = d.remainder;
         res.structure_fraction = d.total_energy > 0.0 ? d.structure_energy / d.total_energy : 0.0;
         fit_cell(fc, d, res);
@@ -807,6 +830,30 @@ FitResult fit_example(const Image& image, const FitOptions& o) {
             res.main = std::move(cf);
         else
             res.channels.push_back(std::move(cf));
+    }
+    if (use_lattice) {
+        // The lattice path is kept only when its synthesis (at the example's size) is closer to the
+        // example's radial spectrum than the lattice-free path's (psd_distance, lcsn/fit/metrics.hpp): a
+        // grain with a spurious second period, or a weave denser than the cell kernel can follow, is
+        // better served by the lattice-free path.
+        FitOptions o2 = o;
+        o2.lattice = false;
+        o2.progress = nullptr;
+        FitResult free = fit_example(image, o2);
+        const double dl = psd_distance(res.example, image_luminance(synthesize(res, fc.w, fc.h)));
+        const double df = psd_distance(free.example, image_luminance(synthesize(free, fc.w, fc.h)));
+        std::ostringstream s;
+        s << "psd_distance " << dl << " on the lattice path against " << df << " lattice-free";
+        if (!(dl < df)) {
+            free.lattice = res.lattice;
+            free.path_reason = "the lattice path was tried and its synthesis is further from the example's spectrum (" +
+                               s.str() + "; " + res.path_reason + ")";
+            free.options = o;
+            fc.progress("done", 1.0);
+            free.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+            return free;
+        }
+        res.path_reason += "; " + s.str();
     }
     fc.progress("done", 1.0);
     res.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

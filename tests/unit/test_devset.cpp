@@ -119,12 +119,14 @@ TEST(DevSet, MeasureDefaults) {
                   << (std::to_string(fit.width) + "x" + std::to_string(fit.height)) << std::fixed
                   << std::setprecision(3) << std::setw(8) << m.structure_score << std::setprecision(4) << std::setw(9)
                   << m.swd << std::setw(9) << m.swd_random_phase << std::setw(9) << m.swd_halves << std::setw(9)
-                  << m.psd_distance << std::setw(9) << m.psd_distance_random_phase << "\n";
+                  << m.psd_distance << std::setw(9) << m.psd_distance_random_phase << "  " << fit.path << "\n";
         if (jsonl.is_open()) {
             nlohmann::ordered_json j;
             j["photo"] = e.name;
             j["near_regular"] = e.near_regular;
             j["size"] = {fit.width, fit.height};
+            j["path"] = fit.path;
+            j["path_reason"] = fit.path_reason;
             j["structure_score"] = std::isfinite(m.structure_score) ? nlohmann::json(m.structure_score) : nlohmann::json();
             j["swd"] = m.swd;
             j["swd_random_phase"] = m.swd_random_phase;

@@ -1,5 +1,5 @@
 // The fit's lattice path (issue 11 item 3, docs/by-example.md section 11): a lattice texture takes it and
-// keeps more structure than the lattice-free path; a lattice-free texture keeps the lattice-free path;
+// comes closer to the example's spectrum than the lattice-free path; a lattice-free texture keeps the lattice-free path;
 // too few periods or a degenerate lattice fall back with a message.
 #include <gtest/gtest.h>
 
@@ -35,9 +35,9 @@ StructureMetrics judge(const FitResult& fit) {
 }  // namespace
 
 // The generated bricks (128 x 128, seed 1, the development set's): the lattice path is taken, its asset
-// is valid and round-trips, carries the detected lattice, and its synthesis keeps clearly more structure
-// than the lattice-free path's.
-TEST(FitLattice, BricksTakeTheLatticePathAndKeepMoreStructure) {
+// is valid and round-trips, carries the detected lattice, and its synthesis is clearly closer to the
+// example's radial spectrum than the lattice-free path's (its structure score is not higher: see below).
+TEST(FitLattice, BricksTakeTheLatticePathWithACloserSpectrum) {
     const lcsn::Image im = to_image(generate_test_texture(TestTexture::Bricks, 128, 128, 1));
     FitOptions o;
     o.name = "bricks";
@@ -48,7 +48,10 @@ TEST(FitLattice, BricksTakeTheLatticePathAndKeepMoreStructure) {
     const lcsn::Texture back = lcsn::parse_asset(lcsn::to_json(lat.main.texture), "fit.lcsn.json");
     EXPECT_EQ(lcsn::to_json(back), lcsn::to_json(lat.main.texture));
     const auto& spot = std::get<lcsn::SpotLayer>(lat.main.texture.layers[0]);
-    EXPECT_EQ(spot.kernels.size(), 1u);
+    // One kernel per tile variant (the cells ranked by brightness), drawn at random when there are several.
+    EXPECT_GE(spot.kernels.size(), 1u);
+    EXPECT_LE(spot.kernels.size(), size_t(detail::kLatticeVariants));
+    EXPECT_EQ(spot.kernel_select.mode, spot.kernels.size() > 1 ? lcsn::KernelSelectMode::Random : lcsn::KernelSelectMode::Cell);
     EXPECT_EQ(spot.lattice, lat.lattice_matrix);
     EXPECT_EQ(spot.cell_size, lat.lattice_cell_size);
     EXPECT_NE(spot.lattice, (std::array<int, 4>{1, 0, 0, 1}));
@@ -69,19 +72,20 @@ TEST(FitLattice, BricksTakeTheLatticePathAndKeepMoreStructure) {
     const FitResult free = fit_example(im, off);
     EXPECT_EQ(free.path, "lattice-free");
     EXPECT_NE(free.path_reason.find("off"), std::string::npos) << free.path_reason;
-    const StructureMetrics ml = judge(lat), mf = judge(free);
+    // The structure score of the lattice path only (the metrics cost more than a fit); the lattice-free
+    // path's radial spectrum distance.
+    const StructureMetrics ml = judge(lat);
+    const double psd_free = psd_distance(free.example, image_luminance(synthesize(free, free.width, free.height)));
     std::cout << "[ measured ] bricks: lattice S " << ml.structure_score << " psd " << ml.psd_distance
-              << ", lattice-free S " << mf.structure_score << " psd " << mf.psd_distance << " (rp "
-              << ml.psd_distance_random_phase << "); jitter " << lat.lattice_jitter << ", cell PSNR "
-              << lat.mean_block_psnr << " dB, structure fraction " << lat.structure_fraction << ", "
-              << lat.path_reason << "\n";
-    ASSERT_TRUE(std::isfinite(ml.structure_score) && std::isfinite(mf.structure_score));
+              << ", lattice-free psd " << psd_free << " (rp " << ml.psd_distance_random_phase << "); jitter "
+              << lat.lattice_jitter << ", cell PSNR " << lat.mean_block_psnr << " dB, " << lat.path_reason << "\n";
+    ASSERT_TRUE(std::isfinite(ml.structure_score));
     // What the lattice path gains today (docs/by-example.md section 11): the cell kernel reproduces the
-    // mean tile (measured 38.3 dB), and the radial spectrum is clearly closer (measured 0.20 decades
-    // against 0.32). The structure score is not above the lattice-free path's yet (measured 0.48 against
-    // 0.51): the brick-to-brick tone changes go to the grain, which draws them as noise.
+    // mean tile (measured 38.3 dB), and the radial spectrum is clearly closer (measured 0.21 decades
+    // against 0.32). The structure score is not above the lattice-free path's (measured 0.50 against
+    // 0.51, with 3 tile variants).
     EXPECT_GT(lat.mean_block_psnr, 30.0);
-    EXPECT_LT(ml.psd_distance, mf.psd_distance - 0.05);
+    EXPECT_LT(ml.psd_distance, psd_free - 0.05);
     EXPECT_GT(ml.structure_score, 0.3);
 }
 

@@ -139,6 +139,7 @@ int run_bench(const FitOptions& base, bool json) {
             o.blocks_x = o.blocks_y = 4;
             o.gaussians = 8;
             o.name = test_texture_name(t);
+            o.lattice = false;  // the block fitter's PSNR (the lattice path's is of its cell kernel)
             o.method = Method::Ellipse;
             el += fit_example(im, o).mean_block_psnr;
             o.method = Method::Lm;
