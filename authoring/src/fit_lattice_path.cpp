@@ -21,6 +21,7 @@ constexpr double kOverlap = 0.25;         // partition-of-unity ramp half width,
 constexpr double kMaxOffset = 0.3;        // offsets searched, cells
 constexpr double kOffsetStep = 0.05;      // search step, cells
 constexpr int kMinOffsetCells = 4;        // cells needed to realign the tile and estimate the jitter
+constexpr int kMaxOffsetCells = 64;       // cells measured at most
 
 double pou(double t) {
     const double a = std::fabs(t);
@@ -225,6 +226,13 @@ bool plan_lattice(const Plane& ex, const Lattice& lat, double unit_px, LatticeMo
             }
             if (ok) lm.cell_index.push_back({n, m});
         }
+    // At most kMaxOffsetCells, spread evenly over the crop (a 512 x 512 wall of 16 px bricks has ~900).
+    if (lm.cell_index.size() > size_t(kMaxOffsetCells)) {
+        std::vector<glm::ivec2> keep;
+        for (int k = 0; k < kMaxOffsetCells; ++k)
+            keep.push_back(lm.cell_index[size_t(k) * lm.cell_index.size() / kMaxOffsetCells]);
+        lm.cell_index = std::move(keep);
+    }
     lm.jitter = 0.0;
     if (lm.cell_index.size() >= size_t(kMinOffsetCells)) {
         glm::dvec2 sum(0.0);

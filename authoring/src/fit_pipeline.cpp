@@ -24,6 +24,7 @@ constexpr double kFitMargin = 0.5;      // fit window margin around the block, b
 constexpr double kSigmaMinPx = 0.5;     // smallest standard deviation, pixels
 constexpr double kSigmaMaxBlocks = 0.5; // largest standard deviation, blocks
 constexpr int kMaxCandidates = limits::kMaxFrequencies;
+constexpr int kChoiceSize = 256;        // side of the square on which the two paths are compared
 
 std::string str(double v) {
     std::ostringstream s;
@@ -840,8 +841,12 @@ FitResult fit_example(const Image& image, const FitOptions& o) {
         o2.lattice = false;
         o2.progress = nullptr;
         FitResult free = fit_example(image, o2);
-        const double dl = psd_distance(res.example, image_luminance(synthesize(res, fc.w, fc.h)));
-        const double df = psd_distance(free.example, image_luminance(synthesize(free, fc.w, fc.h)));
+        // On the top-left square of at most kChoiceSize pixels (psd_distance's bands are relative to
+        // Nyquist, so sizes compare): a render of the whole 512 x 512 example would cost seconds.
+        const int cs = std::min({fc.w, fc.h, kChoiceSize});
+        const Plane ex = crop(res.example, 0, 0, cs, cs);
+        const double dl = psd_distance(ex, image_luminance(synthesize(res, cs, cs)));
+        const double df = psd_distance(ex, image_luminance(synthesize(free, cs, cs)));
         std::ostringstream s;
         s << "psd_distance " << dl << " on the lattice path against " << df << " lattice-free";
         if (!(dl < df)) {
