@@ -847,6 +847,8 @@ FitResult fit_example(const Image& image, const FitOptions& o) {
         const Plane ex = crop(res.example, 0, 0, cs, cs);
         const double dl = psd_distance(ex, image_luminance(synthesize(res, cs, cs)));
         const double df = psd_distance(ex, image_luminance(synthesize(free, cs, cs)));
+        res.choice_psd_lattice = free.choice_psd_lattice = dl;
+        res.choice_psd_lattice_free = free.choice_psd_lattice_free = df;
         std::ostringstream s;
         s << "psd_distance " << dl << " on the lattice path against " << df << " lattice-free";
         if (!(dl < df)) {

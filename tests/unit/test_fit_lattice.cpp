@@ -67,15 +67,11 @@ TEST(FitLattice, BricksTakeTheLatticePathWithACloserSpectrum) {
     EXPECT_GE(lat.lattice_jitter, 0.0);
     EXPECT_LE(lat.lattice_jitter, 1.0);
 
-    FitOptions off = o;
-    off.lattice = false;
-    const FitResult free = fit_example(im, off);
-    EXPECT_EQ(free.path, "lattice-free");
-    EXPECT_NE(free.path_reason.find("off"), std::string::npos) << free.path_reason;
-    // The structure score of the lattice path only (the metrics cost more than a fit); the lattice-free
-    // path's radial spectrum distance.
+    // The fit compared both paths (on the whole 128 x 128 example): the lattice-free path was fitted too.
+    ASSERT_TRUE(std::isfinite(lat.choice_psd_lattice) && std::isfinite(lat.choice_psd_lattice_free));
     const StructureMetrics ml = judge(lat);
-    const double psd_free = psd_distance(free.example, image_luminance(synthesize(free, free.width, free.height)));
+    EXPECT_NEAR(ml.psd_distance, lat.choice_psd_lattice, 1e-12);
+    const double psd_free = lat.choice_psd_lattice_free;
     std::cout << "[ measured ] bricks: lattice S " << ml.structure_score << " psd " << ml.psd_distance
               << ", lattice-free psd " << psd_free << " (rp " << ml.psd_distance_random_phase << "); jitter "
               << lat.lattice_jitter << ", cell PSNR " << lat.mean_block_psnr << " dB, " << lat.path_reason << "\n";
@@ -98,6 +94,14 @@ TEST(FitLattice, LatticeFreeTextureTakesTheLatticeFreePath) {
     EXPECT_FALSE(fit.lattice.found);
     EXPECT_NE(fit.path_reason.find("no lattice"), std::string::npos) << fit.path_reason;
     EXPECT_NO_THROW(lcsn::validate(fit.main.texture));
+    EXPECT_FALSE(std::isfinite(fit.choice_psd_lattice));
+    // --no-lattice (FitOptions::lattice false) says so.
+    FitOptions off;
+    off.lattice = false;
+    off.blocks_x = off.blocks_y = 2;
+    const FitResult f2 = fit_example(to_image(generate_test_texture(TestTexture::Bricks, 64, 64, 1)), off);
+    EXPECT_EQ(f2.path, "lattice-free");
+    EXPECT_NE(f2.path_reason.find("off"), std::string::npos) << f2.path_reason;
 }
 
 // Bad lattices fall back with a message naming what was expected: too few periods in the crop, and a

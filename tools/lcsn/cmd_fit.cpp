@@ -374,6 +374,10 @@ int cmd_fit(int argc, char** argv) {
                 j["lattice_cell_size"] = fit.lattice_cell_size;
                 j["lattice_jitter"] = fit.lattice_jitter;
             }
+            if (std::isfinite(fit.choice_psd_lattice)) {
+                j["choice_psd_lattice"] = fit.choice_psd_lattice;
+                j["choice_psd_lattice_free"] = fit.choice_psd_lattice_free;
+            }
             j["fit_seconds"] = fit.seconds;
             j["seconds"] = seconds;
             if (!report.empty()) j["report"] = report;

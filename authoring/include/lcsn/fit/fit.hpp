@@ -39,6 +39,7 @@
 #include <array>
 #include <cstdint>
 #include <functional>
+#include <limits>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -135,6 +136,10 @@ struct FitResult {
     int lattice_cells = 0;
     int lattice_offset_cells = 0;
     double lattice_jitter = 0.0;
+    // Where a lattice path was fitted: psd_distance (metrics.hpp) of each path's synthesis against the
+    // example, on the square the choice compares (NaN when no lattice path was fitted).
+    double choice_psd_lattice = std::numeric_limits<double>::quiet_NaN();
+    double choice_psd_lattice_free = std::numeric_limits<double>::quiet_NaN();
 
     ChannelFit main;                         // the luminance (or grey) asset
     std::vector<ChannelFit> channels;        // colour: R, G, B
