@@ -478,15 +478,7 @@ Sample evaluate_filtered(const CompiledTexture& tex, Point p, glm::vec2 dpdx, gl
         n += w * (raw.value - static_cast<float>(mean));
         grad += w * raw.gradient;
     }
-    const float scale = static_cast<float>(tex.output_norm * tex.output.amplitude);
-    Sample s;
-    s.value = static_cast<float>(tex.output.mid) + scale * n;
-    s.gradient = scale * grad;
-    if (tex.output.clamp) {
-        if (s.value <= 0.f || s.value >= 1.f) s.gradient = glm::vec2(0.f);
-        s.value = std::min(std::max(s.value, 0.f), 1.f);
-    }
-    return s;
+    return map_output(tex, n, grad);
 }
 
 Point split_point(glm::dvec2 p) {
