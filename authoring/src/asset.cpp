@@ -2,6 +2,7 @@
 // docs/asset-format.md; every default comes from the default member initializers of model.hpp (the
 // reader starts from default-constructed structs and only overwrites the fields a file names).
 #include "lcsn/asset.hpp"
+#include "lcsn/image_guard.hpp"
 #include "lcsn/temp_files.hpp"
 
 #include <fcntl.h>
@@ -463,6 +464,9 @@ private:
         std::error_code ec;
         if (fs::exists(p, ec) && !fs::is_regular_file(p, ec))
             fail(path, qstr(im.file) + " cannot be read (" + p.string() + "): not a regular file");
+        const std::string unsafe = image_file_unsafe_reason(p.string());
+        if (!unsafe.empty())
+            fail(path, qstr(im.file) + " cannot be read (" + p.string() + "): " + unsafe + "; expected a well-formed image file");
         auto in = OIIO::ImageInput::open(p.string());
         if (!in) {
             std::string err = OIIO::geterror();

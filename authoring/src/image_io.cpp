@@ -1,4 +1,5 @@
 #include "lcsn/image_io.hpp"
+#include "lcsn/image_guard.hpp"
 #include "lcsn/temp_files.hpp"
 #include "oiio_write.hpp"
 
@@ -210,6 +211,8 @@ bool read_scanlines_as_float(OIIO::ImageInput& in, const OIIO::ImageSpec& spec, 
 }  // namespace
 
 Image read_image(const std::string& path) {
+    const std::string unsafe = image_file_unsafe_reason(path);
+    if (!unsafe.empty()) throw std::runtime_error("cannot read " + path + ": " + unsafe);
     std::unique_ptr<OIIO::ImageInput> in = OIIO::ImageInput::open(path);
     if (!in) throw std::runtime_error("cannot read " + path + ": " + oiio_error(""));
     const OIIO::ImageSpec& spec = in->spec();

@@ -17,6 +17,7 @@
 #include <OpenImageIO/imageio.h>
 
 #include "lcsn/fit/fit.hpp"
+#include "lcsn/image_guard.hpp"
 #include "lcsn/fit/spectrum.hpp"
 
 namespace {
@@ -71,6 +72,9 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     const int format = data[0] % 8;
     const std::string& path = g_path[format];
     write_scratch(path, data + 1, size - 1);
+    // The product's own check before any OpenImageIO call (read_example makes it too): files whose
+    // metadata OpenImageIO 2.4 would read past are refused there with a message.
+    if (!lcsn::image_file_unsafe_reason(path).empty()) return 0;
     {
         // The plugin the extension names, and only it: ImageInput::open(path) would try every other
         // format's reader on a file this one refuses (most mutated inputs), several milliseconds each.

@@ -24,6 +24,7 @@
 #include "lcsn/asset.hpp"
 #include "lcsn/compiled.hpp"
 #include "lcsn/fit/fit.hpp"
+#include "lcsn/image_guard.hpp"
 #include "lcsn/fit/gaussians.hpp"
 #include "lcsn/fit/metrics.hpp"
 #include "lcsn/fit/spectrum.hpp"
@@ -589,6 +590,85 @@ TEST_F(FitCli, FitsCompareAndWritesAReport) {
 // (OpenImageIO's own float read stages every scanline image in ~64 MiB): the values are exactly those
 // of OpenImageIO's float read, for integer, half, float and mixed per-channel formats, tiled files and
 // an image of several chunks.
+// OpenImageIO 2.4's JPEG reader trusts the metadata segments' inner sizes (image_guard.hpp): a file
+// whose APP13 IPTC block claims more bytes than its segment holds made it read past the segment
+// (AddressSanitizer, image fuzz target: tests/fuzz/regressions/image/jpeg-iptc-size-overruns-segment).
+// Such files are refused with the reason before OpenImageIO sees them; well-formed ones still read.
+TEST(FitImage, MalformedJpegMetadataIsRefusedBeforeOpenImageIO) {
+    std::string tmpl = (fs::temp_directory_path() / "lcsn-jpeg-XXXXXX").string();
+    ASSERT_NE(::mkdtemp(tmpl.data()), nullptr);
+    const fs::path dir = tmpl;
+    const std::string good = (dir / "good.jpg").string();
+    {
+        OIIO::ImageSpec spec(16, 16, 1, OIIO::TypeDesc::UINT8);
+        spec.attribute("IPTC:Caption", "a caption long enough to matter");
+        std::vector<float> px(256);
+        for (size_t i = 0; i < px.size(); ++i) px[i] = float((i * 37) % 256) / 255.f;
+        auto out = OIIO::ImageOutput::create(good);
+        ASSERT_TRUE(out && out->open(good, spec) && out->write_image(OIIO::TypeDesc::FLOAT, px.data()) && out->close());
+    }
+    std::string bytes;
+    {
+        std::ifstream f(good, std::ios::binary);
+        bytes.assign(std::istreambuf_iterator<char>(f), std::istreambuf_iterator<char>());
+    }
+    const size_t ps = bytes.find(std::string("Photoshop 3.0\0", 14));
+    ASSERT_NE(ps, std::string::npos) << "OpenImageIO wrote no APP13 IPTC segment";
+    ASSERT_EQ(bytes.compare(ps + 14, 6, "8BIM\x04\x04"), 0);
+    EXPECT_EQ(lcsn::image_file_unsafe_reason(good), "");
+    EXPECT_EQ(lcsn::read_image(good).width, 16);
+
+    const auto write = [&](const std::string& name, const std::string& content) {
+        const std::string path = (dir / name).string();
+        std::ofstream(path, std::ios::binary) << content;
+        return path;
+    };
+    // The IPTC size (bytes 24-25 of the segment's data) raised past the segment's end.
+    std::string big = bytes;
+    big[ps + 24] = '\x7f';
+    const std::string overrun = write("overrun.jpg", big);
+    EXPECT_NE(lcsn::image_file_unsafe_reason(overrun).find("the APP13 IPTC block claims 32"), std::string::npos)
+        << lcsn::image_file_unsafe_reason(overrun);
+    try {
+        lcsn::read_image(overrun);
+        ADD_FAILURE() << "read_image accepted " << overrun;
+    } catch (const std::runtime_error& e) {
+        EXPECT_NE(std::string(e.what()).find("cannot read " + overrun + ": malformed JPEG metadata: the APP13 IPTC block"),
+                  std::string::npos)
+            << e.what();
+    }
+    // Segments that end inside a signature strcmp/strncmp would read past, and a segment cut short.
+    const auto segment = [](int marker, const std::string& data) {
+        const size_t n = data.size() + 2;
+        return std::string{'\xff', char(marker), char(n >> 8), char(n & 0xff)} + data;
+    };
+    const std::string soi = "\xff\xd8", eoi = "\xff\xd9";
+    const struct {
+        const char* name;
+        std::string content;
+        const char* reason;
+    } bad[] = {
+        {"photoshop-prefix.jpg", soi + segment(0xed, "Photosh") + eoi, "ends inside its Photoshop signature"},
+        {"8bim-prefix.jpg", soi + segment(0xed, std::string("Photoshop 3.0\0" "8B", 16)) + eoi, "ends inside its 8BIM signature"},
+        {"iptc-header.jpg", soi + segment(0xed, std::string("Photoshop 3.0\0" "8BIM\x04\x04\0\0", 22)) + eoi,
+         "ends inside its header"},
+        {"exif-prefix.jpg", soi + segment(0xe1, "Exi") + eoi, "ends inside its Exif/XMP signature"},
+        {"empty-app1.jpg", soi + "junk" + segment(0xe1, "") + eoi, "an APP1 segment of 0 bytes"},
+        {"exif-short.jpg", soi + segment(0xe1, std::string("Exif\0", 5)) + eoi, "shorter than its 6-byte header"},
+        {"cut-short.jpg", soi + segment(0xed, std::string(40, 'x')).substr(0, 20), "the file ends inside an APP13 segment"},
+    };
+    for (const auto& b : bad) {
+        const std::string path = write(b.name, b.content);
+        EXPECT_NE(lcsn::image_file_unsafe_reason(path).find(b.reason), std::string::npos)
+            << b.name << ": " << lcsn::image_file_unsafe_reason(path);
+    }
+    // Other segments, other formats and missing files are left to the readers.
+    EXPECT_EQ(lcsn::image_file_unsafe_reason(write("other-app13.jpg", soi + segment(0xed, "Other data") + eoi)), "");
+    EXPECT_EQ(lcsn::image_file_unsafe_reason(write("not-a-jpeg.png", "\x89PNG\r\n")), "");
+    EXPECT_EQ(lcsn::image_file_unsafe_reason((dir / "missing.jpg").string()), "");
+    fs::remove_all(dir);
+}
+
 TEST(FitImage, ReadImageMatchesOpenImageIOsFloatRead) {
     std::string tmpl = (fs::temp_directory_path() / "lcsn-read-XXXXXX").string();
     ASSERT_NE(::mkdtemp(tmpl.data()), nullptr);
