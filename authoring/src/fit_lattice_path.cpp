@@ -14,22 +14,22 @@
 
 namespace lcsn::fit::detail {
 
+double pou(double t) {
+    constexpr double kPi = 3.14159265358979323846;
+    const double a = std::fabs(t);
+    if (a <= 0.5 - kPouOverlap) return 1.0;
+    if (a >= 0.5 + kPouOverlap) return 0.0;
+    const double c = std::cos(0.5 * kPi * (a - 0.5 + kPouOverlap) / (2.0 * kPouOverlap));
+    return c * c;
+}
+
 namespace {
 
 constexpr double kPi = 3.14159265358979323846;
-constexpr double kOverlap = 0.25;         // partition-of-unity ramp half width, cells (as the block path)
 constexpr double kMaxOffset = 0.3;        // offsets searched, cells
 constexpr double kOffsetStep = 0.05;      // search step, cells
 constexpr int kMinOffsetCells = 4;        // cells needed to realign the tile and estimate the jitter
 constexpr int kMaxOffsetCells = 64;       // cells measured at most
-
-double pou(double t) {
-    const double a = std::fabs(t);
-    if (a <= 0.5 - kOverlap) return 1.0;
-    if (a >= 0.5 + kOverlap) return 0.0;
-    const double c = std::cos(0.5 * kPi * (a - 0.5 + kOverlap) / (2.0 * kOverlap));
-    return c * c;
-}
 
 // Bilinear sample of a plane at pixel-centre coordinates (x, y) (pixel i has its centre at i + 0.5),
 // clamped to the edge.

@@ -23,6 +23,12 @@
 
 namespace lcsn::fit::detail {
 
+// The partition-of-unity window along one axis, t in blocks (block path, fit_pipeline.cpp) or
+// lattice cells (lattice path) from the centre: 1 up to 0.5 - kPouOverlap, 0 from 0.5 + kPouOverlap,
+// a squared-cosine ramp between, so that neighbouring windows sum to 1.
+constexpr double kPouOverlap = 0.25;
+double pou(double t);
+
 struct LatticeModel {
     glm::dmat2 L{1.0};                // columns a, b (pixels)
     glm::dmat2 Linv{1.0};

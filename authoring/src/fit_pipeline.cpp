@@ -19,7 +19,6 @@ namespace lcsn::fit {
 namespace {
 
 constexpr double kPi = 3.14159265358979323846;
-constexpr double kOverlap = 0.25;       // half width of the partition-of-unity ramp, blocks
 constexpr double kFitMargin = 0.5;      // fit window margin around the block, blocks (zero target beyond the ramp)
 constexpr double kSigmaMinPx = 0.5;     // smallest standard deviation, pixels
 constexpr double kSigmaMaxBlocks = 0.5; // largest standard deviation, blocks
@@ -32,14 +31,7 @@ std::string str(double v) {
     return s.str();
 }
 
-// Partition-of-unity window along one axis, t in blocks from the block centre.
-double pou(double t) {
-    const double a = std::fabs(t);
-    if (a <= 0.5 - kOverlap) return 1.0;
-    if (a >= 0.5 + kOverlap) return 0.0;
-    const double c = std::cos(0.5 * kPi * (a - 0.5 + kOverlap) / (2.0 * kOverlap));
-    return c * c;
-}
+using detail::pou;  // the partition-of-unity window (fit_lattice_path.hpp), t in blocks
 
 struct BlockGeom {
     int margin = 0, size = 0;  // fit window: (B + 2 margin)^2
