@@ -33,6 +33,15 @@ std::string str(double v) {
 
 using detail::pou;  // the partition-of-unity window (fit_lattice_path.hpp), t in blocks
 
+// A kernel needs at least one Gaussian: one of amplitude 0 stands in for a block with none.
+void keep_nonempty(Kernel& k) {
+    if (!k.gaussians.empty()) return;
+    Gaussian z;
+    z.amplitude = 0.0;
+    z.sigma = glm::dvec2(0.1, 0.1);
+    k.gaussians.push_back(z);
+}
+
 struct BlockGeom {
     int margin = 0, size = 0;  // fit window: (B + 2 margin)^2
 };
@@ -593,12 +602,7 @@ SpotLayer lattice_layer(const FitContext& fc, const ChannelData& d, size_t c, do
             m.sigma = glm::clamp(m.sigma, glm::dvec2(1e-4), glm::dvec2(4.0));
             kr.gaussians.push_back(m);
         }
-        if (kr.gaussians.empty()) {
-            Gaussian z;
-            z.amplitude = 0.0;
-            z.sigma = glm::dvec2(0.1, 0.1);
-            kr.gaussians.push_back(z);
-        }
+        keep_nonempty(kr);
         spot.kernels.push_back(std::move(kr));
     }
     return spot;
@@ -645,12 +649,7 @@ SpotLayer structure_layer(const FitContext& fc, const FitResult& res, const Chan
         const double ox = ((b % GX) + 0.5) * B, oy = ((b / GX) + 0.5) * B;
         for (const PixelGaussian& g : kernels[b])
             if (std::fabs(g.amplitude) > 1e-9 * amax) k.gaussians.push_back(to_model(g, ox, oy, B));
-        if (k.gaussians.empty()) {
-            Gaussian z;
-            z.amplitude = 0.0;
-            z.sigma = glm::dvec2(0.1, 0.1);
-            k.gaussians.push_back(z);
-        }
+        keep_nonempty(k);
         spot.kernels.push_back(std::move(k));
     }
     return spot;
