@@ -143,6 +143,7 @@ $('view-bump').addEventListener('input', () => {
   mainView.meshMaterial.uniforms.u_bump.value = Number.parseFloat($('view-bump').value) || 0;
   mainView.redrawMesh();
 });
+$('view-filter').addEventListener('change', () => mainView.setMeshFilter($('view-filter').checked));
 $('kernel-zoom').addEventListener('input', () => {
   kernelEditor.extent = Number.parseFloat($('kernel-zoom').value);
   kernelEditor.draw();
@@ -199,7 +200,8 @@ window.lcsnEditor = {
   // Overrides the time budgets of src/progressive.js (tests and measurements).
   setBudget: (patch) => Object.assign(mainView.budget, patch),
   setBakeResolution: (perUnit) => mainView.setBakeResolution(perUnit),
-  readBake: () => Array.from(mainView.readBake()),
+  // The mesh texture's values at one mip level (default 0), rows from the top.
+  readBake: (level = 0) => Array.from(mainView.readBake(level)),
 };
 
 window.lcsnEditor.ready = (async () => {

@@ -7,7 +7,10 @@
 //              framebuffer holds round(clamp(value, 0, 1) * 255) like lcsn render's PNG.
 //   3 bake   - the plane's pixels with the whole lcsn_eval result (value, analytic gradient), into
 //              a half-float target: the mesh's texture (drawn by createMeshMaterial's small program,
-//              so the mesh costs one filtered fetch per fragment, never a noise evaluation).
+//              so the mesh costs one filtered fetch per fragment, never a noise evaluation). In the
+//              bake material (createMaterial({ filteredBake: true }), its own program so the plane
+//              never compiles the filtered code) it is lcsn_eval_filtered with the texel as the
+//              footprint: each mip level of the mesh's texture is the noise filtered for its texel.
 //   2 kernel - one kernel of one spot layer (lcsn_kernel), for the Gaussian editor.
 // Two small ones: the mesh (createMeshMaterial) and a copy of one texture onto a target (the blit).
 import * as THREE from 'three';
@@ -45,7 +48,13 @@ void main() {
     vec2 pixel = vec2(gl_FragCoord.x, u_height - gl_FragCoord.y);
     vec2 p = u_origin_frac + pixel * u_pixel_scale;
     vec2 f = floor(p);
+#ifdef LCSN_WEB_FILTERED_BAKE
+    // The texel's footprint, as lcsn render --filter gives each pixel: dpdx = (scale, 0),
+    // dpdy = (0, scale).
+    vec3 e = lcsn_eval_filtered(u_origin_cell + ivec2(f), p - f, vec2(u_pixel_scale, 0.0), vec2(0.0, u_pixel_scale));
+#else
     vec3 e = lcsn_eval(u_origin_cell + ivec2(f), p - f);
+#endif
     frag_color = u_view == 0 ? vec4(e.x, e.x, e.x, 1.0) : vec4(e, 1.0);
   } else {
     // Kernel coordinates: layer cells from the impulse, y down.
@@ -67,6 +76,7 @@ if (!lcsnNormal) throw new Error('lcsn_es.glsl: lcsn_normal not found');
 
 const meshFragment = /* glsl */ `
 uniform sampler2D u_baked;     // (value, d/dx, d/dy) over the texture region of the UV square
+uniform float u_lod_max;       // the last mip level baked (0: level 0 only, the unfiltered switch)
 uniform float u_bump;          // bump strength (lcsn_normal)
 uniform vec3 u_light_dir;      // towards the light, view space
 in vec2 v_uv;
@@ -90,7 +100,13 @@ mat3 uv_frame(vec3 n) {
 void main() {
   // The bake's row 0 (bottom, v = 0) is the region's last row: texture y grows downwards (as in
   // renders) while v grows upwards, so the UVs sample it directly.
-  vec3 e = texture(u_baked, v_uv).xyz;
+  // The mip level as GL chooses it (the longer screen axis of the footprint, in level-0 texels),
+  // clamped to the levels baked so far: trilinear between filtered levels, level 0 alone when the
+  // filter is off or while the chain is being baked.
+  vec2 texels = vec2(textureSize(u_baked, 0));
+  vec2 du = dFdx(v_uv) * texels, dv = dFdy(v_uv) * texels;
+  float lod = 0.5 * log2(max(max(dot(du, du), dot(dv, dv)), 1e-12));
+  vec3 e = textureLod(u_baked, v_uv, clamp(lod, 0.0, u_lod_max)).xyz;
   vec3 nt = lcsn_normal(e, u_bump);
   vec3 n = normalize(v_normal);
   if (!gl_FrontFacing) n = -n;
@@ -103,7 +119,9 @@ void main() {
 
 // The mesh view: the baked texture (value and analytic gradient, src/views.js) on the mesh's UVs,
 // lit with the gradient's normal as bump map. Its own small program: the noise is never evaluated
-// per fragment here (SwiftShader would pay for the big program's every branch).
+// per fragment here (SwiftShader would pay for the big program's every branch). With the filter on,
+// the texture's mip levels hold lcsn_eval_filtered for their texels, so a receding or minified
+// surface samples the noise convolved with (about) its footprint instead of aliasing.
 export function createMeshMaterial(baked) {
   return new THREE.ShaderMaterial({
     glslVersion: THREE.GLSL3,
@@ -111,6 +129,7 @@ export function createMeshMaterial(baked) {
     fragmentShader: meshFragment,
     uniforms: {
       u_baked: { value: baked },
+      u_lod_max: { value: 0 },
       u_bump: { value: 0.05 },
       u_light_dir: { value: new THREE.Vector3(0.4, 0.6, 1.0) },
     },
@@ -134,10 +153,12 @@ export function makeDataTexture(texels, rows) {
   return tex;
 }
 
-export function createMaterial() {
+// filteredBake: the bake view evaluates lcsn_eval_filtered (the mesh's mip levels), in a program
+// of its own.
+export function createMaterial({ filteredBake = false } = {}) {
   return new THREE.ShaderMaterial({
     glslVersion: THREE.GLSL3,
-    defines: { LCSN_DATA_TEXTURE: 1 },
+    defines: filteredBake ? { LCSN_DATA_TEXTURE: 1, LCSN_WEB_FILTERED_BAKE: 1 } : { LCSN_DATA_TEXTURE: 1 },
     vertexShader,
     fragmentShader,
     uniforms: {

@@ -11,7 +11,9 @@ import { createBlitMaterial, createMaterial, createMeshMaterial, makeDataTexture
 
 // The mesh's texture: the region its UV square covers (8 x 4 texture units, v up), baked once per
 // data change, by default at 128 texels per unit. Baking that region rather than one tile period
-// needs no tiling (fig6's period, 8 x 8, would be twice the texels).
+// needs no tiling (fig6's period, 8 x 8, would be twice the texels). With the filter on (the
+// default), every mip level whose texels are square (0 to log2 of the height) is baked with
+// lcsn_eval_filtered for its own texel, level 0 first.
 const BAKE_UNITS = [8, 4];
 const HISTORY = 20;  // jobs kept for the tests and the frame-time measurement
 
@@ -68,8 +70,16 @@ export class MainView {
     this.meshScene.background = new THREE.Color(0.08, 0.08, 0.09);
     this.meshCamera = new THREE.PerspectiveCamera(40, 1, 0.1, 100);
     this.meshCamera.position.set(0, 0.6, 3.4);
-    this.bake = halfFloatTarget(1024, 512, THREE.LinearFilter);
+    this.bake = mipmappedHalfFloatTarget(1024, 512);
     this.meshMaterial = createMeshMaterial(this.bake.texture);
+    this.meshFilter = true;        // bake filtered mip levels (lcsn_eval_filtered); off: level 0 of lcsn_eval
+    // The filtered bake's own program and quad, sharing the main material's data texture.
+    this.bakeMaterial = createMaterial({ filteredBake: true });
+    this.bakeMaterial.uniforms.lcsn_data_tex.value.dispose();
+    this.bakeMaterial.uniforms.lcsn_data_tex.value = this.material.uniforms.lcsn_data_tex.value;
+    this.bakeScene = new THREE.Scene();
+    this.bakeScene.add(new THREE.Mesh(new THREE.PlaneGeometry(2, 2), this.bakeMaterial));
+    this.bakeCost = new CostModel(); // the bake's level 0 (the filtered program costs more than the plane's)
     this.meshScene.add(new THREE.Mesh(new THREE.TorusKnotGeometry(0.75, 0.28, 256, 48), this.meshMaterial));
     this.bakedVersion = -1;        // the data version the bake holds in full
     this.dataVersion = 0;
@@ -93,8 +103,18 @@ export class MainView {
   // (docs/benchmarks.md); the next frame shows it either way.
   setData(texels, rows) {
     uploadData(this.material, texels, rows);
+    this.bakeMaterial.uniforms.lcsn_data_tex.value = this.material.uniforms.lcsn_data_tex.value;
     this.dataVersion += 1;
     this.restart({ now: this.preview && this.mode === 'plane' });
+  }
+
+  // The mesh view's filter switch: on, the filtered mip chain; off, level 0 of lcsn_eval (aliasing
+  // as an unfiltered procedural texture does).
+  setMeshFilter(on) {
+    if (on === this.meshFilter) return;
+    this.meshFilter = on;
+    this.bakedVersion = -1;
+    if (this.mode === 'mesh') this.restart();
   }
 
   setMode(mode) {
@@ -139,6 +159,8 @@ export class MainView {
     } else if (this.bakedVersion !== this.dataVersion) {
       const { width, height } = this.bake;
       this.job = this.newJob('bake', this.bake, width, height, 0, 0, BAKE_UNITS[0] / width);
+      this.job.filtered = this.meshFilter;
+      this.job.levels = this.meshFilter ? squareMipLevels(width, height) : 1;
     }
     this.meshDirty = this.mode === 'mesh';
     if (now) this.frame();
@@ -148,6 +170,7 @@ export class MainView {
   newJob(kind, target, width, height, originX, originY, scale) {
     const job = { gen: this.nextGen++, kind, target, width, height, originX, originY, scale,
       preview: this.preview, dataVersion: this.dataVersion, startedAt: performance.now(),
+      filtered: false, levels: 1, level: 0, levelsDone: 0, levelCost: null,
       phase: 'coarse', coarse: null, coarseAt: null, queue: [], tile: 0, tilesTotal: 0, tilesDrawn: 0,
       tileMs: 0, maxFrameMs: 0, frames: 0, presentedAt: 0, doneAt: null, cancelledAt: null };
     this.jobs.push(job);
@@ -171,10 +194,10 @@ export class MainView {
     const job = this.job;
     if (job?.phase === 'coarse') this.drawCoarse(job);
     else if (job?.phase === 'tiles') {
-      const r = runFrame(job.queue, { budgetMs: this.budget.frameMs, cost: this.cost, draw: (t) => this.drawTile(job, t) });
+      const r = runFrame(job.queue, { budgetMs: this.budget.frameMs, cost: this.costOf(job), draw: (t) => this.drawTile(job, t) });
       job.tileMs += r.spentMs;
       job.tilesDrawn = job.tilesTotal - job.queue.length;
-      if (!job.queue.length) this.finish(job);
+      if (!job.queue.length) this.levelDone(job);
       else if (performance.now() - job.presentedAt >= this.budget.presentMs) this.present(job);
     }
     if (this.mode === 'mesh' && this.meshDirty) this.drawMesh();
@@ -191,13 +214,15 @@ export class MainView {
   drawCoarse(job) {
     const opts = { targetMs: this.budget.previewMs, minWidth: this.budget.minPreviewWidth };
     const dragStep = job.preview && job.kind === 'plane';
-    const size = dragStep ? dragPreviewSize(this.cost.msPerPixel, job.width, job.height, this.dragSize, opts)
-      : previewSize(this.cost.msPerPixel, job.width, job.height, opts);
+    const msPerPixel = this.costOf(job).msPerPixel;
+    const size = dragStep ? dragPreviewSize(msPerPixel, job.width, job.height, this.dragSize, opts)
+      : previewSize(msPerPixel, job.width, job.height, opts);
     job.coarse = size;
     if (size.width === job.width && size.height === job.height) {
       this.drawTile(job, { x: 0, y: 0, w: job.width, h: job.height });
       job.coarseAt = performance.now();
-      this.finish(job);
+      if (job.preview) this.finish(job);
+      else this.levelDone(job);
       return;
     }
     if (dragStep) {
@@ -220,9 +245,9 @@ export class MainView {
     this.setRegion(job, size.width, size.height);
     const t = performance.now();
     this.renderer.setRenderTarget(small);
-    this.renderer.render(this.planeScene, this.quadCamera);
+    this.renderer.render(this.sceneOf(job), this.quadCamera);
     this.waitForGpu(small, 0, 0);
-    this.cost.observe(performance.now() - t, size.width * size.height);
+    this.costOf(job).observe(performance.now() - t, size.width * size.height);
     this.blitMaterial.uniforms.u_src.value = small.texture;
     this.renderer.setRenderTarget(job.target);
     this.renderer.render(this.blitScene, this.quadCamera);
@@ -232,26 +257,62 @@ export class MainView {
       this.finish(job);
       return;
     }
-    job.tile = tileSide(this.cost.msPerPixel, this.budget);
+    job.tile = tileSide(this.costOf(job).msPerPixel, this.budget);
     job.queue = tileGrid(job.width, job.height, job.tile);
     job.tilesTotal = job.queue.length;
     job.phase = 'tiles';
   }
 
+  // The plane's cost model, the bake's for its level 0, and per finer level of the mip chain one of
+  // its own (the filtered cost per texel grows with the footprint until the mean switch).
+  costOf(job) {
+    if (job.kind !== 'bake') return this.cost;
+    return job.level === 0 ? this.bakeCost : job.levelCost;
+  }
+
+  sceneOf(job) {
+    return job.kind === 'bake' && job.filtered ? this.bakeScene : this.planeScene;
+  }
+
+  // The job's current level is complete: the next mip level's tiles, or the end. A level starts
+  // from the previous level's cost per texel times 4 (a guess on the safe side, corrected by the
+  // level's own draws).
+  levelDone(job) {
+    job.levelsDone = job.level + 1;
+    if (job.level + 1 >= job.levels) {
+      this.finish(job);
+      return;
+    }
+    const previous = this.costOf(job).msPerPixel;
+    job.level += 1;
+    job.levelCost = new CostModel();
+    if (previous !== null) job.levelCost.msPerPixel = 4 * previous;
+    const { w, h } = levelSize(job);
+    job.tile = tileSide(job.levelCost.msPerPixel, this.budget);
+    job.queue = tileGrid(w, h, job.tile);
+    job.tilesTotal += job.queue.length;
+    job.phase = 'tiles';
+    this.present(job);
+  }
+
   // One full-resolution tile (y from the top) into the job's target, scissored: every pixel is drawn
   // exactly as in a single full-size draw (same viewport, same gl_FragCoord). Returns its
   // milliseconds, GPU included.
+  // Bake jobs draw into their current mip level (its own viewport; tiles in its texels).
   drawTile(job, tile) {
     const t = performance.now();
-    const gy = job.height - tile.y - tile.h;  // GL rows count from the bottom
-    this.setRegion(job, job.width, job.height);
+    const { w, h } = levelSize(job);
+    const gy = h - tile.y - tile.h;  // GL rows count from the bottom
+    this.setRegion(job, w, h);
     const target = job.target;
+    target.viewport.set(0, 0, w, h);
     target.scissor.set(tile.x, gy, tile.w, tile.h);
     target.scissorTest = true;
-    this.renderer.setRenderTarget(target);
-    this.renderer.render(this.planeScene, this.quadCamera);
+    this.renderer.setRenderTarget(target, 0, job.level);
+    this.renderer.render(this.sceneOf(job), this.quadCamera);
     this.waitForGpu(target, tile.x, gy);
     target.scissorTest = false;
+    target.viewport.set(0, 0, target.width, target.height);
     return performance.now() - t;
   }
 
@@ -267,6 +328,8 @@ export class MainView {
   present(job) {
     job.presentedAt = performance.now();
     if (job.kind === 'bake') {
+      // The mesh samples the levels complete so far (level 0 while it is being refined).
+      this.meshMaterial.uniforms.u_lod_max.value = Math.max(0, job.levelsDone - 1);
       this.meshDirty = true;
       return;
     }
@@ -292,7 +355,7 @@ export class MainView {
   // The plane mapping for a w x h drawing of the job's region: the pixel scale grows with the
   // reduction, so the same region is drawn.
   setRegion(job, w, h) {
-    const u = this.material.uniforms;
+    const u = (job.kind === 'bake' && job.filtered ? this.bakeMaterial : this.material).uniforms;
     u.u_view.value = job.kind === 'bake' ? 3 : 0;
     const ox = Math.floor(job.originX), oy = Math.floor(job.originY);
     u.u_origin_cell.value.set(ox, oy);
@@ -327,11 +390,12 @@ export class MainView {
     this.restart();
   }
 
-  // The baked values (channel 0), rows from the top as in lcsn render: a Float32Array.
-  readBake() {
-    const { width: w, height: h } = this.bake, gl = this.gl;
+  // The baked values (channel 0) of one mip level (default 0), rows from the top as in lcsn render:
+  // a Float32Array of (width >> level) x (height >> level).
+  readBake(level = 0) {
+    const gl = this.gl, w = Math.max(1, this.bake.width >> level), h = Math.max(1, this.bake.height >> level);
     const rgba = new Float32Array(w * h * 4), out = new Float32Array(w * h);
-    this.renderer.setRenderTarget(this.bake);
+    this.renderer.setRenderTarget(this.bake, 0, level);
     gl.readPixels(0, 0, w, h, gl.RGBA, gl.FLOAT, rgba);
     for (let y = 0; y < h; ++y) for (let x = 0; x < w; ++x) out[(h - 1 - y) * w + x] = rgba[4 * (y * w + x)];
     return out;
@@ -354,6 +418,25 @@ export class MainView {
 function halfFloatTarget(w, h, filter) {
   return new THREE.WebGLRenderTarget(w, h, { type: THREE.HalfFloatType, format: THREE.RGBAFormat,
     minFilter: filter, magFilter: filter, depthBuffer: false, generateMipmaps: false, colorSpace: THREE.NoColorSpace });
+}
+
+// The mesh's texture: a half-float target with storage for every mip level (three.js allocates them
+// with generateMipmaps) that are never box-filtered from level 0 (mipmapsAutoUpdate false): the bake
+// draws each level itself.
+function mipmappedHalfFloatTarget(w, h) {
+  return new THREE.WebGLRenderTarget(w, h, { type: THREE.HalfFloatType, format: THREE.RGBAFormat,
+    minFilter: THREE.LinearMipmapLinearFilter, magFilter: THREE.LinearFilter, depthBuffer: false,
+    generateMipmaps: true, mipmapsAutoUpdate: false, colorSpace: THREE.NoColorSpace });
+}
+
+// The mip levels with square texels of a w x h texture (w >= h, both powers of two): 0 to log2(h).
+export function squareMipLevels(w, h) {
+  return Math.floor(Math.log2(Math.min(w, h))) + 1;
+}
+
+// The size of a job's current level.
+function levelSize(job) {
+  return { w: Math.max(1, job.width >> job.level), h: Math.max(1, job.height >> job.level) };
 }
 
 export class KernelView {

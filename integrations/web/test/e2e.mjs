@@ -11,7 +11,9 @@
 // 5. a malformed .lcsn.json dropped on the page shows the core's validation error; the page still works;
 // 6. progressive drawing: the coarse image comes before the full-resolution tiles, and an edit made
 //    during refinement cancels it; the final image is the latest asset's `lcsn render`;
-// 7. the mesh view's baked texture (value, gradient) holds `lcsn render`'s values of the mesh region;
+// 7. the mesh view's baked texture (value, gradient): with the filter on (the default) every mip
+//    level holds `lcsn render --filter`'s values of the mesh region at that level's texel; with it
+//    off, level 0 holds `lcsn render`'s;
 // 8. --perf: fig6 at 1200 x 1200: time to the coarse and to the full image, longest frame, drag steps;
 //    --screenshot FILE: the editor with fig6 at a 1200 x 800 page, for docs/web-editor.png.
 // Exit status 0 when every check passes; every check prints its numbers.
@@ -74,9 +76,10 @@ function galleryCases() {
   return cases;
 }
 
-function cpuRender(assetPath, { w, h, scale, ox = 0, oy = 0 }, tag) {
+function cpuRender(assetPath, { w, h, scale, ox = 0, oy = 0, filter = false }, tag) {
   const out = path.join(OUT, `${tag}.cpu.png`);
-  execFileSync(LCSN, ['render', assetPath, '-o', out, '--size', `${w}x${h}`, '--scale', String(scale), `--origin=${ox},${oy}`]);
+  execFileSync(LCSN, ['render', assetPath, '-o', out, '--size', `${w}x${h}`, '--scale', String(scale), `--origin=${ox},${oy}`,
+    ...(filter ? ['--filter'] : [])]);
   return decodeGrey(fs.readFileSync(out));
 }
 
@@ -269,22 +272,44 @@ try {
   const cpu6 = cpuRender(saved6, view6, 'progressive-final');
   check(weight === 0.8 && withinTolerance(compare(cpu6, final)), 'the final image is the latest asset\'s lcsn render', { weight, ...compare(cpu6, final) });
 
-  // 7. The mesh view's baked texture (16 texels per unit here, to keep the bake short): its values
-  //    are lcsn render's over the mesh's 8 x 4 units, to half-float precision; the mesh is drawn.
+  // 7. The mesh view's baked texture (16 texels per unit here, to keep the bake short), to half-float
+  //    precision. Filter on (the default): each mip level with square texels (128 x 64 down to
+  //    2 x 1) is lcsn render --filter of the mesh's 8 x 4 units at that level's texel. Filter off:
+  //    level 0 alone, lcsn render's values. The mesh is drawn both ways.
+  const bakeMatches = (baked, view, tag) => {
+    const bytes = { width: view.w, height: view.h, data: Uint8Array.from(baked, (v) => Math.round(Math.min(1, Math.max(0, v)) * 255)) };
+    const d = compare(cpuRender(saved6, view, tag), bytes);
+    return { ok: d.max <= 1 && d.differing <= 0.05 * d.pixels, d };
+  };
   await page.evaluate(() => window.lcsnEditor.setBakeResolution(16));
   await page.click('input[name="mode"][value="mesh"]');
   await page.evaluate(() => window.lcsnEditor.idle());
+  const filteredJob = await page.evaluate(() => window.lcsnEditor.jobs().at(-1));
+  const levels = [];
+  for (let level = 0; level < filteredJob.levels; ++level) {
+    const view = { w: 128 >> level, h: 64 >> level, scale: (1 / 16) * 2 ** level, filter: true };
+    const m = bakeMatches(await page.evaluate((k) => window.lcsnEditor.readBake(k), level), view, `bake-filtered-${level}`);
+    levels.push({ level, size: `${view.w}x${view.h}`, ok: m.ok, max: m.d.max, differing: m.d.differing });
+  }
+  check(filteredJob.kind === 'bake' && filteredJob.filtered && filteredJob.doneAt !== null && filteredJob.levels === 7
+    && filteredJob.levelsDone === 7 && levels.every((l) => l.ok),
+    'mesh view, filter on: every mip level is lcsn render --filter of the mesh region at its texel', { tiles: filteredJob.tilesTotal, levels });
+  const filteredShot = decodeGrey(await page.screenshot({ clip: await page.locator('#view').boundingBox() }));
+  const filteredStats = stats(filteredShot, () => true);
+  check(filteredStats.std > 5, 'mesh view, filter on: the textured mesh is drawn', filteredStats);
+
+  await page.click('#view-filter');
+  await page.evaluate(() => window.lcsnEditor.idle());
   const bakeJob = await page.evaluate(() => window.lcsnEditor.jobs().at(-1));
-  const baked = await page.evaluate(() => window.lcsnEditor.readBake());
-  const bakeView = { w: 128, h: 64, scale: 1 / 16 };
-  const bakeBytes = { width: bakeView.w, height: bakeView.h, data: Uint8Array.from(baked, (v) => Math.round(Math.min(1, Math.max(0, v)) * 255)) };
-  const cpuBake = cpuRender(saved6, bakeView, 'bake');
-  const bakeDiff = compare(cpuBake, bakeBytes);
-  check(bakeJob.kind === 'bake' && bakeJob.doneAt !== null && bakeDiff.max <= 1 && bakeDiff.differing <= 0.05 * bakeDiff.pixels,
-    'mesh view: the baked texture is lcsn render of the mesh region', { tiles: bakeJob.tilesTotal, ...bakeDiff });
+  const unfiltered = bakeMatches(await page.evaluate(() => window.lcsnEditor.readBake(0)), { w: 128, h: 64, scale: 1 / 16 }, 'bake');
+  check(bakeJob.kind === 'bake' && !bakeJob.filtered && bakeJob.levels === 1 && bakeJob.doneAt !== null && unfiltered.ok,
+    'mesh view, filter off: the baked texture is lcsn render of the mesh region', { tiles: bakeJob.tilesTotal, ...unfiltered.d });
   const meshShot = decodeGrey(await page.screenshot({ clip: await page.locator('#view').boundingBox() }));
   const meshStats = stats(meshShot, () => true);
-  check(meshStats.std > 5, 'mesh view: the textured mesh is drawn', meshStats);
+  const modes = compare(filteredShot, meshShot);
+  check(meshStats.std > 5 && modes.differing > 0, 'mesh view, filter off: the mesh is drawn, differently from the filtered one',
+    { ...meshStats, differingFromFiltered: modes.differing });
+  await page.click('#view-filter');
   await page.click('input[name="mode"][value="plane"]');
 
   check(pageErrors.length === 0, 'no errors in the page console', pageErrors);
