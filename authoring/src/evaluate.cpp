@@ -3,6 +3,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <vector>
 
 #include "lcsn/prng.hpp"
 
@@ -240,6 +242,32 @@ float filter_reach_scale(const CSpot& spot, const Footprint& fp) {
 
 namespace {
 
+// One Gaussian convolved with the footprint, whose factor's columns in kernel coordinates are a0, a1:
+// N = (I + K)^-1 in the Gaussian's whitened frame (K = H H^T, H = W (a0 a1)), and the amplitude
+// scaled by sqrt(det Sigma / det(Sigma + Sigma_f)) = sqrt(1 / det(I + K)).
+struct FilteredGaussian {
+    float n00, n01, n11, amp;
+};
+
+FilteredGaussian filtered_gaussian(const CGaussian& gs, glm::vec2 a0, glm::vec2 a1) {
+    const float h0x = gs.w00 * a0.x + gs.w01 * a0.y, h0y = gs.w10 * a0.x + gs.w11 * a0.y;
+    const float h1x = gs.w00 * a1.x + gs.w01 * a1.y, h1y = gs.w10 * a1.x + gs.w11 * a1.y;
+    const float K00 = h0x * h0x + h1x * h1x, K11 = h0y * h0y + h1y * h1y;
+    const float K01 = h0x * h0y + h1x * h1y, cr = h0x * h1y - h0y * h1x;
+    const float inv = 1.f / (1.f + K00 + K11 + cr * cr);
+    return {(1.f + K11) * inv, -K01 * inv, (1.f + K00) * inv, gs.amp * std::sqrt(inv)};
+}
+
+// Per-point cache of filtered_gaussian for layers whose impulses share one rotation and scale
+// (range 0: every impulse then sees the footprint as the same a0, a1), filled per kernel on first
+// use. The same operations on the same values as per impulse, so the result is bit for bit the same
+// (the shaders compute it per impulse); it saves about two thirds of the filtered work per Gaussian.
+struct FilteredBankCache {
+    std::vector<FilteredGaussian> gaussians;
+    std::vector<uint64_t> kernel_stamp;  // == stamp: that kernel's entries hold this point's terms
+    uint64_t stamp = 0;
+};
+
 // A filtered spot layer's raw value n_f (no fade): every Gaussian of every impulse convolved with the
 // footprint (in the Gaussian's whitened frame), the same taper applied to the result.
 Sample eval_spot_filtered(const CompiledTexture& tex, const CSpot& spot, Point p, const Footprint& fp) {
@@ -269,6 +297,13 @@ Sample eval_spot_filtered(const CompiledTexture& tex, const CSpot& spot, Point p
     const float ry = std::min(spot.support + std::sqrt(spot.m_max * yy),
                               spot.support_center + std::sqrt(spot.m_max * (ss2 + yy))) + kSupportMargin;
     const float rf = std::sqrt(spot.m_max * lmax);
+    const bool shared_frame = spot.rotation.range == 0.f && spot.scale.range == 0.f;
+    thread_local FilteredBankCache cache;
+    if (shared_frame) {
+        cache.gaussians.resize(spot.gaussians.size());
+        if (cache.kernel_stamp.size() < spot.kernels.size()) cache.kernel_stamp.resize(spot.kernels.size(), 0);
+        ++cache.stamp;
+    }
     const int x0 = static_cast<int>(std::floor(g.x - rx)), x1 = static_cast<int>(std::floor(g.x + rx));
     const int y0 = static_cast<int>(std::floor(g.y - ry)), y1 = static_cast<int>(std::floor(g.y + ry));
     Sample s;
@@ -286,23 +321,23 @@ Sample eval_spot_filtered(const CompiledTexture& tex, const CSpot& spot, Point p
                 // The footprint's columns in kernel coordinates.
                 const glm::vec2 a0((imp.cos_r * f00 + imp.sin_r * f10) * is, (imp.cos_r * f10 - imp.sin_r * f00) * is);
                 const glm::vec2 a1((imp.sin_r * f11) * is, (imp.cos_r * f11) * is);
+                if (shared_frame && cache.kernel_stamp[static_cast<size_t>(imp.kernel)] != cache.stamp) {
+                    for (int i = kr.first; i < kr.first + kr.count; ++i)
+                        cache.gaussians[static_cast<size_t>(i)] = filtered_gaussian(spot.gaussians[static_cast<size_t>(i)], a0, a1);
+                    cache.kernel_stamp[static_cast<size_t>(imp.kernel)] = cache.stamp;
+                }
                 glm::vec2 kg(0.f);
                 float kv = 0.f;
                 for (int i = kr.first; i < kr.first + kr.count; ++i) {
                     const CGaussian& gs = spot.gaussians[static_cast<size_t>(i)];
                     const float ex = q.x - gs.center.x, ey = q.y - gs.center.y;
                     const float u0 = gs.w00 * ex + gs.w01 * ey, u1 = gs.w10 * ex + gs.w11 * ey;
-                    const float h0x = gs.w00 * a0.x + gs.w01 * a0.y, h0y = gs.w10 * a0.x + gs.w11 * a0.y;
-                    const float h1x = gs.w00 * a1.x + gs.w01 * a1.y, h1y = gs.w10 * a1.x + gs.w11 * a1.y;
-                    const float K00 = h0x * h0x + h1x * h1x, K11 = h0y * h0y + h1y * h1y;
-                    const float K01 = h0x * h0y + h1x * h1y, cr = h0x * h1y - h0y * h1x;
-                    const float inv = 1.f / (1.f + K00 + K11 + cr * cr);
-                    const float n00 = (1.f + K11) * inv, n11 = (1.f + K00) * inv, n01 = -K01 * inv;
-                    const float v0 = n00 * u0 + n01 * u1, v1 = n01 * u0 + n11 * u1;
+                    const FilteredGaussian t = shared_frame ? cache.gaussians[static_cast<size_t>(i)] : filtered_gaussian(gs, a0, a1);
+                    const float v0 = t.n00 * u0 + t.n01 * u1, v1 = t.n01 * u0 + t.n11 * u1;
                     const float m = u0 * v0 + u1 * v1;
                     if (m < spot.m_max) {
                         const float e = std::exp(-0.5f * m);
-                        const float amp = gs.amp * std::sqrt(inv);
+                        const float amp = t.amp;
                         kv += amp * (e - spot.alpha + spot.beta * m);
                         const float gf = amp * (2.f * spot.beta - e);
                         kg.x += gf * (gs.w00 * v0 + gs.w10 * v1);
