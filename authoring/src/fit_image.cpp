@@ -73,13 +73,7 @@ void check_finite(const Image& image, const std::string& name) {
 
 Plane luminance_plane(const Image& image, const std::string& name) {
     check_finite(image, name);
-    Plane p(image.width, image.height);
-    const int ch = image.channels;
-    for (size_t i = 0; i < p.size(); ++i) {
-        const float* px = &image.pixels[i * ch];
-        p.v[i] = ch >= 3 ? 0.2126f * px[0] + 0.7152f * px[1] + 0.0722f * px[2] : px[0];
-    }
-    return p;
+    return image_luminance(image);
 }
 
 std::vector<Plane> colour_planes(const Image& image) {
@@ -98,6 +92,15 @@ Plane image_luminance(const Image& image) {
         p.v[i] = ch >= 3 ? 0.2126f * px[0] + 0.7152f * px[1] + 0.0722f * px[2] : px[0];
     }
     return p;
+}
+
+Image plane_image(const Plane& p) {
+    Image im;
+    im.width = p.width;
+    im.height = p.height;
+    im.channels = 1;
+    im.pixels = p.v;
+    return im;
 }
 
 Image read_example(const std::string& path) {

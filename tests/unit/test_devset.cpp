@@ -36,15 +36,6 @@ struct Entry {
     lcsn::Image image;
 };
 
-lcsn::Image plane_image(const Plane& p) {
-    lcsn::Image im;
-    im.width = p.width;
-    im.height = p.height;
-    im.channels = 1;
-    im.pixels = p.v;
-    return im;
-}
-
 // The photographs (through PNG, as a user would give them) and the generated set (128 x 128, seed 1).
 std::vector<Entry> dev_set(const fs::path& dir) {
     std::vector<Entry> out;

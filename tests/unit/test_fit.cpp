@@ -39,15 +39,6 @@ namespace {
 
 constexpr double kPi = 3.14159265358979323846;
 
-lcsn::Image to_image(const Plane& p) {
-    lcsn::Image im;
-    im.width = p.width;
-    im.height = p.height;
-    im.channels = 1;
-    im.pixels = p.v;
-    return im;
-}
-
 // Deterministic noise in [-1, 1).
 struct Lcg {
     uint64_t s;
@@ -227,7 +218,7 @@ TEST(FitGaussians, LmBeatsEllipseOnTheGeneratedSet) {
     double sum = 0.0;
     int n = 0;
     for (TestTexture t : test_textures()) {
-        const lcsn::Image im = to_image(generate_test_texture(t, 256, 256, 1));
+        const lcsn::Image im = plane_image(generate_test_texture(t, 256, 256, 1));
         FitOptions o;
         o.blocks_x = o.blocks_y = 4;
         o.gaussians = 8;
@@ -341,7 +332,7 @@ TEST(FitMetrics, StructureScoreSeparatesStructureFromRandomPhase) {
 // variance. The reconstruction (kernels on their blocks) is what the spot layer renders without jitter:
 // the kernel coordinates (cells, centre, rotation) follow the model's conventions.
 TEST(FitPipeline, AssetValidatesMatchesStatisticsAndPlacesKernels) {
-    const lcsn::Image im = to_image(generate_test_texture(TestTexture::GaussianSum, 192, 192, 2));
+    const lcsn::Image im = plane_image(generate_test_texture(TestTexture::GaussianSum, 192, 192, 2));
     FitOptions o;
     o.blocks_x = o.blocks_y = 3;
     o.gaussians = 6;
@@ -479,7 +470,7 @@ protected:
             s.insert(fs::relative(e.path(), work_).string());
         return s;
     }
-    void write(const Plane& p, const std::string& name) const { lcsn::write_image(to_image(p), (work_ / name).string()); }
+    void write(const Plane& p, const std::string& name) const { lcsn::write_image(plane_image(p), (work_ / name).string()); }
 
     fs::path root_, work_;
 };

@@ -18,15 +18,6 @@ using namespace lcsn::fit;
 
 namespace {
 
-lcsn::Image to_image(const Plane& p) {
-    lcsn::Image im;
-    im.width = p.width;
-    im.height = p.height;
-    im.channels = 1;
-    im.pixels = p.v;
-    return im;
-}
-
 StructureMetrics judge(const FitResult& fit) {
     const Plane syn = image_luminance(synthesize(fit, fit.width, fit.height));
     return structure_metrics(fit.example, syn);
@@ -38,7 +29,7 @@ StructureMetrics judge(const FitResult& fit) {
 // is valid and round-trips, carries the detected lattice, and its synthesis is clearly closer to the
 // example's radial spectrum than the lattice-free path's (its structure score is not higher: see below).
 TEST(FitLattice, BricksTakeTheLatticePathWithACloserSpectrum) {
-    const lcsn::Image im = to_image(generate_test_texture(TestTexture::Bricks, 128, 128, 1));
+    const lcsn::Image im = plane_image(generate_test_texture(TestTexture::Bricks, 128, 128, 1));
     FitOptions o;
     o.name = "bricks";
     const FitResult lat = fit_example(im, o);
@@ -87,7 +78,7 @@ TEST(FitLattice, BricksTakeTheLatticePathWithACloserSpectrum) {
 
 // A lattice-free texture (the generated noise) keeps the lattice-free path and says why.
 TEST(FitLattice, LatticeFreeTextureTakesTheLatticeFreePath) {
-    const lcsn::Image im = to_image(generate_test_texture(TestTexture::Noise, 128, 128, 1));
+    const lcsn::Image im = plane_image(generate_test_texture(TestTexture::Noise, 128, 128, 1));
     FitOptions o;
     const FitResult fit = fit_example(im, o);
     EXPECT_EQ(fit.path, "lattice-free");
@@ -99,7 +90,7 @@ TEST(FitLattice, LatticeFreeTextureTakesTheLatticeFreePath) {
     FitOptions off;
     off.lattice = false;
     off.blocks_x = off.blocks_y = 2;
-    const FitResult f2 = fit_example(to_image(generate_test_texture(TestTexture::Bricks, 64, 64, 1)), off);
+    const FitResult f2 = fit_example(plane_image(generate_test_texture(TestTexture::Bricks, 64, 64, 1)), off);
     EXPECT_EQ(f2.path, "lattice-free");
     EXPECT_NE(f2.path_reason.find("off"), std::string::npos) << f2.path_reason;
 }

@@ -107,15 +107,6 @@ private:
     std::string stage_;
 };
 
-Image plane_image(const Plane& p) {
-    Image im;
-    im.width = p.width;
-    im.height = p.height;
-    im.channels = 1;
-    im.pixels = p.v;
-    return im;
-}
-
 double round_to(double v, int digits) {
     const double s = std::pow(10.0, digits);
     return std::round(v * s) / s;

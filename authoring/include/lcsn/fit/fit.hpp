@@ -151,6 +151,8 @@ struct FitResult {
 // an empty image.
 Plane luminance_plane(const Image& image, const std::string& name);
 std::vector<Plane> colour_planes(const Image& image);  // R, G, B (grey: one plane)
+// A plane as a one-channel image, values as they are (what write_image and fit_example take).
+Image plane_image(const Plane& p);
 
 // Reads an example with OpenImageIO (any format and bit depth, as float). FitError when unreadable.
 Image read_example(const std::string& path);
