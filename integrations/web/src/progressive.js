@@ -93,3 +93,15 @@ export function runFrame(queue, { budgetMs = BUDGET.frameMs, cost, draw }) {
   }
   return { drawn, spentMs };
 }
+
+// How many mip levels of a w x h texture keep square texels over the same region: level k while
+// both sides halve exactly (GL's level sizes are floor(side / 2^k)). 1024 x 512: 10 (down to 2 x 1).
+export function squareMipLevels(w, h) {
+  let levels = 1;
+  while (w % 2 === 0 && h % 2 === 0 && h > 1) {
+    w /= 2;
+    h /= 2;
+    levels += 1;
+  }
+  return levels;
+}

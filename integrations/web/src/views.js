@@ -6,7 +6,7 @@
 // cancels the refinement in flight.
 import * as THREE from 'three';
 import { OrbitControls } from 'three/addons/controls/OrbitControls.js';
-import { BUDGET, CostModel, dragPreviewSize, previewSize, runFrame, tileGrid, tileSide } from './progressive.js';
+import { BUDGET, CostModel, dragPreviewSize, previewSize, runFrame, squareMipLevels, tileGrid, tileSide } from './progressive.js';
 import { createBlitMaterial, createMaterial, createMeshMaterial, makeDataTexture } from './shader.js';
 
 // The mesh's texture: the region its UV square covers (8 x 4 texture units, v up), baked once per
@@ -427,11 +427,6 @@ function mipmappedHalfFloatTarget(w, h) {
   return new THREE.WebGLRenderTarget(w, h, { type: THREE.HalfFloatType, format: THREE.RGBAFormat,
     minFilter: THREE.LinearMipmapLinearFilter, magFilter: THREE.LinearFilter, depthBuffer: false,
     generateMipmaps: true, mipmapsAutoUpdate: false, colorSpace: THREE.NoColorSpace });
-}
-
-// The mip levels with square texels of a w x h texture (w >= h, both powers of two): 0 to log2(h).
-export function squareMipLevels(w, h) {
-  return Math.floor(Math.log2(Math.min(w, h))) + 1;
 }
 
 // The size of a job's current level.

@@ -1,5 +1,5 @@
 import { describe, expect, it } from 'vitest';
-import { BUDGET, CostModel, dragPreviewSize, previewSize, runFrame, tileGrid, tileSide } from '../src/progressive.js';
+import { BUDGET, CostModel, dragPreviewSize, previewSize, runFrame, squareMipLevels, tileGrid, tileSide } from '../src/progressive.js';
 
 describe('dragPreviewSize', () => {
   const opts = { targetMs: 50, minWidth: 32 };
@@ -109,5 +109,19 @@ describe('CostModel', () => {
     expect(c.msPerPixel).toBeCloseTo(0.1);
     c.observe(20, 100);
     expect(c.msPerPixel).toBeCloseTo(0.7 * 0.1 + 0.3 * 0.2);
+  });
+});
+
+describe('squareMipLevels', () => {
+  it('counts the levels down to a side of 1 for powers of two', () => {
+    expect(squareMipLevels(1024, 512)).toBe(10);  // 1024 x 512 ... 2 x 1
+    expect(squareMipLevels(128, 64)).toBe(7);
+    expect(squareMipLevels(8, 8)).toBe(4);
+    expect(squareMipLevels(1, 1)).toBe(1);
+  });
+  it('stops where a side no longer halves exactly (the level would cover another region)', () => {
+    expect(squareMipLevels(800, 400)).toBe(5);    // 50 x 25 is the last
+    expect(squareMipLevels(24, 12)).toBe(3);      // 6 x 3
+    expect(squareMipLevels(7, 3)).toBe(1);
   });
 });
