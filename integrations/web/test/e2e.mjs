@@ -391,6 +391,31 @@ async function perf(pg) {
     return ext ? gl.getParameter(ext.UNMASKED_RENDERER_WEBGL) : gl.getParameter(gl.RENDERER);
   });
   console.log(`PERF ${JSON.stringify({ asset: 'fig6-fabric-weave', size: '1200x1200', full, drag_steps: steps, renderer })}`);
+  await pg.evaluate(() => window.lcsnEditor.idle());
+  console.log(`PERF ${JSON.stringify({ asset: 'fig6-fabric-weave', mesh_bake: await bakeTimes(pg), renderer })}`);
+}
+
+// The mesh view's bake at 32 texels per unit (256 x 128; the default, 128, has 16 times the texels
+// of level 0: on SwiftShader its filtered chain takes many minutes), filter on (every mip level,
+// lcsn_eval_filtered) and off (level 0, lcsn_eval): time from the switch to the mesh view (or the
+// switch of the filter) to the whole bake, tiles and frames.
+async function bakeTimes(pg) {
+  const times = {};
+  const oneBake = async (what) => {
+    await pg.evaluate(() => window.lcsnEditor.idle());
+    const j = await pg.evaluate(() => window.lcsnEditor.jobs().at(-1));
+    times[what] = { levels: j.levels, full_bake_ms: j.doneAt - j.startedAt, first_image_ms: j.coarseAt - j.startedAt,
+      tiles: j.tilesTotal, frames: j.frames, longest_frame_work_ms: j.maxFrameMs };
+  };
+  await pg.evaluate(() => window.lcsnEditor.setBakeResolution(32));
+  if (!(await pg.isChecked('#view-filter'))) await pg.click('#view-filter');
+  await pg.click('input[name="mode"][value="mesh"]');
+  await oneBake('filtered');
+  await pg.click('#view-filter');
+  await oneBake('unfiltered');
+  await pg.click('#view-filter');
+  await pg.click('input[name="mode"][value="plane"]');
+  return times;
 }
 
 // The editor as a user first sees it (fig6, the default 512 x 512 view) on a 1200 x 800 page.
