@@ -86,8 +86,10 @@ std::string image_file_unsafe_reason(const std::string& path) {
         const int hi = f.get(), lo = f.get();
         if (hi == EOF || lo == EOF) return "";
         const size_t length = static_cast<size_t>((hi << 8) | lo);
-        if (length < 2) return "";  // libjpeg refuses it
-        std::vector<unsigned char> data(length - 2);
+        // A bogus length (0 or 1) does not stop libjpeg: it reads the segment as empty (a saved
+        // APP1/APP13 then has no data, which OpenImageIO still compares) and goes on right after
+        // the length field, so the segments after it are read too.
+        std::vector<unsigned char> data(length < 2 ? 0 : length - 2);
         f.read(reinterpret_cast<char*>(data.data()), static_cast<std::streamsize>(data.size()));
         const bool complete = static_cast<size_t>(f.gcount()) == data.size();
         if (marker == 0xE1 || marker == 0xED) {

@@ -647,6 +647,12 @@ TEST(FitImage, MalformedJpegMetadataIsRefusedBeforeOpenImageIO) {
         {"empty-app1.jpg", soi + "junk" + segment(0xe1, "") + eoi, "an APP1 segment of 0 bytes"},
         {"exif-short.jpg", soi + segment(0xe1, std::string("Exif\0", 5)) + eoi, "shorter than its 6-byte header"},
         {"cut-short.jpg", soi + segment(0xed, std::string(40, 'x')).substr(0, 20), "the file ends inside an APP13 segment"},
+        // A bogus length 0 on another marker (APP12) does not end libjpeg's walk: the overrunning
+        // IPTC block after it is still read (fuzz finding 7).
+        {"after-bogus-length.jpg",
+         soi + std::string("\xff\xec\0\0", 4) + segment(0xed, std::string("Photoshop 3.0\0" "8BIM\x04\x04\0\0\0\0\0\x87", 26) + "x") + eoi,
+         "the APP13 IPTC block claims 135 bytes, the segment holds 1"},
+        {"bogus-length-app13.jpg", soi + std::string("\xff\xed\0\x01", 4) + eoi, "an APP13 segment of 0 bytes"},
     };
     for (const auto& b : bad) {
         const std::string path = write(b.name, b.content);
