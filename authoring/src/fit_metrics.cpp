@@ -210,6 +210,41 @@ Plane random_phase(const Plane& example, unsigned long long seed) {
     return detail::idft_real(f);
 }
 
+Plane gaussian_field(const Plane& example, unsigned long long seed) {
+    if (example.width < 1 || example.height < 1) throw std::invalid_argument("gaussian_field: empty plane");
+    const Plane per = periodic_smooth(example).periodic;
+    cv::Mat f = detail::dft_of(per);
+    // A unit white Gaussian noise by Box-Muller from mt19937_64 (std::normal_distribution's algorithm is
+    // the library's choice, so it would not give the same field everywhere).
+    Plane noise(example.width, example.height);
+    std::mt19937_64 rng(seed);
+    const auto uniform = [&] { return (double(rng() >> 11) + 0.5) * (1.0 / 9007199254740992.0); };
+    for (size_t i = 0; i < noise.v.size(); i += 2) {
+        const double r = std::sqrt(-2.0 * std::log(uniform())), a = 2.0 * 3.14159265358979323846 * uniform();
+        noise.v[i] = static_cast<float>(r * std::cos(a));
+        if (i + 1 < noise.v.size()) noise.v[i + 1] = static_cast<float>(r * std::sin(a));
+    }
+    const cv::Mat g = detail::dft_of(noise);
+    const double norm = 1.0 / std::sqrt(double(example.width) * example.height);  // E|G|^2 = W H
+    for (int y = 0; y < f.rows; ++y) {
+        cv::Vec2d* fr = f.ptr<cv::Vec2d>(y);
+        const cv::Vec2d* gr = g.ptr<cv::Vec2d>(y);
+        for (int x = 0; x < f.cols; ++x) {
+            if (x == 0 && y == 0) continue;  // DC: the mean, kept
+            const double a = std::hypot(fr[x][0], fr[x][1]) * norm;
+            fr[x] = cv::Vec2d(a * gr[x][0], a * gr[x][1]);
+        }
+    }
+    return detail::idft_real(f);
+}
+
+double psd_distance_gaussian_field(const Plane& example) {
+    double s = 0.0;
+    for (int i = 0; i < kGaussianFieldRealisations; ++i)
+        s += psd_distance(example, gaussian_field(example, kGaussianFieldSeed + static_cast<unsigned long long>(i)));
+    return s / kGaussianFieldRealisations;
+}
+
 void split_halves(const Plane& p, Plane& first, Plane& second) {
     if (p.width >= p.height) {
         const int h = p.width / 2;
@@ -372,6 +407,7 @@ StructureMetrics structure_metrics(const Plane& example, const Plane& synthesis,
                                        : std::numeric_limits<double>::quiet_NaN();
     m.psd_distance = psd_distance(example, synthesis);
     m.psd_distance_random_phase = psd_distance(example, rp);
+    m.psd_distance_gaussian_field = psd_distance_gaussian_field(example);
     return m;
 }
 

@@ -303,7 +303,9 @@ void html_structure(std::ostringstream& h, const ReportInput& in, const ReportIm
       << "<tr><td class=\"l\">8x8 patch sliced Wasserstein distance</td><td>" << fmt(sm.swd, 5) << "</td><td>"
       << fmt(sm.swd_random_phase, 5) << "</td><td>" << fmt(sm.swd_halves, 5) << "</td></tr>\n"
       << "<tr><td class=\"l\">radial log-spectrum distance (decades)</td><td>" << fmt(sm.psd_distance, 4)
-      << "</td><td>" << fmt(sm.psd_distance_random_phase, 4) << "</td><td class=\"l\"></td></tr>\n"
+      << "</td><td>" << fmt(sm.psd_distance_random_phase, 4)
+      << "</td><td class=\"l\">Gaussian field of the example's spectrum: " << fmt(sm.psd_distance_gaussian_field, 4)
+      << "</td></tr>\n"
       << "<tr><td class=\"l\">structure score (0 = random phase, 1 = halves)</td><td>"
       << (std::isfinite(sm.structure_score) ? fmt(sm.structure_score, 3) : std::string("undefined"))
       << "</td><td>0</td><td>1</td></tr>\n</table>\n";

@@ -98,7 +98,7 @@ TEST(DevSet, MeasureDefaults) {
     ASSERT_EQ(set.size(), lcsn::test::dev_photos().size() + test_textures().size());
     std::cout << std::left << std::setw(22) << "[ measured ] photo" << std::right << std::setw(9) << "size" << std::setw(8)
               << "S" << std::setw(9) << "swd" << std::setw(9) << "swd_rp" << std::setw(9) << "swd_hv" << std::setw(9)
-              << "psd" << std::setw(9) << "psd_rp" << "\n";
+              << "psd" << std::setw(9) << "psd_rp" << std::setw(9) << "psd_gf" << std::setw(9) << "psd_o8" << "\n";
     int ran = 0;
     for (const Entry& e : set) {
         FitOptions o;
@@ -106,11 +106,19 @@ TEST(DevSet, MeasureDefaults) {
         const FitResult fit = fit_example(e.image, o);
         const Plane syn = image_luminance(synthesize(fit, fit.width, fit.height));
         const StructureMetrics m = structure_metrics(fit.example, syn);
+        // The synthesis' psd_distance over 8 other realisations (origins far apart): how much of it is the
+        // realisation's periodogram noise, to set beside the Gaussian-field floor psd_gf.
+        double psd_o8 = 0.0;
+        for (int i = 1; i <= 8; ++i) {
+            const glm::dvec2 origin(4096.0 * i, 2731.0 * i);  // texture units
+            psd_o8 += psd_distance(fit.example, image_luminance(synthesize(fit, fit.width, fit.height, origin))) / 8.0;
+        }
         std::cout << std::left << std::setw(22) << ("[ measured ] " + e.name) << std::right << std::setw(9)
                   << (std::to_string(fit.width) + "x" + std::to_string(fit.height)) << std::fixed
                   << std::setprecision(3) << std::setw(8) << m.structure_score << std::setprecision(4) << std::setw(9)
                   << m.swd << std::setw(9) << m.swd_random_phase << std::setw(9) << m.swd_halves << std::setw(9)
-                  << m.psd_distance << std::setw(9) << m.psd_distance_random_phase << "  " << fit.path << "\n";
+                  << m.psd_distance << std::setw(9) << m.psd_distance_random_phase << std::setw(9)
+                  << m.psd_distance_gaussian_field << std::setw(9) << psd_o8 << "  " << fit.path << "\n";
         if (jsonl.is_open()) {
             nlohmann::ordered_json j;
             j["photo"] = e.name;
@@ -124,10 +132,13 @@ TEST(DevSet, MeasureDefaults) {
             j["swd_halves"] = m.swd_halves;
             j["psd_distance"] = m.psd_distance;
             j["psd_distance_random_phase"] = m.psd_distance_random_phase;
+            j["psd_distance_gaussian_field"] = m.psd_distance_gaussian_field;
+            j["psd_distance_mean_8_origins"] = psd_o8;
             jsonl << j.dump() << "\n";
         }
         EXPECT_TRUE(std::isfinite(m.swd) && std::isfinite(m.psd_distance)) << e.name;
         EXPECT_GT(m.swd_random_phase, 0.0) << e.name;
+        EXPECT_TRUE(std::isfinite(m.psd_distance_gaussian_field) && std::isfinite(psd_o8)) << e.name;
         const StructureMetrics again = structure_metrics(fit.example, syn);
         EXPECT_EQ(again.swd, m.swd) << e.name;
         ++ran;

@@ -326,6 +326,57 @@ TEST(FitMetrics, StructureScoreSeparatesStructureFromRandomPhase) {
     EXPECT_THROW(patch_swd(Plane(7, 30), Plane(30, 30)), std::invalid_argument);
 }
 
+// The Gaussian-field baseline: a random realisation of the stationary Gaussian noise whose expected
+// periodogram is the example's. Its band powers average to the example's; one realisation is off by the
+// periodogram's own noise (which the random phase, keeping the exact magnitudes, does not have), and that
+// noise falls as the example grows (more frequencies per band).
+TEST(FitMetrics, GaussianFieldHasTheExamplesExpectedSpectrum) {
+    const Plane noise = generate_test_texture(TestTexture::Noise, 128, 128, 1);
+    const Plane bricks = generate_test_texture(TestTexture::Bricks, 128, 128, 1);
+    const Plane gf = gaussian_field(noise, 1);
+    ASSERT_EQ(gf.width, noise.width);
+    ASSERT_EQ(gf.height, noise.height);
+    EXPECT_NEAR(mean(gf), mean(noise), 1e-5);  // DC kept
+    EXPECT_EQ(gaussian_field(noise, 1).v, gf.v);  // deterministic
+    EXPECT_NE(gaussian_field(noise, 2).v, gf.v);
+    const auto bands = [](const Plane& p) {
+        std::vector<double> b = radial_log_psd(p);
+        for (double& v : b) v = std::pow(10.0, v);
+        return b;
+    };
+    // A dense spectrum (the generated noise): 32 realisations average to the example's bands. Band 0
+    // (about 50 frequencies) has a relative standard error near 0.035 over 32 (0.015 decades).
+    const std::vector<double> want = bands(noise);
+    std::vector<double> avg(kPsdBins, 0.0);
+    const int n = 32;
+    for (int i = 0; i < n; ++i) {
+        const std::vector<double> b = bands(gaussian_field(noise, 100 + i));
+        for (int k = 0; k < kPsdBins; ++k) avg[k] += b[k] / n;
+    }
+    // With psd_distance's floor (kPsdFloor x the strongest band): the smooth noise's deepest bands are
+    // the periodic + smooth decomposition's residue.
+    const double fl = kPsdFloor * *std::max_element(want.begin(), want.end());
+    double worst = 0.0;
+    for (int k = 0; k < kPsdBins; ++k) worst = std::max(worst, std::fabs(std::log10((avg[k] + fl) / (want[k] + fl))));
+    const Plane small = generate_test_texture(TestTexture::Noise, 64, 64, 1),
+                large = generate_test_texture(TestTexture::Noise, 256, 256, 1);
+    const double floor128 = psd_distance_gaussian_field(noise), rp = psd_distance(noise, random_phase(noise));
+    const double floor64 = psd_distance_gaussian_field(small), floor256 = psd_distance_gaussian_field(large);
+    const double bricks_floor = psd_distance_gaussian_field(bricks), bricks_rp = psd_distance(bricks, random_phase(bricks));
+    std::cout << "[ measured ] noise 128: mean of " << n << " Gaussian fields' bands within " << worst
+              << " decades of the example's; psd floor 64x64 " << floor64 << ", 128x128 " << floor128 << " (random phase "
+              << rp << "), 256x256 " << floor256 << "; bricks 128x128 (a line spectrum) " << bricks_floor
+              << " (random phase " << bricks_rp << ")\n";
+    EXPECT_LT(worst, 0.06);
+    // One realisation carries its periodogram noise, which the random phase does not have; it falls as the
+    // example grows; a spectrum of a few strong lines (the bricks' lattice harmonics) has far more of it.
+    EXPECT_GT(floor128, rp + 0.01);
+    EXPECT_GT(floor64, 1.5 * floor256);
+    EXPECT_GT(bricks_floor, 2.0 * floor128);
+    EXPECT_GT(bricks_floor, bricks_rp + 0.01);
+    EXPECT_EQ(structure_metrics(bricks, bricks).psd_distance_gaussian_field, bricks_floor);
+}
+
 // ---- The assembled asset ----
 
 // The fitted asset validates, round-trips through JSON, and its synthesis has the example's mean and
@@ -487,7 +538,7 @@ TEST_F(FitCli, FitsCompareAndWritesAReport) {
     for (const char* k : {"method", "gaussians", "blocks", "mean_block_psnr_db", "seconds", "log_spectrum_radial_db",
                           "log_spectrum_2d_db", "histogram_wasserstein", "autocorrelation_ssim", "structure_score",
                           "swd", "swd_random_phase", "swd_halves", "psd_distance", "psd_distance_random_phase",
-                          "lattice"})
+                          "psd_distance_gaussian_field", "lattice"})
         EXPECT_TRUE(j.contains(k)) << k;
     EXPECT_EQ(j["method"], "lm");
     EXPECT_EQ(j["gaussians"], 4);

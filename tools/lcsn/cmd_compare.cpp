@@ -62,6 +62,7 @@ int cmd_compare(int argc, char** argv) {
             j["swd_halves"] = s.swd_halves;
             j["psd_distance"] = s.psd_distance;
             j["psd_distance_random_phase"] = s.psd_distance_random_phase;
+            j["psd_distance_gaussian_field"] = s.psd_distance_gaussian_field;
             std::cout << j.dump() << "\n";
         } else {
             std::cout << "compare " << a << " " << b << " (" << pa.width << "x" << pa.height << ")\n"
@@ -75,7 +76,7 @@ int cmd_compare(int argc, char** argv) {
                       << std::defaultfloat << "  8x8 patch sliced Wasserstein       " << s.swd << " (random phase " << s.swd_random_phase
                       << ", halves " << s.swd_halves << ")\n"
                       << "  radial log-spectrum distance        " << s.psd_distance << " decades (random phase "
-                      << s.psd_distance_random_phase << ")\n"
+                      << s.psd_distance_random_phase << ", Gaussian field " << s.psd_distance_gaussian_field << ")\n"
                       << "  structure score                     ";
             if (std::isfinite(s.structure_score))
                 std::cout << std::setprecision(3) << s.structure_score

@@ -271,6 +271,7 @@ int cmd_fit(int argc, char** argv) {
             sm.swd = sm.swd_random_phase = sm.swd_halves = sm.structure_score = nan;
             sm.psd_distance = psd_distance(fit.example, syn_lum);
             sm.psd_distance_random_phase = psd_distance(fit.example, rp);
+            sm.psd_distance_gaussian_field = psd_distance_gaussian_field(fit.example);
         }
         const Lattice& lattice = fit.lattice;  // detect_lattice on the analysed crop, run by fit_example
 
@@ -348,6 +349,7 @@ int cmd_fit(int argc, char** argv) {
             j["swd_halves"] = num(sm.swd_halves);
             j["psd_distance"] = sm.psd_distance;
             j["psd_distance_random_phase"] = sm.psd_distance_random_phase;
+            j["psd_distance_gaussian_field"] = sm.psd_distance_gaussian_field;
             nlohmann::ordered_json lj;
             lj["found"] = lattice.found;
             if (lattice.found) {
@@ -388,7 +390,8 @@ int cmd_fit(int argc, char** argv) {
                       << "  structure score " << std::setprecision(3) << sm.structure_score << " (patch SWD "
                       << std::setprecision(4) << sm.swd << ", random phase " << sm.swd_random_phase << ", halves "
                       << sm.swd_halves << "); radial log-spectrum distance " << sm.psd_distance
-                      << " (random phase " << sm.psd_distance_random_phase << ")\n" << std::setprecision(2)
+                      << " (random phase " << sm.psd_distance_random_phase << ", Gaussian field "
+                      << sm.psd_distance_gaussian_field << ")\n" << std::setprecision(2)
                       << "  lattice: ";
             if (lattice.found)
                 std::cout << "period vectors (" << lattice.a.x << ", " << lattice.a.y << ") and (" << lattice.b.x << ", "

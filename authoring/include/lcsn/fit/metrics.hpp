@@ -47,6 +47,14 @@ double autocorrelation_ssim(const Plane& a, const Plane& b);
 //                 the mean kept): the best any Gaussian noise can do; the structure is gone;
 //   halves        one half of the example against the other (split across the longer side): the best
 //                 a synthesis can do at that size.
+// And, for the spectrum only:
+//   Gaussian field  a realisation of the stationary Gaussian noise whose *expected* periodogram is the
+//                 example's (the periodic component's DFT times the DFT of a unit white Gaussian noise
+//                 over sqrt(W H), seeds kGaussianFieldSeed + i; the mean kept). The random phase keeps
+//                 the example's exact magnitudes, so its psd_distance is ~0; any random synthesis, even
+//                 one whose expected spectrum is exactly the example's, also carries its realisation's
+//                 periodogram noise, and psd_distance_gaussian_field (the mean over
+//                 kGaussianFieldRealisations) is that floor at the example's size.
 // patch_swd         sliced Wasserstein distance (W1, image value units) of the distributions of 8 x 8
 //                   patches: kSwdProjections fixed random unit directions in R^64 (drawn once from
 //                   kSwdSeed), patches at a stride that keeps at most kSwdMaxPatches per image, the
@@ -71,6 +79,8 @@ constexpr int kSwdPatch = 8;
 constexpr int kSwdMaxPatches = 16384;
 constexpr unsigned long long kSwdSeed = 0x5eed5eedULL;
 constexpr unsigned long long kRandomPhaseSeed = 0x7a5eULL;
+constexpr unsigned long long kGaussianFieldSeed = 0x6a55ULL;
+constexpr int kGaussianFieldRealisations = 8;
 constexpr int kPsdBins = 16;
 constexpr double kPsdFloor = 1e-4;
 
@@ -81,10 +91,16 @@ struct StructureMetrics {
     double structure_score = 0.0;            // NaN when undefined (see above)
     double psd_distance = 0.0;               // example vs synthesis
     double psd_distance_random_phase = 0.0;  // example vs its random-phase version
+    double psd_distance_gaussian_field = 0.0;  // example vs Gaussian fields of its spectrum (mean)
 };
 
 // The random-phase version of a plane (same size, same mean, same periodogram of the periodic component).
 Plane random_phase(const Plane& example, unsigned long long seed = kRandomPhaseSeed);
+// A Gaussian field of a plane's spectrum (same size and mean; expected periodogram of the periodic
+// component = the plane's).
+Plane gaussian_field(const Plane& example, unsigned long long seed);
+// psd_distance of the example against kGaussianFieldRealisations Gaussian fields of its spectrum, averaged.
+double psd_distance_gaussian_field(const Plane& example);
 // The two halves of a plane across its longer side (left / right when W >= H, else top / bottom).
 void split_halves(const Plane& p, Plane& first, Plane& second);
 // Throws std::invalid_argument when a plane is smaller than 8 x 8.
