@@ -13,6 +13,7 @@
 #include <fstream>
 #include <iomanip>
 #include <iostream>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -107,9 +108,11 @@ TEST(DevSet, MeasureDefaults) {
         const Plane syn = image_luminance(synthesize(fit, fit.width, fit.height));
         const StructureMetrics m = structure_metrics(fit.example, syn);
         // The synthesis' psd_distance over 8 other realisations (origins far apart): how much of it is the
-        // realisation's periodogram noise, to set beside the Gaussian-field floor psd_gf.
-        double psd_o8 = 0.0;
-        for (int i = 1; i <= 8; ++i) {
+        // realisation's periodogram noise, to set beside the Gaussian-field floor psd_gf. Only for the
+        // documentation run (LCSN_DEVSET_OUT): 8 more syntheses per photo would slow CI's sanitizer run.
+        double psd_o8 = std::numeric_limits<double>::quiet_NaN();
+        if (jsonl.is_open()) psd_o8 = 0.0;
+        for (int i = 1; i <= 8 && jsonl.is_open(); ++i) {
             const glm::dvec2 origin(4096.0 * i, 2731.0 * i);  // texture units
             psd_o8 += psd_distance(fit.example, image_luminance(synthesize(fit, fit.width, fit.height, origin))) / 8.0;
         }
@@ -138,7 +141,8 @@ TEST(DevSet, MeasureDefaults) {
         }
         EXPECT_TRUE(std::isfinite(m.swd) && std::isfinite(m.psd_distance)) << e.name;
         EXPECT_GT(m.swd_random_phase, 0.0) << e.name;
-        EXPECT_TRUE(std::isfinite(m.psd_distance_gaussian_field) && std::isfinite(psd_o8)) << e.name;
+        EXPECT_TRUE(std::isfinite(m.psd_distance_gaussian_field)) << e.name;
+        if (jsonl.is_open()) EXPECT_TRUE(std::isfinite(psd_o8)) << e.name;
         const StructureMetrics again = structure_metrics(fit.example, syn);
         EXPECT_EQ(again.swd, m.swd) << e.name;
         ++ran;
@@ -151,7 +155,8 @@ TEST(DevSet, MeasureDefaults) {
 // judge), the near-regular ones structure_score >= 0.5. Deterministic. DISABLED_ because today's
 // pipeline does not reach them (docs/by-example.md section 9 has the numbers); run it with
 // --gtest_also_run_disabled_tests, and enable it when the lattice-following structure lands. The
-// thresholds are the issue's: do not lower them.
+// thresholds are the issue's: do not lower them. Note (section 9): on 13 of the 18 photos even a
+// Gaussian field of the photo's exact spectrum misses the psd threshold (psd_distance_gaussian_field).
 TEST(DevSet, DISABLED_StructureTargets) {
     lcsn::test::TempDir tmp("devset-targets");
     const std::vector<Entry> set = dev_set(tmp.path);
