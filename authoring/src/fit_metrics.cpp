@@ -210,13 +210,25 @@ Plane random_phase(const Plane& example, unsigned long long seed) {
     return detail::idft_real(f);
 }
 
-Plane gaussian_field(const Plane& example, unsigned long long seed) {
+namespace {
+
+// |DFT| of the example's periodic component over sqrt(W H) (DC: the DFT itself, so the mean is kept).
+cv::Mat gaussian_field_amplitudes(const Plane& example) {
     if (example.width < 1 || example.height < 1) throw std::invalid_argument("gaussian_field: empty plane");
-    const Plane per = periodic_smooth(example).periodic;
-    cv::Mat f = detail::dft_of(per);
+    cv::Mat f = detail::dft_of(periodic_smooth(example).periodic);
+    const double norm = 1.0 / std::sqrt(double(example.width) * example.height);  // E|G|^2 = W H
+    for (int y = 0; y < f.rows; ++y) {
+        cv::Vec2d* fr = f.ptr<cv::Vec2d>(y);
+        for (int x = 0; x < f.cols; ++x)
+            if (x != 0 || y != 0) fr[x] = cv::Vec2d(std::hypot(fr[x][0], fr[x][1]) * norm, 0.0);
+    }
+    return f;
+}
+
+Plane gaussian_field_from(const cv::Mat& amplitudes, int width, int height, unsigned long long seed) {
     // A unit white Gaussian noise by Box-Muller from mt19937_64 (std::normal_distribution's algorithm is
     // the library's choice, so it would not give the same field everywhere).
-    Plane noise(example.width, example.height);
+    Plane noise(width, height);
     std::mt19937_64 rng(seed);
     const auto uniform = [&] { return (double(rng() >> 11) + 0.5) * (1.0 / 9007199254740992.0); };
     for (size_t i = 0; i < noise.v.size(); i += 2) {
@@ -224,24 +236,28 @@ Plane gaussian_field(const Plane& example, unsigned long long seed) {
         noise.v[i] = static_cast<float>(r * std::cos(a));
         if (i + 1 < noise.v.size()) noise.v[i + 1] = static_cast<float>(r * std::sin(a));
     }
-    const cv::Mat g = detail::dft_of(noise);
-    const double norm = 1.0 / std::sqrt(double(example.width) * example.height);  // E|G|^2 = W H
-    for (int y = 0; y < f.rows; ++y) {
-        cv::Vec2d* fr = f.ptr<cv::Vec2d>(y);
-        const cv::Vec2d* gr = g.ptr<cv::Vec2d>(y);
-        for (int x = 0; x < f.cols; ++x) {
-            if (x == 0 && y == 0) continue;  // DC: the mean, kept
-            const double a = std::hypot(fr[x][0], fr[x][1]) * norm;
-            fr[x] = cv::Vec2d(a * gr[x][0], a * gr[x][1]);
-        }
+    cv::Mat g = detail::dft_of(noise);
+    for (int y = 0; y < g.rows; ++y) {
+        cv::Vec2d* gr = g.ptr<cv::Vec2d>(y);
+        const cv::Vec2d* ar = amplitudes.ptr<cv::Vec2d>(y);
+        for (int x = 0; x < g.cols; ++x)
+            gr[x] = (x == 0 && y == 0) ? ar[x] : cv::Vec2d(ar[x][0] * gr[x][0], ar[x][0] * gr[x][1]);
     }
-    return detail::idft_real(f);
+    return detail::idft_real(g);
+}
+
+}  // namespace
+
+Plane gaussian_field(const Plane& example, unsigned long long seed) {
+    return gaussian_field_from(gaussian_field_amplitudes(example), example.width, example.height, seed);
 }
 
 double psd_distance_gaussian_field(const Plane& example) {
+    const cv::Mat amplitudes = gaussian_field_amplitudes(example);
     double s = 0.0;
     for (int i = 0; i < kGaussianFieldRealisations; ++i)
-        s += psd_distance(example, gaussian_field(example, kGaussianFieldSeed + static_cast<unsigned long long>(i)));
+        s += psd_distance(example, gaussian_field_from(amplitudes, example.width, example.height,
+                                                       kGaussianFieldSeed + static_cast<unsigned long long>(i)));
     return s / kGaussianFieldRealisations;
 }
 
