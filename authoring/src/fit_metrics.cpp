@@ -19,6 +19,11 @@ namespace lcsn::fit {
 
 namespace {
 
+constexpr double kTwoPi = 2.0 * 3.14159265358979323846;
+
+// A uniform double in (0, 1) from the top 53 bits of one mt19937_64 word: never 0, so log() is finite.
+double open_uniform(std::mt19937_64& rng) { return (double(rng() >> 11) + 0.5) * (1.0 / 9007199254740992.0); }
+
 void check_pair(const Plane& a, const Plane& b) {
     if (a.width != b.width || a.height != b.height)
         throw std::invalid_argument("the images are " + std::to_string(a.width) + "x" + std::to_string(a.height) +
@@ -230,9 +235,8 @@ Plane gaussian_field_from(const cv::Mat& amplitudes, int width, int height, unsi
     // the library's choice, so it would not give the same field everywhere).
     Plane noise(width, height);
     std::mt19937_64 rng(seed);
-    const auto uniform = [&] { return (double(rng() >> 11) + 0.5) * (1.0 / 9007199254740992.0); };
     for (size_t i = 0; i < noise.v.size(); i += 2) {
-        const double r = std::sqrt(-2.0 * std::log(uniform())), a = 2.0 * 3.14159265358979323846 * uniform();
+        const double r = std::sqrt(-2.0 * std::log(open_uniform(rng))), a = kTwoPi * open_uniform(rng);
         noise.v[i] = static_cast<float>(r * std::cos(a));
         if (i + 1 < noise.v.size()) noise.v[i + 1] = static_cast<float>(r * std::sin(a));
     }
@@ -304,12 +308,11 @@ const cv::Mat& projections() {
         const int d = kSwdPatch * kSwdPatch;
         cv::Mat m(d, kSwdProjections, CV_32F);
         std::mt19937_64 rng(kSwdSeed);
-        const auto uniform = [&] { return (double(rng() >> 11) + 0.5) * (1.0 / 9007199254740992.0); };
         for (int c = 0; c < kSwdProjections; ++c) {
             std::vector<double> v(d);
             double n2 = 0.0;
             for (int k = 0; k < d; ++k) {  // Box-Muller: a Gaussian vector, normalised
-                v[k] = std::sqrt(-2.0 * std::log(uniform())) * std::cos(2.0 * 3.14159265358979323846 * uniform());
+                v[k] = std::sqrt(-2.0 * std::log(open_uniform(rng))) * std::cos(kTwoPi * open_uniform(rng));
                 n2 += v[k] * v[k];
             }
             for (int k = 0; k < d; ++k) m.at<float>(k, c) = static_cast<float>(v[k] / std::sqrt(n2));
