@@ -14,9 +14,10 @@
 //                                       range of the unfiltered gradient over the same points)
 // (the filtered gradient sums terms of the unfiltered one's size that cancel: its float rounding
 // scales with them, not with the result, e.g. 3e-8 on a lattice whose filtered gradient spans 6e-9).
-// The shader takes each Gaussian's whitening matrix as the Cholesky factor of its packed precision
-// matrix (the reference stores W = diag(1/s) R^T); both give the same m' and det(I + K) in exact
-// arithmetic, so what differs is float rounding, as for the driver's exp / cos / sin.
+// The shader convolves each Gaussian in the frame of its packed precision matrix P (docs/model.md
+// 12.2, "What the shaders evaluate"), the reference in its whitened frame (W = diag(1/s) R^T); both
+// give the same m' and det(I + K) in exact arithmetic, so what differs is float rounding, as for the
+// driver's exp / cos / sin.
 //
 // Mesa llvmpipe ends every loop of an invocation once 65535 loop iterations have run in all
 // (LP_MAX_TGSI_LOOP_ITERATIONS; LlvmpipeLimits.LoopIterationLimitOf65535PerInvocation), and the

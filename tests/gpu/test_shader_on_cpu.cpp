@@ -199,10 +199,14 @@ TEST(ShaderOnCpu, SpecializedValuesReachTheEvaluator) {
 
 namespace {
 // lcsn_eval_filtered, the library's own logic on the CPU, against evaluate_filtered. Not bit-exact by
-// design: the shader takes each Gaussian's whitening matrix as the Cholesky factor of its packed
-// precision matrix (the reference stores W = diag(1/s) R^T; both give the same m' and det(I + K) in
-// exact arithmetic). Held to the GPU parity tolerances (test_filter_parity.cpp), so that a failure
-// there that passes here is the driver's arithmetic, not the library's logic.
+// design: the shader convolves each Gaussian in the frame of its packed precision matrix P
+// ((Sigma + Sigma_q)^-1 = (P + det P adj(Sigma_q)) / d), the reference in its whitened frame
+// (W = diag(1/s) R^T); both give the same m' and det(I + K) in exact arithmetic. Held to the GPU
+// parity tolerances (test_filter_parity.cpp), the gradient's scale included: the larger of the
+// filtered and the unfiltered gradient's range over the case. Where a footprint averages a regular
+// lattice flat, the filtered gradient is a sum of terms of the unfiltered one's size that cancel,
+// and the reference's own float rounding, against the same formula in double precision, is of that
+// size (8e-8 on lattice-constant-weights at 1 cell, whose filtered gradient spans 5e-9).
 TEST(ShaderOnCpu, EvalFilteredMatchesTheReference) {
     int cases = 0;
     for (const TestTexture& t : all_textures()) {
@@ -221,14 +225,18 @@ TEST(ShaderOnCpu, EvalFilteredMatchesTheReference) {
                 const glm::vec2 dy = aniso ? glm::vec2(-a / 16.f * s, a / 16.f * c) : glm::vec2(0.f, a);
                 std::vector<Sample> ref;
                 std::vector<glm::vec3> out;
-                double glo = 1e300, ghi = -1e300;
+                double glo = 1e300, ghi = -1e300, ulo = 1e300, uhi = -1e300;
                 for (const Point& p : grid_points({-1000000.0, 1000000.0}, t.step, kWidth)) {
                     ref.push_back(evaluate_filtered(t.compiled, p, dx, dy));
                     out.push_back(lcsn_shader::lcsn_eval_filtered(p.cell, p.offset, dx, dy));
                     glo = std::min({glo, double(ref.back().gradient.x), double(ref.back().gradient.y)});
                     ghi = std::max({ghi, double(ref.back().gradient.x), double(ref.back().gradient.y)});
+                    const Sample u = evaluate(t.compiled, p);
+                    ulo = std::min({ulo, double(u.gradient.x), double(u.gradient.y)});
+                    uhi = std::max({uhi, double(u.gradient.x), double(u.gradient.y)});
                 }
-                const double vtol = 1e-4 * 6.0 * t.compiled.output.amplitude, gtol = 1e-4 * std::max(ghi - glo, 1e-6);
+                const double vtol = 1e-4 * 6.0 * t.compiled.output.amplitude,
+                             gtol = 1e-4 * std::max({ghi - glo, uhi - ulo, 1e-6});
                 double ev = 0, eg = 0;
                 for (size_t i = 0; i < ref.size(); ++i) {
                     ev = std::max(ev, double(std::fabs(out[i].x - ref[i].value)));

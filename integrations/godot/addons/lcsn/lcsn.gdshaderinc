@@ -1505,53 +1505,56 @@ float lcsn_impl_spot_ratio(vec4 fa, float det_c, float lmin_c) {
     return sqrt(min(r2, 1.0));
 }
 
-// Filtered kernel value and gradient at q (kernel coordinates): each Gaussian of covariance Sigma
-// convolved with the footprint Sigma_q = a0 a0^T + a1 a1^T (kernel coordinates), in the whitened
-// frame u = W e (W^T W = P, W the Cholesky factor of the packed precision matrix), the taper
-// applied to the result: A c (exp(-m'/2) - alpha + beta m') for m' < m_max, c = 1 / sqrt(det(I + K)).
+// One Gaussian (ga = (amp, cx, cy, pxx), pc = (pxy, pyy): precision P, covariance Sigma = P^-1)
+// convolved with the footprint Sigma_q (sq = (sxx, sxy, syy, det Sigma_q), kernel coordinates), tapered:
+// A c (exp(-m'/2) - alpha + beta m') for m' < m_max, and its gradient A c (2 beta - exp(-m'/2)) v'.
+// For 2 x 2 matrices (Sigma + Sigma_q)^-1 = (P + D adj(Sigma_q)) / d and det(I + K) = d, with
+// D = det P and d = 1 + tr(P Sigma_q) + D det Sigma_q; so m' = (m + D e^T adj(Sigma_q) e) / d,
+// v' = (P e + D adj(Sigma_q) e) / d and c = 1 / sqrt(d): one inversesqrt, a sum of non-negative
+// terms (no cancellation), the same values as the whitened frame of the reference (docs/model.md 12).
+vec3 lcsn_impl_gaussian_filtered(vec4 ga, vec2 pc, vec2 q, vec4 sq, vec3 cut) {
+    vec3 s = vec3(0.0, 0.0, 0.0);
+    float ex = q.x - ga.y;
+    float ey = q.y - ga.z;
+    float px = ga.w * ex + pc.x * ey;               // P e
+    float py = pc.x * ex + pc.y * ey;
+    float ax = sq.z * ex - sq.y * ey;               // adj(Sigma_q) e
+    float ay = sq.x * ey - sq.y * ex;
+    float det_p = max(ga.w * pc.y - pc.x * pc.x, 0.0);
+    float r = inversesqrt(1.0 + ga.w * sq.x + 2.0 * pc.x * sq.y + pc.y * sq.z + det_p * sq.w);
+    float inv = r * r;
+    float vx = (px + det_p * ax) * inv;
+    float vy = (py + det_p * ay) * inv;
+    float m = ex * vx + ey * vy;
+    if (m < cut.x) {
+        float e = exp(-0.5 * m);
+        float amp = ga.x * r;
+        s.x = amp * (e - cut.y + cut.z * m);
+        float gf = amp * (2.0 * cut.z - e);
+        s.y = gf * vx;
+        s.z = gf * vy;
+    }
+    return s;
+}
+
+// Filtered kernel value and gradient at q (kernel coordinates): each Gaussian convolved with the
+// footprint Sigma_q = a0 a0^T + a1 a1^T (kernel coordinates; lcsn_impl_gaussian_filtered), the
+// Gaussians read in pairs as by lcsn_impl_kernel.
 vec3 lcsn_impl_kernel_filtered(int block, int count, vec3 cut, vec2 q, vec2 a0, vec2 a1) {
+    float cr = a0.x * a1.y - a0.y * a1.x;
+    vec4 sq = vec4(a0.x * a0.x + a1.x * a1.x, a0.x * a0.y + a1.x * a1.y, a0.y * a0.y + a1.y * a1.y, cr * cr);
     vec3 s = vec3(0.0, 0.0, 0.0);
     int n = min(count, LCSN_MAX_GAUSSIANS);
+    int pair = block;                  // Gaussian i in the LCSN_GAUSS_SIZE vec4 at pair, slot i & 1
     for (int i = 0; i < n; ++i) {
-        int pair = block + LCSN_GAUSS_SIZE * (i / 2);
-        vec4 ga = lcsn_fetch(pair + LCSN_GAUSS_FIRST);
+        int odd = i & 1;
         vec4 gp = lcsn_fetch(pair + LCSN_GAUSS_CROSS);
         vec2 pc = gp.xy;
-        if ((i & 1) == 1) {
-            ga = lcsn_fetch(pair + LCSN_GAUSS_SECOND);
+        if (odd == 1) {
             pc = gp.zw;
         }
-        // ga = (amp, cx, cy, pxx), pc = (pxy, pyy); W = [[w00, w01], [0, w11]].
-        float w00 = sqrt(ga.w);
-        float w01 = pc.x / w00;
-        float w11 = sqrt(max(pc.y - w01 * w01, 0.0));
-        float ex = q.x - ga.y;
-        float ey = q.y - ga.z;
-        float u0 = w00 * ex + w01 * ey;
-        float u1 = w11 * ey;
-        float h0x = w00 * a0.x + w01 * a0.y;
-        float h0y = w11 * a0.y;
-        float h1x = w00 * a1.x + w01 * a1.y;
-        float h1y = w11 * a1.y;
-        float k00 = h0x * h0x + h1x * h1x;
-        float k11 = h0y * h0y + h1y * h1y;
-        float k01 = h0x * h0y + h1x * h1y;
-        float cr = h0x * h1y - h0y * h1x;
-        float inv = 1.0 / (1.0 + k00 + k11 + cr * cr);
-        float n00 = (1.0 + k11) * inv;
-        float n11 = (1.0 + k00) * inv;
-        float n01 = -k01 * inv;
-        float v0 = n00 * u0 + n01 * u1;
-        float v1 = n01 * u0 + n11 * u1;
-        float m = u0 * v0 + u1 * v1;
-        if (m < cut.x) {
-            float e = exp(-0.5 * m);
-            float amp = ga.x * sqrt(inv);
-            s.x = s.x + amp * (e - cut.y + cut.z * m);
-            float gf = amp * (2.0 * cut.z - e);
-            s.y = s.y + gf * (w00 * v0);
-            s.z = s.z + gf * (w01 * v0 + w11 * v1);
-        }
+        s = s + lcsn_impl_gaussian_filtered(lcsn_fetch(pair + LCSN_GAUSS_FIRST + odd * (LCSN_GAUSS_SECOND - LCSN_GAUSS_FIRST)), pc, q, sq, cut);
+        pair = pair + odd * LCSN_GAUSS_SIZE;
     }
     return s;
 }
