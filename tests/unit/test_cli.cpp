@@ -501,6 +501,36 @@ TEST_F(Cli, InputErrorsExitOneAndLeaveNothing) {
     expect_only({"a.lcsn.json", "bad.lcsn.json", "trunc.lcsn.json", "deep.lcsn.json", "out.png"});
 }
 
+// `lcsn bench --filter --footprints LIST`: one line per configuration and listed footprint, in the
+// listed order; a bad list or --footprints without --filter is a usage error naming the option.
+TEST_F(Cli, BenchFilterFootprints) {
+    const std::vector<CmdResult> r = run_all({"bench --backend cpu --filter --json --size 8x8 --repeat 1 --footprints 0.5,2",
+                                              "bench --backend cpu --filter --size 8x8 --footprints 0,1",
+                                              "bench --backend cpu --filter --size 8x8 --footprints 1,abc",
+                                              "bench --backend cpu --size 8x8 --footprints 1"});
+    ASSERT_EQ(r[0].rc, 0) << r[0].err;
+    std::istringstream lines(r[0].out);
+    std::string line;
+    std::vector<double> seen;
+    while (std::getline(lines, line)) {
+        const nlohmann::json j = nlohmann::json::parse(line);
+        EXPECT_EQ(j["mode"], "filter");
+        seen.push_back(j["footprint_cells"].get<double>());
+        EXPECT_GT(j["filtered_seconds"].get<double>(), 0.0);
+    }
+    ASSERT_FALSE(seen.empty());
+    ASSERT_EQ(seen.size() % 2, 0u);
+    for (size_t i = 0; i < seen.size(); ++i) EXPECT_EQ(seen[i], i % 2 == 0 ? 0.5 : 2.0) << i;
+    for (size_t i = 1; i < r.size(); ++i) {
+        EXPECT_EQ(r[i].rc, 2) << r[i].err;
+        EXPECT_NE(r[i].err.find("--footprints"), std::string::npos) << r[i].err;
+        EXPECT_TRUE(r[i].out.empty()) << r[i].out;
+    }
+    EXPECT_NE(r[1].err.find("Value 0 not in range"), std::string::npos) << r[1].err;
+    EXPECT_NE(r[2].err.find("abc"), std::string::npos) << r[2].err;
+    EXPECT_NE(r[3].err.find("applies to --filter only"), std::string::npos) << r[3].err;
+}
+
 TEST_F(Cli, BenchJson) {
     const CmdResult r = run("bench --backend cpu --json --size 128x128 --repeat 1");
     ASSERT_EQ(r.rc, 0) << r.err;

@@ -44,10 +44,12 @@ struct BenchArgs {
     std::string asset;
     double scale = 0.0;              // set only when scale_given (else RenderParams{} default)
     bool scale_given = false;
+    bool footprints_given = false;
     std::string shader = "generic";  // generic | specialized | all (backend gl)
     std::vector<std::string> defines;  // NAME=VALUE library options (backend gl, --asset)
     std::string features = "asset";  // backend gl: asset (options from the data's feature bits) | all
     bool filter = false;             // filtered vs unfiltered point evaluation (CPU or GL)
+    std::vector<double> footprints{0.1, 1.0, 4.0, 20.0};  // --filter: footprints in cells per pixel
     std::string outputs = "value+gradient";  // --asset --backend gl: lcsn_eval_uv | value: lcsn_eval_value_uv
 };
 
@@ -290,10 +292,10 @@ int bench_gl(const BenchArgs& a, int w, int h) {
 }
 
 // `--filter`: the point evaluator against evaluate_filtered (docs/model.md section 12) on the standard
-// configurations, each pixel's footprint (scale, 0), (0, scale) with scale = 0.1, 1, 4 and 20 cells per
-// pixel, both per pixel on the same image; the ratio is the filtered cost over the unfiltered.
+// configurations, each pixel's footprint (scale, 0), (0, scale) with scale = each of --footprints (default
+// 0.1, 1, 4 and 20) cells per pixel, both per pixel on the same image; the ratio is the filtered cost
+// over the unfiltered.
 int bench_filter(const BenchArgs& a, RenderParams base) {
-    constexpr double kFootprints[] = {0.1, 1.0, 4.0, 20.0};
     if (!a.json)
         std::printf("lcsn bench --filter: backend cpu, %dx%d pixels, per-pixel point evaluator, best of %d; "
                     "footprint = pixel = N cells, sigma_f %.2f pixels\n",
@@ -301,7 +303,7 @@ int bench_filter(const BenchArgs& a, RenderParams base) {
     bool header = false;
     for (const bench::BenchConfig& c : bench::standard_configs()) {
         const CompiledTexture tex = compile(c.texture);
-        for (double f : kFootprints) {
+        for (double f : a.footprints) {
             RenderParams rp = base;
             rp.scale = f;
             rp.splat = false;
@@ -343,10 +345,9 @@ int bench_filter(const BenchArgs& a, RenderParams base) {
 }
 
 // `--filter --backend gl`: lcsn_eval_uv_filtered against lcsn_eval_uv on the standard configurations,
-// footprint = pixel = 0.1, 1, 4 and 20 cells, same target, frames timed to glFinish (best of --repeat
+// footprint = pixel = each of --footprints cells, same target, frames timed to glFinish (best of --repeat
 // after a warm-up); the ratio is the filtered frame time over the unfiltered one.
 int bench_filter_gl(const BenchArgs& a, int w, int h) {
-    constexpr double kFootprints[] = {0.1, 1.0, 4.0, 20.0};
     GlBench gb(w, h, a.features == "asset");
     const std::string rs = gb.ctx->info().renderer;
     const double pixels = static_cast<double>(w) * h;
@@ -357,7 +358,7 @@ int bench_filter_gl(const BenchArgs& a, int w, int h) {
     bool header = false;
     for (const bench::BenchConfig& c : bench::standard_configs()) {
         const CompiledTexture tex = compile(c.texture);
-        for (double f : kFootprints) {
+        for (double f : a.footprints) {
             const double u = gb.measure(tex, {0.0, 0.0}, f, a.repeat, false);
             const double fl = gb.measure(tex, {0.0, 0.0}, f, a.repeat, true);
             const double rho = filter_std_ratio(tex, 0, make_footprint(glm::vec2(float(f), 0.f), glm::vec2(0.f, float(f)),
@@ -583,6 +584,7 @@ int run_bench(const BenchArgs& a) {
     const double pixels = static_cast<double>(base.width) * base.height;
     if (a.outputs != "value+gradient" && (a.filter || a.asset.empty() || a.backend != "gl"))
         throw UsageError("--outputs applies to --asset --backend gl only (without --filter)");
+    if (!a.filter && a.footprints_given) throw UsageError("--footprints applies to --filter only");
     if (a.filter) {
         if (a.size.empty()) base.width = base.height = 256;
         if (a.backend == "gl") return bench_filter_gl(a, base.width, base.height);
@@ -685,8 +687,13 @@ int cmd_bench(int argc, char** argv) {
                    "gl::feature_defines; default) or all (every feature compiled in)")
         ->check(CLI::IsMember({"asset", "all"}));
     app.add_flag("--filter", ba.filter,
-                 "Cost of the filtered evaluation against the unfiltered one for footprints of 0.1, 1, 4 and 20 "
+                 "Cost of the filtered evaluation against the unfiltered one for each footprint of --footprints "
                  "cells (cpu: evaluate_filtered; gl: lcsn_eval_uv_filtered; default size 256x256)");
+    app.add_option("--footprints", ba.footprints,
+                   "With --filter: the footprints measured, in cells per pixel, comma-separated "
+                   "(each 0.0001 to 10000; default 0.1,1,4,20)")
+        ->delimiter(',')
+        ->check(CLI::Range(1e-4, 1e4));
     app.add_option("--outputs", ba.outputs,
                    "With --asset --backend gl: value+gradient (lcsn_eval_uv, what a material with a normal map "
                    "calls; default) or value (lcsn_eval_value_uv: the value alone, the peer gn-perf's work); "
@@ -696,6 +703,7 @@ int cmd_bench(int argc, char** argv) {
                    "With --asset --backend gl: a library option NAME=VALUE (e.g. LCSN_ENABLE_LRP=0), repeatable");
     if (const int exit_code = parse_command_line(app, argc, argv, "bench"); exit_code >= 0) return exit_code;
     ba.scale_given = app.count("--scale") > 0;
+    ba.footprints_given = app.count("--footprints") > 0;
     return run_command(app, "bench", [&] { return run_bench(ba); });
 }
 
