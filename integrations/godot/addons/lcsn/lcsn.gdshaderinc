@@ -492,15 +492,20 @@ int lcsn_impl_layer_record(int layer) {
 vec3 lcsn_impl_kernel(int block, int count, vec3 cut, vec2 q) {
     vec3 s = vec3(0.0, 0.0, 0.0);
     int n = min(count, LCSN_MAX_GAUSSIANS);
-    int pair = block;                  // Gaussians i, i + 1 in the LCSN_GAUSS_SIZE vec4 at pair
-    for (int i = 0; i < n; i += 2) {
-        vec4 ga = lcsn_fetch(pair + LCSN_GAUSS_FIRST);
+    int pair = block;                  // Gaussian i in the LCSN_GAUSS_SIZE vec4 at pair, slot i & 1
+    for (int i = 0; i < n; ++i) {
+        int odd = i & 1;
+        vec4 ga = lcsn_fetch(pair + LCSN_GAUSS_FIRST + odd * (LCSN_GAUSS_SECOND - LCSN_GAUSS_FIRST));
         vec4 gp = lcsn_fetch(pair + LCSN_GAUSS_CROSS);
-        // Gaussian i: (amp, cx, cy, pxx) = ga, (pxy, pyy) = gp.xy
+        // Gaussian i: (amp, cx, cy, pxx) = ga, (pxy, pyy) = gp.xy (i even) or gp.zw (i odd)
+        vec2 pc = gp.xy;
+        if (odd == 1) {
+            pc = gp.zw;
+        }
         float ex = q.x - ga.y;
         float ey = q.y - ga.z;
-        float px = ga.w * ex + gp.x * ey;
-        float py = gp.x * ex + gp.y * ey;
+        float px = ga.w * ex + pc.x * ey;
+        float py = pc.x * ex + pc.y * ey;
         float m = ex * px + ey * py;
         if (m < cut.x) {
             float e = exp(-0.5 * m);
@@ -509,23 +514,7 @@ vec3 lcsn_impl_kernel(int block, int count, vec3 cut, vec2 q) {
             s.y = s.y + gf * px;
             s.z = s.z + gf * py;
         }
-        if (i + 1 < n) {
-            vec4 gb = lcsn_fetch(pair + LCSN_GAUSS_SECOND);
-            // Gaussian i + 1: (amp, cx, cy, pxx) = gb, (pxy, pyy) = gp.zw
-            float ex2 = q.x - gb.y;
-            float ey2 = q.y - gb.z;
-            float px2 = gb.w * ex2 + gp.z * ey2;
-            float py2 = gp.z * ex2 + gp.w * ey2;
-            float m2 = ex2 * px2 + ey2 * py2;
-            if (m2 < cut.x) {
-                float e2 = exp(-0.5 * m2);
-                s.x = s.x + gb.x * (e2 - cut.y + cut.z * m2);
-                float gf2 = gb.x * (2.0 * cut.z - e2);
-                s.y = s.y + gf2 * px2;
-                s.z = s.z + gf2 * py2;
-            }
-        }
-        pair = pair + LCSN_GAUSS_SIZE;
+        pair = pair + odd * LCSN_GAUSS_SIZE;
     }
     return s;
 }
