@@ -1502,8 +1502,8 @@ float lcsn_impl_spot_ratio(vec4 fa, float det_c, float lmin_c) {
 // A c (exp(-m'/2) - alpha + beta m') for m' < m_max, and its gradient A c (2 beta - exp(-m'/2)) v'.
 // For 2 x 2 matrices (Sigma + Sigma_q)^-1 = (P + D adj(Sigma_q)) / d and det(I + K) = d, with
 // D = det P and d = 1 + tr(P Sigma_q) + D det Sigma_q; so m' = (m + D e^T adj(Sigma_q) e) / d,
-// v' = (P e + D adj(Sigma_q) e) / d and c = 1 / sqrt(d): one inversesqrt, a sum of non-negative
-// terms (no cancellation), the same values as the whitened frame of the reference (docs/model.md 12).
+// v' = (P e + D adj(Sigma_q) e) / d and c = 1 / sqrt(d): one inversesqrt, sums of non-negative
+// terms (only D itself subtracts), the values of the reference's whitened frame (docs/model.md 12.2).
 vec3 lcsn_impl_gaussian_filtered(vec4 ga, vec2 pc, vec2 q, vec4 sq, vec3 cut) {
     vec3 s = vec3(0.0, 0.0, 0.0);
     float ex = q.x - ga.y;
@@ -1530,8 +1530,8 @@ vec3 lcsn_impl_gaussian_filtered(vec4 ga, vec2 pc, vec2 q, vec4 sq, vec3 cut) {
 }
 
 // Filtered kernel value and gradient at q (kernel coordinates): each Gaussian convolved with the
-// footprint Sigma_q = a0 a0^T + a1 a1^T (kernel coordinates; lcsn_impl_gaussian_filtered), the
-// Gaussians read in pairs as by lcsn_impl_kernel.
+// footprint Sigma_q = a0 a0^T + a1 a1^T (kernel coordinates; lcsn_impl_gaussian_filtered), one
+// Gaussian per iteration as in lcsn_impl_kernel.
 vec3 lcsn_impl_kernel_filtered(int block, int count, vec3 cut, vec2 q, vec2 a0, vec2 a1) {
     float cr = a0.x * a1.y - a0.y * a1.x;
     vec4 sq = vec4(a0.x * a0.x + a1.x * a1.x, a0.x * a0.y + a1.x * a1.y, a0.y * a0.y + a1.y * a1.y, cr * cr);
