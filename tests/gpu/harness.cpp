@@ -2,6 +2,7 @@
 
 #include "lcsn/specialize.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
@@ -365,6 +366,22 @@ std::vector<Point> grid_points(glm::dvec2 base, double step, int count) {
         pts.push_back(split_point(p));
     }
     return pts;
+}
+
+double gradient_range(const std::vector<Sample>& v) {
+    double lo = 1e300, hi = -1e300;
+    for (const Sample& s : v) {
+        lo = std::min({lo, static_cast<double>(s.gradient.x), static_cast<double>(s.gradient.y)});
+        hi = std::max({hi, static_cast<double>(s.gradient.x), static_cast<double>(s.gradient.y)});
+    }
+    return v.empty() ? 0.0 : hi - lo;
+}
+
+double unfiltered_gradient_range(const CompiledTexture& tex, const std::vector<Point>& pts) {
+    std::vector<Sample> r;
+    r.reserve(pts.size());
+    for (const Point& p : pts) r.push_back(evaluate(tex, p));
+    return gradient_range(r);
 }
 
 std::vector<float> run_points(const DialectSpec& d, DataPath path, const GpuData& data, int mode, int arg,

@@ -107,6 +107,12 @@ struct ErrorStat {
 // exactly like split_point.
 std::vector<Point> grid_points(glm::dvec2 base, double step, int count);
 
+// Range (max - min) of the gradient components of `v`; 0 when empty. The filtered parity tolerances
+// scale with it (test_filter_parity.cpp).
+double gradient_range(const std::vector<Sample>& v);
+// gradient_range of the unfiltered reference (evaluate) at `pts`.
+double unfiltered_gradient_range(const CompiledTexture& tex, const std::vector<Point>& pts);
+
 // Where results are reported (one line per case, collected by the tests and printed at the end).
 void report(const std::string& line);
 void print_report(const std::string& title);

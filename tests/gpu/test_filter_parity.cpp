@@ -104,15 +104,6 @@ std::string fmt(double v) {
 }
 
 // Compares GPU output with reference samples at the parity tolerances; returns (value, gradient) error / tol.
-double gradient_range(const std::vector<Sample>& v) {
-    double lo = 1e300, hi = -1e300;
-    for (const Sample& s : v) {
-        lo = std::min({lo, static_cast<double>(s.gradient.x), static_cast<double>(s.gradient.y)});
-        hi = std::max({hi, static_cast<double>(s.gradient.x), static_cast<double>(s.gradient.y)});
-    }
-    return v.empty() ? 0.0 : hi - lo;
-}
-
 // `unfiltered`: the gradient range of the unfiltered evaluation at the same points (0: not used).
 std::pair<double, double> check(const std::vector<float>& out, const std::vector<Sample>& ref, const TestTexture& t,
                                 const std::string& what, double unfiltered = 0.0) {
@@ -143,9 +134,7 @@ std::vector<Sample> filtered_reference(const TestTexture& t, const std::vector<P
     return r;
 }
 double unfiltered_range(const TestTexture& t, const std::vector<Point>& pts) {
-    std::vector<Sample> r;
-    for (const Point& p : pts) r.push_back(evaluate(t.compiled, p));
-    return gradient_range(r);
+    return unfiltered_gradient_range(t.compiled, pts);
 }
 
 bool full_matrix(const std::string& key) { return key == "glsl450"; }

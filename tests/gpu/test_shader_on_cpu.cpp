@@ -225,18 +225,13 @@ TEST(ShaderOnCpu, EvalFilteredMatchesTheReference) {
                 const glm::vec2 dy = aniso ? glm::vec2(-a / 16.f * s, a / 16.f * c) : glm::vec2(0.f, a);
                 std::vector<Sample> ref;
                 std::vector<glm::vec3> out;
-                double glo = 1e300, ghi = -1e300, ulo = 1e300, uhi = -1e300;
-                for (const Point& p : grid_points({-1000000.0, 1000000.0}, t.step, kWidth)) {
+                const std::vector<Point> pts = grid_points({-1000000.0, 1000000.0}, t.step, kWidth);
+                for (const Point& p : pts) {
                     ref.push_back(evaluate_filtered(t.compiled, p, dx, dy));
                     out.push_back(lcsn_shader::lcsn_eval_filtered(p.cell, p.offset, dx, dy));
-                    glo = std::min({glo, double(ref.back().gradient.x), double(ref.back().gradient.y)});
-                    ghi = std::max({ghi, double(ref.back().gradient.x), double(ref.back().gradient.y)});
-                    const Sample u = evaluate(t.compiled, p);
-                    ulo = std::min({ulo, double(u.gradient.x), double(u.gradient.y)});
-                    uhi = std::max({uhi, double(u.gradient.x), double(u.gradient.y)});
                 }
                 const double vtol = 1e-4 * 6.0 * t.compiled.output.amplitude,
-                             gtol = 1e-4 * std::max({ghi - glo, uhi - ulo, 1e-6});
+                             gtol = 1e-4 * std::max({gradient_range(ref), unfiltered_gradient_range(t.compiled, pts), 1e-6});
                 double ev = 0, eg = 0;
                 for (size_t i = 0; i < ref.size(); ++i) {
                     ev = std::max(ev, double(std::fabs(out[i].x - ref[i].value)));
