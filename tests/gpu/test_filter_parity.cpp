@@ -133,9 +133,6 @@ std::vector<Sample> filtered_reference(const TestTexture& t, const std::vector<P
     for (const Point& p : pts) r.push_back(evaluate_filtered(t.compiled, p, d.dpdx, d.dpdy));
     return r;
 }
-double unfiltered_range(const TestTexture& t, const std::vector<Point>& pts) {
-    return unfiltered_gradient_range(t.compiled, pts);
-}
 
 bool full_matrix(const std::string& key) { return key == "glsl450"; }
 
@@ -187,7 +184,7 @@ TEST_P(GpuFilterParity, EvalFilteredAllTexturesFootprints) {
                 continue;
             }
             const std::vector<Point> pts = grid_points(loc.base, t.step, kPoints);
-            const double ur = unfiltered_range(t, pts);
+            const double ur = unfiltered_gradient_range(t.compiled, pts);
             for (const Footprint& f : footprints()) {
                 const Derivatives dv = derivatives(f, k);
                 const std::string what = d.key + " " + t.name + " @" + loc.name + " " + f.name;
@@ -263,7 +260,7 @@ TEST_P(GpuFilterParity, EvalFilteredOtherDataPaths) {
         for (gl::DataPath path : d.paths) {
             if (path == gl::DataPath::Texture) continue;
             const std::vector<float> out = run_points_filtered(d, path, data, kEvalFiltered, 0, pts, dv);
-            check(out, ref, t, d.key + " " + gl::to_string(path) + " " + t.name + " @1e6 aniso16 1", unfiltered_range(t, pts));
+            check(out, ref, t, d.key + " " + gl::to_string(path) + " " + t.name + " @1e6 aniso16 1", unfiltered_gradient_range(t.compiled, pts));
             ++cases;
         }
     }
@@ -333,7 +330,7 @@ TEST_P(SpecializedFilterParity, FilteredMatchesTheReference) {
             const Derivatives dv = derivatives(f, k);
             const std::vector<float> out = run_program(*prog, bound, gl::DataPath::Texture, kEvalFiltered, 0, pts, dv);
             check(out, filtered_reference(t, pts, dv), t, key + " specialised " + t.name + " @1e6 " + f.name,
-                  unfiltered_range(t, pts));
+                  unfiltered_gradient_range(t.compiled, pts));
             ++cases;
         }
     }
