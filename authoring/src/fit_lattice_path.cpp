@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <map>
 #include <sstream>
 
@@ -30,6 +31,9 @@ constexpr double kMaxOffset = 0.3;        // offsets searched, cells
 constexpr double kOffsetStep = 0.05;      // search step, cells
 constexpr int kMinOffsetCells = 4;        // cells needed to realign the tile and estimate the jitter
 constexpr int kMaxOffsetCells = 64;       // cells measured at most
+constexpr double kMinInsideFraction = 0.75;  // of a measured cell's samples inside the crop, at every offset
+constexpr double kMaxRotation = 8.0 * kPi / 180.0;  // cell rotations searched, radians (each side)
+constexpr int kRotationSteps = 4;          // steps each side (2 degrees), parabola for the sub-step
 
 // Bilinear sample of a plane at pixel-centre coordinates (x, y) (pixel i has its centre at i + 0.5),
 // clamped to the edge.
@@ -120,25 +124,88 @@ glm::dvec2 cell_offset(const Plane& ex, double mu, const Plane& tile, const Latt
         for (int p = 0; p < S; ++p) {
             const glm::dvec2 d((p - K) * kOffsetStep, (q - K) * kOffsetStep);
             double e = 0.0;
+            int used = 0;
             for (int j = 0; j < lm.tv; ++j)
                 for (int i = 0; i < lm.tu; ++i) {
                     const glm::dvec2 g(n + (i + 0.5) / lm.tu + d.x, m + (j + 0.5) / lm.tv + d.y);
                     const glm::dvec2 x = lm.origin + lm.L * g;
+                    if (!inside(ex, x)) continue;
                     const double r = sample(ex, x.x, x.y) - mu - tile(i, j);
                     e += r * r;
+                    ++used;
                 }
-            ssd[size_t(q) * S + p] = e;
+            // The mean over the samples inside the crop; too few inside: not a candidate.
+            ssd[size_t(q) * S + p] = 2 * used >= lm.tu * lm.tv ? e / used : std::numeric_limits<double>::infinity();
         }
     const size_t best = size_t(std::min_element(ssd.begin(), ssd.end()) - ssd.begin());
     const int bp = int(best % S), bq = int(best / S);
     const auto para = [](double l, double c, double r) {
         const double d = l - 2.0 * c + r;
-        return d > 0.0 ? std::clamp(0.5 * (l - r) / d, -0.5, 0.5) : 0.0;
+        return std::isfinite(d) && d > 0.0 ? std::clamp(0.5 * (l - r) / d, -0.5, 0.5) : 0.0;
     };
     double fp = 0.0, fq = 0.0;
     if (bp > 0 && bp < S - 1) fp = para(ssd[size_t(bq) * S + bp - 1], ssd[best], ssd[size_t(bq) * S + bp + 1]);
     if (bq > 0 && bq < S - 1) fq = para(ssd[size_t(bq - 1) * S + bp], ssd[best], ssd[size_t(bq + 1) * S + bp]);
     return {(bp - K + fp) * kOffsetStep, (bq - K + fq) * kOffsetStep};
+}
+
+// Lattice coordinates of tile sample (i, j) of cell (n, m), displaced by `off` and rotated by `phi` about
+// lm.rotation_centre (the element's centroid).
+glm::dvec2 cell_sample(const LatticeModel& lm, int n, int m, glm::dvec2 off, double phi, int i, int j) {
+    const glm::dvec2 o = lm.rotation_centre;
+    const glm::dvec2 u((i + 0.5) / lm.tu - o.x, (j + 0.5) / lm.tv - o.y);
+    const double c = std::cos(phi), sn = std::sin(phi);
+    return {n + off.x + o.x + c * u.x - sn * u.y, m + off.y + o.y + sn * u.x + c * u.y};
+}
+
+// The centroid of the tile's bright element around the kernel's centre: the tile's positive part,
+// squared, within 0.35 cell of the centre (periodic). The kernel's centre is only the brightest point of
+// the smoothed tile, which can lie anywhere along a bar; a rotation about it would also move the bar
+// away from the offset already measured.
+glm::dvec2 element_centroid(const Plane& tile, const LatticeModel& lm) {
+    glm::dvec2 s(0.0);
+    double sw = 0.0;
+    for (int j = 0; j < lm.tv; ++j)
+        for (int i = 0; i < lm.tu; ++i) {
+            glm::dvec2 d((i + 0.5) / lm.tu - lm.centre.x, (j + 0.5) / lm.tv - lm.centre.y);
+            d -= glm::floor(d + 0.5);  // periodic, in [-0.5, 0.5)
+            if (std::fabs(d.x) > 0.35 || std::fabs(d.y) > 0.35) continue;
+            const double v = std::max(0.0, double(tile(i, j)));
+            s += v * v * d;
+            sw += v * v;
+        }
+    return sw > 0.0 ? lm.centre + s / sw : lm.centre;
+}
+
+// Rotation of cell (n, m), already displaced by `off`, against the tile: the cell's samples taken at
+// o + R(phi) (u - o) about the element's centroid o (lattice coordinates, the frame the model's impulse
+// rotation acts in), the phi within +-kMaxRotation whose mean squared difference over the samples inside
+// the crop is least, refined by a parabola.
+double cell_rotation(const Plane& ex, double mu, const Plane& tile, const LatticeModel& lm, int n, int m, glm::dvec2 off) {
+    const int S = 2 * kRotationSteps + 1;
+    std::vector<double> ssd(S, std::numeric_limits<double>::infinity());
+    for (int k = 0; k < S; ++k) {
+        const double phi = (k - kRotationSteps) * kMaxRotation / kRotationSteps;
+        double e = 0.0;
+        int used = 0;
+        for (int j = 0; j < lm.tv; ++j)
+            for (int i = 0; i < lm.tu; ++i) {
+                const glm::dvec2 x = lm.origin + lm.L * cell_sample(lm, n, m, off, phi, i, j);
+                if (!inside(ex, x)) continue;
+                const double r = sample(ex, x.x, x.y) - mu - tile(i, j);
+                e += r * r;
+                ++used;
+            }
+        if (2 * used >= lm.tu * lm.tv) ssd[size_t(k)] = e / used;
+    }
+    const int best = int(std::min_element(ssd.begin(), ssd.end()) - ssd.begin());
+    double f = 0.0;
+    if (best > 0 && best < S - 1) {
+        const double l = ssd[size_t(best - 1)], cc = ssd[size_t(best)], r = ssd[size_t(best + 1)];
+        const double d = l - 2.0 * cc + r;
+        if (std::isfinite(d) && d > 0.0) f = std::clamp(0.5 * (l - r) / d, -0.5, 0.5);
+    }
+    return (best - kRotationSteps + f) * kMaxRotation / kRotationSteps;
 }
 
 }  // namespace
@@ -211,18 +278,23 @@ bool plan_lattice(const Plane& ex, const Lattice& lat, double unit_px, LatticeMo
     lm.tv = std::max(8, static_cast<int>(std::ceil(lb)));
     const double mu = mean(ex);
     Plane tile0 = average_tile(ex, lm, nullptr, nullptr, &lm.cells);
-    // Cells with room for the offset search: [n - 0.35, n + 1.35] x [m - 0.35, m + 1.35] inside the crop.
+    // Cells measured: those that keep at least kMinInsideFraction of their samples inside the crop at
+    // every offset searched (the offset search compares the samples inside only). Cells cut by the crop's
+    // edge count too: on a small photo the interior holds few whole cells (burlap, 96 px: 6 of 28).
     int n0, n1, m0, m1;
     cell_range(lm, ex.width, ex.height, n0, n1, m0, m1);
     lm.cell_index.clear();
     lm.cell_offset.clear();
     for (int m = m0; m <= m1; ++m)
         for (int n = n0; n <= n1; ++n) {
-            const double e = kMaxOffset + 0.05;
             bool ok = true;
             for (int c = 0; c < 4 && ok; ++c) {
-                const glm::dvec2 g(n + ((c & 1) ? 1.0 + e : -e), m + ((c & 2) ? 1.0 + e : -e));
-                ok = inside(ex, lm.origin + lm.L * g);
+                const glm::dvec2 d((c & 1) ? kMaxOffset : -kMaxOffset, (c & 2) ? kMaxOffset : -kMaxOffset);
+                int in = 0;
+                for (int j = 0; j < lm.tv; ++j)
+                    for (int i = 0; i < lm.tu; ++i)
+                        in += inside(ex, lm.origin + lm.L * glm::dvec2(n + (i + 0.5) / lm.tu + d.x, m + (j + 0.5) / lm.tv + d.y));
+                ok = in >= kMinInsideFraction * lm.tu * lm.tv;
             }
             if (ok) lm.cell_index.push_back({n, m});
         }
@@ -261,14 +333,17 @@ bool plan_lattice(const Plane& ex, const Lattice& lat, double unit_px, LatticeMo
         std::vector<std::pair<double, size_t>> bright;
         for (size_t c = 0; c < lm.cell_index.size(); ++c) {
             double s = 0.0;
+            int in = 0;
             for (int j = 0; j < lm.tv; ++j)
                 for (int i = 0; i < lm.tu; ++i) {
                     const glm::dvec2 g(lm.cell_index[c].x + (i + 0.5) / lm.tu + lm.cell_offset[c].x,
                                        lm.cell_index[c].y + (j + 0.5) / lm.tv + lm.cell_offset[c].y);
                     const glm::dvec2 x = lm.origin + lm.L * g;
+                    if (!inside(ex, x)) continue;
                     s += sample(ex, x.x, x.y);
+                    ++in;
                 }
-            bright.push_back({s, c});
+            bright.push_back({in ? s / in : 0.0, c});  // the mean over the samples inside the crop
         }
         std::stable_sort(bright.begin(), bright.end());
         for (size_t r = 0; r < bright.size(); ++r) lm.cell_variant[bright[r].second] = int(r * size_t(K) / bright.size());
@@ -288,6 +363,29 @@ bool plan_lattice(const Plane& ex, const Lattice& lat, double unit_px, LatticeMo
                 lm.centre = {(i + 0.5) / lm.tu, (j + 0.5) / lm.tv};
             }
         }
+    // Rotation spread: each measured cell's rotation against the realigned mean tile, about the element's
+    // centroid. Uniform rotation in [-w, w] has variance w^2 / 3. (Measuring again against a tile averaged
+    // with these rotations undone made the bars of FitLattice.RotationSpreadOfTheCellsIsMeasured worse:
+    // worst cell 0.49 against 0.13 degrees.) The synthesis rotates each kernel about its impulse, at the
+    // kernel's centre, a fraction of a cell from the centroid: there a rotation also moves the element a
+    // little (phi times that distance).
+    lm.cell_rotation.clear();
+    lm.rotation_spread = 0.0;
+    if (lm.cell_index.size() >= size_t(kMinOffsetCells)) {
+        lm.rotation_centre = element_centroid(tile, lm);
+        double sum = 0.0;
+        for (size_t c = 0; c < lm.cell_index.size(); ++c) {
+            lm.cell_rotation.push_back(cell_rotation(ex, mu, tile, lm, lm.cell_index[c].x, lm.cell_index[c].y, lm.cell_offset[c]));
+            sum += lm.cell_rotation.back();
+        }
+        const double mr = sum / double(lm.cell_rotation.size());
+        double v = 0.0;
+        for (double& r : lm.cell_rotation) {
+            r -= mr;
+            v += r * r;
+        }
+        lm.rotation_spread = std::min(std::sqrt(3.0 * v / double(lm.cell_rotation.size())), kMaxRotation);
+    }
     reason = "lattice";
     return true;
 }
@@ -314,7 +412,9 @@ std::vector<Plane> variant_tiles(const Plane& ex, const LatticeModel& lm) {
                 off.push_back(lm.cell_offset[c]);
             }
         // average_tile removes the tile's mean; put it back, then remove the variants' common mean.
+        // The samples inside the crop only (a measured cell may be cut by the crop's edge).
         Plane sum(lm.tu, lm.tv, 0.f);
+        std::vector<int> count(sum.size(), 0);
         double tot = 0.0;
         int n = 0;
         for (size_t c = 0; c < idx.size(); ++c)
@@ -322,12 +422,16 @@ std::vector<Plane> variant_tiles(const Plane& ex, const LatticeModel& lm) {
                 for (int i = 0; i < lm.tu; ++i) {
                     const glm::dvec2 g(idx[c].x + (i + 0.5) / lm.tu + off[c].x, idx[c].y + (j + 0.5) / lm.tv + off[c].y);
                     const glm::dvec2 x = lm.origin + lm.L * g;
+                    if (!inside(ex, x)) continue;
                     const double v = sample(ex, x.x, x.y);
-                    sum(i, j) += static_cast<float>(v / double(idx.size()));
+                    sum(i, j) += static_cast<float>(v);
+                    ++count[size_t(j) * lm.tu + i];
                     tot += v;
                     ++n;
                 }
-        means.push_back(n ? tot / n : 0.0);
+        const double tm = n ? tot / n : 0.0;
+        for (size_t k = 0; k < sum.size(); ++k) sum.v[k] = count[k] ? sum.v[k] / float(count[k]) : static_cast<float>(tm);
+        means.push_back(tm);
         out.push_back(std::move(sum));
     }
     double m = 0.0;
@@ -339,17 +443,39 @@ std::vector<Plane> variant_tiles(const Plane& ex, const LatticeModel& lm) {
 }
 
 Plane variant_image(const std::vector<Plane>& tiles, const Plane& mean, const LatticeModel& lm, int w, int h) {
-    std::map<std::pair<int, int>, int> var;
-    for (size_t c = 0; c < lm.cell_index.size(); ++c)
-        var[{lm.cell_index[c].x, lm.cell_index[c].y}] = lm.variants >= 2 ? lm.cell_variant[c] : 0;
+    // Each cell (n, m) as the synthesis draws it: its tile (its variant's, or the mean tile when it was
+    // not measured) displaced by its offset, under the partition-of-unity window of the cell kernel
+    // (centred at (n, m) + centre + offset). Without offsets and variants the windows sum to 1 and this
+    // is periodic_part; with them the windows are renormalised where they overlap unevenly.
+    std::map<std::pair<int, int>, size_t> measured;
+    for (size_t c = 0; c < lm.cell_index.size(); ++c) measured[{lm.cell_index[c].x, lm.cell_index[c].y}] = c;
     Plane p(w, h);
     for (int y = 0; y < h; ++y)
         for (int x = 0; x < w; ++x) {
-            const glm::dvec2 g = lm.Linv * (glm::dvec2(x + 0.5, y + 0.5) - lm.origin);
-            const double fu = std::floor(g.x), fv = std::floor(g.y);
-            const auto it = var.find({int(fu), int(fv)});
-            const Plane& t = it == var.end() ? mean : tiles[size_t(it->second)];
-            p(x, y) = static_cast<float>(tile_at(t, g.x - fu, g.y - fv));
+            const glm::dvec2 g = lm.Linv * (glm::dvec2(x + 0.5, y + 0.5) - lm.origin) - lm.centre;
+            const int n0 = static_cast<int>(std::floor(g.x)), m0 = static_cast<int>(std::floor(g.y));
+            double sw = 0.0, sv = 0.0;
+            for (int m = m0 - 1; m <= m0 + 2; ++m)
+                for (int n = n0 - 1; n <= n0 + 2; ++n) {
+                    glm::dvec2 off(0.0);
+                    double phi = 0.0;
+                    const Plane* t = &mean;
+                    const auto it = measured.find({n, m});
+                    if (it != measured.end()) {
+                        off = lm.cell_offset[it->second];
+                        if (it->second < lm.cell_rotation.size()) phi = lm.cell_rotation[it->second];
+                        if (lm.variants >= 2) t = &tiles[size_t(lm.cell_variant[it->second])];
+                    }
+                    const double wgt = pou(g.x - n - off.x) * pou(g.y - m - off.y);
+                    if (wgt == 0.0) continue;
+                    sw += wgt;
+                    // The tile point this pixel shows: the cell's rotation undone about the element's centroid.
+                    const glm::dvec2 o = lm.rotation_centre;
+                    const glm::dvec2 d(g.x + lm.centre.x - n - off.x - o.x, g.y + lm.centre.y - m - off.y - o.y);
+                    const double c = std::cos(phi), sn = std::sin(phi);
+                    sv += wgt * tile_at(*t, o.x + c * d.x + sn * d.y, o.y - sn * d.x + c * d.y);
+                }
+            p(x, y) = static_cast<float>(sw > 0.0 ? sv / sw : 0.0);
         }
     return p;
 }
@@ -385,7 +511,13 @@ CellTarget cell_target(const Plane& tile, const LatticeModel& lm, int pitch) {
         }
     w.target = ct.t.data();
     w.sigma_min = std::max(0.5, 0.5 * pitch);
-    w.sigma_max = std::max(0.5 * std::max(glm::length(a), glm::length(b)), w.sigma_min);
+    // At most half a cell in every direction of the lattice frame: half the smallest singular value of L
+    // (pixels). The lengths of a and b would allow a Gaussian several cells wide across an elongated or
+    // sheared cell, past the model's support limit (limits::kMaxSupport, 8 cells): wood2's spurious lattice of
+    // (7.3, 1.0) and (-7.5, 40.5) px gave a variant kernel of support 11.5 cells, and the fit threw.
+    const double tr = glm::dot(a, a) + glm::dot(b, b), dt = a.x * b.y - a.y * b.x;
+    const double smin = std::sqrt(std::max(0.0, 0.5 * (tr - std::sqrt(std::max(0.0, tr * tr - 4.0 * dt * dt)))));
+    w.sigma_max = std::max(0.5 * smin, w.sigma_min);
     return ct;
 }
 

@@ -3,11 +3,12 @@
 // When detect_lattice finds two period vectors a, b (pixels of the analysed crop) and the crop holds at
 // least kLatticeMinPeriods x kLatticeMinPeriods cells, the structure is the *mean tile*: the example
 // resampled in lattice coordinates (u, v), x = origin + u a + v b, and averaged over every lattice cell
-// inside the crop (a tile of tu x tv samples over the unit cell). Its lattice-periodic image is the
-// structure (the lattice's harmonics); the rest of the example goes to the grain. The cells' offsets
-// against the tile (the minimum of the sum of squared differences over offsets within +-0.3 cell, with a
-// parabola for the sub-step) give the spot layer's jitter, and the tile is averaged again with each cell
-// realigned by its offset.
+// inside the crop (a tile of tu x tv samples over the unit cell). The cells' offsets against the tile
+// (the minimum of the mean squared difference over offsets within +-0.3 cell, over the samples inside
+// the crop, with a parabola for the sub-step) give the spot layer's jitter, and the tile is averaged
+// again with each cell realigned by its offset. Each cell's rotation against that tile gives the layer's
+// rotation spread. The structure is every cell's tile (or its variant's) displaced by its offset and
+// rotated by its rotation, as the synthesis draws it; the rest of the example goes to the grain.
 #pragma once
 
 #include <array>
@@ -42,6 +43,9 @@ struct LatticeModel {
     std::vector<glm::ivec2> cell_index;    // cells whose offsets were measured
     std::vector<glm::dvec2> cell_offset;   // their offsets, lattice units (mean removed)
     glm::dvec2 centre{0.5, 0.5};      // lattice coordinates of the kernel's cell centre, in [0, 1)^2
+    glm::dvec2 rotation_centre{0.5, 0.5};  // where the cells' rotations are measured about: the element's centroid
+    std::vector<double> cell_rotation;     // the measured cells' rotations, radians (mean removed)
+    double rotation_spread = 0.0;     // half-width of the layer's uniform impulse rotation, radians
     // Tile variants: the measured cells ranked by their mean brightness and cut into `variants` groups of
     // equal size (cell_variant, per measured cell); 1 when there are fewer than 4 cells per variant.
     int variants = 1;
@@ -54,7 +58,9 @@ constexpr int kLatticeVariants = 4;        // tile variants at most (kernels, dr
 // variants' means, so that the variants average to zero).
 std::vector<Plane> variant_tiles(const Plane& example, const LatticeModel& lm);
 
-// The variant image: each pixel from the tile of its cell's variant (cells not measured: `mean`).
+// The variant image: every cell's tile (its variant's; cells not measured: `mean`) displaced by its
+// offset and rotated by its rotation, under the cell kernel's partition-of-unity window; the structure
+// the synthesis draws.
 Plane variant_image(const std::vector<Plane>& tiles, const Plane& mean, const LatticeModel& lm, int w, int h);
 
 // Decides whether the lattice path can be taken; fills lm (tile layout, integer lattice, offsets,

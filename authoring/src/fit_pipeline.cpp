@@ -586,6 +586,7 @@ SpotLayer lattice_layer(const FitContext& fc, const ChannelData& d, size_t c, do
     spot.distribution.type = DistributionType::Jittered;
     spot.distribution.subdivisions = 1;
     spot.distribution.jitter = lm.jitter;
+    if (lm.rotation_spread > 0.0) spot.rotation = ImpulseParam{-lm.rotation_spread, lm.rotation_spread};
     spot.weights = WeightMode::Constant;
     // One variant: the kernel of every cell; several: each cell draws one at random (the variants hold
     // equally many cells).
@@ -769,7 +770,7 @@ FitResult fit_example(const Image& image, const FitOptions& o) {
     } else {
         res.lattice = detect_lattice(res.example);
         if (!o.lattice) {
-            res.path_reason = "the lattice path is off (--no-lattice)";
+            res.path_reason = "the lattice path is off (--path lattice-free)";
         } else {
             std::string why;
             use_lattice = plan_lattice(res.example, res.lattice, double(fc.B) / kUnitsPerBlock, lm, why);
@@ -785,11 +786,13 @@ FitResult fit_example(const Image& image, const FitOptions& o) {
         res.lattice_cells = lm.cells;
         res.lattice_offset_cells = static_cast<int>(lm.cell_index.size());
         res.lattice_jitter = lm.jitter;
+        res.lattice_rotation_spread = lm.rotation_spread;
         {
             std::ostringstream s;
             s << "a lattice of (" << res.lattice.a.x << ", " << res.lattice.a.y << ") and (" << res.lattice.b.x
               << ", " << res.lattice.b.y << ") px, mean tile over " << lm.cells << " cells, jitter " << lm.jitter
-              << " from " << lm.cell_index.size() << " cells' offsets, " << lm.variants << " tile variant" << (lm.variants > 1 ? "s" : "");
+              << " from " << lm.cell_index.size() << " cells' offsets, rotation spread +-" << lm.rotation_spread * 180.0 / 3.14159265358979323846
+              << " degrees, " << lm.variants << " tile variant" << (lm.variants > 1 ? "s" : "");
             res.path_reason = s.str();
         }
         fc.lattice = &lm;
@@ -823,7 +826,7 @@ FitResult fit_example(const Image& image, const FitOptions& o) {
         else
             res.channels.push_back(std::move(cf));
     }
-    if (use_lattice) {
+    if (use_lattice && !o.lattice_forced) {
         // The lattice path is kept only when its synthesis (at the example's size) is closer to the
         // example's radial spectrum than the lattice-free path's (psd_distance, lcsn/fit/metrics.hpp): a
         // grain with a spurious second period, or a weave denser than the cell kernel can follow, is
@@ -852,6 +855,8 @@ FitResult fit_example(const Image& image, const FitOptions& o) {
             return free;
         }
         res.path_reason += "; " + s.str();
+    } else if (use_lattice) {
+        res.path_reason += "; kept without comparing spectra (--path lattice)";
     }
     fc.progress("done", 1.0);
     res.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

@@ -21,6 +21,7 @@
 #include <nlohmann/json.hpp>
 #include <OpenImageIO/imageio.h>
 
+#include "../common/lattice_images.hpp"
 #include "lcsn/asset.hpp"
 #include "lcsn/compiled.hpp"
 #include "lcsn/fit/fit.hpp"
@@ -39,15 +40,7 @@ namespace {
 
 constexpr double kPi = 3.14159265358979323846;
 
-// Deterministic noise in [-1, 1).
-struct Lcg {
-    uint64_t s;
-    explicit Lcg(uint64_t seed) : s(seed) {}
-    double next() {
-        s = s * 6364136223846793005ull + 1442695040888963407ull;
-        return double(s >> 11) / 4503599627370496.0 - 1.0;
-    }
-};
+using lcsn::test_images::Lcg;  // deterministic noise in [-1, 1)
 
 double correlation(const std::vector<float>& a, const std::vector<float>& b) {
     double ma = 0, mb = 0;
@@ -835,10 +828,12 @@ TEST_F(FitCli, BadUsageExitsTwo) {
     const std::vector<CliRun> r =
         run_all({"fit good.png -o a.lcsn.json --blocks eight", "fit good.png -o a.lcsn.json --gaussians many",
                  "fit good.png -o a.lcsn.json --method magic", "fit good.png -o a.lcsn.json --frobnicate",
-                 "fit good.png", "fit -o a.lcsn.json", "compare good.png", "fit good.png -o a.lcsn.json --kernel-select x"});
+                 "fit good.png", "fit -o a.lcsn.json", "compare good.png", "fit good.png -o a.lcsn.json --kernel-select x",
+                 "fit good.png -o a.lcsn.json --path grid", "fit good.png -o a.lcsn.json --path lattice --no-lattice"});
     for (const CliRun& x : r) {
         EXPECT_EQ(x.rc, 2) << x.err;
         EXPECT_NE(x.err.find("Usage"), std::string::npos) << x.err;
     }
     EXPECT_EQ(files(), before);
+    EXPECT_NE(r.back().err.find("contradict"), std::string::npos) << r.back().err;
 }

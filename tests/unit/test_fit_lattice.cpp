@@ -4,6 +4,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+
+#include <glm/matrix.hpp>
 #include <iostream>
 #include <string>
 
@@ -13,6 +15,7 @@
 #include "lcsn/fit/lattice.hpp"
 #include "lcsn/fit/metrics.hpp"
 #include "lcsn/fit/testset.hpp"
+#include "../common/lattice_images.hpp"
 
 using namespace lcsn::fit;
 
@@ -57,6 +60,10 @@ TEST(FitLattice, BricksTakeTheLatticePathWithACloserSpectrum) {
     }
     EXPECT_GE(lat.lattice_jitter, 0.0);
     EXPECT_LE(lat.lattice_jitter, 1.0);
+    // The measured rotation spread is the layer's random impulse rotation, +-spread.
+    EXPECT_GE(lat.lattice_rotation_spread, 0.0);
+    EXPECT_DOUBLE_EQ(spot.rotation.max, lat.lattice_rotation_spread);
+    EXPECT_DOUBLE_EQ(spot.rotation.min, -lat.lattice_rotation_spread);
 
     // The fit compared both paths (on the whole 128 x 128 example): the lattice-free path was fitted too.
     ASSERT_TRUE(std::isfinite(lat.choice_psd_lattice) && std::isfinite(lat.choice_psd_lattice_free));
@@ -68,12 +75,142 @@ TEST(FitLattice, BricksTakeTheLatticePathWithACloserSpectrum) {
               << lat.lattice_jitter << ", cell PSNR " << lat.mean_block_psnr << " dB, " << lat.path_reason << "\n";
     ASSERT_TRUE(std::isfinite(ml.structure_score));
     // What the lattice path gains today (docs/by-example.md section 11): the cell kernel reproduces the
-    // mean tile (measured 38.3 dB), and the radial spectrum is clearly closer (measured 0.21 decades
-    // against 0.32). The structure score is not above the lattice-free path's (measured 0.50 against
-    // 0.51, with 3 tile variants).
+    // mean tile (measured 38.7 dB), and the radial spectrum is clearly closer (measured 0.19 decades
+    // against 0.32). The structure score is not above the lattice-free path's (measured 0.44 against
+    // 0.51, with 4 tile variants from 24 measured cells).
     EXPECT_GT(lat.mean_block_psnr, 30.0);
     EXPECT_LT(ml.psd_distance, psd_free - 0.05);
     EXPECT_GT(ml.structure_score, 0.3);
+}
+
+// --path lattice (FitOptions::lattice_forced) keeps the lattice path without the spectrum comparison:
+// on the generated bricks, where the automatic choice keeps it too after comparing, the forced fit makes
+// no comparison and gives the same layers.
+TEST(FitLattice, PathLatticeKeepsTheLatticePathWithoutTheComparison) {
+    const lcsn::Image im = plane_image(generate_test_texture(TestTexture::Bricks, 128, 128, 1));
+    FitOptions o;
+    o.name = "bricks";
+    const FitResult autofit = fit_example(im, o);
+    ASSERT_EQ(autofit.path, "lattice") << autofit.path_reason;
+    EXPECT_TRUE(std::isfinite(autofit.choice_psd_lattice));  // compared
+    o.lattice_forced = true;
+    const FitResult forced = fit_example(im, o);
+    EXPECT_EQ(forced.path, "lattice") << forced.path_reason;
+    EXPECT_NE(forced.path_reason.find("--path lattice"), std::string::npos) << forced.path_reason;
+    EXPECT_FALSE(std::isfinite(forced.choice_psd_lattice));  // not compared
+    EXPECT_NO_THROW(lcsn::validate(forced.main.texture));
+    ASSERT_EQ(forced.main.texture.layers.size(), autofit.main.texture.layers.size());
+    for (size_t i = 0; i < forced.main.texture.layers.size(); ++i) {
+        lcsn::Texture a = autofit.main.texture, b = forced.main.texture;
+        a.layers = {a.layers[i]};
+        b.layers = {b.layers[i]};
+        a.description = b.description = "";
+        EXPECT_EQ(lcsn::to_json(a), lcsn::to_json(b)) << "layer " << i;
+    }
+}
+
+// An elongated, sheared lattice like the spurious one found along wood2's grain ((7.3, 1.0) and (-7.5,
+// 40.5) px, docs/by-example.md section 9): every kernel the lattice path fits stays within the model's
+// support limit, so the fit gives a valid asset. The Gaussians' width was bounded by half the longer
+// period vector, which let a variant kernel reach a support of 11.5 cells across the narrow cell and
+// the fit of wood2 throw; it is now half the lattice's smallest singular value.
+TEST(FitLattice, ElongatedLatticeKernelsStayWithinTheSupportLimit) {
+    const glm::dvec2 a(7.3, 1.0), b(-7.5, 40.5);
+    Plane p = lcsn::test_images::lattice_image(a, b, 192, 192, 0.0, 0.0, 3);
+    const lcsn::Image im = plane_image(p);
+    FitOptions o;
+    o.name = "elongated";
+    o.lattice_forced = true;
+    FitResult fit;
+    ASSERT_NO_THROW(fit = fit_example(im, o));
+    EXPECT_NO_THROW(lcsn::validate(fit.main.texture));
+    std::cout << "[ measured ] elongated lattice: path " << fit.path << " (" << fit.path_reason << ")\n";
+    ASSERT_EQ(fit.path, "lattice") << fit.path_reason;
+    const auto& spot = std::get<lcsn::SpotLayer>(fit.main.texture.layers[0]);
+    EXPECT_GE(spot.kernels.size(), 2u) << "expected tile variants (the test is about their kernels)";
+    // The bound itself, on wood2's lattice: a Gaussian of the largest pixel sigma the cell fit allows is
+    // at most half a cell wide in the lattice frame, in every direction, so its support (|centre| + 3.7
+    // sigma at the fit's cut-off 0.001, centre within the 1.5-cell window) stays under 8 cells.
+    detail::LatticeModel lm;
+    lm.L = glm::dmat2(a, b);
+    lm.Linv = glm::inverse(lm.L);
+    lm.tu = 8;
+    lm.tv = 41;
+    const Plane tile(lm.tu, lm.tv, 0.5f);
+    const detail::CellTarget ct = detail::cell_target(tile, lm, 1);
+    PixelGaussian widest;
+    widest.amplitude = 1.0;
+    widest.pxx = widest.pyy = 1.0 / (ct.window.sigma_max * ct.window.sigma_max);
+    widest.pxy = 0.0;
+    const PixelGaussian cg = detail::to_cell_frame(widest, lm);
+    const double lmin = 0.5 * (cg.pxx + cg.pyy) - std::sqrt(0.25 * (cg.pxx - cg.pyy) * (cg.pxx - cg.pyy) + cg.pxy * cg.pxy);
+    EXPECT_LE(1.0 / std::sqrt(lmin), 0.5 + 1e-9) << "largest sigma in the cell frame, cells";
+}
+
+// The rotation spread (docs/by-example.md section 11, step 3): bars on a square lattice of 20 px, each
+// rotated by its own angle drawn uniform in [-w, w]. Each measured cell's rotation is its bar's angle
+// within 0.5 degrees (after removing the mean), and the spread is sqrt(3) x the standard deviation of the
+// measured cells' true angles within 10%; unrotated bars give under 0.1 degree.
+TEST(FitLattice, RotationSpreadOfTheCellsIsMeasured) {
+    constexpr double kDeg = 3.14159265358979323846 / 180.0;
+    const double P = 20.0;
+    const auto bars = [&](const std::vector<double>& angle) {
+        Plane p(192, 192);
+        for (int y = 0; y < p.height; ++y)
+            for (int x = 0; x < p.width; ++x) {
+                double v = 0.0;
+                const int ci = int(std::floor((x + 0.5) / P)), cj = int(std::floor((y + 0.5) / P));
+                for (int dj = -1; dj <= 1; ++dj)
+                    for (int di = -1; di <= 1; ++di) {
+                        const int i = ci + di, j = cj + dj;
+                        if (i < 0 || j < 0 || i >= 16 || j >= 16) continue;
+                        const double th = angle[size_t(j) * 16 + size_t(i)];
+                        const double dx = x + 0.5 - (i + 0.5) * P, dy = y + 0.5 - (j + 0.5) * P;
+                        const double u = std::cos(th) * dx + std::sin(th) * dy, t = -std::sin(th) * dx + std::cos(th) * dy;
+                        v += std::exp(-0.5 * (u * u / (3.5 * 3.5) + t * t / (1.2 * 1.2)));
+                    }
+                p(x, y) = static_cast<float>(v);
+            }
+        return p;
+    };
+    Lattice lat;
+    lat.found = true;
+    lat.reason = "lattice";
+    lat.a = {P, 0.0};
+    lat.b = {0.0, P};
+    for (const double w : {6.0 * kDeg, 0.0}) {
+        std::vector<double> angle(16 * 16);
+        lcsn::test_images::Lcg rng(11);
+        for (double& a : angle) a = w * rng.next();
+        detail::LatticeModel lm;
+        std::string why;
+        ASSERT_TRUE(detail::plan_lattice(bars(angle), lat, 1.0, lm, why)) << why;
+        ASSERT_GE(lm.cell_rotation.size(), 32u);
+        // The true angles of the measured cells (the lattice origin is the image's corner: cell (n, m) holds
+        // bar (n, m)), mean removed.
+        std::vector<double> truth;
+        double mt = 0.0;
+        for (const glm::ivec2& c : lm.cell_index) {
+            truth.push_back(angle[size_t(c.y) * 16 + size_t(c.x)]);
+            mt += truth.back();
+        }
+        mt /= double(truth.size());
+        double vt = 0.0, worst = 0.0;
+        for (size_t k = 0; k < truth.size(); ++k) {
+            vt += (truth[k] - mt) * (truth[k] - mt);
+            worst = std::max(worst, std::fabs(lm.cell_rotation[k] - (truth[k] - mt)));
+        }
+        const double spread = std::sqrt(3.0 * vt / double(truth.size()));
+        std::cout << "[ measured ] bars within +-" << w / kDeg << " deg: spread " << lm.rotation_spread / kDeg
+                  << " deg against " << spread / kDeg << " deg for the " << truth.size()
+                  << " cells measured; worst cell " << worst / kDeg << " deg\n";
+        EXPECT_LE(worst, 0.5 * kDeg);
+        if (w > 0.0) {
+            EXPECT_NEAR(lm.rotation_spread, spread, 0.1 * spread);
+        } else {
+            EXPECT_LT(lm.rotation_spread, 0.1 * kDeg);
+        }
+    }
 }
 
 // A lattice-free texture (the generated noise) keeps the lattice-free path and says why.
@@ -92,7 +229,7 @@ TEST(FitLattice, LatticeFreeTextureTakesTheLatticeFreePath) {
     off.blocks_x = off.blocks_y = 2;
     const FitResult f2 = fit_example(plane_image(generate_test_texture(TestTexture::Bricks, 64, 64, 1)), off);
     EXPECT_EQ(f2.path, "lattice-free");
-    EXPECT_NE(f2.path_reason.find("off"), std::string::npos) << f2.path_reason;
+    EXPECT_NE(f2.path_reason.find("off (--path lattice-free)"), std::string::npos) << f2.path_reason;
 }
 
 // Bad lattices fall back with a message naming what was expected: too few periods in the crop, and a

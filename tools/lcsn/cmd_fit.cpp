@@ -215,8 +215,12 @@ int cmd_fit(int argc, char** argv) {
     app.add_option("--kernel-select", select, "cell (default: the kernel of the matching block) or random")
         ->check(CLI::IsMember({"cell", "random"}));
     bool no_lattice = false;
-    app.add_flag("--no-lattice", no_lattice,
-                 "Always take the lattice-free path (default: the lattice path when a lattice is detected)");
+    std::string path = "auto";
+    app.add_option("--path", path,
+                   "auto (default: the lattice path when a lattice is detected and its synthesis is closer to the "
+                   "example's spectrum), lattice (the lattice path whenever a lattice is detected) or lattice-free")
+        ->check(CLI::IsMember({"auto", "lattice", "lattice-free"}));
+    app.add_flag("--no-lattice", no_lattice, "The same as --path lattice-free");
     app.add_option("--report", report, "Write an HTML report (index.html + PNGs) into this folder");
     app.add_option("--threads", o.threads, "Worker threads (default 0 = all hardware threads)")
         ->check(CLI::Range(0, 4096));
@@ -226,9 +230,11 @@ int cmd_fit(int argc, char** argv) {
 
     if (const int exit_code = parse_command_line(app, argc, argv, "fit"); exit_code >= 0) return exit_code;
 
-    o.lattice = !no_lattice;
+    o.lattice = !no_lattice && path != "lattice-free";
+    o.lattice_forced = path == "lattice";
     Progress bar;
     try {
+        if (no_lattice && path == "lattice") throw UsageError("--no-lattice and --path lattice contradict each other");
         parse_blocks(blocks, o.blocks_x, o.blocks_y);
         o.method = method == "ellipse" ? Method::Ellipse : Method::Lm;
         o.kernel_select = select == "random" ? KernelSelectMode::Random : KernelSelectMode::Cell;
@@ -366,6 +372,7 @@ int cmd_fit(int argc, char** argv) {
                 j["lattice_matrix"] = {{M[0], M[1]}, {M[2], M[3]}};
                 j["lattice_cell_size"] = fit.lattice_cell_size;
                 j["lattice_jitter"] = fit.lattice_jitter;
+                j["lattice_rotation_spread"] = fit.lattice_rotation_spread;  // radians
             }
             if (std::isfinite(fit.choice_psd_lattice)) {
                 j["choice_psd_lattice"] = fit.choice_psd_lattice;

@@ -85,6 +85,8 @@ struct FitOptions {
     KernelSelectMode kernel_select = KernelSelectMode::Cell;  // Cell or Random
     int threads = 0;                         // 0 = all hardware threads
     bool lattice = true;                     // allow the lattice path (false: always lattice-free)
+    bool lattice_forced = false;             // with lattice: keep the lattice path whenever it can be planned,
+                                             // without comparing its spectrum with the lattice-free path's
     std::string name = "example";            // names the input in errors and the asset
     // Called from the calling thread with a stage name and the fraction of the whole fit done.
     std::function<void(const char* stage, double fraction)> progress;
@@ -136,6 +138,7 @@ struct FitResult {
     int lattice_cells = 0;
     int lattice_offset_cells = 0;
     double lattice_jitter = 0.0;
+    double lattice_rotation_spread = 0.0;    // radians: the layer's impulse rotation is uniform in +-this
     // Where a lattice path was fitted: psd_distance (metrics.hpp) of each path's synthesis against the
     // example, on the square the choice compares (NaN when no lattice path was fitted).
     double choice_psd_lattice = std::numeric_limits<double>::quiet_NaN();
