@@ -1,5 +1,6 @@
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 
 #include "lcsn/compiled.hpp"
@@ -90,9 +91,14 @@ CSpot compile_spot(const SpotLayer& l, uint32_t seed, glm::ivec2 tile) {
     c.distribution = static_cast<int>(l.distribution.type);
     c.subdivisions = l.distribution.subdivisions;
     c.jitter = static_cast<float>(l.distribution.jitter);
-    if (l.distribution.type == DistributionType::Poisson) poisson_table(l.distribution.mean, c.poisson_lo, c.poisson_table);
     c.weights = static_cast<int>(l.weights);
     c.density = compile_density(l.density);
+    if (l.distribution.type == DistributionType::Poisson) {
+        // The count of the impulse window: mean x its area (exactly the mean for the whole cell).
+        impulse_window(c.density, c.window_lo, c.window_span);
+        const double area = static_cast<double>(c.window_span.x) * static_cast<double>(c.window_span.y);
+        poisson_table(l.distribution.mean * area, c.poisson_lo, c.poisson_table);
+    }
     c.select_mode = static_cast<int>(l.kernel_select.mode);
     c.grid = l.kernel_select.grid;
     c.select_density = compile_density(l.kernel_select.density);
@@ -190,7 +196,67 @@ void bake_density_layers(CompiledTexture& c) {
     }
 }
 
+// Half-extents (cells) of the box around a profile shape's centre that holds its support t < 1. The
+// shape is read at the periodic image of the point nearest its centre, so the offset never exceeds
+// half the period (+ m): that bounds a stripe, which is otherwise unbounded along its direction.
+glm::dvec2 shape_half_extent(const CShape& sh, glm::dvec2 half_period) {
+    const double sx = 1.0 / static_cast<double>(sh.inv_size.x), sy = 1.0 / static_cast<double>(sh.inv_size.y);
+    const double c = std::fabs(static_cast<double>(sh.cos_r)), s = std::fabs(static_cast<double>(sh.sin_r));
+    const double inf = std::numeric_limits<double>::infinity();
+    switch (static_cast<ShapeKind>(sh.kind)) {
+        case ShapeKind::Ellipse: return {std::hypot(sx * c, sy * s), std::hypot(sx * s, sy * c)};
+        case ShapeKind::Box: return {sx * c + sy * s, sx * s + sy * c};
+        case ShapeKind::Stripe:  // |c dy - s dx| < sx (signs aside) with |dx|, |dy| <= half the period
+            return {s > 0.0 ? (sx + c * half_period.y) / s : inf, c > 0.0 ? (sx + s * half_period.x) / c : inf};
+    }
+    return {inf, inf};
+}
+
 }  // namespace
+
+void impulse_window(const CDensity& d, glm::vec2& lo_out, glm::vec2& span_out) {
+    lo_out = glm::vec2(0.f);
+    span_out = glm::vec2(1.f);
+    // d > 0 only inside a shape of positive amplitude when the base is <= 0 (the sum is clamped).
+    if (d.type != CDensity::Profile || !(d.base <= 0.f)) return;
+    // Float rounding of the profile's own arithmetic: the offset from a centre is formed from values
+    // up to the period's size, so the margin grows with it.
+    const double pmax = std::max(d.period.x, d.period.y);
+    double lo[2] = {1.0, 1.0}, hi[2] = {0.0, 0.0};
+    bool any = false;
+    for (const CShape& sh : d.shapes) {
+        if (!(sh.amplitude > 0.f)) continue;
+        any = true;
+        const double m = static_cast<double>(kSupportMargin) +
+                         1e-6 * (pmax + std::fabs(static_cast<double>(sh.center.x)) + std::fabs(static_cast<double>(sh.center.y)));
+        const glm::dvec2 e = shape_half_extent(sh, glm::dvec2(0.5 * d.period.x + m, 0.5 * d.period.y + m));
+        const double centre[2] = {sh.center.x, sh.center.y};
+        for (int a = 0; a < 2; ++a) {
+            const double from = centre[a] - e[a] - m, to = centre[a] + e[a] + m;
+            // Every cell sees the interval's image modulo 1 (periods are whole cells); an interval
+            // as wide as a cell, or one that crosses a cell edge, covers the whole axis.
+            const double f = from - std::floor(from), t = f + (to - from);
+            if (!(to - from < 1.0) || t > 1.0) {
+                lo[a] = 0.0;
+                hi[a] = 1.0;
+            } else {
+                lo[a] = std::min(lo[a], f);
+                hi[a] = std::max(hi[a], t);
+            }
+        }
+    }
+    if (!any) return;  // d = 0 everywhere: nothing is kept whatever is drawn
+    for (int a = 0; a < 2; ++a) {
+        // Rounded outwards to float: the float box holds the double one.
+        float l = static_cast<float>(std::max(lo[a], 0.0));
+        if (static_cast<double>(l) > lo[a]) l = std::nextafter(l, 0.f);
+        float w = static_cast<float>(std::min(hi[a], 1.0) - static_cast<double>(l));
+        if (static_cast<double>(l) + static_cast<double>(w) < std::min(hi[a], 1.0)) w = std::nextafter(w, 2.f);
+        if (l <= 0.f && w >= 1.f) continue;  // the whole axis
+        lo_out[a] = l;  // >= 0: rounded down from max(lo, 0) towards 0
+        span_out[a] = std::min(w, 1.f - l);
+    }
+}
 
 void poisson_table(double mean, int& lo, std::vector<uint32_t>& table) {
     // table[k] = round(CDF(lo + k) * 2^32), from the pmf in double. Counts whose cumulative

@@ -98,6 +98,16 @@ void to_affine_layer(Point p, const int m[4], int cell_size, glm::ivec2& cell, g
     }
 }
 
+// Cells x0..x1, y0..y1 of a spot layer whose impulse window [lo, lo + span] comes within (rx, ry)
+// of g (docs/model.md section 3, "Cells visited"; for the whole cell floor(g - r) .. floor(g + r)).
+void window_cells(const CSpot& spot, glm::vec2 g, float rx, float ry, int& x0, int& x1, int& y0, int& y1) {
+    const glm::vec2 lo = spot.window_lo, hi_gap = 1.f - (spot.window_lo + spot.window_span);
+    x0 = static_cast<int>(std::floor((g.x - rx) + hi_gap.x));
+    x1 = static_cast<int>(std::floor((g.x + rx) - lo.x));
+    y0 = static_cast<int>(std::floor((g.y - ry) + hi_gap.y));
+    y1 = static_cast<int>(std::floor((g.y + ry) - lo.y));
+}
+
 Sample eval_spot(const CompiledTexture& tex, const CSpot& spot, Point p) {
     glm::ivec2 cell;
     glm::vec2 g;
@@ -106,8 +116,8 @@ Sample eval_spot(const CompiledTexture& tex, const CSpot& spot, Point p) {
     else
         to_layer(p, spot.cell_size, cell, g);
     const float r = spot.support + kSupportMargin;
-    const int x0 = static_cast<int>(std::floor(g.x - r)), x1 = static_cast<int>(std::floor(g.x + r));
-    const int y0 = static_cast<int>(std::floor(g.y - r)), y1 = static_cast<int>(std::floor(g.y + r));
+    int x0, x1, y0, y1;
+    window_cells(spot, g, r, r, x0, x1, y0, y1);
     Sample s;
     for (int dy = y0; dy <= y1; ++dy) {
         for (int dx = x0; dx <= x1; ++dx) {
@@ -304,8 +314,8 @@ Sample eval_spot_filtered(const CompiledTexture& tex, const CSpot& spot, Point p
         if (cache.kernel_stamp.size() < spot.kernels.size()) cache.kernel_stamp.resize(spot.kernels.size(), 0);
         ++cache.stamp;
     }
-    const int x0 = static_cast<int>(std::floor(g.x - rx)), x1 = static_cast<int>(std::floor(g.x + rx));
-    const int y0 = static_cast<int>(std::floor(g.y - ry)), y1 = static_cast<int>(std::floor(g.y + ry));
+    int x0, x1, y0, y1;
+    window_cells(spot, g, rx, ry, x0, x1, y0, y1);
     Sample s;
     for (int dy = y0; dy <= y1; ++dy) {
         for (int dx = x0; dx <= x1; ++dx) {
@@ -560,8 +570,9 @@ Impulse make_impulse(const CompiledTexture& tex, const CSpot& spot, glm::ivec2 c
         const float fs = static_cast<float>(s);
         imp.local.x = (static_cast<float>(k % s) + 0.5f + spot.jitter * (u01(w_x) - 0.5f)) / fs;
         imp.local.y = (static_cast<float>(k / s) + 0.5f + spot.jitter * (u01(w_y) - 0.5f)) / fs;
-    } else {
-        imp.local = glm::vec2(u01(w_x), u01(w_y));
+    } else {  // uniform in the impulse window (the whole cell: lo 0, span 1, exactly u)
+        imp.local = glm::vec2(spot.window_lo.x + spot.window_span.x * u01(w_x),
+                              spot.window_lo.y + spot.window_span.y * u01(w_y));
     }
     switch (static_cast<WeightMode>(spot.weights)) {
         case WeightMode::SignedUniform: imp.weight = 2.f * u01(w_weight) - 1.f; break;

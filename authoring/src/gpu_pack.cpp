@@ -185,7 +185,7 @@ private:
         }
         out_.max_impulses = std::max(out_.max_impulses, impulses);
         const float r = sp.support + kSupportMargin;
-        out_.max_cell_span = std::max(out_.max_cell_span, static_cast<int>(std::ceil(2.f * r)) + 1);
+        out_.max_cell_span = std::max({out_.max_cell_span, cells_per_axis(r, sp.window_span.x), cells_per_axis(r, sp.window_span.y)});
         // Kernel indices must stay inside the bank.
         if (sp.select_mode == static_cast<int>(KernelSelectMode::Cell)) {
             if (sp.grid.x < 1 || sp.grid.y < 1 || static_cast<long long>(sp.grid.x) * sp.grid.y > nk)
@@ -215,6 +215,7 @@ private:
         push(glm::vec4(f(sp.lattice[0]), f(sp.lattice[1]), f(sp.lattice[2]), f(sp.lattice[3])));
         push(glm::vec4(sp.filter_campbell, sp.filter_field, sp.filter_field_freq2, sp.filter_floor));  // FILTER
         push(glm::vec4(sp.support_center, sp.support_sigma, 0.f, 0.f));                                 // FILTER_SUPPORT
+        push(glm::vec4(sp.window_lo.x, sp.window_lo.y, sp.window_span.x, sp.window_span.y));          // WINDOW
         if (size() - rec != L::kSpotSize) fail(w, "internal error: spot record size");
 
         // Payloads.

@@ -397,6 +397,9 @@ void impulse_model(SpotContext& x) {
         const double two32 = 4294967296.0;
         x.lambda_box = sp.poisson_lo;
         for (uint32_t t : sp.poisson_table) x.lambda_box += 1.0 - t / two32;  // E[N] = lo + sum P(N > lo + k)
+        // Drawn in the impulse window only: the density is 0 outside it, so the kept impulses are those
+        // of a Poisson process of this intensity over the whole cell (docs/model.md section 3).
+        x.lambda_box /= static_cast<double>(sp.window_span.x) * static_cast<double>(sp.window_span.y);
     }
     x.res.impulses_per_cell = x.jittered ? double(x.s) * x.s : x.lambda_box;
     weight_moments(sp.weights, x.ew, x.ew2);

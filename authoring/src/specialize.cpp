@@ -60,13 +60,15 @@ public:
         return v < 0 ? -1 : v;
     }
 
-    // The cells per axis every spot layer visits (ceil(2 (support + margin)) + 1, as pack_gpu's
-    // NEEDS.z), or -1: a layer with a smaller span would visit the larger one's cells in vain.
+    // The cells per axis every spot layer visits (cells_per_axis of its support + margin and its
+    // impulse window, the larger axis, as pack_gpu's NEEDS.z), or -1: a layer with a smaller span
+    // would visit the larger one's cells in vain.
     int uniform_span() const {
         int v = -2;
         for (int rec : spots_) {
             const float rr = at(rec + L::kLayerNorm).w + kSupportMargin;
-            const int span = static_cast<int>(std::ceil(2.f * rr)) + 1;
+            const glm::vec4& win = at(rec + L::kSpotWindow);
+            const int span = std::max(cells_per_axis(rr, win.z), cells_per_axis(rr, win.w));
             if (v == -2) v = span;
             else if (span != v) return -1;
         }

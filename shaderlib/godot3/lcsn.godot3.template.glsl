@@ -68,6 +68,10 @@
 #ifndef LCSN_ENABLE_DENSITY_MAPS
 #define LCSN_ENABLE_DENSITY_MAPS 1    // 0: no periodic profile or image densities (keep test, kernel choice; read as d = 1)
 #endif
+// Speed (the values do not change):
+#ifndef LCSN_KERNEL_BRANCHLESS
+#define LCSN_KERNEL_BRANCHLESS 1   // 1: every Gaussian term computed, its amplitude zeroed past the cut (no branch); 0: a branch per term
+#endif
 // Loop bounds (compile-time, for GLSL ES / HLSL / Godot; the defaults are the model's limits, so
 // every valid texture is evaluated exactly; smaller values are faster but truncate silently:
 // compare with GpuData's max_* fields):
@@ -126,7 +130,7 @@
 #define LCSN_SPEC_GAUSSIANS -1     // Gaussian count of every kernel of every spot layer
 #endif
 #ifndef LCSN_SPEC_CELL_SPAN
-#define LCSN_SPEC_CELL_SPAN -1     // cells visited per axis by every spot layer (ceil(2 r) + 1, the same for all), a compile-time trip count
+#define LCSN_SPEC_CELL_SPAN -1     // cells visited per axis by every spot layer (ceil(2 r + window span - 1) + 1, ceil(2 r) + 1 for the whole cell; the same for all), a compile-time trip count
 #endif
 #ifndef LCSN_SPEC_POISSON_SCAN
 #define LCSN_SPEC_POISSON_SCAN -1  // Poisson tables of at most this many entries (1..16) counted by a linear scan, not a binary search
@@ -144,7 +148,7 @@
 
 // Packed layout and enum values: GENERATED from shaderlib/src/layout.json (docs/shaderlib.md
 // section 4), the one table the packer (gpu_layout.hpp) is generated from too.
-#define LCSN_LAYOUT_VERSION 2                // layout version (header INFO.x; lcsn_supported checks it)
+#define LCSN_LAYOUT_VERSION 3                // layout version (header INFO.x; lcsn_supported checks it)
 #define LCSN_FEATURE_LRP 1                   // feature bit (header INFO.w): has an LRP layer (needs LCSN_ENABLE_LRP)
 #define LCSN_FEATURE_DENSITY_LAYERS 2        // feature bit (header INFO.w): references a density-role layer (needs LCSN_ENABLE_DENSITY_LAYERS)
 #define LCSN_FEATURE_DENSITY_MAPS 4          // feature bit (header INFO.w): a profile or image density in a keep test or kernel choice (needs LCSN_ENABLE_DENSITY_MAPS)
@@ -169,7 +173,8 @@
 #define LCSN_REC_SPOT_LATTICE 15             // (lattice M[0][0] (g = M p / cell_size), M[0][1], M[1][0], M[1][1])
 #define LCSN_REC_SPOT_FILTER 16              // (filter_campbell (mean switch bound), filter_field, filter_field_freq2, filter_floor)
 #define LCSN_REC_SPOT_FILTER_SUPPORT 17      // (support_center (cells), support_sigma (cells), 0, 0)
-#define LCSN_REC_SPOT_SIZE 18                // vec4 per spot record
+#define LCSN_REC_SPOT_WINDOW 18              // (impulse window lo.x (cell-local; 0 = the whole cell), lo.y, span.x (1 = the whole cell), span.y)
+#define LCSN_REC_SPOT_SIZE 19                // vec4 per spot record
 #define LCSN_DSRC_TYPE 0                     // (type (LCSN_DENSITY_*), constant value, period.x (profile, image; else 1), period.y)
 #define LCSN_DSRC_SHAPES 1                   // (profile base, shape count, image size.x, image size.y)
 #define LCSN_DSRC_DATA 2                     // (payload offset (shapes or texels), layer index (LCSN_DENSITY_LAYER) or -1, 0, 0)
@@ -354,6 +359,18 @@ int lcsn_impl_floor_mod(int a, int k) {
     return int(uint(a) - uint(lcsn_impl_floor_div(a, k)) * uint(k));
 }
 
+// floor_mod(a, k) for a in [-k, 2k) without a division; clamped into [0, k) for anything else.
+int lcsn_impl_wrap_index(int a, int k) {
+    int r = a;
+    if (r < 0) {
+        r = r + k;
+    }
+    if (r >= k) {
+        r = r - k;
+    }
+    return min(max(r, 0), k - 1);
+}
+
 // a + b with 32-bit wrap-around (cells wrap at 2^32).
 int lcsn_impl_wrap_add(int a, int b) {
     return int(uint(a) + uint(b));
@@ -435,7 +452,7 @@ float lcsn_impl_component(vec4 v, int i) {
         h = v.xy;
     }
     float c = h.y;
-    if (i % 2 == 0) {
+    if ((i & 1) == 0) {                // i >= 0: no modulo (an integer division per lane on llvmpipe)
         c = h.x;
     }
     return c;
@@ -484,6 +501,27 @@ int lcsn_impl_layer_record(int layer) {
 
 // ==== Private implementation: kernels, profiles, windows =====================================
 
+// One tapered Gaussian term at m = e^T P e: (A (exp(-m/2) - alpha + beta m), A (2 beta - exp(-m/2)))
+// for m < m_max, the value and the factor of its gradient P e; (0, 0) past the cut. cut = (m_max,
+// alpha, beta). LCSN_KERNEL_BRANCHLESS 1: no branch, the amplitude zeroed past the cut and m clamped to
+// it (so never 0 * inf); inside the cut the same operations on the same values as with the branch.
+vec2 lcsn_impl_taper(float amp, float m, vec3 cut) {
+    vec2 t = vec2(0.0, 0.0);
+    if (LCSN_KERNEL_BRANCHLESS != 0) {
+        float a = amp;
+        if (!(m < cut.x)) {
+            a = 0.0;
+        }
+        float mc = min(m, cut.x);
+        float e = exp(-0.5 * mc);
+        t = vec2(a * (e - cut.y + cut.z * mc), a * (2.0 * cut.z - e));
+    } else if (m < cut.x) {
+        float e = exp(-0.5 * m);
+        t = vec2(amp * (e - cut.y + cut.z * m), amp * (2.0 * cut.z - e));
+    }
+    return t;
+}
+
 // Kernel value and gradient at q (kernel coordinates, layer cells): a sum of tapered Gaussians,
 // value A (exp(-m/2) - alpha + beta m), m = e^T P e, e = q - center, for m < m_max.
 // block: offset of the kernel's Gaussian pairs; count: its Gaussians; cut = (m_max, alpha, beta).
@@ -505,16 +543,40 @@ vec3 lcsn_impl_kernel(int block, int count, vec3 cut, vec2 q) {
         float px = ga.w * ex + pc.x * ey;
         float py = pc.x * ex + pc.y * ey;
         float m = ex * px + ey * py;
-        if (m < cut.x) {
-            float e = exp(-0.5 * m);
-            s.x = s.x + ga.x * (e - cut.y + cut.z * m);
-            float gf = ga.x * (2.0 * cut.z - e);
-            s.y = s.y + gf * px;
-            s.z = s.z + gf * py;
-        }
+        vec2 t = lcsn_impl_taper(ga.x, m, cut);
+        s.x = s.x + t.x;
+        s.y = s.y + t.y * px;
+        s.z = s.z + t.y * py;
         pair = pair + odd * LCSN_GAUSS_SIZE;
     }
     return s;
+}
+
+// Whether kernel (block, count) can be nonzero at q: some Gaussian's m = e^T P e below the cut. The
+// same operations on the same values as lcsn_impl_kernel, so false means that the kernel returns
+// exact zeros at q. Cost: per Gaussian two fetches and five multiply-adds.
+bool lcsn_impl_kernel_reaches(int block, int count, vec3 cut, vec2 q) {
+    bool reaches = false;
+    int n = min(count, LCSN_MAX_GAUSSIANS);
+    int pair = block;
+    for (int i = 0; i < n; ++i) {
+        int odd = i & 1;
+        vec4 ga = lcsn_fetch(pair + LCSN_GAUSS_FIRST + odd * (LCSN_GAUSS_SECOND - LCSN_GAUSS_FIRST));
+        vec4 gp = lcsn_fetch(pair + LCSN_GAUSS_CROSS);
+        vec2 pc = gp.xy;
+        if (odd == 1) {
+            pc = gp.zw;
+        }
+        float ex = q.x - ga.y;
+        float ey = q.y - ga.z;
+        float px = ga.w * ex + pc.x * ey;
+        float py = pc.x * ex + pc.y * ey;
+        if (ex * px + ey * py < cut.x) {
+            reaches = true;
+        }
+        pair = pair + odd * LCSN_GAUSS_SIZE;
+    }
+    return reaches;
 }
 
 float lcsn_impl_smoothstep01(float x) {
@@ -585,27 +647,39 @@ float lcsn_impl_density_image(int src, ivec2 cell, vec2 local) {
     float fv = floor(v);
     float au = u - fu;
     float av = v - fv;
-    int i0 = lcsn_impl_floor_mod(int(fu), w);
-    int j0 = lcsn_impl_floor_mod(int(fv), hh);
-    int i1 = (i0 + 1) % w;
-    int j1 = (j0 + 1) % hh;
+    // pp is in [0, per), so fu is in [-1, w - 1]: the floor_mod of the reference by one conditional add,
+    // and the neighbours' wrap and the texel's vec4 and component by compares and bit operations
+    // (integer division and modulo are a division per lane on llvmpipe). The clamp keeps a fetch in
+    // the payload whatever the input (NaN local).
+    int i0 = lcsn_impl_wrap_index(int(fu), w);
+    int j0 = lcsn_impl_wrap_index(int(fv), hh);
+    int i1 = i0 + 1;
+    if (i1 == w) {
+        i1 = 0;
+    }
+    int j1 = j0 + 1;
+    if (j1 == hh) {
+        j1 = 0;
+    }
     int t00 = j0 * w + i0;
     int t10 = j0 * w + i1;
     int t01 = j1 * w + i0;
     int t11 = j1 * w + i1;
-    float v00 = lcsn_impl_component(lcsn_fetch(payload + t00 / 4), t00 % 4);
-    float v10 = lcsn_impl_component(lcsn_fetch(payload + t10 / 4), t10 % 4);
-    float v01 = lcsn_impl_component(lcsn_fetch(payload + t01 / 4), t01 % 4);
-    float v11 = lcsn_impl_component(lcsn_fetch(payload + t11 / 4), t11 % 4);
+    float v00 = lcsn_impl_component(lcsn_fetch(payload + (t00 >> 2)), t00 & 3);
+    float v10 = lcsn_impl_component(lcsn_fetch(payload + (t10 >> 2)), t10 & 3);
+    float v01 = lcsn_impl_component(lcsn_fetch(payload + (t01 >> 2)), t01 & 3);
+    float v11 = lcsn_impl_component(lcsn_fetch(payload + (t11 >> 2)), t11 & 3);
     float top = v00 + au * (v10 - v00);
     float bot = v01 + au * (v11 - v01);
     return top + av * (bot - top);
 }
 
-// Constant, profile or image source (LCSN_DENSITY_*); none reads 1.
-float lcsn_impl_density_local(int src, ivec2 cell, vec2 local) {
+// Constant, profile or image source (LCSN_DENSITY_*); none reads 1. `type` is the source's type
+// field as the caller already holds it (lcsn_impl_Spot.keep or .select_type): in a specialised
+// shader it is the compile-time LCSN_SPEC_KEEP / LCSN_SPEC_SELECT_TYPE, so only that type's code is
+// compiled (read from the data here, llvmpipe ran fig3c's keep test about 7x slower).
+float lcsn_impl_density_local(int type, int src, ivec2 cell, vec2 local) {
     vec4 h = lcsn_fetch(src + LCSN_DSRC_TYPE);     // (type, value, period.x, period.y)
-    int type = int(h.x);
     float d = 1.0;
     if (type == LCSN_DENSITY_CONSTANT) {
         d = h.y;
@@ -639,7 +713,7 @@ float lcsn_impl_lrp_window(float t, out float dw) {
 
 // A spot layer record (pack_gpu), read once per layer and pixel.
 
-void lcsn_impl_load_spot(int rec, out int p_rec, out uint p_seed, out int p_cell_size, out ivec2 p_period, out float p_support, out vec3 p_cut, out int p_distribution, out int p_subdivisions, out float p_jitter, out int p_weights, out int p_poisson_lo, out int p_poisson_size, out int p_poisson_table, out int p_search_steps, out int p_keep, out int p_keep_layer, out int p_select_mode, out int p_select_type, out int p_select_layer, out ivec2 p_grid, out int p_kernels, out int p_kernel_table, out vec3 p_rotation, out vec3 p_scale, out vec2 p_rot0, out float p_inv_scale0, out ivec4 p_lattice, out bool p_affine) {
+void lcsn_impl_load_spot(int rec, out int p_rec, out uint p_seed, out int p_cell_size, out ivec2 p_period, out float p_support, out vec3 p_cut, out int p_distribution, out int p_subdivisions, out float p_jitter, out int p_weights, out int p_poisson_lo, out int p_poisson_size, out int p_poisson_table, out int p_search_steps, out int p_keep, out int p_keep_layer, out int p_select_mode, out int p_select_type, out int p_select_layer, out ivec2 p_grid, out int p_kernels, out int p_kernel_table, out vec3 p_rotation, out vec3 p_scale, out vec2 p_rot0, out float p_inv_scale0, out ivec4 p_lattice, out bool p_affine, out vec2 p_window_lo, out vec2 p_window_span) {
     vec4 kd = lcsn_fetch(rec + LCSN_REC_KIND);             // (type, role, summed, cell_size)
     vec4 sd = lcsn_fetch(rec + LCSN_REC_SEED);             // (seed hi, seed lo, mean, stddev)
     vec4 nm = lcsn_fetch(rec + LCSN_REC_NORM);             // (wnorm, mid, amplitude, support)
@@ -707,12 +781,15 @@ void lcsn_impl_load_spot(int rec, out int p_rec, out uint p_seed, out int p_cell
     vec4 lt = lcsn_fetch(rec + LCSN_REC_SPOT_LATTICE);     // (m00, m01, m10, m11)
     p_lattice = ivec4(int(lt.x), int(lt.y), int(lt.z), int(lt.w));
     p_affine = p_lattice.x != 1 || p_lattice.y != 0 || p_lattice.z != 0 || p_lattice.w != 1;
+    vec4 wn = lcsn_fetch(rec + LCSN_REC_SPOT_WINDOW);      // (lo.x, lo.y, span.x, span.y)
+    p_window_lo = wn.xy;
+    p_window_span = wn.zw;
 }
 
 // Texture point -> the spot layer's lattice cell + local position (square or affine lattice):
 // the spot loop's entry. Cost: one branch on the layer, then lcsn_impl_to_layer or
 // lcsn_impl_to_affine_layer.
-void lcsn_impl_spot_entry(int p_rec, uint p_seed, int p_cell_size, ivec2 p_period, float p_support, vec3 p_cut, int p_distribution, int p_subdivisions, float p_jitter, int p_weights, int p_poisson_lo, int p_poisson_size, int p_poisson_table, int p_search_steps, int p_keep, int p_keep_layer, int p_select_mode, int p_select_type, int p_select_layer, ivec2 p_grid, int p_kernels, int p_kernel_table, vec3 p_rotation, vec3 p_scale, vec2 p_rot0, float p_inv_scale0, ivec4 p_lattice, bool p_affine, ivec2 pcell, vec2 poff, out ivec2 cell, out vec2 local) {
+void lcsn_impl_spot_entry(int p_rec, uint p_seed, int p_cell_size, ivec2 p_period, float p_support, vec3 p_cut, int p_distribution, int p_subdivisions, float p_jitter, int p_weights, int p_poisson_lo, int p_poisson_size, int p_poisson_table, int p_search_steps, int p_keep, int p_keep_layer, int p_select_mode, int p_select_type, int p_select_layer, ivec2 p_grid, int p_kernels, int p_kernel_table, vec3 p_rotation, vec3 p_scale, vec2 p_rot0, float p_inv_scale0, ivec4 p_lattice, bool p_affine, vec2 p_window_lo, vec2 p_window_span, ivec2 pcell, vec2 poff, out ivec2 cell, out vec2 local) {
     if (p_affine) {
         lcsn_impl_to_affine_layer(pcell, poff, p_lattice, p_cell_size, cell, local);
     } else {
@@ -722,7 +799,7 @@ void lcsn_impl_spot_entry(int p_rec, uint p_seed, int p_cell_size, ivec2 p_perio
 
 // (value, d/dg) of a spot layer -> (value, M^T d/dg): the gradient back through an affine lattice
 // (the caller then divides by cell_size). The identity lattice returns s unchanged.
-vec3 lcsn_impl_spot_lattice_grad(int p_rec, uint p_seed, int p_cell_size, ivec2 p_period, float p_support, vec3 p_cut, int p_distribution, int p_subdivisions, float p_jitter, int p_weights, int p_poisson_lo, int p_poisson_size, int p_poisson_table, int p_search_steps, int p_keep, int p_keep_layer, int p_select_mode, int p_select_type, int p_select_layer, ivec2 p_grid, int p_kernels, int p_kernel_table, vec3 p_rotation, vec3 p_scale, vec2 p_rot0, float p_inv_scale0, ivec4 p_lattice, bool p_affine, vec3 s) {
+vec3 lcsn_impl_spot_lattice_grad(int p_rec, uint p_seed, int p_cell_size, ivec2 p_period, float p_support, vec3 p_cut, int p_distribution, int p_subdivisions, float p_jitter, int p_weights, int p_poisson_lo, int p_poisson_size, int p_poisson_table, int p_search_steps, int p_keep, int p_keep_layer, int p_select_mode, int p_select_type, int p_select_layer, ivec2 p_grid, int p_kernels, int p_kernel_table, vec3 p_rotation, vec3 p_scale, vec2 p_rot0, float p_inv_scale0, ivec4 p_lattice, bool p_affine, vec2 p_window_lo, vec2 p_window_span, vec3 s) {
     vec3 r = s;
     if (p_affine) {
         r.y = float(p_lattice.x) * s.y + float(p_lattice.z) * s.z;
@@ -732,7 +809,7 @@ vec3 lcsn_impl_spot_lattice_grad(int p_rec, uint p_seed, int p_cell_size, ivec2 
 }
 
 // Impulses of a cell before the density test; Poisson layers draw one word from `rng`.
-int lcsn_impl_impulse_count(int p_rec, uint p_seed, int p_cell_size, ivec2 p_period, float p_support, vec3 p_cut, int p_distribution, int p_subdivisions, float p_jitter, int p_weights, int p_poisson_lo, int p_poisson_size, int p_poisson_table, int p_search_steps, int p_keep, int p_keep_layer, int p_select_mode, int p_select_type, int p_select_layer, ivec2 p_grid, int p_kernels, int p_kernel_table, vec3 p_rotation, vec3 p_scale, vec2 p_rot0, float p_inv_scale0, ivec4 p_lattice, bool p_affine, inout uint rng) {
+int lcsn_impl_impulse_count(int p_rec, uint p_seed, int p_cell_size, ivec2 p_period, float p_support, vec3 p_cut, int p_distribution, int p_subdivisions, float p_jitter, int p_weights, int p_poisson_lo, int p_poisson_size, int p_poisson_table, int p_search_steps, int p_keep, int p_keep_layer, int p_select_mode, int p_select_type, int p_select_layer, ivec2 p_grid, int p_kernels, int p_kernel_table, vec3 p_rotation, vec3 p_scale, vec2 p_rot0, float p_inv_scale0, ivec4 p_lattice, bool p_affine, vec2 p_window_lo, vec2 p_window_span, inout uint rng) {
     int n = p_subdivisions * p_subdivisions;
     if (p_distribution != LCSN_DIST_JITTERED) {
         uint word = lcsn_rng_next(rng);
@@ -791,7 +868,7 @@ ivec2 lcsn_impl_kernel_range(int table, int kernel) {
 
 // Kernel of every impulse of lattice cell `cell` (unwrapped) in select mode 0 (cell): its place in
 // the period grid; 0 in the other modes (they choose per impulse).
-int lcsn_impl_cell_kernel(int p_rec, uint p_seed, int p_cell_size, ivec2 p_period, float p_support, vec3 p_cut, int p_distribution, int p_subdivisions, float p_jitter, int p_weights, int p_poisson_lo, int p_poisson_size, int p_poisson_table, int p_search_steps, int p_keep, int p_keep_layer, int p_select_mode, int p_select_type, int p_select_layer, ivec2 p_grid, int p_kernels, int p_kernel_table, vec3 p_rotation, vec3 p_scale, vec2 p_rot0, float p_inv_scale0, ivec4 p_lattice, bool p_affine, ivec2 cell) {
+int lcsn_impl_cell_kernel(int p_rec, uint p_seed, int p_cell_size, ivec2 p_period, float p_support, vec3 p_cut, int p_distribution, int p_subdivisions, float p_jitter, int p_weights, int p_poisson_lo, int p_poisson_size, int p_poisson_table, int p_search_steps, int p_keep, int p_keep_layer, int p_select_mode, int p_select_type, int p_select_layer, ivec2 p_grid, int p_kernels, int p_kernel_table, vec3 p_rotation, vec3 p_scale, vec2 p_rot0, float p_inv_scale0, ivec4 p_lattice, bool p_affine, vec2 p_window_lo, vec2 p_window_span, ivec2 cell) {
     int kernel = 0;
     if (p_select_mode == LCSN_SELECT_CELL) {
         kernel = lcsn_impl_floor_mod(cell.x, p_grid.x) + p_grid.x * lcsn_impl_floor_mod(cell.y, p_grid.y);
@@ -800,11 +877,12 @@ int lcsn_impl_cell_kernel(int p_rec, uint p_seed, int p_cell_size, ivec2 p_perio
 }
 
 // Position in its cell of the impulse whose draws follow stream state s0 (words 1 and 2): jittered
-// in sub-cell (kx, ky) = (k % s, k / s), or uniform (Poisson).
-vec2 lcsn_impl_impulse_local(int p_rec, uint p_seed, int p_cell_size, ivec2 p_period, float p_support, vec3 p_cut, int p_distribution, int p_subdivisions, float p_jitter, int p_weights, int p_poisson_lo, int p_poisson_size, int p_poisson_table, int p_search_steps, int p_keep, int p_keep_layer, int p_select_mode, int p_select_type, int p_select_layer, ivec2 p_grid, int p_kernels, int p_kernel_table, vec3 p_rotation, vec3 p_scale, vec2 p_rot0, float p_inv_scale0, ivec4 p_lattice, bool p_affine, uint s0, int kx, int ky) {
+// in sub-cell (kx, ky) = (k % s, k / s), or uniform in the impulse window (Poisson; the whole cell
+// gives exactly (ux, uy)).
+vec2 lcsn_impl_impulse_local(int p_rec, uint p_seed, int p_cell_size, ivec2 p_period, float p_support, vec3 p_cut, int p_distribution, int p_subdivisions, float p_jitter, int p_weights, int p_poisson_lo, int p_poisson_size, int p_poisson_table, int p_search_steps, int p_keep, int p_keep_layer, int p_select_mode, int p_select_type, int p_select_layer, ivec2 p_grid, int p_kernels, int p_kernel_table, vec3 p_rotation, vec3 p_scale, vec2 p_rot0, float p_inv_scale0, ivec4 p_lattice, bool p_affine, vec2 p_window_lo, vec2 p_window_span, uint s0, int kx, int ky) {
     float ux = lcsn_u01(lcsn_impl_pcg_output(s0 * LCSN_PCG_MUL_1 + LCSN_PCG_ADD_1));
     float uy = lcsn_u01(lcsn_impl_pcg_output(s0 * LCSN_PCG_MUL_2 + LCSN_PCG_ADD_2));
-    vec2 local = vec2(ux, uy);
+    vec2 local = p_window_lo + p_window_span * vec2(ux, uy);
     if (p_distribution == LCSN_DIST_JITTERED) {
         float fs = float(p_subdivisions);
         local = vec2((float(kx) + 0.5 + p_jitter * (ux - 0.5)) / fs, (float(ky) + 0.5 + p_jitter * (uy - 0.5)) / fs);
@@ -905,7 +983,7 @@ float lcsn_impl_dlayer_0(int layer, ivec2 pcell, vec2 poff) {
 // `layers`) are evaluated in one loop, once per distinct layer, through ONE call site of the
 // density-layer evaluator: the same field at the same point gives the same value as the
 // reference's separate evaluations, and the shader stays small (one inlined copy).
-void lcsn_impl_impulse_0(int p_rec, uint p_seed, int p_cell_size, ivec2 p_period, float p_support, vec3 p_cut, int p_distribution, int p_subdivisions, float p_jitter, int p_weights, int p_poisson_lo, int p_poisson_size, int p_poisson_table, int p_search_steps, int p_keep, int p_keep_layer, int p_select_mode, int p_select_type, int p_select_layer, ivec2 p_grid, int p_kernels, int p_kernel_table, vec3 p_rotation, vec3 p_scale, vec2 p_rot0, float p_inv_scale0, ivec4 p_lattice, bool p_affine, ivec2 cell, int cell_kernel, uint s0, vec2 local, out float weight,
+void lcsn_impl_impulse_0(int p_rec, uint p_seed, int p_cell_size, ivec2 p_period, float p_support, vec3 p_cut, int p_distribution, int p_subdivisions, float p_jitter, int p_weights, int p_poisson_lo, int p_poisson_size, int p_poisson_table, int p_search_steps, int p_keep, int p_keep_layer, int p_select_mode, int p_select_type, int p_select_layer, ivec2 p_grid, int p_kernels, int p_kernel_table, vec3 p_rotation, vec3 p_scale, vec2 p_rot0, float p_inv_scale0, ivec4 p_lattice, bool p_affine, vec2 p_window_lo, vec2 p_window_span, ivec2 cell, int cell_kernel, uint s0, vec2 local, out float weight,
                           out int kernel, out vec2 rot, out float inv_scale) {
     weight = 1.0;                                          // constant
     if (p_weights != LCSN_WEIGHTS_CONSTANT) {
@@ -963,7 +1041,7 @@ void lcsn_impl_impulse_0(int p_rec, uint p_seed, int p_cell_size, ivec2 p_period
     if (p_keep != LCSN_DENSITY_NONE) {
         float d = dl.x;
         if (p_keep != LCSN_DENSITY_LAYER) {
-            d = lcsn_impl_density_local(p_rec + LCSN_REC_SPOT_DENSITY, cell, local);
+            d = lcsn_impl_density_local(p_keep, p_rec + LCSN_REC_SPOT_DENSITY, cell, local);
         }
         if (!(lcsn_u01(lcsn_impl_pcg_output(s0 * LCSN_PCG_MUL_4 + LCSN_PCG_ADD_4)) < d)) {
             weight = 0.0;
@@ -976,7 +1054,7 @@ void lcsn_impl_impulse_0(int p_rec, uint p_seed, int p_cell_size, ivec2 p_period
     if (p_select_mode == LCSN_SELECT_DENSITY) {
         float ds = dl.y;
         if (p_select_type != LCSN_DENSITY_LAYER) {
-            ds = lcsn_impl_density_local(p_rec + LCSN_REC_SPOT_SELECT_DENSITY, cell, local);
+            ds = lcsn_impl_density_local(p_select_type, p_rec + LCSN_REC_SPOT_SELECT_DENSITY, cell, local);
         }
         kernel = 1;
         if (lcsn_u01(lcsn_impl_pcg_output(s0 * LCSN_PCG_MUL_5 + LCSN_PCG_ADD_5)) < ds) {
@@ -1009,16 +1087,18 @@ void lcsn_impl_impulse_0(int p_rec, uint p_seed, int p_cell_size, ivec2 p_period
 // cut), so it is skipped before its other words, its density fields, its rotation and its
 // Gaussians are touched. Its stream still advances by 7 draws (one multiply-add).
 vec3 lcsn_impl_spot_0(int rec, ivec2 pcell, vec2 poff) {
-    int p_rec; uint p_seed; int p_cell_size; ivec2 p_period; float p_support; vec3 p_cut; int p_distribution; int p_subdivisions; float p_jitter; int p_weights; int p_poisson_lo; int p_poisson_size; int p_poisson_table; int p_search_steps; int p_keep; int p_keep_layer; int p_select_mode; int p_select_type; int p_select_layer; ivec2 p_grid; int p_kernels; int p_kernel_table; vec3 p_rotation; vec3 p_scale; vec2 p_rot0; float p_inv_scale0; ivec4 p_lattice; bool p_affine; lcsn_impl_load_spot(rec, p_rec, p_seed, p_cell_size, p_period, p_support, p_cut, p_distribution, p_subdivisions, p_jitter, p_weights, p_poisson_lo, p_poisson_size, p_poisson_table, p_search_steps, p_keep, p_keep_layer, p_select_mode, p_select_type, p_select_layer, p_grid, p_kernels, p_kernel_table, p_rotation, p_scale, p_rot0, p_inv_scale0, p_lattice, p_affine);
+    int p_rec; uint p_seed; int p_cell_size; ivec2 p_period; float p_support; vec3 p_cut; int p_distribution; int p_subdivisions; float p_jitter; int p_weights; int p_poisson_lo; int p_poisson_size; int p_poisson_table; int p_search_steps; int p_keep; int p_keep_layer; int p_select_mode; int p_select_type; int p_select_layer; ivec2 p_grid; int p_kernels; int p_kernel_table; vec3 p_rotation; vec3 p_scale; vec2 p_rot0; float p_inv_scale0; ivec4 p_lattice; bool p_affine; vec2 p_window_lo; vec2 p_window_span; lcsn_impl_load_spot(rec, p_rec, p_seed, p_cell_size, p_period, p_support, p_cut, p_distribution, p_subdivisions, p_jitter, p_weights, p_poisson_lo, p_poisson_size, p_poisson_table, p_search_steps, p_keep, p_keep_layer, p_select_mode, p_select_type, p_select_layer, p_grid, p_kernels, p_kernel_table, p_rotation, p_scale, p_rot0, p_inv_scale0, p_lattice, p_affine, p_window_lo, p_window_span);
     ivec2 cell;
     vec2 g;
-    lcsn_impl_spot_entry(p_rec, p_seed, p_cell_size, p_period, p_support, p_cut, p_distribution, p_subdivisions, p_jitter, p_weights, p_poisson_lo, p_poisson_size, p_poisson_table, p_search_steps, p_keep, p_keep_layer, p_select_mode, p_select_type, p_select_layer, p_grid, p_kernels, p_kernel_table, p_rotation, p_scale, p_rot0, p_inv_scale0, p_lattice, p_affine, pcell, poff, cell, g);
+    lcsn_impl_spot_entry(p_rec, p_seed, p_cell_size, p_period, p_support, p_cut, p_distribution, p_subdivisions, p_jitter, p_weights, p_poisson_lo, p_poisson_size, p_poisson_table, p_search_steps, p_keep, p_keep_layer, p_select_mode, p_select_type, p_select_layer, p_grid, p_kernels, p_kernel_table, p_rotation, p_scale, p_rot0, p_inv_scale0, p_lattice, p_affine, p_window_lo, p_window_span, pcell, poff, cell, g);
     float r = p_support + LCSN_SUPPORT_MARGIN;
     float r2 = r * r;
-    int x0 = int(floor(g.x - r));
-    int x1 = int(floor(g.x + r));
-    int y0 = int(floor(g.y - r));
-    int y1 = int(floor(g.y + r));
+    // Cells whose impulse window [lo, hi] comes within r of g (the whole cell: floor(g -+ r)).
+    vec2 hi_gap = 1.0 - (p_window_lo + p_window_span);
+    int x0 = int(floor((g.x - r) + hi_gap.x));
+    int x1 = int(floor((g.x + r) - p_window_lo.x));
+    int y0 = int(floor((g.y - r) + hi_gap.y));
+    int y1 = int(floor((g.y + r) - p_window_lo.y));
     int nx = min(x1 - x0 + 1, LCSN_MAX_CELL_SPAN);
     int ny = min(y1 - y0 + 1, LCSN_MAX_CELL_SPAN);
     if (LCSN_SPEC_CELL_SPAN >= 0) {
@@ -1045,7 +1125,7 @@ vec3 lcsn_impl_spot_0(int rec, ivec2 pcell, vec2 poff) {
             int dx = x0 + ix;
             ivec2 c = ivec2(lcsn_impl_wrap_add(cell.x, dx), lcsn_impl_wrap_add(cell.y, dy));
             uint rng = lcsn_cell_seed(ivec2(wx, wy), p_seed);
-            int n = lcsn_impl_impulse_count(p_rec, p_seed, p_cell_size, p_period, p_support, p_cut, p_distribution, p_subdivisions, p_jitter, p_weights, p_poisson_lo, p_poisson_size, p_poisson_table, p_search_steps, p_keep, p_keep_layer, p_select_mode, p_select_type, p_select_layer, p_grid, p_kernels, p_kernel_table, p_rotation, p_scale, p_rot0, p_inv_scale0, p_lattice, p_affine, rng);
+            int n = lcsn_impl_impulse_count(p_rec, p_seed, p_cell_size, p_period, p_support, p_cut, p_distribution, p_subdivisions, p_jitter, p_weights, p_poisson_lo, p_poisson_size, p_poisson_table, p_search_steps, p_keep, p_keep_layer, p_select_mode, p_select_type, p_select_layer, p_grid, p_kernels, p_kernel_table, p_rotation, p_scale, p_rot0, p_inv_scale0, p_lattice, p_affine, p_window_lo, p_window_span, rng);
             if (LCSN_SPEC_POISSON_SCAN < 0) {
                 // Clamped, except when specialised with a scanned Poisson table: there the count is at
                 // most lo + table size, LCSN_MAX_IMPULSES's own value, and without the clamp the
@@ -1069,17 +1149,31 @@ vec3 lcsn_impl_spot_0(int rec, ivec2 pcell, vec2 poff) {
             int kx = 0;
             int ky = 0;
             for (int k = 0; k < n; ++k) {
-                vec2 local = lcsn_impl_impulse_local(p_rec, p_seed, p_cell_size, p_period, p_support, p_cut, p_distribution, p_subdivisions, p_jitter, p_weights, p_poisson_lo, p_poisson_size, p_poisson_table, p_search_steps, p_keep, p_keep_layer, p_select_mode, p_select_type, p_select_layer, p_grid, p_kernels, p_kernel_table, p_rotation, p_scale, p_rot0, p_inv_scale0, p_lattice, p_affine, rng, kx, ky);
+                vec2 local = lcsn_impl_impulse_local(p_rec, p_seed, p_cell_size, p_period, p_support, p_cut, p_distribution, p_subdivisions, p_jitter, p_weights, p_poisson_lo, p_poisson_size, p_poisson_table, p_search_steps, p_keep, p_keep_layer, p_select_mode, p_select_type, p_select_layer, p_grid, p_kernels, p_kernel_table, p_rotation, p_scale, p_rot0, p_inv_scale0, p_lattice, p_affine, p_window_lo, p_window_span, rng, kx, ky);
                 float ddx = g.x - (float(dx) + local.x);
                 float ddy = g.y - (float(dy) + local.y);
+                bool in_reach = ddx * ddx + ddy * ddy < r2;
+#if LCSN_ENABLE_DENSITY_LAYERS
+                // Kernel choice by a density layer, the impulse's frame fixed (rotation and scale
+                // ranges 0): the layer (a whole spot evaluation per impulse) is read only where one of
+                // the two kernels reaches the point; elsewhere either choice adds exact zeros. Not for
+                // profile or image densities: there the test costs more than the read it saves (fig8
+                // baked: 0.87x to 0.9x; exact: 2.1x to 2.3x faster).
+                if (in_reach && p_select_mode == LCSN_SELECT_DENSITY && p_select_type == LCSN_DENSITY_LAYER && p_rotation.y == 0.0 && p_scale.y == 0.0) {
+                    vec2 q0 = vec2((p_rot0.x * ddx + p_rot0.y * ddy) * p_inv_scale0, (p_rot0.x * ddy - p_rot0.y * ddx) * p_inv_scale0);
+                    ivec2 kr0 = lcsn_impl_kernel_range(p_kernel_table, 0);
+                    ivec2 kr1 = lcsn_impl_kernel_range(p_kernel_table, 1);
+                    in_reach = lcsn_impl_kernel_reaches(kr0.x, kr0.y, p_cut, q0) || lcsn_impl_kernel_reaches(kr1.x, kr1.y, p_cut, q0);
+                }
+#endif
                 // Specialised without density tests or density layers: no branch (the impulse's work
                 // is a few words, and past the support its Gaussians give exact zeros).
-                if (ddx * ddx + ddy * ddy < r2 || (LCSN_SPEC_CELL_SPAN >= 0 && LCSN_ENABLE_DENSITY_LAYERS == 0 && LCSN_SPEC_KEEP == LCSN_DENSITY_NONE && LCSN_SPEC_SELECT_MODE >= 0 && LCSN_SPEC_SELECT_MODE != LCSN_SELECT_DENSITY)) {
+                if (in_reach || (LCSN_SPEC_CELL_SPAN >= 0 && LCSN_ENABLE_DENSITY_LAYERS == 0 && LCSN_SPEC_KEEP == LCSN_DENSITY_NONE && LCSN_SPEC_SELECT_MODE >= 0 && LCSN_SPEC_SELECT_MODE != LCSN_SELECT_DENSITY)) {
                     float weight;
                     int kernel;
                     vec2 rot;
                     float inv_scale;
-                    lcsn_impl_impulse_0(p_rec, p_seed, p_cell_size, p_period, p_support, p_cut, p_distribution, p_subdivisions, p_jitter, p_weights, p_poisson_lo, p_poisson_size, p_poisson_table, p_search_steps, p_keep, p_keep_layer, p_select_mode, p_select_type, p_select_layer, p_grid, p_kernels, p_kernel_table, p_rotation, p_scale, p_rot0, p_inv_scale0, p_lattice, p_affine, c, cell_kernel, rng, local, weight, kernel, rot, inv_scale);
+                    lcsn_impl_impulse_0(p_rec, p_seed, p_cell_size, p_period, p_support, p_cut, p_distribution, p_subdivisions, p_jitter, p_weights, p_poisson_lo, p_poisson_size, p_poisson_table, p_search_steps, p_keep, p_keep_layer, p_select_mode, p_select_type, p_select_layer, p_grid, p_kernels, p_kernel_table, p_rotation, p_scale, p_rot0, p_inv_scale0, p_lattice, p_affine, p_window_lo, p_window_span, c, cell_kernel, rng, local, weight, kernel, rot, inv_scale);
                     if (weight != 0.0 || (LCSN_SPEC_CELL_SPAN >= 0 && LCSN_ENABLE_DENSITY_LAYERS == 0 && LCSN_SPEC_KEEP == LCSN_DENSITY_NONE && LCSN_SPEC_SELECT_MODE >= 0 && LCSN_SPEC_SELECT_MODE != LCSN_SELECT_DENSITY)) {
                         vec2 q = vec2((rot.x * ddx + rot.y * ddy) * inv_scale, (rot.x * ddy - rot.y * ddx) * inv_scale);
                         if (p_kernels == 1) {
@@ -1109,7 +1203,7 @@ vec3 lcsn_impl_spot_0(int rec, ivec2 pcell, vec2 poff) {
             gy = 0;
         }
     }
-    s = lcsn_impl_spot_lattice_grad(p_rec, p_seed, p_cell_size, p_period, p_support, p_cut, p_distribution, p_subdivisions, p_jitter, p_weights, p_poisson_lo, p_poisson_size, p_poisson_table, p_search_steps, p_keep, p_keep_layer, p_select_mode, p_select_type, p_select_layer, p_grid, p_kernels, p_kernel_table, p_rotation, p_scale, p_rot0, p_inv_scale0, p_lattice, p_affine, s);
+    s = lcsn_impl_spot_lattice_grad(p_rec, p_seed, p_cell_size, p_period, p_support, p_cut, p_distribution, p_subdivisions, p_jitter, p_weights, p_poisson_lo, p_poisson_size, p_poisson_table, p_search_steps, p_keep, p_keep_layer, p_select_mode, p_select_type, p_select_layer, p_grid, p_kernels, p_kernel_table, p_rotation, p_scale, p_rot0, p_inv_scale0, p_lattice, p_affine, p_window_lo, p_window_span, s);
     s.y = s.y / float(p_cell_size);
     s.z = s.z / float(p_cell_size);
     return s;
@@ -1152,7 +1246,7 @@ float lcsn_impl_dlayer_1(int layer, ivec2 pcell, vec2 poff) {
 // `layers`) are evaluated in one loop, once per distinct layer, through ONE call site of the
 // density-layer evaluator: the same field at the same point gives the same value as the
 // reference's separate evaluations, and the shader stays small (one inlined copy).
-void lcsn_impl_impulse_1(int p_rec, uint p_seed, int p_cell_size, ivec2 p_period, float p_support, vec3 p_cut, int p_distribution, int p_subdivisions, float p_jitter, int p_weights, int p_poisson_lo, int p_poisson_size, int p_poisson_table, int p_search_steps, int p_keep, int p_keep_layer, int p_select_mode, int p_select_type, int p_select_layer, ivec2 p_grid, int p_kernels, int p_kernel_table, vec3 p_rotation, vec3 p_scale, vec2 p_rot0, float p_inv_scale0, ivec4 p_lattice, bool p_affine, ivec2 cell, int cell_kernel, uint s0, vec2 local, out float weight,
+void lcsn_impl_impulse_1(int p_rec, uint p_seed, int p_cell_size, ivec2 p_period, float p_support, vec3 p_cut, int p_distribution, int p_subdivisions, float p_jitter, int p_weights, int p_poisson_lo, int p_poisson_size, int p_poisson_table, int p_search_steps, int p_keep, int p_keep_layer, int p_select_mode, int p_select_type, int p_select_layer, ivec2 p_grid, int p_kernels, int p_kernel_table, vec3 p_rotation, vec3 p_scale, vec2 p_rot0, float p_inv_scale0, ivec4 p_lattice, bool p_affine, vec2 p_window_lo, vec2 p_window_span, ivec2 cell, int cell_kernel, uint s0, vec2 local, out float weight,
                           out int kernel, out vec2 rot, out float inv_scale) {
     weight = 1.0;                                          // constant
     if (p_weights != LCSN_WEIGHTS_CONSTANT) {
@@ -1210,7 +1304,7 @@ void lcsn_impl_impulse_1(int p_rec, uint p_seed, int p_cell_size, ivec2 p_period
     if (p_keep != LCSN_DENSITY_NONE) {
         float d = dl.x;
         if (p_keep != LCSN_DENSITY_LAYER) {
-            d = lcsn_impl_density_local(p_rec + LCSN_REC_SPOT_DENSITY, cell, local);
+            d = lcsn_impl_density_local(p_keep, p_rec + LCSN_REC_SPOT_DENSITY, cell, local);
         }
         if (!(lcsn_u01(lcsn_impl_pcg_output(s0 * LCSN_PCG_MUL_4 + LCSN_PCG_ADD_4)) < d)) {
             weight = 0.0;
@@ -1223,7 +1317,7 @@ void lcsn_impl_impulse_1(int p_rec, uint p_seed, int p_cell_size, ivec2 p_period
     if (p_select_mode == LCSN_SELECT_DENSITY) {
         float ds = dl.y;
         if (p_select_type != LCSN_DENSITY_LAYER) {
-            ds = lcsn_impl_density_local(p_rec + LCSN_REC_SPOT_SELECT_DENSITY, cell, local);
+            ds = lcsn_impl_density_local(p_select_type, p_rec + LCSN_REC_SPOT_SELECT_DENSITY, cell, local);
         }
         kernel = 1;
         if (lcsn_u01(lcsn_impl_pcg_output(s0 * LCSN_PCG_MUL_5 + LCSN_PCG_ADD_5)) < ds) {
@@ -1256,16 +1350,18 @@ void lcsn_impl_impulse_1(int p_rec, uint p_seed, int p_cell_size, ivec2 p_period
 // cut), so it is skipped before its other words, its density fields, its rotation and its
 // Gaussians are touched. Its stream still advances by 7 draws (one multiply-add).
 vec3 lcsn_impl_spot_1(int rec, ivec2 pcell, vec2 poff) {
-    int p_rec; uint p_seed; int p_cell_size; ivec2 p_period; float p_support; vec3 p_cut; int p_distribution; int p_subdivisions; float p_jitter; int p_weights; int p_poisson_lo; int p_poisson_size; int p_poisson_table; int p_search_steps; int p_keep; int p_keep_layer; int p_select_mode; int p_select_type; int p_select_layer; ivec2 p_grid; int p_kernels; int p_kernel_table; vec3 p_rotation; vec3 p_scale; vec2 p_rot0; float p_inv_scale0; ivec4 p_lattice; bool p_affine; lcsn_impl_load_spot(rec, p_rec, p_seed, p_cell_size, p_period, p_support, p_cut, p_distribution, p_subdivisions, p_jitter, p_weights, p_poisson_lo, p_poisson_size, p_poisson_table, p_search_steps, p_keep, p_keep_layer, p_select_mode, p_select_type, p_select_layer, p_grid, p_kernels, p_kernel_table, p_rotation, p_scale, p_rot0, p_inv_scale0, p_lattice, p_affine);
+    int p_rec; uint p_seed; int p_cell_size; ivec2 p_period; float p_support; vec3 p_cut; int p_distribution; int p_subdivisions; float p_jitter; int p_weights; int p_poisson_lo; int p_poisson_size; int p_poisson_table; int p_search_steps; int p_keep; int p_keep_layer; int p_select_mode; int p_select_type; int p_select_layer; ivec2 p_grid; int p_kernels; int p_kernel_table; vec3 p_rotation; vec3 p_scale; vec2 p_rot0; float p_inv_scale0; ivec4 p_lattice; bool p_affine; vec2 p_window_lo; vec2 p_window_span; lcsn_impl_load_spot(rec, p_rec, p_seed, p_cell_size, p_period, p_support, p_cut, p_distribution, p_subdivisions, p_jitter, p_weights, p_poisson_lo, p_poisson_size, p_poisson_table, p_search_steps, p_keep, p_keep_layer, p_select_mode, p_select_type, p_select_layer, p_grid, p_kernels, p_kernel_table, p_rotation, p_scale, p_rot0, p_inv_scale0, p_lattice, p_affine, p_window_lo, p_window_span);
     ivec2 cell;
     vec2 g;
-    lcsn_impl_spot_entry(p_rec, p_seed, p_cell_size, p_period, p_support, p_cut, p_distribution, p_subdivisions, p_jitter, p_weights, p_poisson_lo, p_poisson_size, p_poisson_table, p_search_steps, p_keep, p_keep_layer, p_select_mode, p_select_type, p_select_layer, p_grid, p_kernels, p_kernel_table, p_rotation, p_scale, p_rot0, p_inv_scale0, p_lattice, p_affine, pcell, poff, cell, g);
+    lcsn_impl_spot_entry(p_rec, p_seed, p_cell_size, p_period, p_support, p_cut, p_distribution, p_subdivisions, p_jitter, p_weights, p_poisson_lo, p_poisson_size, p_poisson_table, p_search_steps, p_keep, p_keep_layer, p_select_mode, p_select_type, p_select_layer, p_grid, p_kernels, p_kernel_table, p_rotation, p_scale, p_rot0, p_inv_scale0, p_lattice, p_affine, p_window_lo, p_window_span, pcell, poff, cell, g);
     float r = p_support + LCSN_SUPPORT_MARGIN;
     float r2 = r * r;
-    int x0 = int(floor(g.x - r));
-    int x1 = int(floor(g.x + r));
-    int y0 = int(floor(g.y - r));
-    int y1 = int(floor(g.y + r));
+    // Cells whose impulse window [lo, hi] comes within r of g (the whole cell: floor(g -+ r)).
+    vec2 hi_gap = 1.0 - (p_window_lo + p_window_span);
+    int x0 = int(floor((g.x - r) + hi_gap.x));
+    int x1 = int(floor((g.x + r) - p_window_lo.x));
+    int y0 = int(floor((g.y - r) + hi_gap.y));
+    int y1 = int(floor((g.y + r) - p_window_lo.y));
     int nx = min(x1 - x0 + 1, LCSN_MAX_CELL_SPAN);
     int ny = min(y1 - y0 + 1, LCSN_MAX_CELL_SPAN);
     if (LCSN_SPEC_CELL_SPAN >= 0) {
@@ -1292,7 +1388,7 @@ vec3 lcsn_impl_spot_1(int rec, ivec2 pcell, vec2 poff) {
             int dx = x0 + ix;
             ivec2 c = ivec2(lcsn_impl_wrap_add(cell.x, dx), lcsn_impl_wrap_add(cell.y, dy));
             uint rng = lcsn_cell_seed(ivec2(wx, wy), p_seed);
-            int n = lcsn_impl_impulse_count(p_rec, p_seed, p_cell_size, p_period, p_support, p_cut, p_distribution, p_subdivisions, p_jitter, p_weights, p_poisson_lo, p_poisson_size, p_poisson_table, p_search_steps, p_keep, p_keep_layer, p_select_mode, p_select_type, p_select_layer, p_grid, p_kernels, p_kernel_table, p_rotation, p_scale, p_rot0, p_inv_scale0, p_lattice, p_affine, rng);
+            int n = lcsn_impl_impulse_count(p_rec, p_seed, p_cell_size, p_period, p_support, p_cut, p_distribution, p_subdivisions, p_jitter, p_weights, p_poisson_lo, p_poisson_size, p_poisson_table, p_search_steps, p_keep, p_keep_layer, p_select_mode, p_select_type, p_select_layer, p_grid, p_kernels, p_kernel_table, p_rotation, p_scale, p_rot0, p_inv_scale0, p_lattice, p_affine, p_window_lo, p_window_span, rng);
             if (LCSN_SPEC_POISSON_SCAN < 0) {
                 // Clamped, except when specialised with a scanned Poisson table: there the count is at
                 // most lo + table size, LCSN_MAX_IMPULSES's own value, and without the clamp the
@@ -1316,17 +1412,31 @@ vec3 lcsn_impl_spot_1(int rec, ivec2 pcell, vec2 poff) {
             int kx = 0;
             int ky = 0;
             for (int k = 0; k < n; ++k) {
-                vec2 local = lcsn_impl_impulse_local(p_rec, p_seed, p_cell_size, p_period, p_support, p_cut, p_distribution, p_subdivisions, p_jitter, p_weights, p_poisson_lo, p_poisson_size, p_poisson_table, p_search_steps, p_keep, p_keep_layer, p_select_mode, p_select_type, p_select_layer, p_grid, p_kernels, p_kernel_table, p_rotation, p_scale, p_rot0, p_inv_scale0, p_lattice, p_affine, rng, kx, ky);
+                vec2 local = lcsn_impl_impulse_local(p_rec, p_seed, p_cell_size, p_period, p_support, p_cut, p_distribution, p_subdivisions, p_jitter, p_weights, p_poisson_lo, p_poisson_size, p_poisson_table, p_search_steps, p_keep, p_keep_layer, p_select_mode, p_select_type, p_select_layer, p_grid, p_kernels, p_kernel_table, p_rotation, p_scale, p_rot0, p_inv_scale0, p_lattice, p_affine, p_window_lo, p_window_span, rng, kx, ky);
                 float ddx = g.x - (float(dx) + local.x);
                 float ddy = g.y - (float(dy) + local.y);
+                bool in_reach = ddx * ddx + ddy * ddy < r2;
+#if LCSN_ENABLE_DENSITY_LAYERS
+                // Kernel choice by a density layer, the impulse's frame fixed (rotation and scale
+                // ranges 0): the layer (a whole spot evaluation per impulse) is read only where one of
+                // the two kernels reaches the point; elsewhere either choice adds exact zeros. Not for
+                // profile or image densities: there the test costs more than the read it saves (fig8
+                // baked: 0.87x to 0.9x; exact: 2.1x to 2.3x faster).
+                if (in_reach && p_select_mode == LCSN_SELECT_DENSITY && p_select_type == LCSN_DENSITY_LAYER && p_rotation.y == 0.0 && p_scale.y == 0.0) {
+                    vec2 q0 = vec2((p_rot0.x * ddx + p_rot0.y * ddy) * p_inv_scale0, (p_rot0.x * ddy - p_rot0.y * ddx) * p_inv_scale0);
+                    ivec2 kr0 = lcsn_impl_kernel_range(p_kernel_table, 0);
+                    ivec2 kr1 = lcsn_impl_kernel_range(p_kernel_table, 1);
+                    in_reach = lcsn_impl_kernel_reaches(kr0.x, kr0.y, p_cut, q0) || lcsn_impl_kernel_reaches(kr1.x, kr1.y, p_cut, q0);
+                }
+#endif
                 // Specialised without density tests or density layers: no branch (the impulse's work
                 // is a few words, and past the support its Gaussians give exact zeros).
-                if (ddx * ddx + ddy * ddy < r2 || (LCSN_SPEC_CELL_SPAN >= 0 && LCSN_ENABLE_DENSITY_LAYERS == 0 && LCSN_SPEC_KEEP == LCSN_DENSITY_NONE && LCSN_SPEC_SELECT_MODE >= 0 && LCSN_SPEC_SELECT_MODE != LCSN_SELECT_DENSITY)) {
+                if (in_reach || (LCSN_SPEC_CELL_SPAN >= 0 && LCSN_ENABLE_DENSITY_LAYERS == 0 && LCSN_SPEC_KEEP == LCSN_DENSITY_NONE && LCSN_SPEC_SELECT_MODE >= 0 && LCSN_SPEC_SELECT_MODE != LCSN_SELECT_DENSITY)) {
                     float weight;
                     int kernel;
                     vec2 rot;
                     float inv_scale;
-                    lcsn_impl_impulse_1(p_rec, p_seed, p_cell_size, p_period, p_support, p_cut, p_distribution, p_subdivisions, p_jitter, p_weights, p_poisson_lo, p_poisson_size, p_poisson_table, p_search_steps, p_keep, p_keep_layer, p_select_mode, p_select_type, p_select_layer, p_grid, p_kernels, p_kernel_table, p_rotation, p_scale, p_rot0, p_inv_scale0, p_lattice, p_affine, c, cell_kernel, rng, local, weight, kernel, rot, inv_scale);
+                    lcsn_impl_impulse_1(p_rec, p_seed, p_cell_size, p_period, p_support, p_cut, p_distribution, p_subdivisions, p_jitter, p_weights, p_poisson_lo, p_poisson_size, p_poisson_table, p_search_steps, p_keep, p_keep_layer, p_select_mode, p_select_type, p_select_layer, p_grid, p_kernels, p_kernel_table, p_rotation, p_scale, p_rot0, p_inv_scale0, p_lattice, p_affine, p_window_lo, p_window_span, c, cell_kernel, rng, local, weight, kernel, rot, inv_scale);
                     if (weight != 0.0 || (LCSN_SPEC_CELL_SPAN >= 0 && LCSN_ENABLE_DENSITY_LAYERS == 0 && LCSN_SPEC_KEEP == LCSN_DENSITY_NONE && LCSN_SPEC_SELECT_MODE >= 0 && LCSN_SPEC_SELECT_MODE != LCSN_SELECT_DENSITY)) {
                         vec2 q = vec2((rot.x * ddx + rot.y * ddy) * inv_scale, (rot.x * ddy - rot.y * ddx) * inv_scale);
                         if (p_kernels == 1) {
@@ -1356,7 +1466,7 @@ vec3 lcsn_impl_spot_1(int rec, ivec2 pcell, vec2 poff) {
             gy = 0;
         }
     }
-    s = lcsn_impl_spot_lattice_grad(p_rec, p_seed, p_cell_size, p_period, p_support, p_cut, p_distribution, p_subdivisions, p_jitter, p_weights, p_poisson_lo, p_poisson_size, p_poisson_table, p_search_steps, p_keep, p_keep_layer, p_select_mode, p_select_type, p_select_layer, p_grid, p_kernels, p_kernel_table, p_rotation, p_scale, p_rot0, p_inv_scale0, p_lattice, p_affine, s);
+    s = lcsn_impl_spot_lattice_grad(p_rec, p_seed, p_cell_size, p_period, p_support, p_cut, p_distribution, p_subdivisions, p_jitter, p_weights, p_poisson_lo, p_poisson_size, p_poisson_table, p_search_steps, p_keep, p_keep_layer, p_select_mode, p_select_type, p_select_layer, p_grid, p_kernels, p_kernel_table, p_rotation, p_scale, p_rot0, p_inv_scale0, p_lattice, p_affine, p_window_lo, p_window_span, s);
     s.y = s.y / float(p_cell_size);
     s.z = s.z / float(p_cell_size);
     return s;
@@ -1481,14 +1591,8 @@ vec3 lcsn_impl_gaussian_filtered(vec4 ga, vec2 pc, vec2 q, vec4 sq, vec3 cut) {
     float vx = (px + det_p * ax) * inv;
     float vy = (py + det_p * ay) * inv;
     float m = ex * vx + ey * vy;
-    if (m < cut.x) {
-        float e = exp(-0.5 * m);
-        float amp = ga.x * r;
-        s.x = amp * (e - cut.y + cut.z * m);
-        float gf = amp * (2.0 * cut.z - e);
-        s.y = gf * vx;
-        s.z = gf * vy;
-    }
+    vec2 t = lcsn_impl_taper(ga.x * r, m, cut);
+    s = vec3(t.x, t.y * vx, t.y * vy);
     return s;
 }
 
@@ -1520,11 +1624,11 @@ vec3 lcsn_impl_kernel_filtered(int block, int count, vec3 cut, vec2 q, vec2 a0, 
 // LCSN_FILTER_MAX_REACH cells). fs, fl: lcsn_impl_footprint's output. Density layers read by the
 // impulses are evaluated unfiltered at the impulse (12.4), as by the reference.
 vec3 lcsn_impl_spot_filtered(int rec, ivec2 pcell, vec2 poff, vec3 fs, vec3 fl) {
-    int p_rec; uint p_seed; int p_cell_size; ivec2 p_period; float p_support; vec3 p_cut; int p_distribution; int p_subdivisions; float p_jitter; int p_weights; int p_poisson_lo; int p_poisson_size; int p_poisson_table; int p_search_steps; int p_keep; int p_keep_layer; int p_select_mode; int p_select_type; int p_select_layer; ivec2 p_grid; int p_kernels; int p_kernel_table; vec3 p_rotation; vec3 p_scale; vec2 p_rot0; float p_inv_scale0; ivec4 p_lattice; bool p_affine; lcsn_impl_load_spot(rec, p_rec, p_seed, p_cell_size, p_period, p_support, p_cut, p_distribution, p_subdivisions, p_jitter, p_weights, p_poisson_lo, p_poisson_size, p_poisson_table, p_search_steps, p_keep, p_keep_layer, p_select_mode, p_select_type, p_select_layer, p_grid, p_kernels, p_kernel_table, p_rotation, p_scale, p_rot0, p_inv_scale0, p_lattice, p_affine);
+    int p_rec; uint p_seed; int p_cell_size; ivec2 p_period; float p_support; vec3 p_cut; int p_distribution; int p_subdivisions; float p_jitter; int p_weights; int p_poisson_lo; int p_poisson_size; int p_poisson_table; int p_search_steps; int p_keep; int p_keep_layer; int p_select_mode; int p_select_type; int p_select_layer; ivec2 p_grid; int p_kernels; int p_kernel_table; vec3 p_rotation; vec3 p_scale; vec2 p_rot0; float p_inv_scale0; ivec4 p_lattice; bool p_affine; vec2 p_window_lo; vec2 p_window_span; lcsn_impl_load_spot(rec, p_rec, p_seed, p_cell_size, p_period, p_support, p_cut, p_distribution, p_subdivisions, p_jitter, p_weights, p_poisson_lo, p_poisson_size, p_poisson_table, p_search_steps, p_keep, p_keep_layer, p_select_mode, p_select_type, p_select_layer, p_grid, p_kernels, p_kernel_table, p_rotation, p_scale, p_rot0, p_inv_scale0, p_lattice, p_affine, p_window_lo, p_window_span);
     vec4 fb = lcsn_fetch(rec + LCSN_REC_SPOT_FILTER_SUPPORT);   // (support_center, support_sigma, 0, 0)
     ivec2 cell;
     vec2 g;
-    lcsn_impl_spot_entry(p_rec, p_seed, p_cell_size, p_period, p_support, p_cut, p_distribution, p_subdivisions, p_jitter, p_weights, p_poisson_lo, p_poisson_size, p_poisson_table, p_search_steps, p_keep, p_keep_layer, p_select_mode, p_select_type, p_select_layer, p_grid, p_kernels, p_kernel_table, p_rotation, p_scale, p_rot0, p_inv_scale0, p_lattice, p_affine, pcell, poff, cell, g);   // fs, fl: already mapped by an affine lattice
+    lcsn_impl_spot_entry(p_rec, p_seed, p_cell_size, p_period, p_support, p_cut, p_distribution, p_subdivisions, p_jitter, p_weights, p_poisson_lo, p_poisson_size, p_poisson_table, p_search_steps, p_keep, p_keep_layer, p_select_mode, p_select_type, p_select_layer, p_grid, p_kernels, p_kernel_table, p_rotation, p_scale, p_rot0, p_inv_scale0, p_lattice, p_affine, p_window_lo, p_window_span, pcell, poff, cell, g);   // fs, fl: already mapped by an affine lattice
     float k2 = float(p_cell_size) * float(p_cell_size);
     float reach_max = float(LCSN_FILTER_MAX_REACH);
     float reach2 = p_cut.x * fl.x / k2;
@@ -1550,10 +1654,11 @@ vec3 lcsn_impl_spot_filtered(int rec, ivec2 pcell, vec2 poff, vec3 fs, vec3 fl) 
     float ry = min(p_support + sqrt(p_cut.x * yy), fb.x + sqrt(p_cut.x * (ss2 + yy))) + LCSN_SUPPORT_MARGIN;
     float rf = p_support + sqrt(p_cut.x * lmax) + LCSN_SUPPORT_MARGIN;   // an impulse farther contributes 0
     float rf2 = rf * rf;
-    int x0 = int(floor(g.x - rx));
-    int x1 = int(floor(g.x + rx));
-    int y0 = int(floor(g.y - ry));
-    int y1 = int(floor(g.y + ry));
+    vec2 hi_gap = 1.0 - (p_window_lo + p_window_span);    // the impulse window, as lcsn_impl_spot
+    int x0 = int(floor((g.x - rx) + hi_gap.x));
+    int x1 = int(floor((g.x + rx) - p_window_lo.x));
+    int y0 = int(floor((g.y - ry) + hi_gap.y));
+    int y1 = int(floor((g.y + ry) - p_window_lo.y));
     int nx = min(x1 - x0 + 1, LCSN_MAX_FILTER_CELL_SPAN);
     int ny = min(y1 - y0 + 1, LCSN_MAX_FILTER_CELL_SPAN);
     vec3 s = vec3(0.0, 0.0, 0.0);
@@ -1573,7 +1678,7 @@ vec3 lcsn_impl_spot_filtered(int rec, ivec2 pcell, vec2 poff, vec3 fs, vec3 fl) 
             int dx = x0 + ix;
             ivec2 c = ivec2(lcsn_impl_wrap_add(cell.x, dx), lcsn_impl_wrap_add(cell.y, dy));
             uint rng = lcsn_cell_seed(ivec2(wx, wy), p_seed);
-            int n = min(lcsn_impl_impulse_count(p_rec, p_seed, p_cell_size, p_period, p_support, p_cut, p_distribution, p_subdivisions, p_jitter, p_weights, p_poisson_lo, p_poisson_size, p_poisson_table, p_search_steps, p_keep, p_keep_layer, p_select_mode, p_select_type, p_select_layer, p_grid, p_kernels, p_kernel_table, p_rotation, p_scale, p_rot0, p_inv_scale0, p_lattice, p_affine, rng), LCSN_MAX_IMPULSES);
+            int n = min(lcsn_impl_impulse_count(p_rec, p_seed, p_cell_size, p_period, p_support, p_cut, p_distribution, p_subdivisions, p_jitter, p_weights, p_poisson_lo, p_poisson_size, p_poisson_table, p_search_steps, p_keep, p_keep_layer, p_select_mode, p_select_type, p_select_layer, p_grid, p_kernels, p_kernel_table, p_rotation, p_scale, p_rot0, p_inv_scale0, p_lattice, p_affine, p_window_lo, p_window_span, rng), LCSN_MAX_IMPULSES);
             int cell_kernel = 0;
             if (p_select_mode == LCSN_SELECT_CELL) {
                 cell_kernel = gx + grid.x * gy;
@@ -1589,7 +1694,7 @@ vec3 lcsn_impl_spot_filtered(int rec, ivec2 pcell, vec2 poff, vec3 fs, vec3 fl) 
             int kx = 0;
             int ky = 0;
             for (int k = 0; k < n; ++k) {
-                vec2 local = lcsn_impl_impulse_local(p_rec, p_seed, p_cell_size, p_period, p_support, p_cut, p_distribution, p_subdivisions, p_jitter, p_weights, p_poisson_lo, p_poisson_size, p_poisson_table, p_search_steps, p_keep, p_keep_layer, p_select_mode, p_select_type, p_select_layer, p_grid, p_kernels, p_kernel_table, p_rotation, p_scale, p_rot0, p_inv_scale0, p_lattice, p_affine, rng, kx, ky);
+                vec2 local = lcsn_impl_impulse_local(p_rec, p_seed, p_cell_size, p_period, p_support, p_cut, p_distribution, p_subdivisions, p_jitter, p_weights, p_poisson_lo, p_poisson_size, p_poisson_table, p_search_steps, p_keep, p_keep_layer, p_select_mode, p_select_type, p_select_layer, p_grid, p_kernels, p_kernel_table, p_rotation, p_scale, p_rot0, p_inv_scale0, p_lattice, p_affine, p_window_lo, p_window_span, rng, kx, ky);
                 float ddx = g.x - (float(dx) + local.x);
                 float ddy = g.y - (float(dy) + local.y);
                 if (ddx * ddx + ddy * ddy < rf2) {
@@ -1597,7 +1702,7 @@ vec3 lcsn_impl_spot_filtered(int rec, ivec2 pcell, vec2 poff, vec3 fs, vec3 fl) 
                     int kernel;
                     vec2 rot;
                     float inv_scale;
-                    lcsn_impl_impulse_1(p_rec, p_seed, p_cell_size, p_period, p_support, p_cut, p_distribution, p_subdivisions, p_jitter, p_weights, p_poisson_lo, p_poisson_size, p_poisson_table, p_search_steps, p_keep, p_keep_layer, p_select_mode, p_select_type, p_select_layer, p_grid, p_kernels, p_kernel_table, p_rotation, p_scale, p_rot0, p_inv_scale0, p_lattice, p_affine, c, cell_kernel, rng, local, weight, kernel, rot, inv_scale);
+                    lcsn_impl_impulse_1(p_rec, p_seed, p_cell_size, p_period, p_support, p_cut, p_distribution, p_subdivisions, p_jitter, p_weights, p_poisson_lo, p_poisson_size, p_poisson_table, p_search_steps, p_keep, p_keep_layer, p_select_mode, p_select_type, p_select_layer, p_grid, p_kernels, p_kernel_table, p_rotation, p_scale, p_rot0, p_inv_scale0, p_lattice, p_affine, p_window_lo, p_window_span, c, cell_kernel, rng, local, weight, kernel, rot, inv_scale);
                     if (weight != 0.0) {
                         vec2 q = vec2((rot.x * ddx + rot.y * ddy) * inv_scale, (rot.x * ddy - rot.y * ddx) * inv_scale);
                         // The footprint's columns in kernel coordinates.
@@ -1627,7 +1732,7 @@ vec3 lcsn_impl_spot_filtered(int rec, ivec2 pcell, vec2 poff, vec3 fs, vec3 fl) 
             gy = 0;
         }
     }
-    s = lcsn_impl_spot_lattice_grad(p_rec, p_seed, p_cell_size, p_period, p_support, p_cut, p_distribution, p_subdivisions, p_jitter, p_weights, p_poisson_lo, p_poisson_size, p_poisson_table, p_search_steps, p_keep, p_keep_layer, p_select_mode, p_select_type, p_select_layer, p_grid, p_kernels, p_kernel_table, p_rotation, p_scale, p_rot0, p_inv_scale0, p_lattice, p_affine, s);
+    s = lcsn_impl_spot_lattice_grad(p_rec, p_seed, p_cell_size, p_period, p_support, p_cut, p_distribution, p_subdivisions, p_jitter, p_weights, p_poisson_lo, p_poisson_size, p_poisson_table, p_search_steps, p_keep, p_keep_layer, p_select_mode, p_select_type, p_select_layer, p_grid, p_kernels, p_kernel_table, p_rotation, p_scale, p_rot0, p_inv_scale0, p_lattice, p_affine, p_window_lo, p_window_span, s);
     s.y = s.y / float(p_cell_size);
     s.z = s.z / float(p_cell_size);
     return s;
@@ -1968,7 +2073,7 @@ vec3 lcsn_normal(vec3 e, float bump) {
 //   returns  vec3(value, d/dqx, d/dqy)
 //   cost     1.5 fetches and at most one exp per Gaussian
 vec3 lcsn_kernel(int layer, int kernel, vec2 q) {
-    int p_rec; uint p_seed; int p_cell_size; ivec2 p_period; float p_support; vec3 p_cut; int p_distribution; int p_subdivisions; float p_jitter; int p_weights; int p_poisson_lo; int p_poisson_size; int p_poisson_table; int p_search_steps; int p_keep; int p_keep_layer; int p_select_mode; int p_select_type; int p_select_layer; ivec2 p_grid; int p_kernels; int p_kernel_table; vec3 p_rotation; vec3 p_scale; vec2 p_rot0; float p_inv_scale0; ivec4 p_lattice; bool p_affine; lcsn_impl_load_spot(lcsn_impl_layer_record(layer), p_rec, p_seed, p_cell_size, p_period, p_support, p_cut, p_distribution, p_subdivisions, p_jitter, p_weights, p_poisson_lo, p_poisson_size, p_poisson_table, p_search_steps, p_keep, p_keep_layer, p_select_mode, p_select_type, p_select_layer, p_grid, p_kernels, p_kernel_table, p_rotation, p_scale, p_rot0, p_inv_scale0, p_lattice, p_affine);
+    int p_rec; uint p_seed; int p_cell_size; ivec2 p_period; float p_support; vec3 p_cut; int p_distribution; int p_subdivisions; float p_jitter; int p_weights; int p_poisson_lo; int p_poisson_size; int p_poisson_table; int p_search_steps; int p_keep; int p_keep_layer; int p_select_mode; int p_select_type; int p_select_layer; ivec2 p_grid; int p_kernels; int p_kernel_table; vec3 p_rotation; vec3 p_scale; vec2 p_rot0; float p_inv_scale0; ivec4 p_lattice; bool p_affine; vec2 p_window_lo; vec2 p_window_span; lcsn_impl_load_spot(lcsn_impl_layer_record(layer), p_rec, p_seed, p_cell_size, p_period, p_support, p_cut, p_distribution, p_subdivisions, p_jitter, p_weights, p_poisson_lo, p_poisson_size, p_poisson_table, p_search_steps, p_keep, p_keep_layer, p_select_mode, p_select_type, p_select_layer, p_grid, p_kernels, p_kernel_table, p_rotation, p_scale, p_rot0, p_inv_scale0, p_lattice, p_affine, p_window_lo, p_window_span);
     ivec2 kr = lcsn_impl_kernel_range(p_kernel_table, kernel);
     return lcsn_impl_kernel(kr.x, kr.y, p_cut, q);
 }
@@ -1978,9 +2083,9 @@ vec3 lcsn_kernel(int layer, int kernel, vec2 q) {
 //   returns  s*s (jittered) or the Poisson count drawn from the cell's stream
 //   cost     3 hashes, 1 PRNG step and <= 9 fetches
 int lcsn_impulse_count(int layer, ivec2 cell) {
-    int p_rec; uint p_seed; int p_cell_size; ivec2 p_period; float p_support; vec3 p_cut; int p_distribution; int p_subdivisions; float p_jitter; int p_weights; int p_poisson_lo; int p_poisson_size; int p_poisson_table; int p_search_steps; int p_keep; int p_keep_layer; int p_select_mode; int p_select_type; int p_select_layer; ivec2 p_grid; int p_kernels; int p_kernel_table; vec3 p_rotation; vec3 p_scale; vec2 p_rot0; float p_inv_scale0; ivec4 p_lattice; bool p_affine; lcsn_impl_load_spot(lcsn_impl_layer_record(layer), p_rec, p_seed, p_cell_size, p_period, p_support, p_cut, p_distribution, p_subdivisions, p_jitter, p_weights, p_poisson_lo, p_poisson_size, p_poisson_table, p_search_steps, p_keep, p_keep_layer, p_select_mode, p_select_type, p_select_layer, p_grid, p_kernels, p_kernel_table, p_rotation, p_scale, p_rot0, p_inv_scale0, p_lattice, p_affine);
+    int p_rec; uint p_seed; int p_cell_size; ivec2 p_period; float p_support; vec3 p_cut; int p_distribution; int p_subdivisions; float p_jitter; int p_weights; int p_poisson_lo; int p_poisson_size; int p_poisson_table; int p_search_steps; int p_keep; int p_keep_layer; int p_select_mode; int p_select_type; int p_select_layer; ivec2 p_grid; int p_kernels; int p_kernel_table; vec3 p_rotation; vec3 p_scale; vec2 p_rot0; float p_inv_scale0; ivec4 p_lattice; bool p_affine; vec2 p_window_lo; vec2 p_window_span; lcsn_impl_load_spot(lcsn_impl_layer_record(layer), p_rec, p_seed, p_cell_size, p_period, p_support, p_cut, p_distribution, p_subdivisions, p_jitter, p_weights, p_poisson_lo, p_poisson_size, p_poisson_table, p_search_steps, p_keep, p_keep_layer, p_select_mode, p_select_type, p_select_layer, p_grid, p_kernels, p_kernel_table, p_rotation, p_scale, p_rot0, p_inv_scale0, p_lattice, p_affine, p_window_lo, p_window_span);
     uint rng = lcsn_cell_seed(lcsn_impl_wrap_cell(cell, p_period), p_seed);
-    return lcsn_impl_impulse_count(p_rec, p_seed, p_cell_size, p_period, p_support, p_cut, p_distribution, p_subdivisions, p_jitter, p_weights, p_poisson_lo, p_poisson_size, p_poisson_table, p_search_steps, p_keep, p_keep_layer, p_select_mode, p_select_type, p_select_layer, p_grid, p_kernels, p_kernel_table, p_rotation, p_scale, p_rot0, p_inv_scale0, p_lattice, p_affine, rng);
+    return lcsn_impl_impulse_count(p_rec, p_seed, p_cell_size, p_period, p_support, p_cut, p_distribution, p_subdivisions, p_jitter, p_weights, p_poisson_lo, p_poisson_size, p_poisson_table, p_search_steps, p_keep, p_keep_layer, p_select_mode, p_select_type, p_select_layer, p_grid, p_kernels, p_kernel_table, p_rotation, p_scale, p_rot0, p_inv_scale0, p_lattice, p_affine, p_window_lo, p_window_span, rng);
 }
 
 // lcsn_impulse -- impulse k of lattice cell `cell` of spot layer `layer` (debug views, tests).
@@ -1989,19 +2094,19 @@ int lcsn_impulse_count(int layer, ivec2 cell) {
 //   returns    vec4(local.x, local.y, weight (0 when the density test drops it), kernel index)
 //   cost       k + LCSN_IMPULSE_DRAWS stream steps plus one impulse's density evaluations
 vec4 lcsn_impulse(int layer, ivec2 cell, int k, out vec3 transform) {
-    int p_rec; uint p_seed; int p_cell_size; ivec2 p_period; float p_support; vec3 p_cut; int p_distribution; int p_subdivisions; float p_jitter; int p_weights; int p_poisson_lo; int p_poisson_size; int p_poisson_table; int p_search_steps; int p_keep; int p_keep_layer; int p_select_mode; int p_select_type; int p_select_layer; ivec2 p_grid; int p_kernels; int p_kernel_table; vec3 p_rotation; vec3 p_scale; vec2 p_rot0; float p_inv_scale0; ivec4 p_lattice; bool p_affine; lcsn_impl_load_spot(lcsn_impl_layer_record(layer), p_rec, p_seed, p_cell_size, p_period, p_support, p_cut, p_distribution, p_subdivisions, p_jitter, p_weights, p_poisson_lo, p_poisson_size, p_poisson_table, p_search_steps, p_keep, p_keep_layer, p_select_mode, p_select_type, p_select_layer, p_grid, p_kernels, p_kernel_table, p_rotation, p_scale, p_rot0, p_inv_scale0, p_lattice, p_affine);
+    int p_rec; uint p_seed; int p_cell_size; ivec2 p_period; float p_support; vec3 p_cut; int p_distribution; int p_subdivisions; float p_jitter; int p_weights; int p_poisson_lo; int p_poisson_size; int p_poisson_table; int p_search_steps; int p_keep; int p_keep_layer; int p_select_mode; int p_select_type; int p_select_layer; ivec2 p_grid; int p_kernels; int p_kernel_table; vec3 p_rotation; vec3 p_scale; vec2 p_rot0; float p_inv_scale0; ivec4 p_lattice; bool p_affine; vec2 p_window_lo; vec2 p_window_span; lcsn_impl_load_spot(lcsn_impl_layer_record(layer), p_rec, p_seed, p_cell_size, p_period, p_support, p_cut, p_distribution, p_subdivisions, p_jitter, p_weights, p_poisson_lo, p_poisson_size, p_poisson_table, p_search_steps, p_keep, p_keep_layer, p_select_mode, p_select_type, p_select_layer, p_grid, p_kernels, p_kernel_table, p_rotation, p_scale, p_rot0, p_inv_scale0, p_lattice, p_affine, p_window_lo, p_window_span);
     uint rng = lcsn_cell_seed(lcsn_impl_wrap_cell(cell, p_period), p_seed);
-    int n = lcsn_impl_impulse_count(p_rec, p_seed, p_cell_size, p_period, p_support, p_cut, p_distribution, p_subdivisions, p_jitter, p_weights, p_poisson_lo, p_poisson_size, p_poisson_table, p_search_steps, p_keep, p_keep_layer, p_select_mode, p_select_type, p_select_layer, p_grid, p_kernels, p_kernel_table, p_rotation, p_scale, p_rot0, p_inv_scale0, p_lattice, p_affine, rng);
+    int n = lcsn_impl_impulse_count(p_rec, p_seed, p_cell_size, p_period, p_support, p_cut, p_distribution, p_subdivisions, p_jitter, p_weights, p_poisson_lo, p_poisson_size, p_poisson_table, p_search_steps, p_keep, p_keep_layer, p_select_mode, p_select_type, p_select_layer, p_grid, p_kernels, p_kernel_table, p_rotation, p_scale, p_rot0, p_inv_scale0, p_lattice, p_affine, p_window_lo, p_window_span, rng);
     for (int j = 0; j < min(k, LCSN_MAX_IMPULSES); ++j) {
         rng = rng * LCSN_PCG_MUL_7 + LCSN_PCG_ADD_7;   // skip one impulse (its LCSN_IMPULSE_DRAWS draws)
     }
     int s = max(p_subdivisions, 1);
-    vec2 local = lcsn_impl_impulse_local(p_rec, p_seed, p_cell_size, p_period, p_support, p_cut, p_distribution, p_subdivisions, p_jitter, p_weights, p_poisson_lo, p_poisson_size, p_poisson_table, p_search_steps, p_keep, p_keep_layer, p_select_mode, p_select_type, p_select_layer, p_grid, p_kernels, p_kernel_table, p_rotation, p_scale, p_rot0, p_inv_scale0, p_lattice, p_affine, rng, k % s, k / s);
+    vec2 local = lcsn_impl_impulse_local(p_rec, p_seed, p_cell_size, p_period, p_support, p_cut, p_distribution, p_subdivisions, p_jitter, p_weights, p_poisson_lo, p_poisson_size, p_poisson_table, p_search_steps, p_keep, p_keep_layer, p_select_mode, p_select_type, p_select_layer, p_grid, p_kernels, p_kernel_table, p_rotation, p_scale, p_rot0, p_inv_scale0, p_lattice, p_affine, p_window_lo, p_window_span, rng, k % s, k / s);
     float weight;
     int kernel;
     vec2 rot;
     float inv_scale;
-    lcsn_impl_impulse_1(p_rec, p_seed, p_cell_size, p_period, p_support, p_cut, p_distribution, p_subdivisions, p_jitter, p_weights, p_poisson_lo, p_poisson_size, p_poisson_table, p_search_steps, p_keep, p_keep_layer, p_select_mode, p_select_type, p_select_layer, p_grid, p_kernels, p_kernel_table, p_rotation, p_scale, p_rot0, p_inv_scale0, p_lattice, p_affine, cell, lcsn_impl_cell_kernel(p_rec, p_seed, p_cell_size, p_period, p_support, p_cut, p_distribution, p_subdivisions, p_jitter, p_weights, p_poisson_lo, p_poisson_size, p_poisson_table, p_search_steps, p_keep, p_keep_layer, p_select_mode, p_select_type, p_select_layer, p_grid, p_kernels, p_kernel_table, p_rotation, p_scale, p_rot0, p_inv_scale0, p_lattice, p_affine, cell), rng, local, weight, kernel, rot, inv_scale);
+    lcsn_impl_impulse_1(p_rec, p_seed, p_cell_size, p_period, p_support, p_cut, p_distribution, p_subdivisions, p_jitter, p_weights, p_poisson_lo, p_poisson_size, p_poisson_table, p_search_steps, p_keep, p_keep_layer, p_select_mode, p_select_type, p_select_layer, p_grid, p_kernels, p_kernel_table, p_rotation, p_scale, p_rot0, p_inv_scale0, p_lattice, p_affine, p_window_lo, p_window_span, cell, lcsn_impl_cell_kernel(p_rec, p_seed, p_cell_size, p_period, p_support, p_cut, p_distribution, p_subdivisions, p_jitter, p_weights, p_poisson_lo, p_poisson_size, p_poisson_table, p_search_steps, p_keep, p_keep_layer, p_select_mode, p_select_type, p_select_layer, p_grid, p_kernels, p_kernel_table, p_rotation, p_scale, p_rot0, p_inv_scale0, p_lattice, p_affine, p_window_lo, p_window_span, cell), rng, local, weight, kernel, rot, inv_scale);
     transform = vec3(rot.x, rot.y, inv_scale);
     return vec4(local.x, local.y, weight, float(kernel));
 }

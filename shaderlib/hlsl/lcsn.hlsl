@@ -66,6 +66,10 @@
 #ifndef LCSN_ENABLE_DENSITY_MAPS
 #define LCSN_ENABLE_DENSITY_MAPS 1    // 0: no periodic profile or image densities (keep test, kernel choice; read as d = 1)
 #endif
+// Speed (the values do not change):
+#ifndef LCSN_KERNEL_BRANCHLESS
+#define LCSN_KERNEL_BRANCHLESS 1   // 1: every Gaussian term computed, its amplitude zeroed past the cut (no branch); 0: a branch per term
+#endif
 // Loop bounds (compile-time, for GLSL ES / HLSL / Godot; the defaults are the model's limits, so
 // every valid texture is evaluated exactly; smaller values are faster but truncate silently:
 // compare with GpuData's max_* fields):
@@ -124,7 +128,7 @@
 #define LCSN_SPEC_GAUSSIANS -1     // Gaussian count of every kernel of every spot layer
 #endif
 #ifndef LCSN_SPEC_CELL_SPAN
-#define LCSN_SPEC_CELL_SPAN -1     // cells visited per axis by every spot layer (ceil(2 r) + 1, the same for all), a compile-time trip count
+#define LCSN_SPEC_CELL_SPAN -1     // cells visited per axis by every spot layer (ceil(2 r + window span - 1) + 1, ceil(2 r) + 1 for the whole cell; the same for all), a compile-time trip count
 #endif
 #ifndef LCSN_SPEC_POISSON_SCAN
 #define LCSN_SPEC_POISSON_SCAN -1  // Poisson tables of at most this many entries (1..16) counted by a linear scan, not a binary search
@@ -142,7 +146,7 @@
 
 // Packed layout and enum values: GENERATED from shaderlib/src/layout.json (docs/shaderlib.md
 // section 4), the one table the packer (gpu_layout.hpp) is generated from too.
-#define LCSN_LAYOUT_VERSION 2                // layout version (header INFO.x; lcsn_supported checks it)
+#define LCSN_LAYOUT_VERSION 3                // layout version (header INFO.x; lcsn_supported checks it)
 #define LCSN_FEATURE_LRP 1                   // feature bit (header INFO.w): has an LRP layer (needs LCSN_ENABLE_LRP)
 #define LCSN_FEATURE_DENSITY_LAYERS 2        // feature bit (header INFO.w): references a density-role layer (needs LCSN_ENABLE_DENSITY_LAYERS)
 #define LCSN_FEATURE_DENSITY_MAPS 4          // feature bit (header INFO.w): a profile or image density in a keep test or kernel choice (needs LCSN_ENABLE_DENSITY_MAPS)
@@ -167,7 +171,8 @@
 #define LCSN_REC_SPOT_LATTICE 15             // (lattice M[0][0] (g = M p / cell_size), M[0][1], M[1][0], M[1][1])
 #define LCSN_REC_SPOT_FILTER 16              // (filter_campbell (mean switch bound), filter_field, filter_field_freq2, filter_floor)
 #define LCSN_REC_SPOT_FILTER_SUPPORT 17      // (support_center (cells), support_sigma (cells), 0, 0)
-#define LCSN_REC_SPOT_SIZE 18                // float4 per spot record
+#define LCSN_REC_SPOT_WINDOW 18              // (impulse window lo.x (cell-local; 0 = the whole cell), lo.y, span.x (1 = the whole cell), span.y)
+#define LCSN_REC_SPOT_SIZE 19                // float4 per spot record
 #define LCSN_DSRC_TYPE 0                     // (type (LCSN_DENSITY_*), constant value, period.x (profile, image; else 1), period.y)
 #define LCSN_DSRC_SHAPES 1                   // (profile base, shape count, image size.x, image size.y)
 #define LCSN_DSRC_DATA 2                     // (payload offset (shapes or texels), layer index (LCSN_DENSITY_LAYER) or -1, 0, 0)
@@ -359,6 +364,18 @@ int lcsn_impl_floor_mod(int a, int k) {
     return int(uint(a) - uint(lcsn_impl_floor_div(a, k)) * uint(k));
 }
 
+// floor_mod(a, k) for a in [-k, 2k) without a division; clamped into [0, k) for anything else.
+int lcsn_impl_wrap_index(int a, int k) {
+    int r = a;
+    if (r < 0) {
+        r = r + k;
+    }
+    if (r >= k) {
+        r = r - k;
+    }
+    return min(max(r, 0), k - 1);
+}
+
 // a + b with 32-bit wrap-around (cells wrap at 2^32).
 int lcsn_impl_wrap_add(int a, int b) {
     return int(uint(a) + uint(b));
@@ -440,7 +457,7 @@ float lcsn_impl_component(float4 v, int i) {
         h = v.xy;
     }
     float c = h.y;
-    if (i % 2 == 0) {
+    if ((i & 1) == 0) {                // i >= 0: no modulo (an integer division per lane on llvmpipe)
         c = h.x;
     }
     return c;
@@ -489,6 +506,27 @@ int lcsn_impl_layer_record(int layer) {
 
 // ==== Private implementation: kernels, profiles, windows =====================================
 
+// One tapered Gaussian term at m = e^T P e: (A (exp(-m/2) - alpha + beta m), A (2 beta - exp(-m/2)))
+// for m < m_max, the value and the factor of its gradient P e; (0, 0) past the cut. cut = (m_max,
+// alpha, beta). LCSN_KERNEL_BRANCHLESS 1: no branch, the amplitude zeroed past the cut and m clamped to
+// it (so never 0 * inf); inside the cut the same operations on the same values as with the branch.
+float2 lcsn_impl_taper(float amp, float m, float3 cut) {
+    float2 t = float2(0.0, 0.0);
+    if (LCSN_KERNEL_BRANCHLESS != 0) {
+        float a = amp;
+        if (!(m < cut.x)) {
+            a = 0.0;
+        }
+        float mc = min(m, cut.x);
+        float e = exp(-0.5 * mc);
+        t = float2(a * (e - cut.y + cut.z * mc), a * (2.0 * cut.z - e));
+    } else if (m < cut.x) {
+        float e = exp(-0.5 * m);
+        t = float2(amp * (e - cut.y + cut.z * m), amp * (2.0 * cut.z - e));
+    }
+    return t;
+}
+
 // Kernel value and gradient at q (kernel coordinates, layer cells): a sum of tapered Gaussians,
 // value A (exp(-m/2) - alpha + beta m), m = e^T P e, e = q - center, for m < m_max.
 // block: offset of the kernel's Gaussian pairs; count: its Gaussians; cut = (m_max, alpha, beta).
@@ -510,16 +548,40 @@ float3 lcsn_impl_kernel(int block, int count, float3 cut, float2 q) {
         float px = ga.w * ex + pc.x * ey;
         float py = pc.x * ex + pc.y * ey;
         float m = ex * px + ey * py;
-        if (m < cut.x) {
-            float e = exp(-0.5 * m);
-            s.x = s.x + ga.x * (e - cut.y + cut.z * m);
-            float gf = ga.x * (2.0 * cut.z - e);
-            s.y = s.y + gf * px;
-            s.z = s.z + gf * py;
-        }
+        float2 t = lcsn_impl_taper(ga.x, m, cut);
+        s.x = s.x + t.x;
+        s.y = s.y + t.y * px;
+        s.z = s.z + t.y * py;
         pair = pair + odd * LCSN_GAUSS_SIZE;
     }
     return s;
+}
+
+// Whether kernel (block, count) can be nonzero at q: some Gaussian's m = e^T P e below the cut. The
+// same operations on the same values as lcsn_impl_kernel, so false means that the kernel returns
+// exact zeros at q. Cost: per Gaussian two fetches and five multiply-adds.
+bool lcsn_impl_kernel_reaches(int block, int count, float3 cut, float2 q) {
+    bool reaches = false;
+    int n = min(count, LCSN_MAX_GAUSSIANS);
+    int pair = block;
+    [loop] for (int i = 0; i < n; ++i) {
+        int odd = i & 1;
+        float4 ga = lcsn_fetch(pair + LCSN_GAUSS_FIRST + odd * (LCSN_GAUSS_SECOND - LCSN_GAUSS_FIRST));
+        float4 gp = lcsn_fetch(pair + LCSN_GAUSS_CROSS);
+        float2 pc = gp.xy;
+        if (odd == 1) {
+            pc = gp.zw;
+        }
+        float ex = q.x - ga.y;
+        float ey = q.y - ga.z;
+        float px = ga.w * ex + pc.x * ey;
+        float py = pc.x * ex + pc.y * ey;
+        if (ex * px + ey * py < cut.x) {
+            reaches = true;
+        }
+        pair = pair + odd * LCSN_GAUSS_SIZE;
+    }
+    return reaches;
 }
 
 float lcsn_impl_smoothstep01(float x) {
@@ -590,27 +652,39 @@ float lcsn_impl_density_image(int src, int2 cell, float2 local) {
     float fv = floor(v);
     float au = u - fu;
     float av = v - fv;
-    int i0 = lcsn_impl_floor_mod(int(fu), w);
-    int j0 = lcsn_impl_floor_mod(int(fv), hh);
-    int i1 = (i0 + 1) % w;
-    int j1 = (j0 + 1) % hh;
+    // pp is in [0, per), so fu is in [-1, w - 1]: the floor_mod of the reference by one conditional add,
+    // and the neighbours' wrap and the texel's float4 and component by compares and bit operations
+    // (integer division and modulo are a division per lane on llvmpipe). The clamp keeps a fetch in
+    // the payload whatever the input (NaN local).
+    int i0 = lcsn_impl_wrap_index(int(fu), w);
+    int j0 = lcsn_impl_wrap_index(int(fv), hh);
+    int i1 = i0 + 1;
+    if (i1 == w) {
+        i1 = 0;
+    }
+    int j1 = j0 + 1;
+    if (j1 == hh) {
+        j1 = 0;
+    }
     int t00 = j0 * w + i0;
     int t10 = j0 * w + i1;
     int t01 = j1 * w + i0;
     int t11 = j1 * w + i1;
-    float v00 = lcsn_impl_component(lcsn_fetch(payload + t00 / 4), t00 % 4);
-    float v10 = lcsn_impl_component(lcsn_fetch(payload + t10 / 4), t10 % 4);
-    float v01 = lcsn_impl_component(lcsn_fetch(payload + t01 / 4), t01 % 4);
-    float v11 = lcsn_impl_component(lcsn_fetch(payload + t11 / 4), t11 % 4);
+    float v00 = lcsn_impl_component(lcsn_fetch(payload + (t00 >> 2)), t00 & 3);
+    float v10 = lcsn_impl_component(lcsn_fetch(payload + (t10 >> 2)), t10 & 3);
+    float v01 = lcsn_impl_component(lcsn_fetch(payload + (t01 >> 2)), t01 & 3);
+    float v11 = lcsn_impl_component(lcsn_fetch(payload + (t11 >> 2)), t11 & 3);
     float top = v00 + au * (v10 - v00);
     float bot = v01 + au * (v11 - v01);
     return top + av * (bot - top);
 }
 
-// Constant, profile or image source (LCSN_DENSITY_*); none reads 1.
-float lcsn_impl_density_local(int src, int2 cell, float2 local) {
+// Constant, profile or image source (LCSN_DENSITY_*); none reads 1. `type` is the source's type
+// field as the caller already holds it (lcsn_impl_Spot.keep or .select_type): in a specialised
+// shader it is the compile-time LCSN_SPEC_KEEP / LCSN_SPEC_SELECT_TYPE, so only that type's code is
+// compiled (read from the data here, llvmpipe ran fig3c's keep test about 7x slower).
+float lcsn_impl_density_local(int type, int src, int2 cell, float2 local) {
     float4 h = lcsn_fetch(src + LCSN_DSRC_TYPE);     // (type, value, period.x, period.y)
-    int type = int(h.x);
     float d = 1.0;
     if (type == LCSN_DENSITY_CONSTANT) {
         d = h.y;
@@ -672,6 +746,8 @@ struct lcsn_impl_Spot {
     float inv_scale0;   // 1 / scale.min: the inverse scale when its range is 0
     int4 lattice;      // affine lattice M, row-major (m00, m01, m10, m11): g = M p / cell_size
     bool affine;        // M != identity
+    float2 window_lo;     // Poisson: the impulse window, lo + span * u in the cell (whole cell: 0, 1)
+    float2 window_span;
 };
 
 lcsn_impl_Spot lcsn_impl_load_spot(int rec) {
@@ -743,6 +819,9 @@ lcsn_impl_Spot lcsn_impl_load_spot(int rec) {
     float4 lt = lcsn_fetch(rec + LCSN_REC_SPOT_LATTICE);     // (m00, m01, m10, m11)
     p.lattice = int4(int(lt.x), int(lt.y), int(lt.z), int(lt.w));
     p.affine = p.lattice.x != 1 || p.lattice.y != 0 || p.lattice.z != 0 || p.lattice.w != 1;
+    float4 wn = lcsn_fetch(rec + LCSN_REC_SPOT_WINDOW);      // (lo.x, lo.y, span.x, span.y)
+    p.window_lo = wn.xy;
+    p.window_span = wn.zw;
     return p;
 }
 
@@ -837,11 +916,12 @@ int lcsn_impl_cell_kernel(lcsn_impl_Spot p, int2 cell) {
 }
 
 // Position in its cell of the impulse whose draws follow stream state s0 (words 1 and 2): jittered
-// in sub-cell (kx, ky) = (k % s, k / s), or uniform (Poisson).
+// in sub-cell (kx, ky) = (k % s, k / s), or uniform in the impulse window (Poisson; the whole cell
+// gives exactly (ux, uy)).
 float2 lcsn_impl_impulse_local(lcsn_impl_Spot p, uint s0, int kx, int ky) {
     float ux = lcsn_u01(lcsn_impl_pcg_output(s0 * LCSN_PCG_MUL_1 + LCSN_PCG_ADD_1));
     float uy = lcsn_u01(lcsn_impl_pcg_output(s0 * LCSN_PCG_MUL_2 + LCSN_PCG_ADD_2));
-    float2 local = float2(ux, uy);
+    float2 local = p.window_lo + p.window_span * float2(ux, uy);
     if (p.distribution == LCSN_DIST_JITTERED) {
         float fs = float(p.subdivisions);
         local = float2((float(kx) + 0.5 + p.jitter * (ux - 0.5)) / fs, (float(ky) + 0.5 + p.jitter * (uy - 0.5)) / fs);
@@ -1000,7 +1080,7 @@ void lcsn_impl_impulse_0(lcsn_impl_Spot p, int2 cell, int cell_kernel, uint s0, 
     if (p.keep != LCSN_DENSITY_NONE) {
         float d = dl.x;
         if (p.keep != LCSN_DENSITY_LAYER) {
-            d = lcsn_impl_density_local(p.rec + LCSN_REC_SPOT_DENSITY, cell, local);
+            d = lcsn_impl_density_local(p.keep, p.rec + LCSN_REC_SPOT_DENSITY, cell, local);
         }
         if (!(lcsn_u01(lcsn_impl_pcg_output(s0 * LCSN_PCG_MUL_4 + LCSN_PCG_ADD_4)) < d)) {
             weight = 0.0;
@@ -1013,7 +1093,7 @@ void lcsn_impl_impulse_0(lcsn_impl_Spot p, int2 cell, int cell_kernel, uint s0, 
     if (p.select_mode == LCSN_SELECT_DENSITY) {
         float ds = dl.y;
         if (p.select_type != LCSN_DENSITY_LAYER) {
-            ds = lcsn_impl_density_local(p.rec + LCSN_REC_SPOT_SELECT_DENSITY, cell, local);
+            ds = lcsn_impl_density_local(p.select_type, p.rec + LCSN_REC_SPOT_SELECT_DENSITY, cell, local);
         }
         kernel = 1;
         if (lcsn_u01(lcsn_impl_pcg_output(s0 * LCSN_PCG_MUL_5 + LCSN_PCG_ADD_5)) < ds) {
@@ -1052,10 +1132,12 @@ float3 lcsn_impl_spot_0(int rec, int2 pcell, float2 poff) {
     lcsn_impl_spot_entry(p, pcell, poff, cell, g);
     float r = p.support + LCSN_SUPPORT_MARGIN;
     float r2 = r * r;
-    int x0 = int(floor(g.x - r));
-    int x1 = int(floor(g.x + r));
-    int y0 = int(floor(g.y - r));
-    int y1 = int(floor(g.y + r));
+    // Cells whose impulse window [lo, hi] comes within r of g (the whole cell: floor(g -+ r)).
+    float2 hi_gap = 1.0 - (p.window_lo + p.window_span);
+    int x0 = int(floor((g.x - r) + hi_gap.x));
+    int x1 = int(floor((g.x + r) - p.window_lo.x));
+    int y0 = int(floor((g.y - r) + hi_gap.y));
+    int y1 = int(floor((g.y + r) - p.window_lo.y));
     int nx = min(x1 - x0 + 1, LCSN_MAX_CELL_SPAN);
     int ny = min(y1 - y0 + 1, LCSN_MAX_CELL_SPAN);
     if (LCSN_SPEC_CELL_SPAN >= 0) {
@@ -1109,9 +1191,23 @@ float3 lcsn_impl_spot_0(int rec, int2 pcell, float2 poff) {
                 float2 local = lcsn_impl_impulse_local(p, rng, kx, ky);
                 float ddx = g.x - (float(dx) + local.x);
                 float ddy = g.y - (float(dy) + local.y);
+                bool in_reach = ddx * ddx + ddy * ddy < r2;
+#if LCSN_ENABLE_DENSITY_LAYERS
+                // Kernel choice by a density layer, the impulse's frame fixed (rotation and scale
+                // ranges 0): the layer (a whole spot evaluation per impulse) is read only where one of
+                // the two kernels reaches the point; elsewhere either choice adds exact zeros. Not for
+                // profile or image densities: there the test costs more than the read it saves (fig8
+                // baked: 0.87x to 0.9x; exact: 2.1x to 2.3x faster).
+                if (in_reach && p.select_mode == LCSN_SELECT_DENSITY && p.select_type == LCSN_DENSITY_LAYER && p.rotation.y == 0.0 && p.scale.y == 0.0) {
+                    float2 q0 = float2((p.rot0.x * ddx + p.rot0.y * ddy) * p.inv_scale0, (p.rot0.x * ddy - p.rot0.y * ddx) * p.inv_scale0);
+                    int2 kr0 = lcsn_impl_kernel_range(p.kernel_table, 0);
+                    int2 kr1 = lcsn_impl_kernel_range(p.kernel_table, 1);
+                    in_reach = lcsn_impl_kernel_reaches(kr0.x, kr0.y, p.cut, q0) || lcsn_impl_kernel_reaches(kr1.x, kr1.y, p.cut, q0);
+                }
+#endif
                 // Specialised without density tests or density layers: no branch (the impulse's work
                 // is a few words, and past the support its Gaussians give exact zeros).
-                if (ddx * ddx + ddy * ddy < r2 || (LCSN_SPEC_CELL_SPAN >= 0 && LCSN_ENABLE_DENSITY_LAYERS == 0 && LCSN_SPEC_KEEP == LCSN_DENSITY_NONE && LCSN_SPEC_SELECT_MODE >= 0 && LCSN_SPEC_SELECT_MODE != LCSN_SELECT_DENSITY)) {
+                if (in_reach || (LCSN_SPEC_CELL_SPAN >= 0 && LCSN_ENABLE_DENSITY_LAYERS == 0 && LCSN_SPEC_KEEP == LCSN_DENSITY_NONE && LCSN_SPEC_SELECT_MODE >= 0 && LCSN_SPEC_SELECT_MODE != LCSN_SELECT_DENSITY)) {
                     float weight;
                     int kernel;
                     float2 rot;
@@ -1247,7 +1343,7 @@ void lcsn_impl_impulse_1(lcsn_impl_Spot p, int2 cell, int cell_kernel, uint s0, 
     if (p.keep != LCSN_DENSITY_NONE) {
         float d = dl.x;
         if (p.keep != LCSN_DENSITY_LAYER) {
-            d = lcsn_impl_density_local(p.rec + LCSN_REC_SPOT_DENSITY, cell, local);
+            d = lcsn_impl_density_local(p.keep, p.rec + LCSN_REC_SPOT_DENSITY, cell, local);
         }
         if (!(lcsn_u01(lcsn_impl_pcg_output(s0 * LCSN_PCG_MUL_4 + LCSN_PCG_ADD_4)) < d)) {
             weight = 0.0;
@@ -1260,7 +1356,7 @@ void lcsn_impl_impulse_1(lcsn_impl_Spot p, int2 cell, int cell_kernel, uint s0, 
     if (p.select_mode == LCSN_SELECT_DENSITY) {
         float ds = dl.y;
         if (p.select_type != LCSN_DENSITY_LAYER) {
-            ds = lcsn_impl_density_local(p.rec + LCSN_REC_SPOT_SELECT_DENSITY, cell, local);
+            ds = lcsn_impl_density_local(p.select_type, p.rec + LCSN_REC_SPOT_SELECT_DENSITY, cell, local);
         }
         kernel = 1;
         if (lcsn_u01(lcsn_impl_pcg_output(s0 * LCSN_PCG_MUL_5 + LCSN_PCG_ADD_5)) < ds) {
@@ -1299,10 +1395,12 @@ float3 lcsn_impl_spot_1(int rec, int2 pcell, float2 poff) {
     lcsn_impl_spot_entry(p, pcell, poff, cell, g);
     float r = p.support + LCSN_SUPPORT_MARGIN;
     float r2 = r * r;
-    int x0 = int(floor(g.x - r));
-    int x1 = int(floor(g.x + r));
-    int y0 = int(floor(g.y - r));
-    int y1 = int(floor(g.y + r));
+    // Cells whose impulse window [lo, hi] comes within r of g (the whole cell: floor(g -+ r)).
+    float2 hi_gap = 1.0 - (p.window_lo + p.window_span);
+    int x0 = int(floor((g.x - r) + hi_gap.x));
+    int x1 = int(floor((g.x + r) - p.window_lo.x));
+    int y0 = int(floor((g.y - r) + hi_gap.y));
+    int y1 = int(floor((g.y + r) - p.window_lo.y));
     int nx = min(x1 - x0 + 1, LCSN_MAX_CELL_SPAN);
     int ny = min(y1 - y0 + 1, LCSN_MAX_CELL_SPAN);
     if (LCSN_SPEC_CELL_SPAN >= 0) {
@@ -1356,9 +1454,23 @@ float3 lcsn_impl_spot_1(int rec, int2 pcell, float2 poff) {
                 float2 local = lcsn_impl_impulse_local(p, rng, kx, ky);
                 float ddx = g.x - (float(dx) + local.x);
                 float ddy = g.y - (float(dy) + local.y);
+                bool in_reach = ddx * ddx + ddy * ddy < r2;
+#if LCSN_ENABLE_DENSITY_LAYERS
+                // Kernel choice by a density layer, the impulse's frame fixed (rotation and scale
+                // ranges 0): the layer (a whole spot evaluation per impulse) is read only where one of
+                // the two kernels reaches the point; elsewhere either choice adds exact zeros. Not for
+                // profile or image densities: there the test costs more than the read it saves (fig8
+                // baked: 0.87x to 0.9x; exact: 2.1x to 2.3x faster).
+                if (in_reach && p.select_mode == LCSN_SELECT_DENSITY && p.select_type == LCSN_DENSITY_LAYER && p.rotation.y == 0.0 && p.scale.y == 0.0) {
+                    float2 q0 = float2((p.rot0.x * ddx + p.rot0.y * ddy) * p.inv_scale0, (p.rot0.x * ddy - p.rot0.y * ddx) * p.inv_scale0);
+                    int2 kr0 = lcsn_impl_kernel_range(p.kernel_table, 0);
+                    int2 kr1 = lcsn_impl_kernel_range(p.kernel_table, 1);
+                    in_reach = lcsn_impl_kernel_reaches(kr0.x, kr0.y, p.cut, q0) || lcsn_impl_kernel_reaches(kr1.x, kr1.y, p.cut, q0);
+                }
+#endif
                 // Specialised without density tests or density layers: no branch (the impulse's work
                 // is a few words, and past the support its Gaussians give exact zeros).
-                if (ddx * ddx + ddy * ddy < r2 || (LCSN_SPEC_CELL_SPAN >= 0 && LCSN_ENABLE_DENSITY_LAYERS == 0 && LCSN_SPEC_KEEP == LCSN_DENSITY_NONE && LCSN_SPEC_SELECT_MODE >= 0 && LCSN_SPEC_SELECT_MODE != LCSN_SELECT_DENSITY)) {
+                if (in_reach || (LCSN_SPEC_CELL_SPAN >= 0 && LCSN_ENABLE_DENSITY_LAYERS == 0 && LCSN_SPEC_KEEP == LCSN_DENSITY_NONE && LCSN_SPEC_SELECT_MODE >= 0 && LCSN_SPEC_SELECT_MODE != LCSN_SELECT_DENSITY)) {
                     float weight;
                     int kernel;
                     float2 rot;
@@ -1518,14 +1630,8 @@ float3 lcsn_impl_gaussian_filtered(float4 ga, float2 pc, float2 q, float4 sq, fl
     float vx = (px + det_p * ax) * inv;
     float vy = (py + det_p * ay) * inv;
     float m = ex * vx + ey * vy;
-    if (m < cut.x) {
-        float e = exp(-0.5 * m);
-        float amp = ga.x * r;
-        s.x = amp * (e - cut.y + cut.z * m);
-        float gf = amp * (2.0 * cut.z - e);
-        s.y = gf * vx;
-        s.z = gf * vy;
-    }
+    float2 t = lcsn_impl_taper(ga.x * r, m, cut);
+    s = float3(t.x, t.y * vx, t.y * vy);
     return s;
 }
 
@@ -1587,10 +1693,11 @@ float3 lcsn_impl_spot_filtered(int rec, int2 pcell, float2 poff, float3 fs, floa
     float ry = min(p.support + sqrt(p.cut.x * yy), fb.x + sqrt(p.cut.x * (ss2 + yy))) + LCSN_SUPPORT_MARGIN;
     float rf = p.support + sqrt(p.cut.x * lmax) + LCSN_SUPPORT_MARGIN;   // an impulse farther contributes 0
     float rf2 = rf * rf;
-    int x0 = int(floor(g.x - rx));
-    int x1 = int(floor(g.x + rx));
-    int y0 = int(floor(g.y - ry));
-    int y1 = int(floor(g.y + ry));
+    float2 hi_gap = 1.0 - (p.window_lo + p.window_span);    // the impulse window, as lcsn_impl_spot
+    int x0 = int(floor((g.x - rx) + hi_gap.x));
+    int x1 = int(floor((g.x + rx) - p.window_lo.x));
+    int y0 = int(floor((g.y - ry) + hi_gap.y));
+    int y1 = int(floor((g.y + ry) - p.window_lo.y));
     int nx = min(x1 - x0 + 1, LCSN_MAX_FILTER_CELL_SPAN);
     int ny = min(y1 - y0 + 1, LCSN_MAX_FILTER_CELL_SPAN);
     float3 s = float3(0.0, 0.0, 0.0);

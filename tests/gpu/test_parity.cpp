@@ -231,6 +231,52 @@ TEST_P(GpuParity, TileableRepeatsExactly) {
     print_report("tileable, " + d.name);
 }
 
+// LCSN_KERNEL_BRANCHLESS (docs/shaderlib.md): 1 (the default, what every parity test above runs) zeroes
+// each Gaussian term's amplitude past the cut instead of branching around it. Both settings must give
+// the same values and gradients, plain and filtered (a footprint of a quarter cell), on every texture,
+// equal as floats (+0 == -0). Exact, not within a tolerance: past the cut the terms are tiny anyway
+// (m is clamped to the cut, where the tapered profile is ~0), so a tolerance of even a few ulps would
+// not see a missing zeroing. llvmpipe gives exact equality; a driver contracting multiply-adds into
+// fmas differently in the two code shapes could differ in the last bit, and this test would say so.
+TEST_P(GpuParity, KernelBranchlessGivesTheSameValues) {
+    const DialectSpec& d = dialect(GetParam());
+    std::unique_ptr<gl::Program> prog[2][2];  // [branchless][filtered]
+    for (int b = 0; b < 2; ++b)
+        for (int f = 0; f < 2; ++f) {
+            gl::Defines defs = gl::data_defines(gl::DataPath::Texture, kDataSize);
+            defs.emplace_back("LCSN_TEST_DEBUG", f ? "2" : "0");
+            defs.emplace_back("LCSN_KERNEL_BRANCHLESS", b ? "1" : "0");
+            prog[b][f] = build_test_program(d, defs, false);
+        }
+    int cases = 0, exact = 0;
+    for (const TestTexture& t : textures()) {
+        const GpuData data = pack_gpu_data(t.compiled);
+        const std::vector<Point> pts = grid_points({0.0, 0.0}, t.step, kPoints);
+        const Derivatives dv{{0.25f * 0.5f, 0.0f}, {0.0f, 0.25f * 0.5f}};  // sigma_f 0.5 px: a quarter cell
+        for (int f = 0; f < 2; ++f) {
+            const int mode = f ? kEvalFiltered : kEval;
+            const std::vector<float> a = run_program(*prog[0][f], &data, gl::DataPath::Texture, mode, 0, pts, dv);
+            const std::vector<float> b = run_program(*prog[1][f], &data, gl::DataPath::Texture, mode, 0, pts, dv);
+            ASSERT_EQ(a.size(), b.size());
+            double scale = 0.0, worst = 0.0;
+            for (float v : a) scale = std::max(scale, double(std::fabs(v)));
+            size_t where = 0;
+            for (size_t i = 0; i < a.size(); ++i) {
+                const double e = std::fabs(double(a[i]) - double(b[i]));
+                if (e > worst || std::isnan(e)) worst = std::isnan(e) ? 1e30 : e, where = i;
+            }
+            ++cases;
+            exact += worst == 0.0;
+            report(d.key + " " + t.name + (f ? " filtered" : " plain") + ": branch vs branchless max diff " + fmt(worst) +
+                   " (largest magnitude " + fmt(scale) + ")");
+            EXPECT_EQ(worst, 0.0) << d.name << " / " << t.name << (f ? " (filtered)" : "") << ": output " << where
+                                  << " is " << a[where] << " with the branch, " << b[where] << " without";
+        }
+    }
+    report(d.key + ": " + std::to_string(exact) + " of " + std::to_string(cases) + " cases bit for bit equal");
+    print_report("LCSN_KERNEL_BRANCHLESS 0 against 1, " + d.name);
+}
+
 std::string name_of(const ::testing::TestParamInfo<std::string>& i) { return i.param; }
 
 INSTANTIATE_TEST_SUITE_P(Dialects, GpuParity, ::testing::Values("glsl330", "glsl450", "es300", "hlsl", "godot"), name_of);

@@ -192,6 +192,22 @@ std::vector<TestTexture> targeted_textures() {
         l.density = p;
         m.emplace_back("profile-density", texture_of({l}));
     }
+    {  // The impulse window (docs/model.md section 3): a profile with base 0 whose shapes all lie in
+       // x [0.58, 0.95], y [0.1, 0.41] of their cells (one of them negative), cell size 2, and a kernel
+       // reaching past the cell, so the window's draws and its cell ranges are both exercised.
+        SpotLayer l = poisson_layer(40, {kernel({gauss(1, 0, 0, 0.12, 0.08, 0.5)})});
+        l.cell_size = 2;
+        l.weights = WeightMode::AbsoluteUniform;
+        DensityProfile p;
+        p.period = {3, 2};
+        p.base = 0.0;
+        p.shapes = {shape(ShapeKind::Ellipse, 0.75, 0.3, 0.15, 0.1, 0.3, 1.0, 0.4),
+                    shape(ShapeKind::Box, 1.8, 1.25, 0.1, 0.12, -0.5, 0.9, 0.2),
+                    shape(ShapeKind::Ellipse, 2.75, 1.3, 0.08, 0.08, 0.0, 1.0, 0.0),
+                    shape(ShapeKind::Ellipse, 0.8, 0.3, 0.05, 0.05, 0.0, -0.7, 0.5)};
+        l.density = p;
+        m.emplace_back("profile-density-window", texture_of({l}));
+    }
     {  // Image profile density (bilinear, periodic), jittered 2x2.
         SpotLayer l = jittered_layer(2, 1.0, {kernel({gauss(1, 0, 0, 0.09, 0.06, 0.7)})});
         l.weights = WeightMode::AbsoluteUniform;

@@ -61,6 +61,16 @@ void expect_moments(const Texture& texture_in, const std::string& what, double s
 Texture one(const SpotLayer& l) { return texture({l}); }
 
 Kernel round_kernel() { return kernel({gaussian(0.3, 0.3)}); }
+
+// A 2x2-cell profile on base 0 whose shapes lie in [0.3, 0.7]^2 of their cells (fig3c's kind).
+DensityProfile small_profile() {
+    DensityProfile p;
+    p.period = {2, 2};
+    p.base = 0.0;
+    p.shapes.push_back(ellipse({0.5, 0.5}, {0.15, 0.12}, 1.0, 0.4));
+    p.shapes.push_back(ellipse({1.45, 1.5}, {0.2, 0.1}, 0.8, 0.3, 0.5));
+    return p;
+}
 Kernel oval_kernel() { return kernel({gaussian(0.25, 0.12, 0.5, {0.1, 0.0})}); }
 // Three overlapping Gaussians, one negative: int k^2 is dominated by the cross terms.
 Kernel overlap_kernel() {
@@ -359,6 +369,18 @@ TEST(Stats, DensityProfile) {
     expect_moments(one(l), "ellipse profile, poisson 6, absolute");
     l.weights = WeightMode::SignedUniform;
     expect_moments(one(l), "ellipse profile, poisson 6, signed");
+    // Base 0 and small shapes: Poisson impulses drawn in the impulse window only (docs/model.md
+    // section 3); the closed form is that of the whole-cell process.
+    l.density = small_profile();
+    l.distribution = poisson(24.0);
+    l.weights = WeightMode::AbsoluteUniform;
+    {
+        const CompiledTexture tex = compile(one(l));
+        ASSERT_LT(spot_of(tex, 0).window_span.x, 0.6f);
+    }
+    expect_moments(one(l), "small-shape profile (window), poisson 24, absolute");
+    l.weights = WeightMode::SignedUniform;
+    expect_moments(one(l), "small-shape profile (window), poisson 24, signed");
 }
 
 TEST(Stats, DensityImage) {
@@ -586,6 +608,7 @@ TEST(Stats, DensityControlKeepFraction) {
         {"ellipse profile, poisson 4", ellipse_profile(), {2, 2}, poisson(4.0)},
         {"image profile, jitter 1", image_profile(), {3, 2}, jittered(1, 1.0)},
         {"image profile, poisson 4", image_profile(), {3, 2}, poisson(4.0)},
+        {"small shapes, poisson 24 (window)", small_profile(), {2, 2}, poisson(24.0)},
     };
     for (const Case& c : cases) {
         SpotLayer l = spot({round_kernel()}, c.dist, WeightMode::Constant);
@@ -605,7 +628,10 @@ TEST(Stats, DensityControlKeepFraction) {
                     if (imp.weight != 0.f) ++kept;
                 }
             }
-        const double frac = double(kept) / total, se = std::sqrt(frac * (1.0 - frac) / total);
+        // Drawn in a window, fewer impulses are drawn and more of them kept: the fraction is that of the
+        // impulses a whole-cell draw would have had, area x drawn (the window is where d can be > 0).
+        const double area = static_cast<double>(sp.window_span.x) * static_cast<double>(sp.window_span.y);
+        const double frac = double(kept) / total * area, se = std::sqrt(frac * (area - frac) / total);
         const double km = layer_moments(tex, 0).keep_fraction;
         std::printf("  %-28s kept %.5f (se %.5f), period average of d %.5f, keep_fraction %.5f\n", c.name, frac, se, avg, km);
         ASSERT_LE(4.0 * se, 0.01 * avg);

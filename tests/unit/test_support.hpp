@@ -63,16 +63,21 @@ inline SpotLayer spot(std::vector<Kernel> kernels, Distribution dist = jittered(
     return l;
 }
 
-inline ProfileShape ellipse(glm::dvec2 center, glm::dvec2 radii, double amplitude = 1.0, double softness = 0.5,
-                            double rotation = 0.0) {
+inline ProfileShape profile_shape(ShapeKind kind, glm::dvec2 center, glm::dvec2 size, double amplitude = 1.0,
+                                  double softness = 0.5, double rotation = 0.0) {
     ProfileShape s;
-    s.kind = ShapeKind::Ellipse;
+    s.kind = kind;
     s.center = center;
-    s.size = radii;
+    s.size = size;
     s.amplitude = amplitude;
     s.softness = softness;
     s.rotation = rotation;
     return s;
+}
+
+inline ProfileShape ellipse(glm::dvec2 center, glm::dvec2 radii, double amplitude = 1.0, double softness = 0.5,
+                            double rotation = 0.0) {
+    return profile_shape(ShapeKind::Ellipse, center, radii, amplitude, softness, rotation);
 }
 
 // A 2x2-cell periodic profile with two soft ellipses on a base of 0.15.

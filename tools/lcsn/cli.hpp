@@ -65,9 +65,10 @@ int run_command(CLI::App& app, const std::string& name, const std::function<int(
 glm::ivec2 parse_size(const std::string& text, const std::string& option);
 // "X,Y" (two finite numbers). Malformed: UsageError.
 glm::dvec2 parse_pair(const std::string& text, const std::string& option);
-// Cells the point evaluator visits per point for a spot layer of this support radius (layer cells):
-// (ceil(2r) + 1)^2 with r = support + kSupportMargin (compiled.hpp).
-int cells_visited_per_point(float support);
+// Cells the point evaluator visits per point for a spot layer: (ceil(2r) + 1)^2 with
+// r = support + kSupportMargin for the whole cell, fewer with an impulse window (cells_per_axis,
+// compiled.hpp).
+int cells_visited_per_point(const CSpot& sp);
 // The `info --json` description of a compiled texture (without "command" and "asset").
 nlohmann::ordered_json texture_info(const CompiledTexture& tex);
 

@@ -186,7 +186,8 @@ ShaderCost shader_cost(const CompiledTexture& tex) {
         if (l["type"] != "spot") continue;
         const double kernels = std::max(1, l["kernels"].get<int>());
         const double ipc = l["distribution"]["impulses_per_cell"].get<double>();
-        c.tests_per_pixel += l["cells_visited_per_point"].get<int>() * ipc * (l["gaussians"].get<int>() / kernels);
+        const double drawn = l["distribution"]["impulses_drawn_per_cell"].get<double>();  // < ipc with an impulse window
+        c.tests_per_pixel += l["cells_visited_per_point"].get<int>() * drawn * (l["gaussians"].get<int>() / kernels);
         c.splat_evals_per_pixel += l["gaussian_evals_per_pixel"].get<double>();
         c.gaussians += l["gaussians"].get<int>();
         if (c.distribution.empty()) {
@@ -656,7 +657,7 @@ int run_bench(const BenchArgs& a) {
     RenderParams prp = base;
     prp.splat = false;
     const Result r = measure(tex, prp, a.repeat);
-    const double tests = static_cast<double>(cells_visited_per_point(sp.support)) * point_cfg.impulses_per_cell *
+    const double tests = static_cast<double>(cells_visited_per_point(sp)) * point_cfg.impulses_per_cell *
                          point_cfg.gaussians;
     report(point_cfg, "point", r, j8_evals_px, layer_moments(tex, 0).gaussian_evals, tests);
     return kExitOk;

@@ -33,12 +33,11 @@ std::string pad(const std::string& s, size_t w) { return s.size() >= w ? s : s +
 
 }  // namespace
 
-int cells_visited_per_point(float support) {
-    // The point evaluator visits floor(x - r) .. floor(x + r) per axis, r = support + kSupportMargin:
-    // at most ceil(2r) + 1 cells.
-    const float r = support + kSupportMargin;
-    const int w = static_cast<int>(std::ceil(2.f * r)) + 1;
-    return w * w;
+int cells_visited_per_point(const CSpot& sp) {
+    // The point evaluator visits, per axis, the cells whose impulse window comes within
+    // r = support + kSupportMargin of the point: at most cells_per_axis (ceil(2r) + 1 for the whole cell).
+    const float r = sp.support + kSupportMargin;
+    return cells_per_axis(r, sp.window_span.x) * cells_per_axis(r, sp.window_span.y);
 }
 
 nlohmann::ordered_json texture_info(const CompiledTexture& tex) {
@@ -76,8 +75,13 @@ nlohmann::ordered_json texture_info(const CompiledTexture& tex) {
             if (sl->distribution.type == DistributionType::Jittered) {
                 d["subdivisions"] = sl->distribution.subdivisions;
                 d["jitter"] = sl->distribution.jitter;
+                d["impulses_drawn_per_cell"] = m.impulses_per_cell;
             } else {
                 d["mean"] = sl->distribution.mean;
+                // The impulse window (docs/model.md section 3): where the keep density can be above 0.
+                d["window"] = {{"lo", {sp.window_lo.x, sp.window_lo.y}}, {"span", {sp.window_span.x, sp.window_span.y}}};
+                d["impulses_drawn_per_cell"] =
+                    m.impulses_per_cell * static_cast<double>(sp.window_span.x) * static_cast<double>(sp.window_span.y);
             }
             l["distribution"] = d;
             int gmax = 0;
@@ -86,7 +90,7 @@ nlohmann::ordered_json texture_info(const CompiledTexture& tex) {
             l["gaussians"] = static_cast<int>(sp.gaussians.size());
             l["gaussians_per_kernel_max"] = gmax;
             l["support_cells"] = sp.support;
-            const int cells = cells_visited_per_point(sp.support);
+            const int cells = cells_visited_per_point(sp);
             l["cells_visited_per_point"] = cells;
             l["mean"] = m.mean;
             l["variance"] = m.variance;
@@ -192,8 +196,11 @@ int info(const InfoArgs& a) {
         r.push_back(num(l["weight"].get<double>()));
         if (l["type"] == "spot") {
             r.push_back(std::to_string(l["cell_size"].get<int>()));
-            r.push_back(l["distribution"]["type"].get<std::string>() + " " +
-                        num(l["distribution"]["impulses_per_cell"].get<double>()) + "/cell");
+            const Json& dist = l["distribution"];
+            std::string ds = dist["type"].get<std::string>() + " " + num(dist["impulses_per_cell"].get<double>()) + "/cell";
+            if (dist.contains("window") && dist["impulses_drawn_per_cell"].get<double>() < dist["impulses_per_cell"].get<double>())
+                ds += " (" + num(dist["impulses_drawn_per_cell"].get<double>(), 3) + " drawn in a window)";
+            r.push_back(ds);
             r.push_back(std::to_string(l["kernels"].get<int>()));
             r.push_back(std::to_string(l["gaussians"].get<int>()));
             r.push_back(std::to_string(l["gaussians_per_kernel_max"].get<int>()));
@@ -233,7 +240,9 @@ int info(const InfoArgs& a) {
     o << "cost/pixel   " << num(tot["gaussian_evals_per_pixel"].get<double>()) << " Gaussian evaluations (splat), "
       << tot["cosine_evals_per_pixel"].get<int>() << " cosines, " << tot["cells_visited_per_point"].get<int>()
       << " cells visited by the point evaluator (rendered layers)\n";
-    o << "\nR: support radius in layer cells; cells: cells the point evaluator visits per point, (ceil(2R)+1)^2;\n"
+    o << "\nR: support radius in layer cells; cells: cells the point evaluator visits per point, (ceil(2R)+1)^2\n"
+         "for the whole cell (fewer with an impulse window: Poisson impulses drawn only where the density can be\n"
+         "above 0); "
          "mean, variance: closed-form statistics of the raw layer value; evals/px: expected (impulse, Gaussian)\n"
          "pairs covering a point, the splat renderer's cost per pixel.\n";
     std::cout << o.str();

@@ -3,6 +3,7 @@
 // reference evaluator and the renderer read only this.
 #pragma once
 
+#include <cmath>
 #include <cstdint>
 #include <variant>
 #include <vector>
@@ -73,7 +74,13 @@ struct CSpot {
     int subdivisions = 1;
     float jitter = 1.f;
     int poisson_lo = 0;              // Poisson count = poisson_lo + #{k : word >= poisson_table[k]}
-    std::vector<uint32_t> poisson_table;
+    std::vector<uint32_t> poisson_table;  // for mean x window area (the window's count)
+    // The impulse window (docs/model.md section 3): a Poisson layer whose keep density is 0 outside a
+    // box of every cell draws its impulses in that box only, at window_lo + window_span * (u_x, u_y),
+    // with the count's mean scaled by the box's area: the same point process of kept impulses, far
+    // fewer draws. The whole cell (lo 0, span 1: every other layer) is the plain stream.
+    glm::vec2 window_lo{0.f, 0.f};
+    glm::vec2 window_span{1.f, 1.f};
     int weights = 0;                 // WeightMode
     CDensity density;
     int select_mode = 0;             // KernelSelectMode
@@ -144,6 +151,15 @@ inline double layer_stddev(const CLayer& l) {
 // LCSN_SUPPORT_MARGIN and the packer's cell-span need use the same value.
 constexpr float kSupportMargin = 1e-4f;
 
+// Lattice cells per axis that the point evaluator visits at most for support r (already widened by
+// the margin) and impulse window span w on that axis: x0 = floor(g - r + 1 - (lo + w)) to
+// x1 = floor(g + r - lo), i.e. ceil(2 r + w - 1) + 1 (1 at least). The whole cell (w = 1) gives
+// ceil(2 r) + 1.
+inline int cells_per_axis(float r, float window_span) {
+    const float d = 2.f * r + window_span - 1.f;
+    return d > 0.f ? static_cast<int>(std::ceil(d)) + 1 : 1;
+}
+
 // ---- Output map: the normalised Eq. 4 sum n to the output value ----
 // value = mid + scale n and gradient = scale x (the sum's gradient), scale = output_norm x amplitude;
 // with output.clamp the value is clamped to [0, 1] and the gradient is 0 where it is clamped.
@@ -160,6 +176,12 @@ CompiledTexture compile(const Texture& texture);
 // (prng.hpp), what the shader library does with LCSN_SEED_OFFSET = offset on the data packed from
 // the original. Offset 0 changes nothing; the statistics (mean, stddev) do not depend on seeds.
 void apply_seed_offset(CompiledTexture& tex, int32_t offset);
+
+// The impulse window of a Poisson layer with keep density `d` (lo, span in cell-local coordinates):
+// the smallest box, widened by a rounding margin, holding every point of every cell where d can be
+// above 0. The whole cell where no such box is known (d not a profile with base <= 0, or a shape
+// whose support covers a cell's width or wraps around a cell edge).
+void impulse_window(const CDensity& d, glm::vec2& lo, glm::vec2& span);
 
 // Poisson inverse-CDF table for `mean`: count = lo + #{k : word >= table[k]} (word uniform uint32).
 void poisson_table(double mean, int& lo, std::vector<uint32_t>& table);

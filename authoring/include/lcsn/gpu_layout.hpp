@@ -8,7 +8,7 @@
 
 namespace lcsn {
 namespace gpu_layout {
-constexpr int kVersion = 2;          // header INFO.x; the shader checks it (lcsn_supported)
+constexpr int kVersion = 3;          // header INFO.x; the shader checks it (lcsn_supported)
 constexpr int kTexelsPerRow = 256;   // texture data path: vec4 i is texel (i % 256, i / 256)
 
 // Feature bits of header INFO.w: what a texture needs from the shader's compile-time options.
@@ -42,7 +42,8 @@ constexpr int kSpotSelectDensity = 12;   // density source of kernel choice by d
 constexpr int kSpotLattice = 15;         // (lattice M[0][0] (g = M p / cell_size), M[0][1], M[1][0], M[1][1])
 constexpr int kSpotFilter = 16;          // (filter_campbell (mean switch bound), filter_field, filter_field_freq2, filter_floor)
 constexpr int kSpotFilterSupport = 17;   // (support_center (cells), support_sigma (cells), 0, 0)
-constexpr int kSpotSize = 18;            // vec4 per spot record
+constexpr int kSpotWindow = 18;          // (impulse window lo.x (cell-local; 0 = the whole cell), lo.y, span.x (1 = the whole cell), span.y)
+constexpr int kSpotSize = 19;            // vec4 per spot record
 
 // ---- Density source (3 vec4 inside a spot record) ----
 constexpr int kDensityType = 0;          // (type (LCSN_DENSITY_*), constant value, period.x (profile, image; else 1), period.y)
@@ -115,7 +116,7 @@ inline constexpr SpecField kSpecFields[] = {
     {"SELECT_TYPE", "kernel-choice density type of every spot layer (LCSN_DENSITY_*)"},
     {"KERNELS", "kernel bank size of every spot layer"},
     {"GAUSSIANS", "Gaussian count of every kernel of every spot layer"},
-    {"CELL_SPAN", "cells visited per axis by every spot layer (ceil(2 r) + 1, the same for all), a compile-time trip count"},
+    {"CELL_SPAN", "cells visited per axis by every spot layer (ceil(2 r + window span - 1) + 1, ceil(2 r) + 1 for the whole cell; the same for all), a compile-time trip count"},
     {"POISSON_SCAN", "Poisson tables of at most this many entries (1..16) counted by a linear scan, not a binary search"},
 };
 
@@ -149,6 +150,7 @@ inline constexpr Field kFields[] = {
     {"REC_SPOT", "LCSN_REC_SPOT_LATTICE", 15, 1, "", {"lattice M[0][0] (g = M p / cell_size)", "M[0][1]", "M[1][0]", "M[1][1]"}},
     {"REC_SPOT", "LCSN_REC_SPOT_FILTER", 16, 1, "", {"filter_campbell (mean switch bound)", "filter_field", "filter_field_freq2", "filter_floor"}},
     {"REC_SPOT", "LCSN_REC_SPOT_FILTER_SUPPORT", 17, 1, "", {"support_center (cells)", "support_sigma (cells)", "0", "0"}},
+    {"REC_SPOT", "LCSN_REC_SPOT_WINDOW", 18, 1, "", {"impulse window lo.x (cell-local; 0 = the whole cell)", "lo.y", "span.x (1 = the whole cell)", "span.y"}},
     {"DSRC", "LCSN_DSRC_TYPE", 0, 1, "", {"type (LCSN_DENSITY_*)", "constant value", "period.x (profile, image; else 1)", "period.y"}},
     {"DSRC", "LCSN_DSRC_SHAPES", 1, 1, "", {"profile base", "shape count", "image size.x", "image size.y"}},
     {"DSRC", "LCSN_DSRC_DATA", 2, 1, "", {"payload offset (shapes or texels)", "layer index (LCSN_DENSITY_LAYER) or -1", "0", "0"}},
