@@ -603,14 +603,16 @@ float lcsn_impl_shape_falloff(float t, float edge0) {
 }
 
 // Density of a constant, profile or image source (record `src`) at local position `local` of
-// lattice cell `cell`; layer sources are handled by the callers (lcsn_impl_density_*).
+// lattice cell `cell`, already wrapped by the source's period (lcsn_impl_density_cells: the cell
+// loops step it, so its floor_mod, an integer division per lane on llvmpipe, is per point, not per
+// impulse); layer sources are handled by the callers (lcsn_impl_density_*).
 // (Single exit, flat branches: see "Control flow" in docs/shaderlib.md.)
 float lcsn_impl_density_profile(int src, ivec2 cell, vec2 local) {
     vec4 h = lcsn_fetch(src + LCSN_DSRC_TYPE);     // (type profile, value, period.x, period.y)
     vec4 sh = lcsn_fetch(src + LCSN_DSRC_SHAPES);  // (base, shape count, size.x, size.y)
     int payload = int(lcsn_fetch(src + LCSN_DSRC_DATA).x);
     vec2 per = vec2(h.z, h.w);
-    vec2 pp = vec2(float(lcsn_impl_floor_mod(cell.x, int(h.z))) + local.x, float(lcsn_impl_floor_mod(cell.y, int(h.w))) + local.y);
+    vec2 pp = vec2(float(cell.x) + local.x, float(cell.y) + local.y);   // cell in [0, period)
     float d = sh.x;
     int count = min(int(sh.y), LCSN_MAX_SHAPES);
     for (int i = 0; i < count; ++i) {
@@ -643,7 +645,7 @@ float lcsn_impl_density_image(int src, ivec2 cell, vec2 local) {
     vec4 sh = lcsn_fetch(src + LCSN_DSRC_SHAPES);  // (base, shape count, size.x, size.y)
     int payload = int(lcsn_fetch(src + LCSN_DSRC_DATA).x);
     vec2 per = vec2(h.z, h.w);
-    vec2 pp = vec2(float(lcsn_impl_floor_mod(cell.x, int(h.z))) + local.x, float(lcsn_impl_floor_mod(cell.y, int(h.w))) + local.y);
+    vec2 pp = vec2(float(cell.x) + local.x, float(cell.y) + local.y);   // cell in [0, period)
     int w = max(int(sh.z), 1);          // (max: no division by 0 in lanes that skip this function)
     int hh = max(int(sh.w), 1);
     float u = pp.x / per.x * float(w) - 0.5;
@@ -823,6 +825,38 @@ lcsn_impl_Spot lcsn_impl_load_spot(int rec) {
     p.window_lo = wn.xy;
     p.window_span = wn.zw;
     return p;
+}
+
+// The periods of the keep test's and the kernel choice's density sources, (keep.x, keep.y,
+// select.x, select.y), for profile and image sources (the only ones that wrap the cell); 1 for the
+// others, whose cell is not read.
+ivec4 lcsn_impl_density_periods(lcsn_impl_Spot p) {
+    ivec4 per = ivec4(1, 1, 1, 1);
+#if LCSN_ENABLE_DENSITY_MAPS
+    if (p.keep == LCSN_DENSITY_PROFILE || p.keep == LCSN_DENSITY_IMAGE) {
+        vec4 h = lcsn_fetch(p.rec + LCSN_REC_SPOT_DENSITY + LCSN_DSRC_TYPE);
+        per = ivec4(max(int(h.z), 1), max(int(h.w), 1), 1, 1);
+    }
+    if (p.select_mode == LCSN_SELECT_DENSITY && (p.select_type == LCSN_DENSITY_PROFILE || p.select_type == LCSN_DENSITY_IMAGE)) {
+        vec4 h = lcsn_fetch(p.rec + LCSN_REC_SPOT_SELECT_DENSITY + LCSN_DSRC_TYPE);
+        per = ivec4(per.x, per.y, max(int(h.z), 1), max(int(h.w), 1));
+    }
+#endif
+    return per;
+}
+
+// Cell `cell` wrapped by the periods `per` (lcsn_impl_density_periods): the cells the two density
+// sources read. Periods of 1 give 0 without a division.
+ivec4 lcsn_impl_density_cells(ivec2 cell, ivec4 per) {
+    ivec2 k = ivec2(0, 0);
+    if (per.x != 1 || per.y != 1) {
+        k = ivec2(lcsn_impl_floor_mod(cell.x, per.x), lcsn_impl_floor_mod(cell.y, per.y));
+    }
+    ivec2 c = ivec2(0, 0);
+    if (per.z != 1 || per.w != 1) {
+        c = ivec2(lcsn_impl_floor_mod(cell.x, per.z), lcsn_impl_floor_mod(cell.y, per.w));
+    }
+    return ivec4(k.x, k.y, c.x, c.y);
 }
 
 // Texture point -> the spot layer's lattice cell + local position (square or affine lattice):
@@ -1022,8 +1056,8 @@ float lcsn_impl_dlayer_0(int layer, ivec2 pcell, vec2 poff) {
 // `layers`) are evaluated in one loop, once per distinct layer, through ONE call site of the
 // density-layer evaluator: the same field at the same point gives the same value as the
 // reference's separate evaluations, and the shader stays small (one inlined copy).
-void lcsn_impl_impulse_0(lcsn_impl_Spot p, ivec2 cell, int cell_kernel, uint s0, vec2 local, out float weight,
-                          out int kernel, out vec2 rot, out float inv_scale) {
+void lcsn_impl_impulse_0(lcsn_impl_Spot p, ivec2 cell, ivec4 dcell, int cell_kernel, uint s0, vec2 local,
+                          out float weight, out int kernel, out vec2 rot, out float inv_scale) {
     weight = 1.0;                                          // constant
     if (p.weights != LCSN_WEIGHTS_CONSTANT) {
         uint w_weight = lcsn_impl_pcg_output(s0 * LCSN_PCG_MUL_3 + LCSN_PCG_ADD_3);
@@ -1080,7 +1114,7 @@ void lcsn_impl_impulse_0(lcsn_impl_Spot p, ivec2 cell, int cell_kernel, uint s0,
     if (p.keep != LCSN_DENSITY_NONE) {
         float d = dl.x;
         if (p.keep != LCSN_DENSITY_LAYER) {
-            d = lcsn_impl_density_local(p.keep, p.rec + LCSN_REC_SPOT_DENSITY, cell, local);
+            d = lcsn_impl_density_local(p.keep, p.rec + LCSN_REC_SPOT_DENSITY, dcell.xy, local);
         }
         if (!(lcsn_u01(lcsn_impl_pcg_output(s0 * LCSN_PCG_MUL_4 + LCSN_PCG_ADD_4)) < d)) {
             weight = 0.0;
@@ -1093,7 +1127,7 @@ void lcsn_impl_impulse_0(lcsn_impl_Spot p, ivec2 cell, int cell_kernel, uint s0,
     if (p.select_mode == LCSN_SELECT_DENSITY) {
         float ds = dl.y;
         if (p.select_type != LCSN_DENSITY_LAYER) {
-            ds = lcsn_impl_density_local(p.select_type, p.rec + LCSN_REC_SPOT_SELECT_DENSITY, cell, local);
+            ds = lcsn_impl_density_local(p.select_type, p.rec + LCSN_REC_SPOT_SELECT_DENSITY, dcell.zw, local);
         }
         kernel = 1;
         if (lcsn_u01(lcsn_impl_pcg_output(s0 * LCSN_PCG_MUL_5 + LCSN_PCG_ADD_5)) < ds) {
@@ -1156,13 +1190,30 @@ vec3 lcsn_impl_spot_0(int rec, ivec2 pcell, vec2 poff) {
     ivec2 k0 = ivec2(lcsn_impl_floor_mod(first.x, grid.x), lcsn_impl_floor_mod(first.y, grid.y));
     int wy = w0.y;
     int gy = k0.y;
+    // The cells the keep test's and the kernel choice's density sources read (profile and image:
+    // wrapped by their periods), stepped like the seeding cell.
+    ivec4 dper = lcsn_impl_density_periods(p);
+    ivec4 dfirst = lcsn_impl_density_cells(first, dper);
+    int dky = dfirst.y;
+    int dsy = dfirst.w;
     for (int iy = 0; iy < ny; ++iy) {
         int dy = y0 + iy;
         int wx = w0.x;
         int gx = k0.x;
+        int dkx = dfirst.x;
+        int dsx = dfirst.z;
         for (int ix = 0; ix < nx; ++ix) {
             int dx = x0 + ix;
             ivec2 c = ivec2(lcsn_impl_wrap_add(cell.x, dx), lcsn_impl_wrap_add(cell.y, dy));
+            ivec4 dcell = ivec4(dkx, dky, dsx, dsy);
+            dkx = dkx + 1;
+            if (dkx == dper.x) {
+                dkx = 0;
+            }
+            dsx = dsx + 1;
+            if (dsx == dper.z) {
+                dsx = 0;
+            }
             uint rng = lcsn_cell_seed(ivec2(wx, wy), p.seed);
             int n = lcsn_impl_impulse_count(p, rng);
             if (LCSN_SPEC_POISSON_SCAN < 0) {
@@ -1212,7 +1263,7 @@ vec3 lcsn_impl_spot_0(int rec, ivec2 pcell, vec2 poff) {
                     int kernel;
                     vec2 rot;
                     float inv_scale;
-                    lcsn_impl_impulse_0(p, c, cell_kernel, rng, local, weight, kernel, rot, inv_scale);
+                    lcsn_impl_impulse_0(p, c, dcell, cell_kernel, rng, local, weight, kernel, rot, inv_scale);
                     if (weight != 0.0 || (LCSN_SPEC_CELL_SPAN >= 0 && LCSN_ENABLE_DENSITY_LAYERS == 0 && LCSN_SPEC_KEEP == LCSN_DENSITY_NONE && LCSN_SPEC_SELECT_MODE >= 0 && LCSN_SPEC_SELECT_MODE != LCSN_SELECT_DENSITY)) {
                         vec2 q = vec2((rot.x * ddx + rot.y * ddy) * inv_scale, (rot.x * ddy - rot.y * ddx) * inv_scale);
                         if (p.kernels == 1) {
@@ -1240,6 +1291,14 @@ vec3 lcsn_impl_spot_0(int rec, ivec2 pcell, vec2 poff) {
         gy = gy + 1;
         if (gy == grid.y) {
             gy = 0;
+        }
+        dky = dky + 1;
+        if (dky == dper.y) {
+            dky = 0;
+        }
+        dsy = dsy + 1;
+        if (dsy == dper.w) {
+            dsy = 0;
         }
     }
     s = lcsn_impl_spot_lattice_grad(p, s);
@@ -1285,8 +1344,8 @@ float lcsn_impl_dlayer_1(int layer, ivec2 pcell, vec2 poff) {
 // `layers`) are evaluated in one loop, once per distinct layer, through ONE call site of the
 // density-layer evaluator: the same field at the same point gives the same value as the
 // reference's separate evaluations, and the shader stays small (one inlined copy).
-void lcsn_impl_impulse_1(lcsn_impl_Spot p, ivec2 cell, int cell_kernel, uint s0, vec2 local, out float weight,
-                          out int kernel, out vec2 rot, out float inv_scale) {
+void lcsn_impl_impulse_1(lcsn_impl_Spot p, ivec2 cell, ivec4 dcell, int cell_kernel, uint s0, vec2 local,
+                          out float weight, out int kernel, out vec2 rot, out float inv_scale) {
     weight = 1.0;                                          // constant
     if (p.weights != LCSN_WEIGHTS_CONSTANT) {
         uint w_weight = lcsn_impl_pcg_output(s0 * LCSN_PCG_MUL_3 + LCSN_PCG_ADD_3);
@@ -1343,7 +1402,7 @@ void lcsn_impl_impulse_1(lcsn_impl_Spot p, ivec2 cell, int cell_kernel, uint s0,
     if (p.keep != LCSN_DENSITY_NONE) {
         float d = dl.x;
         if (p.keep != LCSN_DENSITY_LAYER) {
-            d = lcsn_impl_density_local(p.keep, p.rec + LCSN_REC_SPOT_DENSITY, cell, local);
+            d = lcsn_impl_density_local(p.keep, p.rec + LCSN_REC_SPOT_DENSITY, dcell.xy, local);
         }
         if (!(lcsn_u01(lcsn_impl_pcg_output(s0 * LCSN_PCG_MUL_4 + LCSN_PCG_ADD_4)) < d)) {
             weight = 0.0;
@@ -1356,7 +1415,7 @@ void lcsn_impl_impulse_1(lcsn_impl_Spot p, ivec2 cell, int cell_kernel, uint s0,
     if (p.select_mode == LCSN_SELECT_DENSITY) {
         float ds = dl.y;
         if (p.select_type != LCSN_DENSITY_LAYER) {
-            ds = lcsn_impl_density_local(p.select_type, p.rec + LCSN_REC_SPOT_SELECT_DENSITY, cell, local);
+            ds = lcsn_impl_density_local(p.select_type, p.rec + LCSN_REC_SPOT_SELECT_DENSITY, dcell.zw, local);
         }
         kernel = 1;
         if (lcsn_u01(lcsn_impl_pcg_output(s0 * LCSN_PCG_MUL_5 + LCSN_PCG_ADD_5)) < ds) {
@@ -1419,13 +1478,30 @@ vec3 lcsn_impl_spot_1(int rec, ivec2 pcell, vec2 poff) {
     ivec2 k0 = ivec2(lcsn_impl_floor_mod(first.x, grid.x), lcsn_impl_floor_mod(first.y, grid.y));
     int wy = w0.y;
     int gy = k0.y;
+    // The cells the keep test's and the kernel choice's density sources read (profile and image:
+    // wrapped by their periods), stepped like the seeding cell.
+    ivec4 dper = lcsn_impl_density_periods(p);
+    ivec4 dfirst = lcsn_impl_density_cells(first, dper);
+    int dky = dfirst.y;
+    int dsy = dfirst.w;
     for (int iy = 0; iy < ny; ++iy) {
         int dy = y0 + iy;
         int wx = w0.x;
         int gx = k0.x;
+        int dkx = dfirst.x;
+        int dsx = dfirst.z;
         for (int ix = 0; ix < nx; ++ix) {
             int dx = x0 + ix;
             ivec2 c = ivec2(lcsn_impl_wrap_add(cell.x, dx), lcsn_impl_wrap_add(cell.y, dy));
+            ivec4 dcell = ivec4(dkx, dky, dsx, dsy);
+            dkx = dkx + 1;
+            if (dkx == dper.x) {
+                dkx = 0;
+            }
+            dsx = dsx + 1;
+            if (dsx == dper.z) {
+                dsx = 0;
+            }
             uint rng = lcsn_cell_seed(ivec2(wx, wy), p.seed);
             int n = lcsn_impl_impulse_count(p, rng);
             if (LCSN_SPEC_POISSON_SCAN < 0) {
@@ -1475,7 +1551,7 @@ vec3 lcsn_impl_spot_1(int rec, ivec2 pcell, vec2 poff) {
                     int kernel;
                     vec2 rot;
                     float inv_scale;
-                    lcsn_impl_impulse_1(p, c, cell_kernel, rng, local, weight, kernel, rot, inv_scale);
+                    lcsn_impl_impulse_1(p, c, dcell, cell_kernel, rng, local, weight, kernel, rot, inv_scale);
                     if (weight != 0.0 || (LCSN_SPEC_CELL_SPAN >= 0 && LCSN_ENABLE_DENSITY_LAYERS == 0 && LCSN_SPEC_KEEP == LCSN_DENSITY_NONE && LCSN_SPEC_SELECT_MODE >= 0 && LCSN_SPEC_SELECT_MODE != LCSN_SELECT_DENSITY)) {
                         vec2 q = vec2((rot.x * ddx + rot.y * ddy) * inv_scale, (rot.x * ddy - rot.y * ddx) * inv_scale);
                         if (p.kernels == 1) {
@@ -1503,6 +1579,14 @@ vec3 lcsn_impl_spot_1(int rec, ivec2 pcell, vec2 poff) {
         gy = gy + 1;
         if (gy == grid.y) {
             gy = 0;
+        }
+        dky = dky + 1;
+        if (dky == dper.y) {
+            dky = 0;
+        }
+        dsy = dsy + 1;
+        if (dsy == dper.w) {
+            dsy = 0;
         }
     }
     s = lcsn_impl_spot_lattice_grad(p, s);
@@ -1709,13 +1793,30 @@ vec3 lcsn_impl_spot_filtered(int rec, ivec2 pcell, vec2 poff, vec3 fs, vec3 fl) 
     ivec2 k0 = ivec2(lcsn_impl_floor_mod(first.x, grid.x), lcsn_impl_floor_mod(first.y, grid.y));
     int wy = w0.y;
     int gy = k0.y;
+    // The cells the keep test's and the kernel choice's density sources read (profile and image:
+    // wrapped by their periods), stepped like the seeding cell.
+    ivec4 dper = lcsn_impl_density_periods(p);
+    ivec4 dfirst = lcsn_impl_density_cells(first, dper);
+    int dky = dfirst.y;
+    int dsy = dfirst.w;
     for (int iy = 0; iy < ny; ++iy) {
         int dy = y0 + iy;
         int wx = w0.x;
         int gx = k0.x;
+        int dkx = dfirst.x;
+        int dsx = dfirst.z;
         for (int ix = 0; ix < nx; ++ix) {
             int dx = x0 + ix;
             ivec2 c = ivec2(lcsn_impl_wrap_add(cell.x, dx), lcsn_impl_wrap_add(cell.y, dy));
+            ivec4 dcell = ivec4(dkx, dky, dsx, dsy);
+            dkx = dkx + 1;
+            if (dkx == dper.x) {
+                dkx = 0;
+            }
+            dsx = dsx + 1;
+            if (dsx == dper.z) {
+                dsx = 0;
+            }
             uint rng = lcsn_cell_seed(ivec2(wx, wy), p.seed);
             int n = min(lcsn_impl_impulse_count(p, rng), LCSN_MAX_IMPULSES);
             int cell_kernel = 0;
@@ -1741,7 +1842,7 @@ vec3 lcsn_impl_spot_filtered(int rec, ivec2 pcell, vec2 poff, vec3 fs, vec3 fl) 
                     int kernel;
                     vec2 rot;
                     float inv_scale;
-                    lcsn_impl_impulse_1(p, c, cell_kernel, rng, local, weight, kernel, rot, inv_scale);
+                    lcsn_impl_impulse_1(p, c, dcell, cell_kernel, rng, local, weight, kernel, rot, inv_scale);
                     if (weight != 0.0) {
                         vec2 q = vec2((rot.x * ddx + rot.y * ddy) * inv_scale, (rot.x * ddy - rot.y * ddx) * inv_scale);
                         // The footprint's columns in kernel coordinates.
@@ -1769,6 +1870,14 @@ vec3 lcsn_impl_spot_filtered(int rec, ivec2 pcell, vec2 poff, vec3 fs, vec3 fl) 
         gy = gy + 1;
         if (gy == grid.y) {
             gy = 0;
+        }
+        dky = dky + 1;
+        if (dky == dper.y) {
+            dky = 0;
+        }
+        dsy = dsy + 1;
+        if (dsy == dper.w) {
+            dsy = 0;
         }
     }
     s = lcsn_impl_spot_lattice_grad(p, s);
@@ -2145,7 +2254,7 @@ vec4 lcsn_impulse(int layer, ivec2 cell, int k, out vec3 transform) {
     int kernel;
     vec2 rot;
     float inv_scale;
-    lcsn_impl_impulse_1(p, cell, lcsn_impl_cell_kernel(p, cell), rng, local, weight, kernel, rot, inv_scale);
+    lcsn_impl_impulse_1(p, cell, lcsn_impl_density_cells(cell, lcsn_impl_density_periods(p)), lcsn_impl_cell_kernel(p, cell), rng, local, weight, kernel, rot, inv_scale);
     transform = vec3(rot.x, rot.y, inv_scale);
     return vec4(local.x, local.y, weight, float(kernel));
 }

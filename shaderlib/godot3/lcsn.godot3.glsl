@@ -424,14 +424,16 @@ float lcsn_impl_shape_falloff(float t, float edge0) {
 }
 
 // Density of a constant, profile or image source (record `src`) at local position `local` of
-// lattice cell `cell`; layer sources are handled by the callers (lcsn_impl_density_*).
+// lattice cell `cell`, already wrapped by the source's period (lcsn_impl_density_cells: the cell
+// loops step it, so its floor_mod, an integer division per lane on llvmpipe, is per point, not per
+// impulse); layer sources are handled by the callers (lcsn_impl_density_*).
 // (Single exit, flat branches: see "Control flow" in docs/shaderlib.md.)
 float lcsn_impl_density_profile(int src, ivec2 cell, vec2 local) {
     vec4 h = lcsn_fetch(src + 0);     // (type profile, value, period.x, period.y)
     vec4 sh = lcsn_fetch(src + 1);  // (base, shape count, size.x, size.y)
     int payload = int(lcsn_fetch(src + 2).x);
     vec2 per = vec2(h.z, h.w);
-    vec2 pp = vec2(float(lcsn_impl_floor_mod(cell.x, int(h.z))) + local.x, float(lcsn_impl_floor_mod(cell.y, int(h.w))) + local.y);
+    vec2 pp = vec2(float(cell.x) + local.x, float(cell.y) + local.y);   // cell in [0, period)
     float d = sh.x;
     int count = min(int(sh.y), 32);
     for (int i = 0; i < count; ++i) {
@@ -464,7 +466,7 @@ float lcsn_impl_density_image(int src, ivec2 cell, vec2 local) {
     vec4 sh = lcsn_fetch(src + 1);  // (base, shape count, size.x, size.y)
     int payload = int(lcsn_fetch(src + 2).x);
     vec2 per = vec2(h.z, h.w);
-    vec2 pp = vec2(float(lcsn_impl_floor_mod(cell.x, int(h.z))) + local.x, float(lcsn_impl_floor_mod(cell.y, int(h.w))) + local.y);
+    vec2 pp = vec2(float(cell.x) + local.x, float(cell.y) + local.y);   // cell in [0, period)
     int w = max(int(sh.z), 1);          // (max: no division by 0 in lanes that skip this function)
     int hh = max(int(sh.w), 1);
     float u = pp.x / per.x * float(w) - 0.5;
@@ -608,6 +610,36 @@ void lcsn_impl_load_spot(int rec, out int p_rec, out uint p_seed, out int p_cell
     vec4 wn = lcsn_fetch(rec + 18);      // (lo.x, lo.y, span.x, span.y)
     p_window_lo = wn.xy;
     p_window_span = wn.zw;
+}
+
+// The periods of the keep test's and the kernel choice's density sources, (keep.x, keep.y,
+// select.x, select.y), for profile and image sources (the only ones that wrap the cell); 1 for the
+// others, whose cell is not read.
+ivec4 lcsn_impl_density_periods(int p_rec, uint p_seed, int p_cell_size, ivec2 p_period, float p_support, vec3 p_cut, int p_distribution, int p_subdivisions, float p_jitter, int p_weights, int p_poisson_lo, int p_poisson_size, int p_poisson_table, int p_search_steps, int p_keep, int p_keep_layer, int p_select_mode, int p_select_type, int p_select_layer, ivec2 p_grid, int p_kernels, int p_kernel_table, vec3 p_rotation, vec3 p_scale, vec2 p_rot0, float p_inv_scale0, ivec4 p_lattice, bool p_affine, vec2 p_window_lo, vec2 p_window_span) {
+    ivec4 per = ivec4(1, 1, 1, 1);
+    if (p_keep == 2 || p_keep == 3) {
+        vec4 h = lcsn_fetch(p_rec + 9 + 0);
+        per = ivec4(max(int(h.z), 1), max(int(h.w), 1), 1, 1);
+    }
+    if (p_select_mode == 2 && (p_select_type == 2 || p_select_type == 3)) {
+        vec4 h = lcsn_fetch(p_rec + 12 + 0);
+        per = ivec4(per.x, per.y, max(int(h.z), 1), max(int(h.w), 1));
+    }
+    return per;
+}
+
+// Cell `cell` wrapped by the periods `per` (lcsn_impl_density_periods): the cells the two density
+// sources read. Periods of 1 give 0 without a division.
+ivec4 lcsn_impl_density_cells(ivec2 cell, ivec4 per) {
+    ivec2 k = ivec2(0, 0);
+    if (per.x != 1 || per.y != 1) {
+        k = ivec2(lcsn_impl_floor_mod(cell.x, per.x), lcsn_impl_floor_mod(cell.y, per.y));
+    }
+    ivec2 c = ivec2(0, 0);
+    if (per.z != 1 || per.w != 1) {
+        c = ivec2(lcsn_impl_floor_mod(cell.x, per.z), lcsn_impl_floor_mod(cell.y, per.w));
+    }
+    return ivec4(k.x, k.y, c.x, c.y);
 }
 
 // Texture point -> the spot layer's lattice cell + local position (square or affine lattice):
@@ -805,8 +837,8 @@ float lcsn_impl_dlayer_0(int layer, ivec2 pcell, vec2 poff) {
 // `layers`) are evaluated in one loop, once per distinct layer, through ONE call site of the
 // density-layer evaluator: the same field at the same point gives the same value as the
 // reference's separate evaluations, and the shader stays small (one inlined copy).
-void lcsn_impl_impulse_0(int p_rec, uint p_seed, int p_cell_size, ivec2 p_period, float p_support, vec3 p_cut, int p_distribution, int p_subdivisions, float p_jitter, int p_weights, int p_poisson_lo, int p_poisson_size, int p_poisson_table, int p_search_steps, int p_keep, int p_keep_layer, int p_select_mode, int p_select_type, int p_select_layer, ivec2 p_grid, int p_kernels, int p_kernel_table, vec3 p_rotation, vec3 p_scale, vec2 p_rot0, float p_inv_scale0, ivec4 p_lattice, bool p_affine, vec2 p_window_lo, vec2 p_window_span, ivec2 cell, int cell_kernel, uint s0, vec2 local, out float weight,
-                          out int kernel, out vec2 rot, out float inv_scale) {
+void lcsn_impl_impulse_0(int p_rec, uint p_seed, int p_cell_size, ivec2 p_period, float p_support, vec3 p_cut, int p_distribution, int p_subdivisions, float p_jitter, int p_weights, int p_poisson_lo, int p_poisson_size, int p_poisson_table, int p_search_steps, int p_keep, int p_keep_layer, int p_select_mode, int p_select_type, int p_select_layer, ivec2 p_grid, int p_kernels, int p_kernel_table, vec3 p_rotation, vec3 p_scale, vec2 p_rot0, float p_inv_scale0, ivec4 p_lattice, bool p_affine, vec2 p_window_lo, vec2 p_window_span, ivec2 cell, ivec4 dcell, int cell_kernel, uint s0, vec2 local,
+                          out float weight, out int kernel, out vec2 rot, out float inv_scale) {
     weight = 1.0;                                          // constant
     if (p_weights != 3) {
         uint w_weight = lcsn_impl_pcg_output(s0 * uint(-895109107) + uint(568162667));
@@ -827,7 +859,7 @@ void lcsn_impl_impulse_0(int p_rec, uint p_seed, int p_cell_size, ivec2 p_period
     if (p_keep != 0) {
         float d = dl.x;
         if (p_keep != 4) {
-            d = lcsn_impl_density_local(p_keep, p_rec + 9, cell, local);
+            d = lcsn_impl_density_local(p_keep, p_rec + 9, dcell.xy, local);
         }
         if (!(lcsn_u01(lcsn_impl_pcg_output(s0 * uint(-2094846927) + uint(878960812))) < d)) {
             weight = 0.0;
@@ -840,7 +872,7 @@ void lcsn_impl_impulse_0(int p_rec, uint p_seed, int p_cell_size, ivec2 p_period
     if (p_select_mode == 2) {
         float ds = dl.y;
         if (p_select_type != 4) {
-            ds = lcsn_impl_density_local(p_select_type, p_rec + 12, cell, local);
+            ds = lcsn_impl_density_local(p_select_type, p_rec + 12, dcell.zw, local);
         }
         kernel = 1;
         if (lcsn_u01(lcsn_impl_pcg_output(s0 * uint(-1319434843) + uint(-696510303))) < ds) {
@@ -903,13 +935,30 @@ vec3 lcsn_impl_spot_0(int rec, ivec2 pcell, vec2 poff) {
     ivec2 k0 = ivec2(lcsn_impl_floor_mod(first.x, grid.x), lcsn_impl_floor_mod(first.y, grid.y));
     int wy = w0.y;
     int gy = k0.y;
+    // The cells the keep test's and the kernel choice's density sources read (profile and image:
+    // wrapped by their periods), stepped like the seeding cell.
+    ivec4 dper = lcsn_impl_density_periods(p_rec, p_seed, p_cell_size, p_period, p_support, p_cut, p_distribution, p_subdivisions, p_jitter, p_weights, p_poisson_lo, p_poisson_size, p_poisson_table, p_search_steps, p_keep, p_keep_layer, p_select_mode, p_select_type, p_select_layer, p_grid, p_kernels, p_kernel_table, p_rotation, p_scale, p_rot0, p_inv_scale0, p_lattice, p_affine, p_window_lo, p_window_span);
+    ivec4 dfirst = lcsn_impl_density_cells(first, dper);
+    int dky = dfirst.y;
+    int dsy = dfirst.w;
     for (int iy = 0; iy < ny; ++iy) {
         int dy = y0 + iy;
         int wx = w0.x;
         int gx = k0.x;
+        int dkx = dfirst.x;
+        int dsx = dfirst.z;
         for (int ix = 0; ix < nx; ++ix) {
             int dx = x0 + ix;
             ivec2 c = ivec2(lcsn_impl_wrap_add(cell.x, dx), lcsn_impl_wrap_add(cell.y, dy));
+            ivec4 dcell = ivec4(dkx, dky, dsx, dsy);
+            dkx = dkx + 1;
+            if (dkx == dper.x) {
+                dkx = 0;
+            }
+            dsx = dsx + 1;
+            if (dsx == dper.z) {
+                dsx = 0;
+            }
             uint rng = lcsn_cell_seed(ivec2(wx, wy), p_seed);
             int n = lcsn_impl_impulse_count(p_rec, p_seed, p_cell_size, p_period, p_support, p_cut, p_distribution, p_subdivisions, p_jitter, p_weights, p_poisson_lo, p_poisson_size, p_poisson_table, p_search_steps, p_keep, p_keep_layer, p_select_mode, p_select_type, p_select_layer, p_grid, p_kernels, p_kernel_table, p_rotation, p_scale, p_rot0, p_inv_scale0, p_lattice, p_affine, p_window_lo, p_window_span, rng);
             if (-1 < 0) {
@@ -957,7 +1006,7 @@ vec3 lcsn_impl_spot_0(int rec, ivec2 pcell, vec2 poff) {
                     int kernel;
                     vec2 rot;
                     float inv_scale;
-                    lcsn_impl_impulse_0(p_rec, p_seed, p_cell_size, p_period, p_support, p_cut, p_distribution, p_subdivisions, p_jitter, p_weights, p_poisson_lo, p_poisson_size, p_poisson_table, p_search_steps, p_keep, p_keep_layer, p_select_mode, p_select_type, p_select_layer, p_grid, p_kernels, p_kernel_table, p_rotation, p_scale, p_rot0, p_inv_scale0, p_lattice, p_affine, p_window_lo, p_window_span, c, cell_kernel, rng, local, weight, kernel, rot, inv_scale);
+                    lcsn_impl_impulse_0(p_rec, p_seed, p_cell_size, p_period, p_support, p_cut, p_distribution, p_subdivisions, p_jitter, p_weights, p_poisson_lo, p_poisson_size, p_poisson_table, p_search_steps, p_keep, p_keep_layer, p_select_mode, p_select_type, p_select_layer, p_grid, p_kernels, p_kernel_table, p_rotation, p_scale, p_rot0, p_inv_scale0, p_lattice, p_affine, p_window_lo, p_window_span, c, dcell, cell_kernel, rng, local, weight, kernel, rot, inv_scale);
                     if (weight != 0.0 || (-1 >= 0 && 1 == 0 && -1 == 0 && -1 >= 0 && -1 != 2)) {
                         vec2 q = vec2((rot.x * ddx + rot.y * ddy) * inv_scale, (rot.x * ddy - rot.y * ddx) * inv_scale);
                         if (p_kernels == 1) {
@@ -985,6 +1034,14 @@ vec3 lcsn_impl_spot_0(int rec, ivec2 pcell, vec2 poff) {
         gy = gy + 1;
         if (gy == grid.y) {
             gy = 0;
+        }
+        dky = dky + 1;
+        if (dky == dper.y) {
+            dky = 0;
+        }
+        dsy = dsy + 1;
+        if (dsy == dper.w) {
+            dsy = 0;
         }
     }
     s = lcsn_impl_spot_lattice_grad(p_rec, p_seed, p_cell_size, p_period, p_support, p_cut, p_distribution, p_subdivisions, p_jitter, p_weights, p_poisson_lo, p_poisson_size, p_poisson_table, p_search_steps, p_keep, p_keep_layer, p_select_mode, p_select_type, p_select_layer, p_grid, p_kernels, p_kernel_table, p_rotation, p_scale, p_rot0, p_inv_scale0, p_lattice, p_affine, p_window_lo, p_window_span, s);
@@ -1022,8 +1079,8 @@ float lcsn_impl_dlayer_1(int layer, ivec2 pcell, vec2 poff) {
 // `layers`) are evaluated in one loop, once per distinct layer, through ONE call site of the
 // density-layer evaluator: the same field at the same point gives the same value as the
 // reference's separate evaluations, and the shader stays small (one inlined copy).
-void lcsn_impl_impulse_1(int p_rec, uint p_seed, int p_cell_size, ivec2 p_period, float p_support, vec3 p_cut, int p_distribution, int p_subdivisions, float p_jitter, int p_weights, int p_poisson_lo, int p_poisson_size, int p_poisson_table, int p_search_steps, int p_keep, int p_keep_layer, int p_select_mode, int p_select_type, int p_select_layer, ivec2 p_grid, int p_kernels, int p_kernel_table, vec3 p_rotation, vec3 p_scale, vec2 p_rot0, float p_inv_scale0, ivec4 p_lattice, bool p_affine, vec2 p_window_lo, vec2 p_window_span, ivec2 cell, int cell_kernel, uint s0, vec2 local, out float weight,
-                          out int kernel, out vec2 rot, out float inv_scale) {
+void lcsn_impl_impulse_1(int p_rec, uint p_seed, int p_cell_size, ivec2 p_period, float p_support, vec3 p_cut, int p_distribution, int p_subdivisions, float p_jitter, int p_weights, int p_poisson_lo, int p_poisson_size, int p_poisson_table, int p_search_steps, int p_keep, int p_keep_layer, int p_select_mode, int p_select_type, int p_select_layer, ivec2 p_grid, int p_kernels, int p_kernel_table, vec3 p_rotation, vec3 p_scale, vec2 p_rot0, float p_inv_scale0, ivec4 p_lattice, bool p_affine, vec2 p_window_lo, vec2 p_window_span, ivec2 cell, ivec4 dcell, int cell_kernel, uint s0, vec2 local,
+                          out float weight, out int kernel, out vec2 rot, out float inv_scale) {
     weight = 1.0;                                          // constant
     if (p_weights != 3) {
         uint w_weight = lcsn_impl_pcg_output(s0 * uint(-895109107) + uint(568162667));
@@ -1078,7 +1135,7 @@ void lcsn_impl_impulse_1(int p_rec, uint p_seed, int p_cell_size, ivec2 p_period
     if (p_keep != 0) {
         float d = dl.x;
         if (p_keep != 4) {
-            d = lcsn_impl_density_local(p_keep, p_rec + 9, cell, local);
+            d = lcsn_impl_density_local(p_keep, p_rec + 9, dcell.xy, local);
         }
         if (!(lcsn_u01(lcsn_impl_pcg_output(s0 * uint(-2094846927) + uint(878960812))) < d)) {
             weight = 0.0;
@@ -1091,7 +1148,7 @@ void lcsn_impl_impulse_1(int p_rec, uint p_seed, int p_cell_size, ivec2 p_period
     if (p_select_mode == 2) {
         float ds = dl.y;
         if (p_select_type != 4) {
-            ds = lcsn_impl_density_local(p_select_type, p_rec + 12, cell, local);
+            ds = lcsn_impl_density_local(p_select_type, p_rec + 12, dcell.zw, local);
         }
         kernel = 1;
         if (lcsn_u01(lcsn_impl_pcg_output(s0 * uint(-1319434843) + uint(-696510303))) < ds) {
@@ -1154,13 +1211,30 @@ vec3 lcsn_impl_spot_1(int rec, ivec2 pcell, vec2 poff) {
     ivec2 k0 = ivec2(lcsn_impl_floor_mod(first.x, grid.x), lcsn_impl_floor_mod(first.y, grid.y));
     int wy = w0.y;
     int gy = k0.y;
+    // The cells the keep test's and the kernel choice's density sources read (profile and image:
+    // wrapped by their periods), stepped like the seeding cell.
+    ivec4 dper = lcsn_impl_density_periods(p_rec, p_seed, p_cell_size, p_period, p_support, p_cut, p_distribution, p_subdivisions, p_jitter, p_weights, p_poisson_lo, p_poisson_size, p_poisson_table, p_search_steps, p_keep, p_keep_layer, p_select_mode, p_select_type, p_select_layer, p_grid, p_kernels, p_kernel_table, p_rotation, p_scale, p_rot0, p_inv_scale0, p_lattice, p_affine, p_window_lo, p_window_span);
+    ivec4 dfirst = lcsn_impl_density_cells(first, dper);
+    int dky = dfirst.y;
+    int dsy = dfirst.w;
     for (int iy = 0; iy < ny; ++iy) {
         int dy = y0 + iy;
         int wx = w0.x;
         int gx = k0.x;
+        int dkx = dfirst.x;
+        int dsx = dfirst.z;
         for (int ix = 0; ix < nx; ++ix) {
             int dx = x0 + ix;
             ivec2 c = ivec2(lcsn_impl_wrap_add(cell.x, dx), lcsn_impl_wrap_add(cell.y, dy));
+            ivec4 dcell = ivec4(dkx, dky, dsx, dsy);
+            dkx = dkx + 1;
+            if (dkx == dper.x) {
+                dkx = 0;
+            }
+            dsx = dsx + 1;
+            if (dsx == dper.z) {
+                dsx = 0;
+            }
             uint rng = lcsn_cell_seed(ivec2(wx, wy), p_seed);
             int n = lcsn_impl_impulse_count(p_rec, p_seed, p_cell_size, p_period, p_support, p_cut, p_distribution, p_subdivisions, p_jitter, p_weights, p_poisson_lo, p_poisson_size, p_poisson_table, p_search_steps, p_keep, p_keep_layer, p_select_mode, p_select_type, p_select_layer, p_grid, p_kernels, p_kernel_table, p_rotation, p_scale, p_rot0, p_inv_scale0, p_lattice, p_affine, p_window_lo, p_window_span, rng);
             if (-1 < 0) {
@@ -1208,7 +1282,7 @@ vec3 lcsn_impl_spot_1(int rec, ivec2 pcell, vec2 poff) {
                     int kernel;
                     vec2 rot;
                     float inv_scale;
-                    lcsn_impl_impulse_1(p_rec, p_seed, p_cell_size, p_period, p_support, p_cut, p_distribution, p_subdivisions, p_jitter, p_weights, p_poisson_lo, p_poisson_size, p_poisson_table, p_search_steps, p_keep, p_keep_layer, p_select_mode, p_select_type, p_select_layer, p_grid, p_kernels, p_kernel_table, p_rotation, p_scale, p_rot0, p_inv_scale0, p_lattice, p_affine, p_window_lo, p_window_span, c, cell_kernel, rng, local, weight, kernel, rot, inv_scale);
+                    lcsn_impl_impulse_1(p_rec, p_seed, p_cell_size, p_period, p_support, p_cut, p_distribution, p_subdivisions, p_jitter, p_weights, p_poisson_lo, p_poisson_size, p_poisson_table, p_search_steps, p_keep, p_keep_layer, p_select_mode, p_select_type, p_select_layer, p_grid, p_kernels, p_kernel_table, p_rotation, p_scale, p_rot0, p_inv_scale0, p_lattice, p_affine, p_window_lo, p_window_span, c, dcell, cell_kernel, rng, local, weight, kernel, rot, inv_scale);
                     if (weight != 0.0 || (-1 >= 0 && 1 == 0 && -1 == 0 && -1 >= 0 && -1 != 2)) {
                         vec2 q = vec2((rot.x * ddx + rot.y * ddy) * inv_scale, (rot.x * ddy - rot.y * ddx) * inv_scale);
                         if (p_kernels == 1) {
@@ -1236,6 +1310,14 @@ vec3 lcsn_impl_spot_1(int rec, ivec2 pcell, vec2 poff) {
         gy = gy + 1;
         if (gy == grid.y) {
             gy = 0;
+        }
+        dky = dky + 1;
+        if (dky == dper.y) {
+            dky = 0;
+        }
+        dsy = dsy + 1;
+        if (dsy == dper.w) {
+            dsy = 0;
         }
     }
     s = lcsn_impl_spot_lattice_grad(p_rec, p_seed, p_cell_size, p_period, p_support, p_cut, p_distribution, p_subdivisions, p_jitter, p_weights, p_poisson_lo, p_poisson_size, p_poisson_table, p_search_steps, p_keep, p_keep_layer, p_select_mode, p_select_type, p_select_layer, p_grid, p_kernels, p_kernel_table, p_rotation, p_scale, p_rot0, p_inv_scale0, p_lattice, p_affine, p_window_lo, p_window_span, s);
@@ -1442,13 +1524,30 @@ vec3 lcsn_impl_spot_filtered(int rec, ivec2 pcell, vec2 poff, vec3 fs, vec3 fl) 
     ivec2 k0 = ivec2(lcsn_impl_floor_mod(first.x, grid.x), lcsn_impl_floor_mod(first.y, grid.y));
     int wy = w0.y;
     int gy = k0.y;
+    // The cells the keep test's and the kernel choice's density sources read (profile and image:
+    // wrapped by their periods), stepped like the seeding cell.
+    ivec4 dper = lcsn_impl_density_periods(p_rec, p_seed, p_cell_size, p_period, p_support, p_cut, p_distribution, p_subdivisions, p_jitter, p_weights, p_poisson_lo, p_poisson_size, p_poisson_table, p_search_steps, p_keep, p_keep_layer, p_select_mode, p_select_type, p_select_layer, p_grid, p_kernels, p_kernel_table, p_rotation, p_scale, p_rot0, p_inv_scale0, p_lattice, p_affine, p_window_lo, p_window_span);
+    ivec4 dfirst = lcsn_impl_density_cells(first, dper);
+    int dky = dfirst.y;
+    int dsy = dfirst.w;
     for (int iy = 0; iy < ny; ++iy) {
         int dy = y0 + iy;
         int wx = w0.x;
         int gx = k0.x;
+        int dkx = dfirst.x;
+        int dsx = dfirst.z;
         for (int ix = 0; ix < nx; ++ix) {
             int dx = x0 + ix;
             ivec2 c = ivec2(lcsn_impl_wrap_add(cell.x, dx), lcsn_impl_wrap_add(cell.y, dy));
+            ivec4 dcell = ivec4(dkx, dky, dsx, dsy);
+            dkx = dkx + 1;
+            if (dkx == dper.x) {
+                dkx = 0;
+            }
+            dsx = dsx + 1;
+            if (dsx == dper.z) {
+                dsx = 0;
+            }
             uint rng = lcsn_cell_seed(ivec2(wx, wy), p_seed);
             int n = min(lcsn_impl_impulse_count(p_rec, p_seed, p_cell_size, p_period, p_support, p_cut, p_distribution, p_subdivisions, p_jitter, p_weights, p_poisson_lo, p_poisson_size, p_poisson_table, p_search_steps, p_keep, p_keep_layer, p_select_mode, p_select_type, p_select_layer, p_grid, p_kernels, p_kernel_table, p_rotation, p_scale, p_rot0, p_inv_scale0, p_lattice, p_affine, p_window_lo, p_window_span, rng), 512);
             int cell_kernel = 0;
@@ -1474,7 +1573,7 @@ vec3 lcsn_impl_spot_filtered(int rec, ivec2 pcell, vec2 poff, vec3 fs, vec3 fl) 
                     int kernel;
                     vec2 rot;
                     float inv_scale;
-                    lcsn_impl_impulse_1(p_rec, p_seed, p_cell_size, p_period, p_support, p_cut, p_distribution, p_subdivisions, p_jitter, p_weights, p_poisson_lo, p_poisson_size, p_poisson_table, p_search_steps, p_keep, p_keep_layer, p_select_mode, p_select_type, p_select_layer, p_grid, p_kernels, p_kernel_table, p_rotation, p_scale, p_rot0, p_inv_scale0, p_lattice, p_affine, p_window_lo, p_window_span, c, cell_kernel, rng, local, weight, kernel, rot, inv_scale);
+                    lcsn_impl_impulse_1(p_rec, p_seed, p_cell_size, p_period, p_support, p_cut, p_distribution, p_subdivisions, p_jitter, p_weights, p_poisson_lo, p_poisson_size, p_poisson_table, p_search_steps, p_keep, p_keep_layer, p_select_mode, p_select_type, p_select_layer, p_grid, p_kernels, p_kernel_table, p_rotation, p_scale, p_rot0, p_inv_scale0, p_lattice, p_affine, p_window_lo, p_window_span, c, dcell, cell_kernel, rng, local, weight, kernel, rot, inv_scale);
                     if (weight != 0.0) {
                         vec2 q = vec2((rot.x * ddx + rot.y * ddy) * inv_scale, (rot.x * ddy - rot.y * ddx) * inv_scale);
                         // The footprint's columns in kernel coordinates.
@@ -1502,6 +1601,14 @@ vec3 lcsn_impl_spot_filtered(int rec, ivec2 pcell, vec2 poff, vec3 fs, vec3 fl) 
         gy = gy + 1;
         if (gy == grid.y) {
             gy = 0;
+        }
+        dky = dky + 1;
+        if (dky == dper.y) {
+            dky = 0;
+        }
+        dsy = dsy + 1;
+        if (dsy == dper.w) {
+            dsy = 0;
         }
     }
     s = lcsn_impl_spot_lattice_grad(p_rec, p_seed, p_cell_size, p_period, p_support, p_cut, p_distribution, p_subdivisions, p_jitter, p_weights, p_poisson_lo, p_poisson_size, p_poisson_table, p_search_steps, p_keep, p_keep_layer, p_select_mode, p_select_type, p_select_layer, p_grid, p_kernels, p_kernel_table, p_rotation, p_scale, p_rot0, p_inv_scale0, p_lattice, p_affine, p_window_lo, p_window_span, s);
@@ -1868,7 +1975,7 @@ vec4 lcsn_impulse(int layer, ivec2 cell, int k, out vec3 transform) {
     int kernel;
     vec2 rot;
     float inv_scale;
-    lcsn_impl_impulse_1(p_rec, p_seed, p_cell_size, p_period, p_support, p_cut, p_distribution, p_subdivisions, p_jitter, p_weights, p_poisson_lo, p_poisson_size, p_poisson_table, p_search_steps, p_keep, p_keep_layer, p_select_mode, p_select_type, p_select_layer, p_grid, p_kernels, p_kernel_table, p_rotation, p_scale, p_rot0, p_inv_scale0, p_lattice, p_affine, p_window_lo, p_window_span, cell, lcsn_impl_cell_kernel(p_rec, p_seed, p_cell_size, p_period, p_support, p_cut, p_distribution, p_subdivisions, p_jitter, p_weights, p_poisson_lo, p_poisson_size, p_poisson_table, p_search_steps, p_keep, p_keep_layer, p_select_mode, p_select_type, p_select_layer, p_grid, p_kernels, p_kernel_table, p_rotation, p_scale, p_rot0, p_inv_scale0, p_lattice, p_affine, p_window_lo, p_window_span, cell), rng, local, weight, kernel, rot, inv_scale);
+    lcsn_impl_impulse_1(p_rec, p_seed, p_cell_size, p_period, p_support, p_cut, p_distribution, p_subdivisions, p_jitter, p_weights, p_poisson_lo, p_poisson_size, p_poisson_table, p_search_steps, p_keep, p_keep_layer, p_select_mode, p_select_type, p_select_layer, p_grid, p_kernels, p_kernel_table, p_rotation, p_scale, p_rot0, p_inv_scale0, p_lattice, p_affine, p_window_lo, p_window_span, cell, lcsn_impl_density_cells(cell, lcsn_impl_density_periods(p_rec, p_seed, p_cell_size, p_period, p_support, p_cut, p_distribution, p_subdivisions, p_jitter, p_weights, p_poisson_lo, p_poisson_size, p_poisson_table, p_search_steps, p_keep, p_keep_layer, p_select_mode, p_select_type, p_select_layer, p_grid, p_kernels, p_kernel_table, p_rotation, p_scale, p_rot0, p_inv_scale0, p_lattice, p_affine, p_window_lo, p_window_span)), lcsn_impl_cell_kernel(p_rec, p_seed, p_cell_size, p_period, p_support, p_cut, p_distribution, p_subdivisions, p_jitter, p_weights, p_poisson_lo, p_poisson_size, p_poisson_table, p_search_steps, p_keep, p_keep_layer, p_select_mode, p_select_type, p_select_layer, p_grid, p_kernels, p_kernel_table, p_rotation, p_scale, p_rot0, p_inv_scale0, p_lattice, p_affine, p_window_lo, p_window_span, cell), rng, local, weight, kernel, rot, inv_scale);
     transform = vec3(rot.x, rot.y, inv_scale);
     return vec4(local.x, local.y, weight, float(kernel));
 }
