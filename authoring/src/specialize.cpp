@@ -24,10 +24,19 @@ public:
     explicit Reader(const GpuData& gpu) : d_(gpu.data) {
         if (d_.size() < static_cast<size_t>(L::kHeaderSize)) throw std::invalid_argument("specialize: no packed header");
         const int n = layers();
+        std::vector<int> density;
         for (int i = 0; i < n; ++i) {
             const int rec = as_int(at(L::kHeaderLayers + i / 4)[i % 4]);
-            if (as_int(at(rec + L::kLayerKind).x) == L::kLayerSpot) spots_.push_back(rec);
+            if (as_int(at(rec + L::kLayerKind).x) != L::kLayerSpot) continue;
+            spots_.push_back(rec);
+            (as_int(at(rec + L::kLayerKind).y) == L::kRoleDensity ? density : covered_).push_back(rec);
         }
+        // No density layer evaluated at run time (every one baked): the pixels evaluate the output-role
+        // layers only, and the density-role ones are read only by lcsn_layer_raw and lcsn_impulse. The
+        // per-layer constants then describe the output-role layers (LCSN_SPEC_OUTPUT_ONLY), so that a
+        // baked density layer's other structure does not leave them generic.
+        output_only_ = !(gpu.features & L::kFeatureDensityLayers) && !density.empty();
+        if (!output_only_) covered_ = spots_;
     }
     const glm::vec4& at(int i) const {
         if (i < 0 || static_cast<size_t>(i) >= d_.size())
@@ -35,11 +44,13 @@ public:
         return d_[static_cast<size_t>(i)];
     }
     int layers() const { return std::min(as_int(at(L::kHeaderInfo).y), limits::kMaxLayers); }
-    // The value every spot layer has for component c of record vec4 `offset`, or -1.
+    bool output_only() const { return output_only_; }
+    // The value every spot layer the per-layer constants describe (every one, or the output-role ones
+    // with output_only) has for component c of record vec4 `offset`, or -1.
     int uniform(int offset, int c) const {
         int v = -1;
-        for (size_t i = 0; i < spots_.size(); ++i) {
-            const int x = as_int(at(spots_[i] + offset)[c]);
+        for (size_t i = 0; i < covered_.size(); ++i) {
+            const int x = as_int(at(covered_[i] + offset)[c]);
             if (i == 0) v = x;
             else if (x != v) return -1;
         }
@@ -78,6 +89,8 @@ public:
 private:
     const std::vector<glm::vec4>& d_;
     std::vector<int> spots_;
+    std::vector<int> covered_;   // the spot layers uniform() reads
+    bool output_only_ = false;
 };
 
 // The value of LCSN_SPEC_<name> for the packed data (every name of the schema's specialization list).
@@ -95,6 +108,7 @@ int spec_value(const Reader& r, const std::string& name) {
         const int impulses = as_int(r.at(L::kHeaderNeeds).x);
         return impulses <= 16 ? r.uniform_span() : -1;
     }
+    if (name == "OUTPUT_ONLY") return r.output_only() ? 1 : -1;
     if (name == "POISSON_SCAN") {                                       // small tables: compile-time indices
         const int table = as_int(r.at(L::kHeaderNeeds2).w);
         return table >= 1 && table <= 16 ? table : -1;

@@ -51,7 +51,7 @@ TEST(GpuPack, HeaderAndRecordsOfEveryTexture) {
             }
             ++spot_layers;
             // The spot record as the shader loads it (every field of lcsn_impl_Spot).
-            const S::lcsn_impl_Spot p = S::lcsn_impl_load_spot(rec);
+            const S::lcsn_impl_Spot p = S::lcsn_impl_load_spot(rec, S::lcsn_impl_spec_covers(rec));
             EXPECT_EQ(p.seed, sp->seed) << "seed survives as two 16-bit halves";
             EXPECT_EQ(p.cell_size, sp->cell_size);
             EXPECT_EQ(p.period, sp->period);

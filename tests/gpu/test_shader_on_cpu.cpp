@@ -139,7 +139,7 @@ struct SpecScope {  // sets the LCSN_SPEC_* of a texture, restores -1 at the end
 };
 
 TEST(ShaderOnCpu, SpecializedStructureIsBitExactOnEveryTexture) {
-    int checked = 0, specialised = 0, textures = 0;
+    int checked = 0, specialised = 0, textures = 0, output_only = 0;
     std::vector<TestTexture> all = all_textures();
     for (TestTexture& t : driver_issue_textures()) all.push_back(std::move(t));
     for (const TestTexture& t : all) {
@@ -149,6 +149,7 @@ TEST(ShaderOnCpu, SpecializedStructureIsBitExactOnEveryTexture) {
         ASSERT_EQ(scope.set.size(), std::size(gpu_layout::kSpecFields)) << "every schema LCSN_SPEC_* is set";
         ++textures;
         for (int* v : scope.set) specialised += *v >= 0;
+        output_only += *lcsn_shader::lcsn_spec_variable("LCSN_SPEC_OUTPUT_ONLY") == 1;
         for (const Point& p : grid_points({-1000000.0, 1000000.0}, t.step, kWidth * 4)) {
             const glm::vec3 s = lcsn_shader::lcsn_eval(p.cell, p.offset);
             const Sample r = evaluate(t.compiled, p);
@@ -165,6 +166,9 @@ TEST(ShaderOnCpu, SpecializedStructureIsBitExactOnEveryTexture) {
             }
     }
     EXPECT_GE(textures, 20);
+    // A texture whose baked density layer is specialised apart (LCSN_SPEC_OUTPUT_ONLY 1), so that its
+    // lcsn_layer_raw above runs the density layer with its own data's values.
+    EXPECT_GE(output_only, 1) << "a texture with LCSN_SPEC_OUTPUT_ONLY 1";
     // Most fields of most textures are compile-time (a single spot layer has every field uniform).
     EXPECT_GE(specialised, textures * 6) << "specialised fields in all";
     std::printf("ShaderOnCpu (specialised): %d textures, %d fields made compile-time, %d points bit-identical\n", textures,

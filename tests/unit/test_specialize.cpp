@@ -75,6 +75,34 @@ TEST(Specialize, DefinesFollowTheAsset) {
     EXPECT_EQ(m.at("LCSN_SPEC_KERNELS"), "1");
 }
 
+// Every density layer baked (docs/model.md section 5): the pixels evaluate the output layers only, so the
+// per-layer constants describe them (LCSN_SPEC_OUTPUT_ONLY 1) and the density layer's other structure does
+// not leave them generic. fig8 baked: its kernel choice (by the baked image) becomes compile-time. fig8
+// exact evaluates its density layer per impulse: every spot layer, as before. (That lcsn_layer_raw of the
+// baked layer keeps its own values: ShaderOnCpu.SpecializedStructureIsBitExactOnEveryTexture.)
+TEST(Specialize, BakedDensityLayersLeaveTheOutputLayersSpecialised) {
+    Texture t = load_asset(example_path("fig8-two-kernels-density-field"));
+    const auto exact = as_map(specialization_defines(pack_gpu_data(compile(t))));
+    EXPECT_EQ(exact.at("LCSN_ENABLE_DENSITY_LAYERS"), "1");
+    EXPECT_EQ(exact.at("LCSN_SPEC_OUTPUT_ONLY"), "-1");
+    EXPECT_EQ(exact.at("LCSN_SPEC_SELECT_MODE"), "-1") << "the density layer chooses by cell";
+    EXPECT_EQ(exact.at("LCSN_SPEC_KERNELS"), "-1");
+    auto& density = std::get<SpotLayer>(t.layers.at(1));
+    ASSERT_EQ(density.role, LayerRole::Density);
+    density.bake.period = {16, 16};
+    density.bake.texels_per_cell = 4;
+    const auto baked = as_map(specialization_defines(pack_gpu_data(compile(t))));
+    EXPECT_EQ(baked.at("LCSN_ENABLE_DENSITY_LAYERS"), "0");
+    EXPECT_EQ(baked.at("LCSN_SPEC_OUTPUT_ONLY"), "1");
+    EXPECT_EQ(baked.at("LCSN_SPEC_SELECT_MODE"), std::to_string(gpu_layout::kSelectDensity));
+    EXPECT_EQ(baked.at("LCSN_SPEC_SELECT_TYPE"), std::to_string(gpu_layout::kDensityImage));
+    EXPECT_EQ(baked.at("LCSN_SPEC_KERNELS"), "2");
+    EXPECT_EQ(baked.at("LCSN_SPEC_WEIGHTS"), std::to_string(gpu_layout::kWeightsAbsoluteUniform));
+    // The fields the shader reads outside lcsn_impl_load_spot still hold for every spot layer.
+    EXPECT_EQ(baked.at("LCSN_SPEC_GAUSSIANS"), exact.at("LCSN_SPEC_GAUSSIANS"));
+    EXPECT_EQ(baked.at("LCSN_SPEC_CELL_SPAN"), exact.at("LCSN_SPEC_CELL_SPAN"));
+}
+
 TEST(Specialize, EveryDialectHoldsTheDataAndTheLibrary) {
     for (const char* name : kExamples) {
         const GpuData g = packed(name);

@@ -118,6 +118,7 @@ inline constexpr SpecField kSpecFields[] = {
     {"GAUSSIANS", "Gaussian count of every kernel of every spot layer"},
     {"CELL_SPAN", "cells visited per axis by every spot layer (ceil(2 r + window span - 1) + 1, ceil(2 r) + 1 for the whole cell; the same for all), a compile-time trip count"},
     {"POISSON_SCAN", "Poisson tables of at most this many entries (1..16) counted by a linear scan, not a binary search"},
+    {"OUTPUT_ONLY", "1: DISTRIBUTION, SUBDIVISIONS, WEIGHTS, SELECT_MODE, KEEP, SELECT_TYPE and KERNELS describe the output-role spot layers only, and density-role spot layers keep their data's values (set when no density layer is evaluated at run time, every one baked: then only lcsn_layer_raw and lcsn_impulse read them); -1: those describe every spot layer"},
 };
 
 // ---- Every field, for describe_gpu_data() and tests: record prefix, shader constant, vec4 offset, span, x/y/z/w ----

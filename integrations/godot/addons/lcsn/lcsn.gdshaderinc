@@ -136,6 +136,9 @@
 #ifndef LCSN_SPEC_POISSON_SCAN
 #define LCSN_SPEC_POISSON_SCAN -1  // Poisson tables of at most this many entries (1..16) counted by a linear scan, not a binary search
 #endif
+#ifndef LCSN_SPEC_OUTPUT_ONLY
+#define LCSN_SPEC_OUTPUT_ONLY -1   // 1: DISTRIBUTION, SUBDIVISIONS, WEIGHTS, SELECT_MODE, KEEP, SELECT_TYPE and KERNELS describe the output-role spot layers only, and density-role spot layers keep their data's values (set when no density layer is evaluated at run time, every one baked: then only lcsn_layer_raw and lcsn_impulse read them); -1: those describe every spot layer
+#endif
 // Footprint filtering (docs/model.md section 12): GENERATED from the one copy of the constants,
 // authoring/include/lcsn/model.hpp namespace filtering. LCSN_FILTER_SIGMA is an option.
 #ifndef LCSN_FILTER_SIGMA
@@ -749,7 +752,13 @@ struct lcsn_impl_Spot {
     vec2 window_span;
 };
 
-lcsn_impl_Spot lcsn_impl_load_spot(int rec) {
+// Whether the per-layer LCSN_SPEC_* constants describe the spot layer at record `rec`: every spot
+// layer, or with LCSN_SPEC_OUTPUT_ONLY 1 (every density layer baked) the output-role ones only.
+bool lcsn_impl_spec_covers(int rec) {
+    return LCSN_SPEC_OUTPUT_ONLY != 1 || int(lcsn_fetch(rec + LCSN_REC_KIND).y) != LCSN_ROLE_DENSITY;
+}
+
+lcsn_impl_Spot lcsn_impl_load_spot(int rec, bool spec) {
     vec4 kd = lcsn_fetch(rec + LCSN_REC_KIND);             // (type, role, summed, cell_size)
     vec4 sd = lcsn_fetch(rec + LCSN_REC_SEED);             // (seed hi, seed lo, mean, stddev)
     vec4 nm = lcsn_fetch(rec + LCSN_REC_NORM);             // (wnorm, mid, amplitude, support)
@@ -785,26 +794,29 @@ lcsn_impl_Spot lcsn_impl_load_spot(int rec) {
     p.scale = sp.xyz;
     // The specialisation seam: in a specialised shader each LCSN_SPEC_* >= 0 is a compile-time
     // constant that replaces the data's value, so the compiler folds it and drops the other modes'
-    // branches; the generic library (-1) keeps the data's value (the tests cover both).
-    if (LCSN_SPEC_DISTRIBUTION >= 0) {
+    // branches; the generic library (-1) keeps the data's value (the tests cover both). `spec`:
+    // whether they describe this layer (lcsn_impl_spec_covers); a compile-time true on the paths that
+    // only evaluate output layers, so that those fold (read from the data here, the role test was not
+    // folded by Mesa and made fig8 baked 1.5x slower on llvmpipe).
+    if (LCSN_SPEC_DISTRIBUTION >= 0 && spec) {
         p.distribution = LCSN_SPEC_DISTRIBUTION;
     }
-    if (LCSN_SPEC_SUBDIVISIONS >= 0) {
+    if (LCSN_SPEC_SUBDIVISIONS >= 0 && spec) {
         p.subdivisions = LCSN_SPEC_SUBDIVISIONS;
     }
-    if (LCSN_SPEC_WEIGHTS >= 0) {
+    if (LCSN_SPEC_WEIGHTS >= 0 && spec) {
         p.weights = LCSN_SPEC_WEIGHTS;
     }
-    if (LCSN_SPEC_SELECT_MODE >= 0) {
+    if (LCSN_SPEC_SELECT_MODE >= 0 && spec) {
         p.select_mode = LCSN_SPEC_SELECT_MODE;
     }
-    if (LCSN_SPEC_KEEP >= 0) {
+    if (LCSN_SPEC_KEEP >= 0 && spec) {
         p.keep = LCSN_SPEC_KEEP;
     }
-    if (LCSN_SPEC_SELECT_TYPE >= 0) {
+    if (LCSN_SPEC_SELECT_TYPE >= 0 && spec) {
         p.select_type = LCSN_SPEC_SELECT_TYPE;
     }
-    if (LCSN_SPEC_KERNELS >= 0) {
+    if (LCSN_SPEC_KERNELS >= 0 && spec) {
         p.kernels = LCSN_SPEC_KERNELS;
     }
     p.search_steps = 0;
@@ -1156,8 +1168,8 @@ void lcsn_impl_impulse_0(lcsn_impl_Spot p, ivec2 cell, ivec4 dcell, int cell_ker
 // margin) from the point contributes exact zeros in the reference (every Gaussian is past its
 // cut), so it is skipped before its other words, its density fields, its rotation and its
 // Gaussians are touched. Its stream still advances by 7 draws (one multiply-add).
-vec3 lcsn_impl_spot_0(int rec, ivec2 pcell, vec2 poff) {
-    lcsn_impl_Spot p = lcsn_impl_load_spot(rec);
+vec3 lcsn_impl_spot_0(int rec, bool spec, ivec2 pcell, vec2 poff) {
+    lcsn_impl_Spot p = lcsn_impl_load_spot(rec, spec);
     ivec2 cell;
     vec2 g;
     lcsn_impl_spot_entry(p, pcell, poff, cell, g);
@@ -1313,7 +1325,7 @@ float lcsn_impl_dlayer_1(int layer, ivec2 pcell, vec2 poff) {
     vec4 nm = lcsn_fetch(rec + LCSN_REC_NORM);     // (wnorm, density_map.mid, density_map.amplitude, support)
     vec3 raw = vec3(0.0, 0.0, 0.0);
     if (int(kd.x) == LCSN_LAYER_SPOT) {
-        raw = lcsn_impl_spot_0(rec, pcell, poff);
+        raw = lcsn_impl_spot_0(rec, LCSN_SPEC_OUTPUT_ONLY != 1, pcell, poff);   // a density layer
     } else {
 #if LCSN_ENABLE_LRP
         raw = lcsn_impl_lrp(rec, pcell, poff);
@@ -1444,8 +1456,8 @@ void lcsn_impl_impulse_1(lcsn_impl_Spot p, ivec2 cell, ivec4 dcell, int cell_ker
 // margin) from the point contributes exact zeros in the reference (every Gaussian is past its
 // cut), so it is skipped before its other words, its density fields, its rotation and its
 // Gaussians are touched. Its stream still advances by 7 draws (one multiply-add).
-vec3 lcsn_impl_spot_1(int rec, ivec2 pcell, vec2 poff) {
-    lcsn_impl_Spot p = lcsn_impl_load_spot(rec);
+vec3 lcsn_impl_spot_1(int rec, bool spec, ivec2 pcell, vec2 poff) {
+    lcsn_impl_Spot p = lcsn_impl_load_spot(rec, spec);
     ivec2 cell;
     vec2 g;
     lcsn_impl_spot_entry(p, pcell, poff, cell, g);
@@ -1743,8 +1755,8 @@ vec3 lcsn_impl_kernel_filtered(int block, int count, vec3 cut, vec2 q, vec2 a0, 
 // docs/model.md 12.2), each impulse's kernel convolved with the footprint (capped at
 // LCSN_FILTER_MAX_REACH cells). fs, fl: lcsn_impl_footprint's output. Density layers read by the
 // impulses are evaluated unfiltered at the impulse (12.4), as by the reference.
-vec3 lcsn_impl_spot_filtered(int rec, ivec2 pcell, vec2 poff, vec3 fs, vec3 fl) {
-    lcsn_impl_Spot p = lcsn_impl_load_spot(rec);
+vec3 lcsn_impl_spot_filtered(int rec, bool spec, ivec2 pcell, vec2 poff, vec3 fs, vec3 fl) {
+    lcsn_impl_Spot p = lcsn_impl_load_spot(rec, spec);
     vec4 fb = lcsn_fetch(rec + LCSN_REC_SPOT_FILTER_SUPPORT);   // (support_center, support_sigma, 0, 0)
     ivec2 cell;
     vec2 g;
@@ -2039,7 +2051,7 @@ int lcsn_layer_count() {
 vec3 lcsn_layer_raw(int layer, ivec2 cell, vec2 offset) {
     int rec = lcsn_impl_layer_record(layer);
     if (int(lcsn_fetch(rec + LCSN_REC_KIND).x) == LCSN_LAYER_SPOT) {
-        return lcsn_impl_spot_1(rec, cell, offset);
+        return lcsn_impl_spot_1(rec, lcsn_impl_spec_covers(rec), cell, offset);
     }
 #if LCSN_ENABLE_LRP
     return lcsn_impl_lrp(rec, cell, offset);
@@ -2080,7 +2092,7 @@ vec3 lcsn_eval(ivec2 cell, vec2 offset) {
             float w = lcsn_fetch(rec + LCSN_REC_NORM).x;   // weight / stddev (Eq. 4 energy normalisation)
             vec3 raw = vec3(0.0, 0.0, 0.0);
             if (int(kd.x) == LCSN_LAYER_SPOT) {
-                raw = lcsn_impl_spot_1(rec, cell, offset);
+                raw = lcsn_impl_spot_1(rec, true, cell, offset);      // an output layer
             } else {
 #if LCSN_ENABLE_LRP
                 raw = lcsn_impl_lrp(rec, cell, offset);
@@ -2168,7 +2180,7 @@ vec3 lcsn_eval_filtered(ivec2 cell, vec2 offset, vec2 dpdx, vec2 dpdy) {
                 lcsn_impl_lattice_footprint(lcsn_fetch(rec + LCSN_REC_SPOT_LATTICE), fs, fl, lfs, lfl);
                 float t = lcsn_impl_filter_fade(lcsn_impl_spot_ratio(lcsn_fetch(rec + LCSN_REC_SPOT_FILTER), lfl.z / (k2 * k2), lfl.y / k2));
                 if (t != 0.0) {        // t == 0: the mean switch, nothing evaluated
-                    vec3 fv = lcsn_impl_spot_filtered(rec, cell, offset, lfs, lfl);
+                    vec3 fv = lcsn_impl_spot_filtered(rec, true, cell, offset, lfs, lfl);   // an output layer
                     raw = vec3(sd.z + t * (fv.x - sd.z), t * fv.y, t * fv.z);
                 }
             } else {
@@ -2218,7 +2230,8 @@ vec3 lcsn_normal(vec3 e, float bump) {
 //   returns  vec3(value, d/dqx, d/dqy)
 //   cost     1.5 fetches and at most one exp per Gaussian
 vec3 lcsn_kernel(int layer, int kernel, vec2 q) {
-    lcsn_impl_Spot p = lcsn_impl_load_spot(lcsn_impl_layer_record(layer));
+    int rec = lcsn_impl_layer_record(layer);
+    lcsn_impl_Spot p = lcsn_impl_load_spot(rec, lcsn_impl_spec_covers(rec));
     ivec2 kr = lcsn_impl_kernel_range(p.kernel_table, kernel);
     return lcsn_impl_kernel(kr.x, kr.y, p.cut, q);
 }
@@ -2228,7 +2241,8 @@ vec3 lcsn_kernel(int layer, int kernel, vec2 q) {
 //   returns  s*s (jittered) or the Poisson count drawn from the cell's stream
 //   cost     3 hashes, 1 PRNG step and <= 9 fetches
 int lcsn_impulse_count(int layer, ivec2 cell) {
-    lcsn_impl_Spot p = lcsn_impl_load_spot(lcsn_impl_layer_record(layer));
+    int rec = lcsn_impl_layer_record(layer);
+    lcsn_impl_Spot p = lcsn_impl_load_spot(rec, lcsn_impl_spec_covers(rec));
     uint rng = lcsn_cell_seed(lcsn_impl_wrap_cell(cell, p.period), p.seed);
     return lcsn_impl_impulse_count(p, rng);
 }
@@ -2239,7 +2253,8 @@ int lcsn_impulse_count(int layer, ivec2 cell) {
 //   returns    vec4(local.x, local.y, weight (0 when the density test drops it), kernel index)
 //   cost       k + LCSN_IMPULSE_DRAWS stream steps plus one impulse's density evaluations
 vec4 lcsn_impulse(int layer, ivec2 cell, int k, out vec3 transform) {
-    lcsn_impl_Spot p = lcsn_impl_load_spot(lcsn_impl_layer_record(layer));
+    int rec = lcsn_impl_layer_record(layer);
+    lcsn_impl_Spot p = lcsn_impl_load_spot(rec, lcsn_impl_spec_covers(rec));
     uint rng = lcsn_cell_seed(lcsn_impl_wrap_cell(cell, p.period), p.seed);
     int n = lcsn_impl_impulse_count(p, rng);
     for (int j = 0; j < min(k, LCSN_MAX_IMPULSES); ++j) {

@@ -62,6 +62,7 @@
 //   LCSN_SPEC_KEEP -1
 //   LCSN_SPEC_KERNELS -1
 //   LCSN_SPEC_LAYERS -1
+//   LCSN_SPEC_OUTPUT_ONLY -1
 //   LCSN_SPEC_POISSON_SCAN -1
 //   LCSN_SPEC_SELECT_MODE -1
 //   LCSN_SPEC_SELECT_TYPE -1
@@ -539,7 +540,13 @@ float lcsn_impl_lrp_window(float t, out float dw) {
 
 // A spot layer record (pack_gpu), read once per layer and pixel.
 
-void lcsn_impl_load_spot(int rec, out int p_rec, out uint p_seed, out int p_cell_size, out ivec2 p_period, out float p_support, out vec3 p_cut, out int p_distribution, out int p_subdivisions, out float p_jitter, out int p_weights, out int p_poisson_lo, out int p_poisson_size, out int p_poisson_table, out int p_search_steps, out int p_keep, out int p_keep_layer, out int p_select_mode, out int p_select_type, out int p_select_layer, out ivec2 p_grid, out int p_kernels, out int p_kernel_table, out vec3 p_rotation, out vec3 p_scale, out vec2 p_rot0, out float p_inv_scale0, out ivec4 p_lattice, out bool p_affine, out vec2 p_window_lo, out vec2 p_window_span) {
+// Whether the per-layer LCSN_SPEC_* constants describe the spot layer at record `rec`: every spot
+// layer, or with LCSN_SPEC_OUTPUT_ONLY 1 (every density layer baked) the output-role ones only.
+bool lcsn_impl_spec_covers(int rec) {
+    return -1 != 1 || int(lcsn_fetch(rec + 0).y) != 1;
+}
+
+void lcsn_impl_load_spot(int rec, bool spec, out int p_rec, out uint p_seed, out int p_cell_size, out ivec2 p_period, out float p_support, out vec3 p_cut, out int p_distribution, out int p_subdivisions, out float p_jitter, out int p_weights, out int p_poisson_lo, out int p_poisson_size, out int p_poisson_table, out int p_search_steps, out int p_keep, out int p_keep_layer, out int p_select_mode, out int p_select_type, out int p_select_layer, out ivec2 p_grid, out int p_kernels, out int p_kernel_table, out vec3 p_rotation, out vec3 p_scale, out vec2 p_rot0, out float p_inv_scale0, out ivec4 p_lattice, out bool p_affine, out vec2 p_window_lo, out vec2 p_window_span) {
     vec4 kd = lcsn_fetch(rec + 0);             // (type, role, summed, cell_size)
     vec4 sd = lcsn_fetch(rec + 1);             // (seed hi, seed lo, mean, stddev)
     vec4 nm = lcsn_fetch(rec + 2);             // (wnorm, mid, amplitude, support)
@@ -574,26 +581,29 @@ void lcsn_impl_load_spot(int rec, out int p_rec, out uint p_seed, out int p_cell
     p_scale = sp.xyz;
     // The specialisation seam: in a specialised shader each LCSN_SPEC_* >= 0 is a compile-time
     // constant that replaces the data's value, so the compiler folds it and drops the other modes'
-    // branches; the generic library (-1) keeps the data's value (the tests cover both).
-    if (-1 >= 0) {
+    // branches; the generic library (-1) keeps the data's value (the tests cover both). `spec`:
+    // whether they describe this layer (lcsn_impl_spec_covers); a compile-time true on the paths that
+    // only evaluate output layers, so that those fold (read from the data here, the role test was not
+    // folded by Mesa and made fig8 baked 1.5x slower on llvmpipe).
+    if (-1 >= 0 && spec) {
         p_distribution = -1;
     }
-    if (-1 >= 0) {
+    if (-1 >= 0 && spec) {
         p_subdivisions = -1;
     }
-    if (-1 >= 0) {
+    if (-1 >= 0 && spec) {
         p_weights = -1;
     }
-    if (-1 >= 0) {
+    if (-1 >= 0 && spec) {
         p_select_mode = -1;
     }
-    if (-1 >= 0) {
+    if (-1 >= 0 && spec) {
         p_keep = -1;
     }
-    if (-1 >= 0) {
+    if (-1 >= 0 && spec) {
         p_select_type = -1;
     }
-    if (-1 >= 0) {
+    if (-1 >= 0 && spec) {
         p_kernels = -1;
     }
     p_search_steps = 0;
@@ -904,8 +914,8 @@ void lcsn_impl_impulse_0(int p_rec, uint p_seed, int p_cell_size, ivec2 p_period
 // margin) from the point contributes exact zeros in the reference (every Gaussian is past its
 // cut), so it is skipped before its other words, its density fields, its rotation and its
 // Gaussians are touched. Its stream still advances by 7 draws (one multiply-add).
-vec3 lcsn_impl_spot_0(int rec, ivec2 pcell, vec2 poff) {
-    int p_rec; uint p_seed; int p_cell_size; ivec2 p_period; float p_support; vec3 p_cut; int p_distribution; int p_subdivisions; float p_jitter; int p_weights; int p_poisson_lo; int p_poisson_size; int p_poisson_table; int p_search_steps; int p_keep; int p_keep_layer; int p_select_mode; int p_select_type; int p_select_layer; ivec2 p_grid; int p_kernels; int p_kernel_table; vec3 p_rotation; vec3 p_scale; vec2 p_rot0; float p_inv_scale0; ivec4 p_lattice; bool p_affine; vec2 p_window_lo; vec2 p_window_span; lcsn_impl_load_spot(rec, p_rec, p_seed, p_cell_size, p_period, p_support, p_cut, p_distribution, p_subdivisions, p_jitter, p_weights, p_poisson_lo, p_poisson_size, p_poisson_table, p_search_steps, p_keep, p_keep_layer, p_select_mode, p_select_type, p_select_layer, p_grid, p_kernels, p_kernel_table, p_rotation, p_scale, p_rot0, p_inv_scale0, p_lattice, p_affine, p_window_lo, p_window_span);
+vec3 lcsn_impl_spot_0(int rec, bool spec, ivec2 pcell, vec2 poff) {
+    int p_rec; uint p_seed; int p_cell_size; ivec2 p_period; float p_support; vec3 p_cut; int p_distribution; int p_subdivisions; float p_jitter; int p_weights; int p_poisson_lo; int p_poisson_size; int p_poisson_table; int p_search_steps; int p_keep; int p_keep_layer; int p_select_mode; int p_select_type; int p_select_layer; ivec2 p_grid; int p_kernels; int p_kernel_table; vec3 p_rotation; vec3 p_scale; vec2 p_rot0; float p_inv_scale0; ivec4 p_lattice; bool p_affine; vec2 p_window_lo; vec2 p_window_span; lcsn_impl_load_spot(rec, spec, p_rec, p_seed, p_cell_size, p_period, p_support, p_cut, p_distribution, p_subdivisions, p_jitter, p_weights, p_poisson_lo, p_poisson_size, p_poisson_table, p_search_steps, p_keep, p_keep_layer, p_select_mode, p_select_type, p_select_layer, p_grid, p_kernels, p_kernel_table, p_rotation, p_scale, p_rot0, p_inv_scale0, p_lattice, p_affine, p_window_lo, p_window_span);
     ivec2 cell;
     vec2 g;
     lcsn_impl_spot_entry(p_rec, p_seed, p_cell_size, p_period, p_support, p_cut, p_distribution, p_subdivisions, p_jitter, p_weights, p_poisson_lo, p_poisson_size, p_poisson_table, p_search_steps, p_keep, p_keep_layer, p_select_mode, p_select_type, p_select_layer, p_grid, p_kernels, p_kernel_table, p_rotation, p_scale, p_rot0, p_inv_scale0, p_lattice, p_affine, p_window_lo, p_window_span, pcell, poff, cell, g);
@@ -1058,7 +1068,7 @@ float lcsn_impl_dlayer_1(int layer, ivec2 pcell, vec2 poff) {
     vec4 nm = lcsn_fetch(rec + 2);     // (wnorm, density_map.mid, density_map.amplitude, support)
     vec3 raw = vec3(0.0, 0.0, 0.0);
     if (int(kd.x) == 0) {
-        raw = lcsn_impl_spot_0(rec, pcell, poff);
+        raw = lcsn_impl_spot_0(rec, -1 != 1, pcell, poff);   // a density layer
     } else {
         raw = lcsn_impl_lrp(rec, pcell, poff);
     }
@@ -1180,8 +1190,8 @@ void lcsn_impl_impulse_1(int p_rec, uint p_seed, int p_cell_size, ivec2 p_period
 // margin) from the point contributes exact zeros in the reference (every Gaussian is past its
 // cut), so it is skipped before its other words, its density fields, its rotation and its
 // Gaussians are touched. Its stream still advances by 7 draws (one multiply-add).
-vec3 lcsn_impl_spot_1(int rec, ivec2 pcell, vec2 poff) {
-    int p_rec; uint p_seed; int p_cell_size; ivec2 p_period; float p_support; vec3 p_cut; int p_distribution; int p_subdivisions; float p_jitter; int p_weights; int p_poisson_lo; int p_poisson_size; int p_poisson_table; int p_search_steps; int p_keep; int p_keep_layer; int p_select_mode; int p_select_type; int p_select_layer; ivec2 p_grid; int p_kernels; int p_kernel_table; vec3 p_rotation; vec3 p_scale; vec2 p_rot0; float p_inv_scale0; ivec4 p_lattice; bool p_affine; vec2 p_window_lo; vec2 p_window_span; lcsn_impl_load_spot(rec, p_rec, p_seed, p_cell_size, p_period, p_support, p_cut, p_distribution, p_subdivisions, p_jitter, p_weights, p_poisson_lo, p_poisson_size, p_poisson_table, p_search_steps, p_keep, p_keep_layer, p_select_mode, p_select_type, p_select_layer, p_grid, p_kernels, p_kernel_table, p_rotation, p_scale, p_rot0, p_inv_scale0, p_lattice, p_affine, p_window_lo, p_window_span);
+vec3 lcsn_impl_spot_1(int rec, bool spec, ivec2 pcell, vec2 poff) {
+    int p_rec; uint p_seed; int p_cell_size; ivec2 p_period; float p_support; vec3 p_cut; int p_distribution; int p_subdivisions; float p_jitter; int p_weights; int p_poisson_lo; int p_poisson_size; int p_poisson_table; int p_search_steps; int p_keep; int p_keep_layer; int p_select_mode; int p_select_type; int p_select_layer; ivec2 p_grid; int p_kernels; int p_kernel_table; vec3 p_rotation; vec3 p_scale; vec2 p_rot0; float p_inv_scale0; ivec4 p_lattice; bool p_affine; vec2 p_window_lo; vec2 p_window_span; lcsn_impl_load_spot(rec, spec, p_rec, p_seed, p_cell_size, p_period, p_support, p_cut, p_distribution, p_subdivisions, p_jitter, p_weights, p_poisson_lo, p_poisson_size, p_poisson_table, p_search_steps, p_keep, p_keep_layer, p_select_mode, p_select_type, p_select_layer, p_grid, p_kernels, p_kernel_table, p_rotation, p_scale, p_rot0, p_inv_scale0, p_lattice, p_affine, p_window_lo, p_window_span);
     ivec2 cell;
     vec2 g;
     lcsn_impl_spot_entry(p_rec, p_seed, p_cell_size, p_period, p_support, p_cut, p_distribution, p_subdivisions, p_jitter, p_weights, p_poisson_lo, p_poisson_size, p_poisson_table, p_search_steps, p_keep, p_keep_layer, p_select_mode, p_select_type, p_select_layer, p_grid, p_kernels, p_kernel_table, p_rotation, p_scale, p_rot0, p_inv_scale0, p_lattice, p_affine, p_window_lo, p_window_span, pcell, poff, cell, g);
@@ -1477,8 +1487,8 @@ vec3 lcsn_impl_kernel_filtered(int block, int count, vec3 cut, vec2 q, vec2 a0, 
 // docs/model.md 12.2), each impulse's kernel convolved with the footprint (capped at
 // LCSN_FILTER_MAX_REACH cells). fs, fl: lcsn_impl_footprint's output. Density layers read by the
 // impulses are evaluated unfiltered at the impulse (12.4), as by the reference.
-vec3 lcsn_impl_spot_filtered(int rec, ivec2 pcell, vec2 poff, vec3 fs, vec3 fl) {
-    int p_rec; uint p_seed; int p_cell_size; ivec2 p_period; float p_support; vec3 p_cut; int p_distribution; int p_subdivisions; float p_jitter; int p_weights; int p_poisson_lo; int p_poisson_size; int p_poisson_table; int p_search_steps; int p_keep; int p_keep_layer; int p_select_mode; int p_select_type; int p_select_layer; ivec2 p_grid; int p_kernels; int p_kernel_table; vec3 p_rotation; vec3 p_scale; vec2 p_rot0; float p_inv_scale0; ivec4 p_lattice; bool p_affine; vec2 p_window_lo; vec2 p_window_span; lcsn_impl_load_spot(rec, p_rec, p_seed, p_cell_size, p_period, p_support, p_cut, p_distribution, p_subdivisions, p_jitter, p_weights, p_poisson_lo, p_poisson_size, p_poisson_table, p_search_steps, p_keep, p_keep_layer, p_select_mode, p_select_type, p_select_layer, p_grid, p_kernels, p_kernel_table, p_rotation, p_scale, p_rot0, p_inv_scale0, p_lattice, p_affine, p_window_lo, p_window_span);
+vec3 lcsn_impl_spot_filtered(int rec, bool spec, ivec2 pcell, vec2 poff, vec3 fs, vec3 fl) {
+    int p_rec; uint p_seed; int p_cell_size; ivec2 p_period; float p_support; vec3 p_cut; int p_distribution; int p_subdivisions; float p_jitter; int p_weights; int p_poisson_lo; int p_poisson_size; int p_poisson_table; int p_search_steps; int p_keep; int p_keep_layer; int p_select_mode; int p_select_type; int p_select_layer; ivec2 p_grid; int p_kernels; int p_kernel_table; vec3 p_rotation; vec3 p_scale; vec2 p_rot0; float p_inv_scale0; ivec4 p_lattice; bool p_affine; vec2 p_window_lo; vec2 p_window_span; lcsn_impl_load_spot(rec, spec, p_rec, p_seed, p_cell_size, p_period, p_support, p_cut, p_distribution, p_subdivisions, p_jitter, p_weights, p_poisson_lo, p_poisson_size, p_poisson_table, p_search_steps, p_keep, p_keep_layer, p_select_mode, p_select_type, p_select_layer, p_grid, p_kernels, p_kernel_table, p_rotation, p_scale, p_rot0, p_inv_scale0, p_lattice, p_affine, p_window_lo, p_window_span);
     vec4 fb = lcsn_fetch(rec + 17);   // (support_center, support_sigma, 0, 0)
     ivec2 cell;
     vec2 g;
@@ -1771,7 +1781,7 @@ int lcsn_layer_count() {
 vec3 lcsn_layer_raw(int layer, ivec2 cell, vec2 offset) {
     int rec = lcsn_impl_layer_record(layer);
     if (int(lcsn_fetch(rec + 0).x) == 0) {
-        return lcsn_impl_spot_1(rec, cell, offset);
+        return lcsn_impl_spot_1(rec, lcsn_impl_spec_covers(rec), cell, offset);
     }
     return lcsn_impl_lrp(rec, cell, offset);
 }
@@ -1808,7 +1818,7 @@ vec3 lcsn_eval(ivec2 cell, vec2 offset) {
             float w = lcsn_fetch(rec + 2).x;   // weight / stddev (Eq. 4 energy normalisation)
             vec3 raw = vec3(0.0, 0.0, 0.0);
             if (int(kd.x) == 0) {
-                raw = lcsn_impl_spot_1(rec, cell, offset);
+                raw = lcsn_impl_spot_1(rec, true, cell, offset);      // an output layer
             } else {
                 raw = lcsn_impl_lrp(rec, cell, offset);
             }
@@ -1894,7 +1904,7 @@ vec3 lcsn_eval_filtered(ivec2 cell, vec2 offset, vec2 dpdx, vec2 dpdy) {
                 lcsn_impl_lattice_footprint(lcsn_fetch(rec + 15), fs, fl, lfs, lfl);
                 float t = lcsn_impl_filter_fade(lcsn_impl_spot_ratio(lcsn_fetch(rec + 16), lfl.z / (k2 * k2), lfl.y / k2));
                 if (t != 0.0) {        // t == 0: the mean switch, nothing evaluated
-                    vec3 fv = lcsn_impl_spot_filtered(rec, cell, offset, lfs, lfl);
+                    vec3 fv = lcsn_impl_spot_filtered(rec, true, cell, offset, lfs, lfl);   // an output layer
                     raw = vec3(sd.z + t * (fv.x - sd.z), t * fv.y, t * fv.z);
                 }
             } else {
@@ -1942,7 +1952,8 @@ vec3 lcsn_normal(vec3 e, float bump) {
 //   returns  vec3(value, d/dqx, d/dqy)
 //   cost     1.5 fetches and at most one exp per Gaussian
 vec3 lcsn_kernel(int layer, int kernel, vec2 q) {
-    int p_rec; uint p_seed; int p_cell_size; ivec2 p_period; float p_support; vec3 p_cut; int p_distribution; int p_subdivisions; float p_jitter; int p_weights; int p_poisson_lo; int p_poisson_size; int p_poisson_table; int p_search_steps; int p_keep; int p_keep_layer; int p_select_mode; int p_select_type; int p_select_layer; ivec2 p_grid; int p_kernels; int p_kernel_table; vec3 p_rotation; vec3 p_scale; vec2 p_rot0; float p_inv_scale0; ivec4 p_lattice; bool p_affine; vec2 p_window_lo; vec2 p_window_span; lcsn_impl_load_spot(lcsn_impl_layer_record(layer), p_rec, p_seed, p_cell_size, p_period, p_support, p_cut, p_distribution, p_subdivisions, p_jitter, p_weights, p_poisson_lo, p_poisson_size, p_poisson_table, p_search_steps, p_keep, p_keep_layer, p_select_mode, p_select_type, p_select_layer, p_grid, p_kernels, p_kernel_table, p_rotation, p_scale, p_rot0, p_inv_scale0, p_lattice, p_affine, p_window_lo, p_window_span);
+    int rec = lcsn_impl_layer_record(layer);
+    int p_rec; uint p_seed; int p_cell_size; ivec2 p_period; float p_support; vec3 p_cut; int p_distribution; int p_subdivisions; float p_jitter; int p_weights; int p_poisson_lo; int p_poisson_size; int p_poisson_table; int p_search_steps; int p_keep; int p_keep_layer; int p_select_mode; int p_select_type; int p_select_layer; ivec2 p_grid; int p_kernels; int p_kernel_table; vec3 p_rotation; vec3 p_scale; vec2 p_rot0; float p_inv_scale0; ivec4 p_lattice; bool p_affine; vec2 p_window_lo; vec2 p_window_span; lcsn_impl_load_spot(rec, lcsn_impl_spec_covers(rec), p_rec, p_seed, p_cell_size, p_period, p_support, p_cut, p_distribution, p_subdivisions, p_jitter, p_weights, p_poisson_lo, p_poisson_size, p_poisson_table, p_search_steps, p_keep, p_keep_layer, p_select_mode, p_select_type, p_select_layer, p_grid, p_kernels, p_kernel_table, p_rotation, p_scale, p_rot0, p_inv_scale0, p_lattice, p_affine, p_window_lo, p_window_span);
     ivec2 kr = lcsn_impl_kernel_range(p_kernel_table, kernel);
     return lcsn_impl_kernel(kr.x, kr.y, p_cut, q);
 }
@@ -1952,7 +1963,8 @@ vec3 lcsn_kernel(int layer, int kernel, vec2 q) {
 //   returns  s*s (jittered) or the Poisson count drawn from the cell's stream
 //   cost     3 hashes, 1 PRNG step and <= 9 fetches
 int lcsn_impulse_count(int layer, ivec2 cell) {
-    int p_rec; uint p_seed; int p_cell_size; ivec2 p_period; float p_support; vec3 p_cut; int p_distribution; int p_subdivisions; float p_jitter; int p_weights; int p_poisson_lo; int p_poisson_size; int p_poisson_table; int p_search_steps; int p_keep; int p_keep_layer; int p_select_mode; int p_select_type; int p_select_layer; ivec2 p_grid; int p_kernels; int p_kernel_table; vec3 p_rotation; vec3 p_scale; vec2 p_rot0; float p_inv_scale0; ivec4 p_lattice; bool p_affine; vec2 p_window_lo; vec2 p_window_span; lcsn_impl_load_spot(lcsn_impl_layer_record(layer), p_rec, p_seed, p_cell_size, p_period, p_support, p_cut, p_distribution, p_subdivisions, p_jitter, p_weights, p_poisson_lo, p_poisson_size, p_poisson_table, p_search_steps, p_keep, p_keep_layer, p_select_mode, p_select_type, p_select_layer, p_grid, p_kernels, p_kernel_table, p_rotation, p_scale, p_rot0, p_inv_scale0, p_lattice, p_affine, p_window_lo, p_window_span);
+    int rec = lcsn_impl_layer_record(layer);
+    int p_rec; uint p_seed; int p_cell_size; ivec2 p_period; float p_support; vec3 p_cut; int p_distribution; int p_subdivisions; float p_jitter; int p_weights; int p_poisson_lo; int p_poisson_size; int p_poisson_table; int p_search_steps; int p_keep; int p_keep_layer; int p_select_mode; int p_select_type; int p_select_layer; ivec2 p_grid; int p_kernels; int p_kernel_table; vec3 p_rotation; vec3 p_scale; vec2 p_rot0; float p_inv_scale0; ivec4 p_lattice; bool p_affine; vec2 p_window_lo; vec2 p_window_span; lcsn_impl_load_spot(rec, lcsn_impl_spec_covers(rec), p_rec, p_seed, p_cell_size, p_period, p_support, p_cut, p_distribution, p_subdivisions, p_jitter, p_weights, p_poisson_lo, p_poisson_size, p_poisson_table, p_search_steps, p_keep, p_keep_layer, p_select_mode, p_select_type, p_select_layer, p_grid, p_kernels, p_kernel_table, p_rotation, p_scale, p_rot0, p_inv_scale0, p_lattice, p_affine, p_window_lo, p_window_span);
     uint rng = lcsn_cell_seed(lcsn_impl_wrap_cell(cell, p_period), p_seed);
     return lcsn_impl_impulse_count(p_rec, p_seed, p_cell_size, p_period, p_support, p_cut, p_distribution, p_subdivisions, p_jitter, p_weights, p_poisson_lo, p_poisson_size, p_poisson_table, p_search_steps, p_keep, p_keep_layer, p_select_mode, p_select_type, p_select_layer, p_grid, p_kernels, p_kernel_table, p_rotation, p_scale, p_rot0, p_inv_scale0, p_lattice, p_affine, p_window_lo, p_window_span, rng);
 }
@@ -1963,7 +1975,8 @@ int lcsn_impulse_count(int layer, ivec2 cell) {
 //   returns    vec4(local.x, local.y, weight (0 when the density test drops it), kernel index)
 //   cost       k + LCSN_IMPULSE_DRAWS stream steps plus one impulse's density evaluations
 vec4 lcsn_impulse(int layer, ivec2 cell, int k, out vec3 transform) {
-    int p_rec; uint p_seed; int p_cell_size; ivec2 p_period; float p_support; vec3 p_cut; int p_distribution; int p_subdivisions; float p_jitter; int p_weights; int p_poisson_lo; int p_poisson_size; int p_poisson_table; int p_search_steps; int p_keep; int p_keep_layer; int p_select_mode; int p_select_type; int p_select_layer; ivec2 p_grid; int p_kernels; int p_kernel_table; vec3 p_rotation; vec3 p_scale; vec2 p_rot0; float p_inv_scale0; ivec4 p_lattice; bool p_affine; vec2 p_window_lo; vec2 p_window_span; lcsn_impl_load_spot(lcsn_impl_layer_record(layer), p_rec, p_seed, p_cell_size, p_period, p_support, p_cut, p_distribution, p_subdivisions, p_jitter, p_weights, p_poisson_lo, p_poisson_size, p_poisson_table, p_search_steps, p_keep, p_keep_layer, p_select_mode, p_select_type, p_select_layer, p_grid, p_kernels, p_kernel_table, p_rotation, p_scale, p_rot0, p_inv_scale0, p_lattice, p_affine, p_window_lo, p_window_span);
+    int rec = lcsn_impl_layer_record(layer);
+    int p_rec; uint p_seed; int p_cell_size; ivec2 p_period; float p_support; vec3 p_cut; int p_distribution; int p_subdivisions; float p_jitter; int p_weights; int p_poisson_lo; int p_poisson_size; int p_poisson_table; int p_search_steps; int p_keep; int p_keep_layer; int p_select_mode; int p_select_type; int p_select_layer; ivec2 p_grid; int p_kernels; int p_kernel_table; vec3 p_rotation; vec3 p_scale; vec2 p_rot0; float p_inv_scale0; ivec4 p_lattice; bool p_affine; vec2 p_window_lo; vec2 p_window_span; lcsn_impl_load_spot(rec, lcsn_impl_spec_covers(rec), p_rec, p_seed, p_cell_size, p_period, p_support, p_cut, p_distribution, p_subdivisions, p_jitter, p_weights, p_poisson_lo, p_poisson_size, p_poisson_table, p_search_steps, p_keep, p_keep_layer, p_select_mode, p_select_type, p_select_layer, p_grid, p_kernels, p_kernel_table, p_rotation, p_scale, p_rot0, p_inv_scale0, p_lattice, p_affine, p_window_lo, p_window_span);
     uint rng = lcsn_cell_seed(lcsn_impl_wrap_cell(cell, p_period), p_seed);
     int n = lcsn_impl_impulse_count(p_rec, p_seed, p_cell_size, p_period, p_support, p_cut, p_distribution, p_subdivisions, p_jitter, p_weights, p_poisson_lo, p_poisson_size, p_poisson_table, p_search_steps, p_keep, p_keep_layer, p_select_mode, p_select_type, p_select_layer, p_grid, p_kernels, p_kernel_table, p_rotation, p_scale, p_rot0, p_inv_scale0, p_lattice, p_affine, p_window_lo, p_window_span, rng);
     for (int j = 0; j < min(k, 512); ++j) {

@@ -28,6 +28,7 @@ shader_type spatial;
 #define LCSN_SPEC_GAUSSIANS 4
 #define LCSN_SPEC_CELL_SPAN -1
 #define LCSN_SPEC_POISSON_SCAN -1
+#define LCSN_SPEC_OUTPUT_ONLY -1
 
 const vec4 lcsn_spec_data[45] = vec4[45](
     vec4(3.0, 1.0, 45.0, 0.0),

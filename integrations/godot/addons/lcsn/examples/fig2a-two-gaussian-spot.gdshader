@@ -28,6 +28,7 @@ shader_type spatial;
 #define LCSN_SPEC_GAUSSIANS 2
 #define LCSN_SPEC_CELL_SPAN -1
 #define LCSN_SPEC_POISSON_SCAN -1
+#define LCSN_SPEC_OUTPUT_ONLY -1
 
 const vec4 lcsn_spec_data[43] = vec4[43](
     vec4(3.0, 1.0, 43.0, 0.0),

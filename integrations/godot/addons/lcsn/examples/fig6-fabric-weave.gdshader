@@ -28,6 +28,7 @@ shader_type spatial;
 #define LCSN_SPEC_GAUSSIANS 3
 #define LCSN_SPEC_CELL_SPAN 3
 #define LCSN_SPEC_POISSON_SCAN -1
+#define LCSN_SPEC_OUTPUT_ONLY -1
 
 const vec4 lcsn_spec_data[64] = vec4[64](
     vec4(3.0, 2.0, 64.0, 1.0),
