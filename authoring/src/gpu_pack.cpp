@@ -170,6 +170,10 @@ private:
         check_int(w + ".kernel_select.mode", sp.select_mode, 0, 2);
         const int nk = static_cast<int>(sp.kernels.size());
         check_int(w + ".kernels", nk, 1, limits::kMaxKernels);
+        // lcsn_eval_filtered convolves a one-kernel, fixed-frame layer's Gaussians once per point; any
+        // other output layer needs the per-impulse convolution (LCSN_ENABLE_FILTER_PER_IMPULSE).
+        if (tex_.layers[i].role == LayerRole::Output && (sp.rotation.range != 0.f || sp.scale.range != 0.f || nk != 1))
+            out_.features |= L::kFeatureFilterPerImpulse;
         if (!(sp.support >= 0.f) || sp.support > static_cast<float>(limits::kMaxSupport) + 1e-3f)
             fail(w + ".support", std::to_string(sp.support) + " cells, expected at most " + std::to_string(limits::kMaxSupport));
         // Loop bounds the shader needs for this layer.

@@ -355,6 +355,8 @@ ShaderDefines specialization_defines(const GpuData& gpu) {
     d.emplace_back("LCSN_ENABLE_LRP", (gpu.features & L::kFeatureLrp) ? "1" : "0");
     d.emplace_back("LCSN_ENABLE_DENSITY_LAYERS", (gpu.features & L::kFeatureDensityLayers) ? "1" : "0");
     d.emplace_back("LCSN_ENABLE_DENSITY_MAPS", (gpu.features & L::kFeatureDensityMaps) ? "1" : "0");
+    d.emplace_back("LCSN_ENABLE_FILTER_PER_IMPULSE", (gpu.features & L::kFeatureFilterPerImpulse) ? "1" : "0");
+    d.emplace_back("LCSN_FILTER_HOIST", (gpu.features & L::kFeatureFilterPerImpulse) ? "0" : "1");   // as gl::feature_defines
     const auto bound = [&](const char* name, int need) { d.emplace_back(name, std::to_string(std::max(need, 1))); };
     bound("LCSN_MAX_LAYERS", r.layers());
     bound("LCSN_MAX_GAUSSIANS", gpu.max_gaussians);

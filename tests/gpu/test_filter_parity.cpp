@@ -268,6 +268,31 @@ TEST_P(GpuFilterParity, EvalFilteredOtherDataPaths) {
     print_report("lcsn_eval_filtered data paths, " + d.name);
 }
 
+// The library as an engine includes it, every option at its default: lcsn_eval_filtered with both
+// the per-point (LCSN_FILTER_HOIST) and the per-impulse footprint convolution compiled in, where
+// gl::feature_defines compiles one of the two out. Two textures of each kind, three footprints.
+TEST_P(GpuFilterParity, EvalFilteredEveryOptionAtItsDefault) {
+    const DialectSpec& d = dialect(GetParam());
+    int per_point = 0, per_impulse = 0;
+    for (const TestTexture& t : all_textures()) {
+        if (t.name != "fig1b-gabor-like" && t.name != "fig3c-regular" && t.name != "fig2b-three-gaussian-spot" &&
+            t.name != "fig6-fabric-weave")
+            continue;
+        const GpuData data = pack_gpu_data(t.compiled);
+        ((data.features & gpu_layout::kFeatureFilterPerImpulse) ? per_impulse : per_point) += 1;
+        const std::vector<Point> pts = grid_points(kLocations[2].base, t.step, kPoints);
+        const double ur = unfiltered_gradient_range(t.compiled, pts);
+        for (const size_t fi : {size_t{0}, size_t{1}, size_t{4}}) {
+            const Derivatives dv = derivatives(footprints()[fi], reference_cell(t.compiled));
+            const std::vector<float> out = run_points_filtered(d, gl::DataPath::Texture, data, kEvalFiltered, 0, pts, dv);
+            check(out, filtered_reference(t, pts, dv), t, d.key + " defaults " + t.name + " @1e6 " + footprints()[fi].name, ur);
+        }
+    }
+    EXPECT_EQ(per_point, 2) << "fig1b and fig3c: one kernel, fixed frame";
+    EXPECT_EQ(per_impulse, 2) << "fig2b and fig6 need the per-impulse convolution";
+    print_report("lcsn_eval_filtered, every option at its default, " + d.name);
+}
+
 // NaN or infinite derivatives: the unfiltered value (the reference's evaluate), never NaN.
 TEST_P(GpuFilterParity, NonFiniteDerivativesGiveTheUnfilteredValue) {
     const DialectSpec& d = dialect(GetParam());

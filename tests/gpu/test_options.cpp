@@ -74,6 +74,24 @@ TEST_P(OptionMatrix, EveryCombinationCompiles) {
             }
         }
     }
+    // The two filtered-evaluation switches, each combination, the other options at their defaults.
+    for (unsigned mask = 0; mask < 4u; ++mask) {
+        const gl::Defines defs = {{"LCSN_FILTER_HOIST", (mask & 1u) ? "1" : "0"},
+                                  {"LCSN_ENABLE_FILTER_PER_IMPULSE", (mask & 2u) ? "1" : "0"}};
+        SCOPED_TRACE(d.name + ": LCSN_FILTER_HOIST=" + defs[0].second + " LCSN_ENABLE_FILTER_PER_IMPULSE=" + defs[1].second);
+        try {
+            if (d.dialect == gl::Dialect::Hlsl) {
+                EXPECT_GT(gl::hlsl_compile_check(hlsl_test_main(false), defs, ""), 0u);
+            } else {
+                context(d.api);
+                gl::ShaderPart main_part{"tests/gpu test main", glsl_test_main(false), 0};
+                gl::compile_fragment_check(d.name, gl::library_fragment(d.dialect, d.version, defs, main_part));
+            }
+            ++built;
+        } catch (const std::exception& e) {
+            ADD_FAILURE() << e.what();
+        }
+    }
     const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     std::printf("%s: %d option combinations compiled%s in %.1f s\n", d.name.c_str(), built,
                 d.dialect == gl::Dialect::Hlsl ? " (glslang HLSL -> SPIR-V)" : " (driver GLSL compiler)", secs);

@@ -127,9 +127,11 @@ TEST(GpuPack, HeaderAndRecordsOfEveryTexture) {
 }
 
 TEST(GpuPack, FeatureBitsAndNeeds) {
+    int with_per_impulse = 0, textures = 0;
     for (const TestTexture& t : all_textures()) {
+        ++textures;
         const GpuData g = pack_gpu_data(t.compiled);
-        bool lrp = false, dl = false, maps = false;
+        bool lrp = false, dl = false, maps = false, per_impulse = false;
         for (const CLayer& l : t.compiled.layers) {
             if (std::holds_alternative<CLrp>(l.body)) lrp = true;
             if (const auto* sp = std::get_if<CSpot>(&l.body)) {
@@ -137,11 +139,15 @@ TEST(GpuPack, FeatureBitsAndNeeds) {
                       sp->scale.layer >= 0;
                 for (const CDensity* d : {&sp->density, &sp->select_density})
                     maps |= d->type == CDensity::Profile || d->type == CDensity::Image;
+                per_impulse |= l.role == LayerRole::Output &&
+                               (sp->rotation.range != 0.f || sp->scale.range != 0.f || sp->kernels.size() != 1);
             }
         }
         EXPECT_EQ((g.features & L::kFeatureLrp) != 0, lrp) << t.name;
         EXPECT_EQ((g.features & L::kFeatureDensityLayers) != 0, dl) << t.name;
         EXPECT_EQ((g.features & L::kFeatureDensityMaps) != 0, maps) << t.name;
+        EXPECT_EQ((g.features & L::kFeatureFilterPerImpulse) != 0, per_impulse) << t.name;
+        with_per_impulse += per_impulse ? 1 : 0;
         // Within the shader's default loop bounds (from the schema, as the shader's LCSN_MAX_* are).
         EXPECT_LE(g.max_impulses, L::kShaderMaxImpulses) << t.name;
         EXPECT_LE(g.max_cell_span, L::kShaderMaxCellSpan) << t.name;
@@ -151,6 +157,9 @@ TEST(GpuPack, FeatureBitsAndNeeds) {
         EXPECT_LE(g.max_strata, L::kShaderMaxStrata) << t.name;
         EXPECT_LE(static_cast<int>(g.data[L::kHeaderInfo].y), L::kShaderMaxLayers) << t.name;
     }
+    // Both kinds are in the catalogue, so the filtered parity tests run both programs.
+    EXPECT_GT(with_per_impulse, 0);
+    EXPECT_LT(with_per_impulse, textures);
 }
 
 TEST(GpuPack, RejectsWhatTheShaderCannotEvaluate) {

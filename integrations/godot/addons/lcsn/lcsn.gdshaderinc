@@ -69,9 +69,15 @@
 #ifndef LCSN_ENABLE_DENSITY_MAPS
 #define LCSN_ENABLE_DENSITY_MAPS 1    // 0: no periodic profile or image densities (keep test, kernel choice; read as d = 1)
 #endif
+#ifndef LCSN_ENABLE_FILTER_PER_IMPULSE
+#define LCSN_ENABLE_FILTER_PER_IMPULSE 1  // 0 (with LCSN_FILTER_HOIST 1): lcsn_eval_filtered has no per-impulse footprint convolution (an output spot layer with a rotation or scale range or several kernels filters to 0)
+#endif
 // Speed (the values do not change):
 #ifndef LCSN_KERNEL_BRANCHLESS
 #define LCSN_KERNEL_BRANCHLESS 1   // 1: every Gaussian term computed, its amplitude zeroed past the cut (no branch); 0: a branch per term
+#endif
+#ifndef LCSN_FILTER_HOIST
+#define LCSN_FILTER_HOIST 1        // 1: lcsn_eval_filtered convolves a one-kernel, fixed-frame layer's Gaussians with the footprint once per point (a local array of LCSN_MAX_GAUSSIANS vec4 + vec2); 0: per impulse
 #endif
 // Loop bounds (compile-time, for GLSL ES / HLSL / Godot; the defaults are the model's limits, so
 // every valid texture is evaluated exactly; smaller values are faster but truncate silently:
@@ -156,6 +162,7 @@
 #define LCSN_FEATURE_LRP 1                   // feature bit (header INFO.w): has an LRP layer (needs LCSN_ENABLE_LRP)
 #define LCSN_FEATURE_DENSITY_LAYERS 2        // feature bit (header INFO.w): references a density-role layer (needs LCSN_ENABLE_DENSITY_LAYERS)
 #define LCSN_FEATURE_DENSITY_MAPS 4          // feature bit (header INFO.w): a profile or image density in a keep test or kernel choice (needs LCSN_ENABLE_DENSITY_MAPS)
+#define LCSN_FEATURE_FILTER_PER_IMPULSE 8    // feature bit (header INFO.w): an output spot layer with a rotation or scale range or more than one kernel: lcsn_eval_filtered convolves its kernels with the footprint per impulse (needs LCSN_ENABLE_FILTER_PER_IMPULSE)
 #define LCSN_HDR_INFO 0                      // (layout version, layer count, total vec4 count, feature bits)
 #define LCSN_HDR_OUTPUT 1                    // (output.mid, float(output_norm * output.amplitude), clamp (0/1), summed layer count)
 #define LCSN_HDR_TILE 2                      // (tile_period.x (texture units; informative), tile_period.y, 0, 0)
@@ -1781,6 +1788,40 @@ vec3 lcsn_impl_spot_filtered(int rec, bool spec, ivec2 pcell, vec2 poff, vec3 fs
         f10 = xy / f00;
         f11 = sqrt(max(yy - f10 * f10, 0.0));
     }
+    int hoisted = 0;          // Gaussians convolved once per point (0: per impulse)
+#if LCSN_FILTER_HOIST
+    // Every impulse in one frame with one kernel (rotation and scale ranges 0, a bank of one kernel)
+    // sees the same footprint Sigma_q in kernel coordinates, so each Gaussian's filtered precision
+    // P' = (P + D adj(Sigma_q)) / d and amplitude A / sqrt(d) (lcsn_impl_gaussian_filtered) are formed
+    // once per point, as evaluate.cpp's per-point terms, and each impulse then costs about what it
+    // costs in lcsn_impl_kernel.
+    vec4 hoist_a[LCSN_MAX_GAUSSIANS];     // Gaussian i: (A / sqrt(d), cx, cy, P'xx)
+    vec2 hoist_p[LCSN_MAX_GAUSSIANS];     // (P'xy, P'yy)
+    if (p.rotation.y == 0.0 && p.scale.y == 0.0 && p.kernels == 1) {
+        ivec2 kr0 = lcsn_impl_kernel_range(p.kernel_table, 0);
+        hoisted = min(kr0.y, LCSN_MAX_GAUSSIANS);
+        vec2 h0 = vec2((p.rot0.x * f00 + p.rot0.y * f10) * p.inv_scale0, (p.rot0.x * f10 - p.rot0.y * f00) * p.inv_scale0);
+        vec2 h1 = vec2((p.rot0.y * f11) * p.inv_scale0, (p.rot0.x * f11) * p.inv_scale0);
+        float hc = h0.x * h1.y - h0.y * h1.x;
+        vec4 sq = vec4(h0.x * h0.x + h1.x * h1.x, h0.x * h0.y + h1.x * h1.y, h0.y * h0.y + h1.y * h1.y, hc * hc);
+        int pair = kr0.x;
+        for (int i = 0; i < hoisted; ++i) {
+            int odd = i & 1;
+            vec4 ga = lcsn_fetch(pair + LCSN_GAUSS_FIRST + odd * (LCSN_GAUSS_SECOND - LCSN_GAUSS_FIRST));
+            vec4 gp = lcsn_fetch(pair + LCSN_GAUSS_CROSS);
+            vec2 pc = gp.xy;
+            if (odd == 1) {
+                pc = gp.zw;
+            }
+            float det_p = max(ga.w * pc.y - pc.x * pc.x, 0.0);
+            float r = inversesqrt(1.0 + ga.w * sq.x + 2.0 * pc.x * sq.y + pc.y * sq.z + det_p * sq.w);
+            float inv = r * r;
+            hoist_a[i] = vec4(ga.x * r, ga.y, ga.z, (ga.w + det_p * sq.z) * inv);
+            hoist_p[i] = vec2((pc.x - det_p * sq.y) * inv, (pc.y + det_p * sq.x) * inv);
+            pair = pair + odd * LCSN_GAUSS_SIZE;
+        }
+    }
+#endif
     float ss2 = fb.y * fb.y;
     float rx = min(p.support + sqrt(p.cut.x * xx), fb.x + sqrt(p.cut.x * (ss2 + xx))) + LCSN_SUPPORT_MARGIN;
     float ry = min(p.support + sqrt(p.cut.x * yy), fb.x + sqrt(p.cut.x * (ss2 + yy))) + LCSN_SUPPORT_MARGIN;
@@ -1854,11 +1895,30 @@ vec3 lcsn_impl_spot_filtered(int rec, bool spec, ivec2 pcell, vec2 poff, vec3 fs
                     lcsn_impl_impulse_1(p, c, dcell, cell_kernel, rng, local, weight, kernel, rot, inv_scale);
                     if (weight != 0.0) {
                         vec2 q = vec2((rot.x * ddx + rot.y * ddy) * inv_scale, (rot.x * ddy - rot.y * ddx) * inv_scale);
-                        // The footprint's columns in kernel coordinates.
-                        vec2 a0 = vec2((rot.x * f00 + rot.y * f10) * inv_scale, (rot.x * f10 - rot.y * f00) * inv_scale);
-                        vec2 a1 = vec2((rot.y * f11) * inv_scale, (rot.x * f11) * inv_scale);
-                        ivec2 kr = lcsn_impl_kernel_range(p.kernel_table, kernel);
-                        vec3 ks = lcsn_impl_kernel_filtered(kr.x, kr.y, p.cut, q, a0, a1);
+                        vec3 ks = vec3(0.0, 0.0, 0.0);
+#if LCSN_ENABLE_FILTER_PER_IMPULSE || !LCSN_FILTER_HOIST
+                        // Compiled out where no layer needs it (feature FILTER_PER_IMPULSE): llvmpipe pays
+                        // for code no lane runs, and counts the loop in it against its iteration limit.
+                        if (hoisted == 0) {
+                            // The footprint's columns in kernel coordinates.
+                            vec2 a0 = vec2((rot.x * f00 + rot.y * f10) * inv_scale, (rot.x * f10 - rot.y * f00) * inv_scale);
+                            vec2 a1 = vec2((rot.y * f11) * inv_scale, (rot.x * f11) * inv_scale);
+                            ivec2 kr = lcsn_impl_kernel_range(p.kernel_table, kernel);
+                            ks = lcsn_impl_kernel_filtered(kr.x, kr.y, p.cut, q, a0, a1);
+                        }
+#endif
+#if LCSN_FILTER_HOIST
+                        for (int i = 0; i < hoisted; ++i) {
+                            vec4 ha = hoist_a[i];
+                            vec2 hp = hoist_p[i];
+                            float ex = q.x - ha.y;
+                            float ey = q.y - ha.z;
+                            float vx = ha.w * ex + hp.x * ey;       // P' e
+                            float vy = hp.x * ex + hp.y * ey;
+                            vec2 t = lcsn_impl_taper(ha.x, ex * vx + ey * vy, p.cut);
+                            ks = vec3(ks.x + t.x, ks.y + t.y * vx, ks.z + t.y * vy);
+                        }
+#endif
                         s.x = s.x + weight * ks.x;
                         s.y = s.y + weight * (rot.x * ks.y - rot.y * ks.z) * inv_scale;
                         s.z = s.z + weight * (rot.y * ks.y + rot.x * ks.z) * inv_scale;
@@ -2023,6 +2083,9 @@ bool lcsn_supported() {
         ok = false;
     }
     if (LCSN_ENABLE_DENSITY_MAPS == 0 && ((features / LCSN_FEATURE_DENSITY_MAPS) % 2) == 1) {
+        ok = false;
+    }
+    if (LCSN_ENABLE_FILTER_PER_IMPULSE == 0 && LCSN_FILTER_HOIST != 0 && ((features / LCSN_FEATURE_FILTER_PER_IMPULSE) % 2) == 1) {
         ok = false;
     }
     if (int(nd.z) > LCSN_MAX_CELL_SPAN || int(nd.w) > LCSN_MAX_SHAPES) {

@@ -10,6 +10,8 @@ shader_type spatial;
 #define LCSN_ENABLE_LRP 0
 #define LCSN_ENABLE_DENSITY_LAYERS 0
 #define LCSN_ENABLE_DENSITY_MAPS 0
+#define LCSN_ENABLE_FILTER_PER_IMPULSE 1
+#define LCSN_FILTER_HOIST 0
 #define LCSN_MAX_LAYERS 1
 #define LCSN_MAX_GAUSSIANS 3
 #define LCSN_MAX_IMPULSES 19
@@ -31,7 +33,7 @@ shader_type spatial;
 #define LCSN_SPEC_OUTPUT_ONLY -1
 
 const vec4 lcsn_spec_data[45] = vec4[45](
-    vec4(3.0, 1.0, 45.0, 0.0),
+    vec4(3.0, 1.0, 45.0, 8.0),
     vec4(0.5, 0.166666672, 0.0, 1.0),
     vec4(0.0, 0.0, 0.0, 0.0),
     vec4(19.0, 3.0, 3.0, 0.0),

@@ -34,7 +34,8 @@ const char* to_string(DataPath p);
 using Defines = std::vector<std::pair<std::string, std::string>>;
 Defines data_defines(DataPath path, int data_size);
 // The feature options a packed texture does not need, switched off (LCSN_ENABLE_LRP,
-// LCSN_ENABLE_DENSITY_LAYERS, LCSN_ENABLE_DENSITY_MAPS = 0 where the data's feature bits are clear):
+// LCSN_ENABLE_DENSITY_LAYERS, LCSN_ENABLE_DENSITY_MAPS, LCSN_ENABLE_FILTER_PER_IMPULSE = 0 where the
+// data's feature bits are clear):
 // the same exact results with less code per impulse (a software rasteriser such as llvmpipe runs
 // every branch of the generic shader, taken or not).
 Defines feature_defines(const GpuData& data);
