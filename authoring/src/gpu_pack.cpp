@@ -174,6 +174,9 @@ private:
         // other output layer needs the per-impulse convolution (LCSN_ENABLE_FILTER_PER_IMPULSE).
         if (tex_.layers[i].role == LayerRole::Output && (sp.rotation.range != 0.f || sp.scale.range != 0.f || nk != 1))
             out_.features |= L::kFeatureFilterPerImpulse;
+        // A one-kernel output layer's Gaussians are read once per point (LCSN_KERNEL_HOIST); several
+        // kernels need the per-impulse read (LCSN_ENABLE_KERNEL_PER_IMPULSE).
+        if (tex_.layers[i].role == LayerRole::Output && nk != 1) out_.features |= L::kFeatureKernelPerImpulse;
         if (!(sp.support >= 0.f) || sp.support > static_cast<float>(limits::kMaxSupport) + 1e-3f)
             fail(w + ".support", std::to_string(sp.support) + " cells, expected at most " + std::to_string(limits::kMaxSupport));
         // Loop bounds the shader needs for this layer.

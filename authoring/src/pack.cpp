@@ -53,6 +53,7 @@ Json needs_json(const GpuData& gpu) {
     j["LCSN_ENABLE_DENSITY_LAYERS"] = (gpu.features & L::kFeatureDensityLayers) ? 1 : 0;
     j["LCSN_ENABLE_DENSITY_MAPS"] = (gpu.features & L::kFeatureDensityMaps) ? 1 : 0;
     j["LCSN_ENABLE_FILTER_PER_IMPULSE"] = (gpu.features & L::kFeatureFilterPerImpulse) ? 1 : 0;
+    j["LCSN_ENABLE_KERNEL_PER_IMPULSE"] = (gpu.features & L::kFeatureKernelPerImpulse) ? 1 : 0;
     j["LCSN_MAX_LAYERS"] = gpu.data.empty() ? 0 : static_cast<int>(gpu.data[L::kHeaderInfo].y);
     j["LCSN_MAX_IMPULSES"] = gpu.max_impulses;
     j["LCSN_MAX_GAUSSIANS"] = gpu.max_gaussians;

@@ -357,6 +357,9 @@ ShaderDefines specialization_defines(const GpuData& gpu) {
     d.emplace_back("LCSN_ENABLE_DENSITY_MAPS", (gpu.features & L::kFeatureDensityMaps) ? "1" : "0");
     d.emplace_back("LCSN_ENABLE_FILTER_PER_IMPULSE", (gpu.features & L::kFeatureFilterPerImpulse) ? "1" : "0");
     d.emplace_back("LCSN_FILTER_HOIST", (gpu.features & L::kFeatureFilterPerImpulse) ? "0" : "1");   // as gl::feature_defines
+    // The data are constants here, so the kernel read per impulse folds away: no per-point copy.
+    d.emplace_back("LCSN_ENABLE_KERNEL_PER_IMPULSE", "1");
+    d.emplace_back("LCSN_KERNEL_HOIST", "0");
     const auto bound = [&](const char* name, int need) { d.emplace_back(name, std::to_string(std::max(need, 1))); };
     bound("LCSN_MAX_LAYERS", r.layers());
     bound("LCSN_MAX_GAUSSIANS", gpu.max_gaussians);

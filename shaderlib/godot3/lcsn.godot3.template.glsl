@@ -68,12 +68,18 @@
 #ifndef LCSN_ENABLE_DENSITY_MAPS
 #define LCSN_ENABLE_DENSITY_MAPS 1    // 0: no periodic profile or image densities (keep test, kernel choice; read as d = 1)
 #endif
+#ifndef LCSN_ENABLE_KERNEL_PER_IMPULSE
+#define LCSN_ENABLE_KERNEL_PER_IMPULSE 1  // 0 (with LCSN_KERNEL_HOIST 1): no per-impulse kernel read in output layers (one of several kernels evaluates to 0)
+#endif
 #ifndef LCSN_ENABLE_FILTER_PER_IMPULSE
 #define LCSN_ENABLE_FILTER_PER_IMPULSE 1  // 0 (with LCSN_FILTER_HOIST 1): lcsn_eval_filtered has no per-impulse footprint convolution (an output spot layer with a rotation or scale range or several kernels filters to 0)
 #endif
 // Speed (the values do not change):
 #ifndef LCSN_KERNEL_BRANCHLESS
 #define LCSN_KERNEL_BRANCHLESS 1   // 1: every Gaussian term computed, its amplitude zeroed past the cut (no branch); 0: a branch per term
+#endif
+#ifndef LCSN_KERNEL_HOIST
+#define LCSN_KERNEL_HOIST 1        // 1: an output spot layer of one kernel reads its Gaussians from the data once per point (a local array of LCSN_MAX_GAUSSIANS vec4 + vec2), not per impulse; 0: per impulse
 #endif
 #ifndef LCSN_FILTER_HOIST
 #define LCSN_FILTER_HOIST 1        // 1: lcsn_eval_filtered convolves a one-kernel, fixed-frame layer's Gaussians with the footprint once per point (a local array of LCSN_MAX_GAUSSIANS vec4 + vec2); 0: per impulse
@@ -162,6 +168,7 @@
 #define LCSN_FEATURE_DENSITY_LAYERS 2        // feature bit (header INFO.w): references a density-role layer (needs LCSN_ENABLE_DENSITY_LAYERS)
 #define LCSN_FEATURE_DENSITY_MAPS 4          // feature bit (header INFO.w): a profile or image density in a keep test or kernel choice (needs LCSN_ENABLE_DENSITY_MAPS)
 #define LCSN_FEATURE_FILTER_PER_IMPULSE 8    // feature bit (header INFO.w): an output spot layer with a rotation or scale range or more than one kernel: lcsn_eval_filtered convolves its kernels with the footprint per impulse (needs LCSN_ENABLE_FILTER_PER_IMPULSE)
+#define LCSN_FEATURE_KERNEL_PER_IMPULSE 16   // feature bit (header INFO.w): an output spot layer with more than one kernel: its kernel is read per impulse (needs LCSN_ENABLE_KERNEL_PER_IMPULSE)
 #define LCSN_HDR_INFO 0                      // (layout version, layer count, total vec4 count, feature bits)
 #define LCSN_HDR_OUTPUT 1                    // (output.mid, float(output_norm * output.amplitude), clamp (0/1), summed layer count)
 #define LCSN_HDR_TILE 2                      // (tile_period.x (texture units; informative), tile_period.y, 0, 0)
@@ -1146,6 +1153,32 @@ vec3 lcsn_impl_spot_0(int rec, bool spec, ivec2 pcell, vec2 poff) {
     lcsn_impl_spot_entry(p_rec, p_seed, p_cell_size, p_period, p_support, p_cut, p_distribution, p_subdivisions, p_jitter, p_weights, p_poisson_lo, p_poisson_size, p_poisson_table, p_search_steps, p_keep, p_keep_layer, p_select_mode, p_select_type, p_select_layer, p_grid, p_kernels, p_kernel_table, p_rotation, p_scale, p_rot0, p_inv_scale0, p_lattice, p_affine, p_window_lo, p_window_span, pcell, poff, cell, g);
     float r = p_support + LCSN_SUPPORT_MARGIN;
     float r2 = r * r;
+    int hoisted = 0;          // Gaussians read once per point (0: per impulse)
+#if LCSN_KERNEL_HOIST && 0 == 1
+    // An output layer with a bank of one kernel: every impulse evaluates the same Gaussians, so they
+    // are read from the data once per point (per impulse they cost two fetches each, the dearest part
+    // of the generic path's kernel on llvmpipe). Not in a density layer (_0): it is evaluated per
+    // impulse of the layer reading it, and the extra loop took a two-output-layer texture past
+    // llvmpipe's loop limit (DriverIssues.TwoOutputLayersReadingDensityLayers).
+    vec4 hoist_a[LCSN_MAX_GAUSSIANS];     // Gaussian i: (amp, cx, cy, pxx)
+    vec2 hoist_p[LCSN_MAX_GAUSSIANS];     // (pxy, pyy)
+    if (p_kernels == 1) {
+        ivec2 kr0 = lcsn_impl_kernel_range(p_kernel_table, 0);
+        hoisted = min(kr0.y, LCSN_MAX_GAUSSIANS);
+        int pair = kr0.x;
+        for (int i = 0; i < hoisted; ++i) {
+            int odd = i & 1;
+            hoist_a[i] = lcsn_fetch(pair + LCSN_GAUSS_FIRST + odd * (LCSN_GAUSS_SECOND - LCSN_GAUSS_FIRST));
+            vec4 gp = lcsn_fetch(pair + LCSN_GAUSS_CROSS);
+            vec2 pc = gp.xy;
+            if (odd == 1) {
+                pc = gp.zw;
+            }
+            hoist_p[i] = pc;
+            pair = pair + odd * LCSN_GAUSS_SIZE;
+        }
+    }
+#endif
     // Cells whose impulse window [lo, hi] comes within r of g (the whole cell: floor(g -+ r)).
     vec2 hi_gap = 1.0 - (p_window_lo + p_window_span);
     int x0 = int(floor((g.x - r) + hi_gap.x));
@@ -1246,11 +1279,32 @@ vec3 lcsn_impl_spot_0(int rec, bool spec, ivec2 pcell, vec2 poff) {
                     lcsn_impl_impulse_0(p_rec, p_seed, p_cell_size, p_period, p_support, p_cut, p_distribution, p_subdivisions, p_jitter, p_weights, p_poisson_lo, p_poisson_size, p_poisson_table, p_search_steps, p_keep, p_keep_layer, p_select_mode, p_select_type, p_select_layer, p_grid, p_kernels, p_kernel_table, p_rotation, p_scale, p_rot0, p_inv_scale0, p_lattice, p_affine, p_window_lo, p_window_span, c, dcell, cell_kernel, rng, local, weight, kernel, rot, inv_scale);
                     if (weight != 0.0 || (LCSN_SPEC_CELL_SPAN >= 0 && LCSN_ENABLE_DENSITY_LAYERS == 0 && LCSN_SPEC_KEEP == LCSN_DENSITY_NONE && LCSN_SPEC_SELECT_MODE >= 0 && LCSN_SPEC_SELECT_MODE != LCSN_SELECT_DENSITY)) {
                         vec2 q = vec2((rot.x * ddx + rot.y * ddy) * inv_scale, (rot.x * ddy - rot.y * ddx) * inv_scale);
-                        if (p_kernels == 1) {
-                            kernel = 0;    // the only index a one-kernel bank has: compile-time when specialised
+                        vec3 ks = vec3(0.0, 0.0, 0.0);
+#if LCSN_ENABLE_KERNEL_PER_IMPULSE || !LCSN_KERNEL_HOIST || 0 == 0
+                        // Compiled out where no output layer needs it (feature KERNEL_PER_IMPULSE):
+                        // llvmpipe pays for code no lane runs.
+                        if (hoisted == 0) {
+                            if (p_kernels == 1) {
+                                kernel = 0;    // the only index a one-kernel bank has: compile-time when specialised
+                            }
+                            ivec2 kr = lcsn_impl_kernel_range(p_kernel_table, kernel);
+                            ks = lcsn_impl_kernel(kr.x, kr.y, p_cut, q);
                         }
-                        ivec2 kr = lcsn_impl_kernel_range(p_kernel_table, kernel);
-                        vec3 ks = lcsn_impl_kernel(kr.x, kr.y, p_cut, q);
+#endif
+#if LCSN_KERNEL_HOIST && 0 == 1
+                        // lcsn_impl_kernel's loop on the Gaussians read above: the same operations.
+                        for (int i = 0; i < hoisted; ++i) {
+                            vec4 ga = hoist_a[i];
+                            vec2 pc = hoist_p[i];
+                            float ex = q.x - ga.y;
+                            float ey = q.y - ga.z;
+                            float px = ga.w * ex + pc.x * ey;
+                            float py = pc.x * ex + pc.y * ey;
+                            float m = ex * px + ey * py;
+                            vec2 t = lcsn_impl_taper(ga.x, m, p_cut);
+                            ks = vec3(ks.x + t.x, ks.y + t.y * px, ks.z + t.y * py);
+                        }
+#endif
                         s.x = s.x + weight * ks.x;
                         s.y = s.y + weight * (rot.x * ks.y - rot.y * ks.z) * inv_scale;
                         s.z = s.z + weight * (rot.y * ks.y + rot.x * ks.z) * inv_scale;
@@ -1434,6 +1488,32 @@ vec3 lcsn_impl_spot_1(int rec, bool spec, ivec2 pcell, vec2 poff) {
     lcsn_impl_spot_entry(p_rec, p_seed, p_cell_size, p_period, p_support, p_cut, p_distribution, p_subdivisions, p_jitter, p_weights, p_poisson_lo, p_poisson_size, p_poisson_table, p_search_steps, p_keep, p_keep_layer, p_select_mode, p_select_type, p_select_layer, p_grid, p_kernels, p_kernel_table, p_rotation, p_scale, p_rot0, p_inv_scale0, p_lattice, p_affine, p_window_lo, p_window_span, pcell, poff, cell, g);
     float r = p_support + LCSN_SUPPORT_MARGIN;
     float r2 = r * r;
+    int hoisted = 0;          // Gaussians read once per point (0: per impulse)
+#if LCSN_KERNEL_HOIST && 1 == 1
+    // An output layer with a bank of one kernel: every impulse evaluates the same Gaussians, so they
+    // are read from the data once per point (per impulse they cost two fetches each, the dearest part
+    // of the generic path's kernel on llvmpipe). Not in a density layer (_0): it is evaluated per
+    // impulse of the layer reading it, and the extra loop took a two-output-layer texture past
+    // llvmpipe's loop limit (DriverIssues.TwoOutputLayersReadingDensityLayers).
+    vec4 hoist_a[LCSN_MAX_GAUSSIANS];     // Gaussian i: (amp, cx, cy, pxx)
+    vec2 hoist_p[LCSN_MAX_GAUSSIANS];     // (pxy, pyy)
+    if (p_kernels == 1) {
+        ivec2 kr0 = lcsn_impl_kernel_range(p_kernel_table, 0);
+        hoisted = min(kr0.y, LCSN_MAX_GAUSSIANS);
+        int pair = kr0.x;
+        for (int i = 0; i < hoisted; ++i) {
+            int odd = i & 1;
+            hoist_a[i] = lcsn_fetch(pair + LCSN_GAUSS_FIRST + odd * (LCSN_GAUSS_SECOND - LCSN_GAUSS_FIRST));
+            vec4 gp = lcsn_fetch(pair + LCSN_GAUSS_CROSS);
+            vec2 pc = gp.xy;
+            if (odd == 1) {
+                pc = gp.zw;
+            }
+            hoist_p[i] = pc;
+            pair = pair + odd * LCSN_GAUSS_SIZE;
+        }
+    }
+#endif
     // Cells whose impulse window [lo, hi] comes within r of g (the whole cell: floor(g -+ r)).
     vec2 hi_gap = 1.0 - (p_window_lo + p_window_span);
     int x0 = int(floor((g.x - r) + hi_gap.x));
@@ -1534,11 +1614,32 @@ vec3 lcsn_impl_spot_1(int rec, bool spec, ivec2 pcell, vec2 poff) {
                     lcsn_impl_impulse_1(p_rec, p_seed, p_cell_size, p_period, p_support, p_cut, p_distribution, p_subdivisions, p_jitter, p_weights, p_poisson_lo, p_poisson_size, p_poisson_table, p_search_steps, p_keep, p_keep_layer, p_select_mode, p_select_type, p_select_layer, p_grid, p_kernels, p_kernel_table, p_rotation, p_scale, p_rot0, p_inv_scale0, p_lattice, p_affine, p_window_lo, p_window_span, c, dcell, cell_kernel, rng, local, weight, kernel, rot, inv_scale);
                     if (weight != 0.0 || (LCSN_SPEC_CELL_SPAN >= 0 && LCSN_ENABLE_DENSITY_LAYERS == 0 && LCSN_SPEC_KEEP == LCSN_DENSITY_NONE && LCSN_SPEC_SELECT_MODE >= 0 && LCSN_SPEC_SELECT_MODE != LCSN_SELECT_DENSITY)) {
                         vec2 q = vec2((rot.x * ddx + rot.y * ddy) * inv_scale, (rot.x * ddy - rot.y * ddx) * inv_scale);
-                        if (p_kernels == 1) {
-                            kernel = 0;    // the only index a one-kernel bank has: compile-time when specialised
+                        vec3 ks = vec3(0.0, 0.0, 0.0);
+#if LCSN_ENABLE_KERNEL_PER_IMPULSE || !LCSN_KERNEL_HOIST || 1 == 0
+                        // Compiled out where no output layer needs it (feature KERNEL_PER_IMPULSE):
+                        // llvmpipe pays for code no lane runs.
+                        if (hoisted == 0) {
+                            if (p_kernels == 1) {
+                                kernel = 0;    // the only index a one-kernel bank has: compile-time when specialised
+                            }
+                            ivec2 kr = lcsn_impl_kernel_range(p_kernel_table, kernel);
+                            ks = lcsn_impl_kernel(kr.x, kr.y, p_cut, q);
                         }
-                        ivec2 kr = lcsn_impl_kernel_range(p_kernel_table, kernel);
-                        vec3 ks = lcsn_impl_kernel(kr.x, kr.y, p_cut, q);
+#endif
+#if LCSN_KERNEL_HOIST && 1 == 1
+                        // lcsn_impl_kernel's loop on the Gaussians read above: the same operations.
+                        for (int i = 0; i < hoisted; ++i) {
+                            vec4 ga = hoist_a[i];
+                            vec2 pc = hoist_p[i];
+                            float ex = q.x - ga.y;
+                            float ey = q.y - ga.z;
+                            float px = ga.w * ex + pc.x * ey;
+                            float py = pc.x * ex + pc.y * ey;
+                            float m = ex * px + ey * py;
+                            vec2 t = lcsn_impl_taper(ga.x, m, p_cut);
+                            ks = vec3(ks.x + t.x, ks.y + t.y * px, ks.z + t.y * py);
+                        }
+#endif
                         s.x = s.x + weight * ks.x;
                         s.y = s.y + weight * (rot.x * ks.y - rot.y * ks.z) * inv_scale;
                         s.z = s.z + weight * (rot.y * ks.y + rot.x * ks.z) * inv_scale;
@@ -2047,6 +2148,9 @@ bool lcsn_supported() {
         ok = false;
     }
     if (LCSN_ENABLE_DENSITY_MAPS == 0 && ((features / LCSN_FEATURE_DENSITY_MAPS) % 2) == 1) {
+        ok = false;
+    }
+    if (LCSN_ENABLE_KERNEL_PER_IMPULSE == 0 && LCSN_KERNEL_HOIST != 0 && ((features / LCSN_FEATURE_KERNEL_PER_IMPULSE) % 2) == 1) {
         ok = false;
     }
     if (LCSN_ENABLE_FILTER_PER_IMPULSE == 0 && LCSN_FILTER_HOIST != 0 && ((features / LCSN_FEATURE_FILTER_PER_IMPULSE) % 2) == 1) {

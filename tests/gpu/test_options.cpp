@@ -74,11 +74,15 @@ TEST_P(OptionMatrix, EveryCombinationCompiles) {
             }
         }
     }
-    // The two filtered-evaluation switches, each combination, the other options at their defaults.
-    for (unsigned mask = 0; mask < 4u; ++mask) {
+    // The per-point switches (kernel read, filtered convolution), each combination, the other options
+    // at their defaults.
+    for (unsigned mask = 0; mask < 16u; ++mask) {
         const gl::Defines defs = {{"LCSN_FILTER_HOIST", (mask & 1u) ? "1" : "0"},
-                                  {"LCSN_ENABLE_FILTER_PER_IMPULSE", (mask & 2u) ? "1" : "0"}};
-        SCOPED_TRACE(d.name + ": LCSN_FILTER_HOIST=" + defs[0].second + " LCSN_ENABLE_FILTER_PER_IMPULSE=" + defs[1].second);
+                                  {"LCSN_ENABLE_FILTER_PER_IMPULSE", (mask & 2u) ? "1" : "0"},
+                                  {"LCSN_KERNEL_HOIST", (mask & 4u) ? "1" : "0"},
+                                  {"LCSN_ENABLE_KERNEL_PER_IMPULSE", (mask & 8u) ? "1" : "0"}};
+        SCOPED_TRACE(d.name + ": LCSN_FILTER_HOIST=" + defs[0].second + " LCSN_ENABLE_FILTER_PER_IMPULSE=" + defs[1].second +
+                     " LCSN_KERNEL_HOIST=" + defs[2].second + " LCSN_ENABLE_KERNEL_PER_IMPULSE=" + defs[3].second);
         try {
             if (d.dialect == gl::Dialect::Hlsl) {
                 EXPECT_GT(gl::hlsl_compile_check(hlsl_test_main(false), defs, ""), 0u);

@@ -127,11 +127,11 @@ TEST(GpuPack, HeaderAndRecordsOfEveryTexture) {
 }
 
 TEST(GpuPack, FeatureBitsAndNeeds) {
-    int with_per_impulse = 0, textures = 0;
+    int with_per_impulse = 0, with_kernel_choice = 0, textures = 0;
     for (const TestTexture& t : all_textures()) {
         ++textures;
         const GpuData g = pack_gpu_data(t.compiled);
-        bool lrp = false, dl = false, maps = false, per_impulse = false;
+        bool lrp = false, dl = false, maps = false, per_impulse = false, kernel_choice = false;
         for (const CLayer& l : t.compiled.layers) {
             if (std::holds_alternative<CLrp>(l.body)) lrp = true;
             if (const auto* sp = std::get_if<CSpot>(&l.body)) {
@@ -139,6 +139,7 @@ TEST(GpuPack, FeatureBitsAndNeeds) {
                       sp->scale.layer >= 0;
                 for (const CDensity* d : {&sp->density, &sp->select_density})
                     maps |= d->type == CDensity::Profile || d->type == CDensity::Image;
+                kernel_choice |= l.role == LayerRole::Output && sp->kernels.size() != 1;
                 per_impulse |= l.role == LayerRole::Output &&
                                (sp->rotation.range != 0.f || sp->scale.range != 0.f || sp->kernels.size() != 1);
             }
@@ -148,6 +149,8 @@ TEST(GpuPack, FeatureBitsAndNeeds) {
         EXPECT_EQ((g.features & L::kFeatureDensityMaps) != 0, maps) << t.name;
         EXPECT_EQ((g.features & L::kFeatureFilterPerImpulse) != 0, per_impulse) << t.name;
         with_per_impulse += per_impulse ? 1 : 0;
+        EXPECT_EQ((g.features & L::kFeatureKernelPerImpulse) != 0, kernel_choice) << t.name;
+        with_kernel_choice += kernel_choice ? 1 : 0;
         // Within the shader's default loop bounds (from the schema, as the shader's LCSN_MAX_* are).
         EXPECT_LE(g.max_impulses, L::kShaderMaxImpulses) << t.name;
         EXPECT_LE(g.max_cell_span, L::kShaderMaxCellSpan) << t.name;
@@ -160,6 +163,8 @@ TEST(GpuPack, FeatureBitsAndNeeds) {
     // Both kinds are in the catalogue, so the filtered parity tests run both programs.
     EXPECT_GT(with_per_impulse, 0);
     EXPECT_LT(with_per_impulse, textures);
+    EXPECT_GT(with_kernel_choice, 0);
+    EXPECT_LT(with_kernel_choice, textures);
 }
 
 TEST(GpuPack, RejectsWhatTheShaderCannotEvaluate) {

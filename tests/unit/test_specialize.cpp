@@ -49,6 +49,7 @@ TEST(Specialize, DefinesFollowTheAsset) {
         EXPECT_EQ(m.at("LCSN_ENABLE_DENSITY_MAPS"), (g.features & gpu_layout::kFeatureDensityMaps) ? "1" : "0");
         EXPECT_EQ(m.at("LCSN_ENABLE_FILTER_PER_IMPULSE"), (g.features & gpu_layout::kFeatureFilterPerImpulse) ? "1" : "0");
         EXPECT_EQ(m.at("LCSN_FILTER_HOIST"), (g.features & gpu_layout::kFeatureFilterPerImpulse) ? "0" : "1");
+        EXPECT_EQ(m.at("LCSN_KERNEL_HOIST"), "0");
         EXPECT_EQ(m.at("LCSN_MAX_IMPULSES"), std::to_string(std::max(g.max_impulses, 1)));
         EXPECT_EQ(m.at("LCSN_MAX_CELL_SPAN"), std::to_string(std::max(g.max_cell_span, 1)));
         EXPECT_EQ(m.at("LCSN_SPEC_LAYERS"), std::to_string(static_cast<int>(g.data[gpu_layout::kHeaderInfo].y)));

@@ -157,6 +157,9 @@ Defines feature_defines(const GpuData& data) {
     // else per impulse for all (both loops compiled in cost llvmpipe the sum of the two).
     if (data.features & L::kFeatureFilterPerImpulse) d.emplace_back("LCSN_FILTER_HOIST", "0");
     else d.emplace_back("LCSN_ENABLE_FILTER_PER_IMPULSE", "0");
+    // The same for the kernel read of lcsn_eval (and of the density layers).
+    if (data.features & L::kFeatureKernelPerImpulse) d.emplace_back("LCSN_KERNEL_HOIST", "0");
+    else d.emplace_back("LCSN_ENABLE_KERNEL_PER_IMPULSE", "0");
     return d;
 }
 

@@ -45,10 +45,12 @@
 //   LCSN_ENABLE_DENSITY_LAYERS 1
 //   LCSN_ENABLE_DENSITY_MAPS 1
 //   LCSN_ENABLE_FILTER_PER_IMPULSE 1
+//   LCSN_ENABLE_KERNEL_PER_IMPULSE 1
 //   LCSN_ENABLE_LRP 1
 //   LCSN_FETCH_CUSTOM 0
 //   LCSN_FILTER_HOIST 1
 //   LCSN_KERNEL_BRANCHLESS 1
+//   LCSN_KERNEL_HOIST 1
 //   LCSN_MAX_CELL_SPAN 19
 //   LCSN_MAX_COSINES 64
 //   LCSN_MAX_FILTER_CELL_SPAN 34
@@ -923,6 +925,7 @@ vec3 lcsn_impl_spot_0(int rec, bool spec, ivec2 pcell, vec2 poff) {
     lcsn_impl_spot_entry(p_rec, p_seed, p_cell_size, p_period, p_support, p_cut, p_distribution, p_subdivisions, p_jitter, p_weights, p_poisson_lo, p_poisson_size, p_poisson_table, p_search_steps, p_keep, p_keep_layer, p_select_mode, p_select_type, p_select_layer, p_grid, p_kernels, p_kernel_table, p_rotation, p_scale, p_rot0, p_inv_scale0, p_lattice, p_affine, p_window_lo, p_window_span, pcell, poff, cell, g);
     float r = p_support + 0.0001;
     float r2 = r * r;
+    int hoisted = 0;          // Gaussians read once per point (0: per impulse)
     // Cells whose impulse window [lo, hi] comes within r of g (the whole cell: floor(g -+ r)).
     vec2 hi_gap = 1.0 - (p_window_lo + p_window_span);
     int x0 = int(floor((g.x - r) + hi_gap.x));
@@ -1021,11 +1024,16 @@ vec3 lcsn_impl_spot_0(int rec, bool spec, ivec2 pcell, vec2 poff) {
                     lcsn_impl_impulse_0(p_rec, p_seed, p_cell_size, p_period, p_support, p_cut, p_distribution, p_subdivisions, p_jitter, p_weights, p_poisson_lo, p_poisson_size, p_poisson_table, p_search_steps, p_keep, p_keep_layer, p_select_mode, p_select_type, p_select_layer, p_grid, p_kernels, p_kernel_table, p_rotation, p_scale, p_rot0, p_inv_scale0, p_lattice, p_affine, p_window_lo, p_window_span, c, dcell, cell_kernel, rng, local, weight, kernel, rot, inv_scale);
                     if (weight != 0.0 || (-1 >= 0 && 1 == 0 && -1 == 0 && -1 >= 0 && -1 != 2)) {
                         vec2 q = vec2((rot.x * ddx + rot.y * ddy) * inv_scale, (rot.x * ddy - rot.y * ddx) * inv_scale);
-                        if (p_kernels == 1) {
-                            kernel = 0;    // the only index a one-kernel bank has: compile-time when specialised
+                        vec3 ks = vec3(0.0, 0.0, 0.0);
+                        // Compiled out where no output layer needs it (feature KERNEL_PER_IMPULSE):
+                        // llvmpipe pays for code no lane runs.
+                        if (hoisted == 0) {
+                            if (p_kernels == 1) {
+                                kernel = 0;    // the only index a one-kernel bank has: compile-time when specialised
+                            }
+                            ivec2 kr = lcsn_impl_kernel_range(p_kernel_table, kernel);
+                            ks = lcsn_impl_kernel(kr.x, kr.y, p_cut, q);
                         }
-                        ivec2 kr = lcsn_impl_kernel_range(p_kernel_table, kernel);
-                        vec3 ks = lcsn_impl_kernel(kr.x, kr.y, p_cut, q);
                         s.x = s.x + weight * ks.x;
                         s.y = s.y + weight * (rot.x * ks.y - rot.y * ks.z) * inv_scale;
                         s.z = s.z + weight * (rot.y * ks.y + rot.x * ks.z) * inv_scale;
@@ -1199,6 +1207,30 @@ vec3 lcsn_impl_spot_1(int rec, bool spec, ivec2 pcell, vec2 poff) {
     lcsn_impl_spot_entry(p_rec, p_seed, p_cell_size, p_period, p_support, p_cut, p_distribution, p_subdivisions, p_jitter, p_weights, p_poisson_lo, p_poisson_size, p_poisson_table, p_search_steps, p_keep, p_keep_layer, p_select_mode, p_select_type, p_select_layer, p_grid, p_kernels, p_kernel_table, p_rotation, p_scale, p_rot0, p_inv_scale0, p_lattice, p_affine, p_window_lo, p_window_span, pcell, poff, cell, g);
     float r = p_support + 0.0001;
     float r2 = r * r;
+    int hoisted = 0;          // Gaussians read once per point (0: per impulse)
+    // An output layer with a bank of one kernel: every impulse evaluates the same Gaussians, so they
+    // are read from the data once per point (per impulse they cost two fetches each, the dearest part
+    // of the generic path's kernel on llvmpipe). Not in a density layer (_0): it is evaluated per
+    // impulse of the layer reading it, and the extra loop took a two-output-layer texture past
+    // llvmpipe's loop limit (DriverIssues.TwoOutputLayersReadingDensityLayers).
+    vec4 hoist_a[64];     // Gaussian i: (amp, cx, cy, pxx)
+    vec2 hoist_p[64];     // (pxy, pyy)
+    if (p_kernels == 1) {
+        ivec2 kr0 = lcsn_impl_kernel_range(p_kernel_table, 0);
+        hoisted = min(kr0.y, 64);
+        int pair = kr0.x;
+        for (int i = 0; i < hoisted; ++i) {
+            int odd = i & 1;
+            hoist_a[i] = lcsn_fetch(pair + 0 + odd * (1 - 0));
+            vec4 gp = lcsn_fetch(pair + 2);
+            vec2 pc = gp.xy;
+            if (odd == 1) {
+                pc = gp.zw;
+            }
+            hoist_p[i] = pc;
+            pair = pair + odd * 3;
+        }
+    }
     // Cells whose impulse window [lo, hi] comes within r of g (the whole cell: floor(g -+ r)).
     vec2 hi_gap = 1.0 - (p_window_lo + p_window_span);
     int x0 = int(floor((g.x - r) + hi_gap.x));
@@ -1297,11 +1329,28 @@ vec3 lcsn_impl_spot_1(int rec, bool spec, ivec2 pcell, vec2 poff) {
                     lcsn_impl_impulse_1(p_rec, p_seed, p_cell_size, p_period, p_support, p_cut, p_distribution, p_subdivisions, p_jitter, p_weights, p_poisson_lo, p_poisson_size, p_poisson_table, p_search_steps, p_keep, p_keep_layer, p_select_mode, p_select_type, p_select_layer, p_grid, p_kernels, p_kernel_table, p_rotation, p_scale, p_rot0, p_inv_scale0, p_lattice, p_affine, p_window_lo, p_window_span, c, dcell, cell_kernel, rng, local, weight, kernel, rot, inv_scale);
                     if (weight != 0.0 || (-1 >= 0 && 1 == 0 && -1 == 0 && -1 >= 0 && -1 != 2)) {
                         vec2 q = vec2((rot.x * ddx + rot.y * ddy) * inv_scale, (rot.x * ddy - rot.y * ddx) * inv_scale);
-                        if (p_kernels == 1) {
-                            kernel = 0;    // the only index a one-kernel bank has: compile-time when specialised
+                        vec3 ks = vec3(0.0, 0.0, 0.0);
+                        // Compiled out where no output layer needs it (feature KERNEL_PER_IMPULSE):
+                        // llvmpipe pays for code no lane runs.
+                        if (hoisted == 0) {
+                            if (p_kernels == 1) {
+                                kernel = 0;    // the only index a one-kernel bank has: compile-time when specialised
+                            }
+                            ivec2 kr = lcsn_impl_kernel_range(p_kernel_table, kernel);
+                            ks = lcsn_impl_kernel(kr.x, kr.y, p_cut, q);
                         }
-                        ivec2 kr = lcsn_impl_kernel_range(p_kernel_table, kernel);
-                        vec3 ks = lcsn_impl_kernel(kr.x, kr.y, p_cut, q);
+                        // lcsn_impl_kernel's loop on the Gaussians read above: the same operations.
+                        for (int i = 0; i < hoisted; ++i) {
+                            vec4 ga = hoist_a[i];
+                            vec2 pc = hoist_p[i];
+                            float ex = q.x - ga.y;
+                            float ey = q.y - ga.z;
+                            float px = ga.w * ex + pc.x * ey;
+                            float py = pc.x * ex + pc.y * ey;
+                            float m = ex * px + ey * py;
+                            vec2 t = lcsn_impl_taper(ga.x, m, p_cut);
+                            ks = vec3(ks.x + t.x, ks.y + t.y * px, ks.z + t.y * py);
+                        }
                         s.x = s.x + weight * ks.x;
                         s.y = s.y + weight * (rot.x * ks.y - rot.y * ks.z) * inv_scale;
                         s.z = s.z + weight * (rot.y * ks.y + rot.x * ks.z) * inv_scale;
@@ -1802,6 +1851,9 @@ bool lcsn_supported() {
         ok = false;
     }
     if (1 == 0 && ((features / 4) % 2) == 1) {
+        ok = false;
+    }
+    if (1 == 0 && 1 != 0 && ((features / 16) % 2) == 1) {
         ok = false;
     }
     if (1 == 0 && 1 != 0 && ((features / 8) % 2) == 1) {

@@ -12,6 +12,8 @@ shader_type spatial;
 #define LCSN_ENABLE_DENSITY_MAPS 0
 #define LCSN_ENABLE_FILTER_PER_IMPULSE 1
 #define LCSN_FILTER_HOIST 0
+#define LCSN_ENABLE_KERNEL_PER_IMPULSE 1
+#define LCSN_KERNEL_HOIST 0
 #define LCSN_MAX_LAYERS 2
 #define LCSN_MAX_GAUSSIANS 3
 #define LCSN_MAX_IMPULSES 1
@@ -33,7 +35,7 @@ shader_type spatial;
 #define LCSN_SPEC_OUTPUT_ONLY -1
 
 const vec4 lcsn_spec_data[64] = vec4[64](
-    vec4(3.0, 2.0, 64.0, 9.0),
+    vec4(3.0, 2.0, 64.0, 25.0),
     vec4(0.5, 0.161690414, 0.0, 2.0),
     vec4(8.0, 8.0, 0.0, 0.0),
     vec4(1.0, 3.0, 3.0, 0.0),
