@@ -48,9 +48,9 @@
 //   LCSN_ENABLE_KERNEL_PER_IMPULSE 1
 //   LCSN_ENABLE_LRP 1
 //   LCSN_FETCH_CUSTOM 0
-//   LCSN_FILTER_HOIST 1
+//   LCSN_FILTER_HOIST 0
 //   LCSN_KERNEL_BRANCHLESS 1
-//   LCSN_KERNEL_HOIST 1
+//   LCSN_KERNEL_HOIST 0
 //   LCSN_MAX_CELL_SPAN 19
 //   LCSN_MAX_COSINES 64
 //   LCSN_MAX_FILTER_CELL_SPAN 34
@@ -1208,29 +1208,6 @@ vec3 lcsn_impl_spot_1(int rec, bool spec, ivec2 pcell, vec2 poff) {
     float r = p_support + 0.0001;
     float r2 = r * r;
     int hoisted = 0;          // Gaussians read once per point (0: per impulse)
-    // An output layer with a bank of one kernel: every impulse evaluates the same Gaussians, so they
-    // are read from the data once per point (per impulse they cost two fetches each, the dearest part
-    // of the generic path's kernel on llvmpipe). Not in a density layer (_0): it is evaluated per
-    // impulse of the layer reading it, and the extra loop took a two-output-layer texture past
-    // llvmpipe's loop limit (DriverIssues.TwoOutputLayersReadingDensityLayers).
-    vec4 hoist_a[64];     // Gaussian i: (amp, cx, cy, pxx)
-    vec2 hoist_p[64];     // (pxy, pyy)
-    if (p_kernels == 1) {
-        ivec2 kr0 = lcsn_impl_kernel_range(p_kernel_table, 0);
-        hoisted = min(kr0.y, 64);
-        int pair = kr0.x;
-        for (int i = 0; i < hoisted; ++i) {
-            int odd = i & 1;
-            hoist_a[i] = lcsn_fetch(pair + 0 + odd * (1 - 0));
-            vec4 gp = lcsn_fetch(pair + 2);
-            vec2 pc = gp.xy;
-            if (odd == 1) {
-                pc = gp.zw;
-            }
-            hoist_p[i] = pc;
-            pair = pair + odd * 3;
-        }
-    }
     // Cells whose impulse window [lo, hi] comes within r of g (the whole cell: floor(g -+ r)).
     vec2 hi_gap = 1.0 - (p_window_lo + p_window_span);
     int x0 = int(floor((g.x - r) + hi_gap.x));
@@ -1338,18 +1315,6 @@ vec3 lcsn_impl_spot_1(int rec, bool spec, ivec2 pcell, vec2 poff) {
                             }
                             ivec2 kr = lcsn_impl_kernel_range(p_kernel_table, kernel);
                             ks = lcsn_impl_kernel(kr.x, kr.y, p_cut, q);
-                        }
-                        // lcsn_impl_kernel's loop on the Gaussians read above: the same operations.
-                        for (int i = 0; i < hoisted; ++i) {
-                            vec4 ga = hoist_a[i];
-                            vec2 pc = hoist_p[i];
-                            float ex = q.x - ga.y;
-                            float ey = q.y - ga.z;
-                            float px = ga.w * ex + pc.x * ey;
-                            float py = pc.x * ex + pc.y * ey;
-                            float m = ex * px + ey * py;
-                            vec2 t = lcsn_impl_taper(ga.x, m, p_cut);
-                            ks = vec3(ks.x + t.x, ks.y + t.y * px, ks.z + t.y * py);
                         }
                         s.x = s.x + weight * ks.x;
                         s.y = s.y + weight * (rot.x * ks.y - rot.y * ks.z) * inv_scale;
@@ -1565,37 +1530,6 @@ vec3 lcsn_impl_spot_filtered(int rec, bool spec, ivec2 pcell, vec2 poff, vec3 fs
         f11 = sqrt(max(yy - f10 * f10, 0.0));
     }
     int hoisted = 0;          // Gaussians convolved once per point (0: per impulse)
-    // Every impulse in one frame with one kernel (rotation and scale ranges 0, a bank of one kernel)
-    // sees the same footprint Sigma_q in kernel coordinates, so each Gaussian's filtered precision
-    // P' = (P + D adj(Sigma_q)) / d and amplitude A / sqrt(d) (lcsn_impl_gaussian_filtered) are formed
-    // once per point, as evaluate.cpp's per-point terms, and each impulse then costs about what it
-    // costs in lcsn_impl_kernel.
-    vec4 hoist_a[64];     // Gaussian i: (A / sqrt(d), cx, cy, P'xx)
-    vec2 hoist_p[64];     // (P'xy, P'yy)
-    if (p_rotation.y == 0.0 && p_scale.y == 0.0 && p_kernels == 1) {
-        ivec2 kr0 = lcsn_impl_kernel_range(p_kernel_table, 0);
-        hoisted = min(kr0.y, 64);
-        vec2 h0 = vec2((p_rot0.x * f00 + p_rot0.y * f10) * p_inv_scale0, (p_rot0.x * f10 - p_rot0.y * f00) * p_inv_scale0);
-        vec2 h1 = vec2((p_rot0.y * f11) * p_inv_scale0, (p_rot0.x * f11) * p_inv_scale0);
-        float hc = h0.x * h1.y - h0.y * h1.x;
-        vec4 sq = vec4(h0.x * h0.x + h1.x * h1.x, h0.x * h0.y + h1.x * h1.y, h0.y * h0.y + h1.y * h1.y, hc * hc);
-        int pair = kr0.x;
-        for (int i = 0; i < hoisted; ++i) {
-            int odd = i & 1;
-            vec4 ga = lcsn_fetch(pair + 0 + odd * (1 - 0));
-            vec4 gp = lcsn_fetch(pair + 2);
-            vec2 pc = gp.xy;
-            if (odd == 1) {
-                pc = gp.zw;
-            }
-            float det_p = max(ga.w * pc.y - pc.x * pc.x, 0.0);
-            float r = inversesqrt(1.0 + ga.w * sq.x + 2.0 * pc.x * sq.y + pc.y * sq.z + det_p * sq.w);
-            float inv = r * r;
-            hoist_a[i] = vec4(ga.x * r, ga.y, ga.z, (ga.w + det_p * sq.z) * inv);
-            hoist_p[i] = vec2((pc.x - det_p * sq.y) * inv, (pc.y + det_p * sq.x) * inv);
-            pair = pair + odd * 3;
-        }
-    }
     float ss2 = fb.y * fb.y;
     float rx = min(p_support + sqrt(p_cut.x * xx), fb.x + sqrt(p_cut.x * (ss2 + xx))) + 0.0001;
     float ry = min(p_support + sqrt(p_cut.x * yy), fb.x + sqrt(p_cut.x * (ss2 + yy))) + 0.0001;
@@ -1678,16 +1612,6 @@ vec3 lcsn_impl_spot_filtered(int rec, bool spec, ivec2 pcell, vec2 poff, vec3 fs
                             vec2 a1 = vec2((rot.y * f11) * inv_scale, (rot.x * f11) * inv_scale);
                             ivec2 kr = lcsn_impl_kernel_range(p_kernel_table, kernel);
                             ks = lcsn_impl_kernel_filtered(kr.x, kr.y, p_cut, q, a0, a1);
-                        }
-                        for (int i = 0; i < hoisted; ++i) {
-                            vec4 ha = hoist_a[i];
-                            vec2 hp = hoist_p[i];
-                            float ex = q.x - ha.y;
-                            float ey = q.y - ha.z;
-                            float vx = ha.w * ex + hp.x * ey;       // P' e
-                            float vy = hp.x * ex + hp.y * ey;
-                            vec2 t = lcsn_impl_taper(ha.x, ex * vx + ey * vy, p_cut);
-                            ks = vec3(ks.x + t.x, ks.y + t.y * vx, ks.z + t.y * vy);
                         }
                         s.x = s.x + weight * ks.x;
                         s.y = s.y + weight * (rot.x * ks.y - rot.y * ks.z) * inv_scale;
@@ -1853,10 +1777,10 @@ bool lcsn_supported() {
     if (1 == 0 && ((features / 4) % 2) == 1) {
         ok = false;
     }
-    if (1 == 0 && 1 != 0 && ((features / 16) % 2) == 1) {
+    if (1 == 0 && 0 != 0 && ((features / 16) % 2) == 1) {
         ok = false;
     }
-    if (1 == 0 && 1 != 0 && ((features / 8) % 2) == 1) {
+    if (1 == 0 && 0 != 0 && ((features / 8) % 2) == 1) {
         ok = false;
     }
     if (int(nd.z) > 19 || int(nd.w) > 32) {

@@ -23,6 +23,10 @@ target_include_directories(lcsn_gpu_tests PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/ge
 target_link_libraries(lcsn_gpu_tests PRIVATE lcsn::gl lcsn::core GTest::gtest GTest::gtest_main nlohmann_json::nlohmann_json)
 target_compile_options(lcsn_gpu_tests PRIVATE ${LCSN_STRICT_FP})
 target_compile_definitions(lcsn_gpu_tests PRIVATE LCSN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+# The C++ rendition of the library (lcsn_shader.hpp) with both per-point kernel loops compiled in
+# beside the per-impulse ones (off in the library by default), so that ShaderOnCpu's bit-exact and
+# filtered checks cover both, chosen per layer; every file of this target sees the same macros.
+target_compile_definitions(lcsn_gpu_tests PRIVATE LCSN_KERNEL_HOIST=1 LCSN_FILTER_HOIST=1)
 # Mesa's shader cache goes to the build tree, never to the user's HOME (scripts/test.sh checks).
 gtest_discover_tests(lcsn_gpu_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600 LABELS gpu
                      ENVIRONMENT "XDG_CACHE_HOME=${CMAKE_CURRENT_BINARY_DIR}/cache")

@@ -268,11 +268,18 @@ TEST_P(GpuFilterParity, EvalFilteredOtherDataPaths) {
     print_report("lcsn_eval_filtered data paths, " + d.name);
 }
 
-// The library as an engine includes it, every option at its default: lcsn_eval_filtered with both
-// the per-point (LCSN_FILTER_HOIST) and the per-impulse footprint convolution compiled in, where
-// gl::feature_defines compiles one of the two out. Two textures of each kind, three footprints.
-TEST_P(GpuFilterParity, EvalFilteredEveryOptionAtItsDefault) {
+// Both kernel loops in one program: LCSN_FILTER_HOIST and LCSN_KERNEL_HOIST 1 with the per-impulse
+// loops kept (LCSN_ENABLE_*_PER_IMPULSE at their default 1), where gl::feature_defines compiles one
+// of the two out and the library's defaults compile the per-point one out. lcsn_eval_filtered and
+// lcsn_eval, two textures of each kind, three footprints.
+TEST_P(GpuFilterParity, BothKernelLoopsInOneProgram) {
     const DialectSpec& d = dialect(GetParam());
+    gl::Defines defs = gl::data_defines(gl::DataPath::Texture, kDataSize);
+    defs.emplace_back("LCSN_FILTER_HOIST", "1");
+    defs.emplace_back("LCSN_KERNEL_HOIST", "1");
+    const std::unique_ptr<gl::Program> plain = build_test_program(d, defs, false);   // lcsn_eval
+    defs.emplace_back("LCSN_TEST_DEBUG", "2");
+    const std::unique_ptr<gl::Program> prog = build_test_program(d, defs, false);    // lcsn_eval_filtered
     int per_point = 0, per_impulse = 0;
     for (const TestTexture& t : all_textures()) {
         if (t.name != "fig1b-gabor-like" && t.name != "fig3c-regular" && t.name != "fig2b-three-gaussian-spot" &&
@@ -284,13 +291,18 @@ TEST_P(GpuFilterParity, EvalFilteredEveryOptionAtItsDefault) {
         const double ur = unfiltered_gradient_range(t.compiled, pts);
         for (const size_t fi : {size_t{0}, size_t{1}, size_t{4}}) {
             const Derivatives dv = derivatives(footprints()[fi], reference_cell(t.compiled));
-            const std::vector<float> out = run_points_filtered(d, gl::DataPath::Texture, data, kEvalFiltered, 0, pts, dv);
-            check(out, filtered_reference(t, pts, dv), t, d.key + " defaults " + t.name + " @1e6 " + footprints()[fi].name, ur);
+            const std::vector<float> out = run_program(*prog, &data, gl::DataPath::Texture, kEvalFiltered, 0, pts, dv);
+            check(out, filtered_reference(t, pts, dv), t, d.key + " both loops " + t.name + " @1e6 " + footprints()[fi].name, ur);
         }
+        // lcsn_eval with both of its kernel loops compiled in.
+        const std::vector<float> out = run_program(*plain, &data, gl::DataPath::Texture, kEval, 0, pts, Derivatives{});
+        std::vector<Sample> ref;
+        for (const Point& p : pts) ref.push_back(evaluate(t.compiled, p));
+        check(out, ref, t, d.key + " both loops " + t.name + " @1e6 lcsn_eval", ur);
     }
     EXPECT_EQ(per_point, 2) << "fig1b and fig3c: one kernel, fixed frame";
     EXPECT_EQ(per_impulse, 2) << "fig2b and fig6 need the per-impulse convolution";
-    print_report("lcsn_eval_filtered, every option at its default, " + d.name);
+    print_report("lcsn_eval_filtered and lcsn_eval, both kernel loops in one program, " + d.name);
 }
 
 // NaN or infinite derivatives: the unfiltered value (the reference's evaluate), never NaN.

@@ -153,13 +153,21 @@ Defines feature_defines(const GpuData& data) {
     if (!(data.features & L::kFeatureLrp)) d.emplace_back("LCSN_ENABLE_LRP", "0");
     if (!(data.features & L::kFeatureDensityLayers)) d.emplace_back("LCSN_ENABLE_DENSITY_LAYERS", "0");
     if (!(data.features & L::kFeatureDensityMaps)) d.emplace_back("LCSN_ENABLE_DENSITY_MAPS", "0");
-    // One kernel loop per impulse in lcsn_eval_filtered: per point where every output layer allows it,
-    // else per impulse for all (both loops compiled in cost llvmpipe the sum of the two).
-    if (data.features & L::kFeatureFilterPerImpulse) d.emplace_back("LCSN_FILTER_HOIST", "0");
-    else d.emplace_back("LCSN_ENABLE_FILTER_PER_IMPULSE", "0");
-    // The same for the kernel read of lcsn_eval (and of the density layers).
-    if (data.features & L::kFeatureKernelPerImpulse) d.emplace_back("LCSN_KERNEL_HOIST", "0");
-    else d.emplace_back("LCSN_ENABLE_KERNEL_PER_IMPULSE", "0");
+    // One kernel loop per impulse: per point where every output layer allows it (the local arrays of
+    // LCSN_FILTER_HOIST / LCSN_KERNEL_HOIST, off in the library by default), else per impulse for all
+    // (both loops compiled in cost llvmpipe the sum of the two).
+    if (data.features & L::kFeatureFilterPerImpulse) {
+        d.emplace_back("LCSN_FILTER_HOIST", "0");
+    } else {
+        d.emplace_back("LCSN_FILTER_HOIST", "1");
+        d.emplace_back("LCSN_ENABLE_FILTER_PER_IMPULSE", "0");
+    }
+    if (data.features & L::kFeatureKernelPerImpulse) {
+        d.emplace_back("LCSN_KERNEL_HOIST", "0");
+    } else {
+        d.emplace_back("LCSN_KERNEL_HOIST", "1");
+        d.emplace_back("LCSN_ENABLE_KERNEL_PER_IMPULSE", "0");
+    }
     return d;
 }
 

@@ -77,10 +77,10 @@
 #define LCSN_KERNEL_BRANCHLESS 1   // 1: every Gaussian term computed, its amplitude zeroed past the cut (no branch); 0: a branch per term
 #endif
 #ifndef LCSN_KERNEL_HOIST
-#define LCSN_KERNEL_HOIST 1        // 1: an output spot layer of one kernel reads its Gaussians from the data once per point (a local array of LCSN_MAX_GAUSSIANS float4 + float2), not per impulse; 0: per impulse
+#define LCSN_KERNEL_HOIST 0        // 1: an output spot layer of one kernel reads its Gaussians from the data once per point (a local array of LCSN_MAX_GAUSSIANS float4 + float2), not per impulse (gl::feature_defines sets it where it pays on llvmpipe; unmeasured on GPUs); 0: per impulse
 #endif
 #ifndef LCSN_FILTER_HOIST
-#define LCSN_FILTER_HOIST 1        // 1: lcsn_eval_filtered convolves a one-kernel, fixed-frame layer's Gaussians with the footprint once per point (a local array of LCSN_MAX_GAUSSIANS float4 + float2); 0: per impulse
+#define LCSN_FILTER_HOIST 0        // 1: lcsn_eval_filtered convolves a one-kernel, fixed-frame layer's Gaussians with the footprint once per point (a local array of LCSN_MAX_GAUSSIANS float4 + float2; gl::feature_defines sets it where it pays on llvmpipe; unmeasured on GPUs); 0: per impulse
 #endif
 // Loop bounds (compile-time, for GLSL ES / HLSL / Godot; the defaults are the model's limits, so
 // every valid texture is evaluated exactly; smaller values are faster but truncate silently:
