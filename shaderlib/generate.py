@@ -341,6 +341,10 @@ def render_layout_header(schema):
           "// Feature bits of header INFO.w: what a texture needs from the shader's compile-time options."]
     for f in schema["features"]:
         L.append(("constexpr int %s = %d;" % (f["cpp"], f["bit"])).ljust(40) + " // " + f["doc"])
+    mask = 0
+    for f in schema["features"]:
+        mask |= f["bit"]
+    L.append(("constexpr int kFeatureMask = %d;" % mask).ljust(40) + " // every bit above: what a reader accepts")
     for r in schema["records"]:
         L += ["", "// ---- %s (%s) ----" % (r["title"], r["where"])]
         for fl in r["fields"]:

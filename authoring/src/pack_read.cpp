@@ -82,9 +82,7 @@ float f32(const std::string& bytes, size_t i) {
 // The common fields, then the vec4 array from `bytes` (count vectors used of the bytes given).
 GpuData read_common(const Json& j, const char* format, const std::string& bytes, int64_t count, const std::string& what) {
     GpuData gpu;
-    gpu.features = static_cast<int>(integer(j, "feature_bits", what, 0,
-                                                L::kFeatureLrp | L::kFeatureDensityLayers | L::kFeatureDensityMaps | L::kFeatureFilterPerImpulse |
-                                                    L::kFeatureKernelPerImpulse));
+    gpu.features = static_cast<int>(integer(j, "feature_bits", what, 0, L::kFeatureMask));
     gpu.data.resize(static_cast<size_t>(count));
     for (int64_t i = 0; i < count; ++i)
         for (int c = 0; c < 4; ++c) {

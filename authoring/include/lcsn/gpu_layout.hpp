@@ -17,6 +17,7 @@ constexpr int kFeatureDensityLayers = 2; // references a density-role layer (nee
 constexpr int kFeatureDensityMaps = 4;   // a profile or image density in a keep test or kernel choice (needs LCSN_ENABLE_DENSITY_MAPS)
 constexpr int kFeatureFilterPerImpulse = 8; // an output spot layer with a rotation or scale range or more than one kernel: lcsn_eval_filtered convolves its kernels with the footprint per impulse (needs LCSN_ENABLE_FILTER_PER_IMPULSE)
 constexpr int kFeatureKernelPerImpulse = 16; // an output spot layer with more than one kernel: its kernel is read per impulse (needs LCSN_ENABLE_KERNEL_PER_IMPULSE)
+constexpr int kFeatureMask = 31;         // every bit above: what a reader accepts
 
 // ---- Header (absolute vec4 index) ----
 constexpr int kHeaderInfo = 0;           // (layout version, layer count, total vec4 count, feature bits)
