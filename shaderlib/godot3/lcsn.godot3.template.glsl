@@ -539,6 +539,17 @@ vec2 lcsn_impl_taper(float amp, float m, vec3 cut) {
     return t;
 }
 
+// Gaussian i of the pairs at `pair` (LCSN_GAUSS_SIZE vec4 hold two; odd = i & 1): returns
+// (amp, cx, cy, pxx) and sets pc = (pxy, pyy). Two fetches.
+vec4 lcsn_impl_gaussian(int pair, int odd, out vec2 pc) {
+    vec4 gp = lcsn_fetch(pair + LCSN_GAUSS_CROSS);
+    pc = gp.xy;
+    if (odd == 1) {
+        pc = gp.zw;
+    }
+    return lcsn_fetch(pair + LCSN_GAUSS_FIRST + odd * (LCSN_GAUSS_SECOND - LCSN_GAUSS_FIRST));
+}
+
 // Kernel value and gradient at q (kernel coordinates, layer cells): a sum of tapered Gaussians,
 // value A (exp(-m/2) - alpha + beta m), m = e^T P e, e = q - center, for m < m_max.
 // block: offset of the kernel's Gaussian pairs; count: its Gaussians; cut = (m_max, alpha, beta).
@@ -548,6 +559,7 @@ vec3 lcsn_impl_kernel(int block, int count, vec3 cut, vec2 q) {
     int pair = block;                  // Gaussian i in the LCSN_GAUSS_SIZE vec4 at pair, slot i & 1
     for (int i = 0; i < n; ++i) {
         int odd = i & 1;
+        // Written out, not lcsn_impl_gaussian: the hottest loop of lcsn_eval, kept as measured.
         vec4 ga = lcsn_fetch(pair + LCSN_GAUSS_FIRST + odd * (LCSN_GAUSS_SECOND - LCSN_GAUSS_FIRST));
         vec4 gp = lcsn_fetch(pair + LCSN_GAUSS_CROSS);
         // Gaussian i: (amp, cx, cy, pxx) = ga, (pxy, pyy) = gp.xy (i even) or gp.zw (i odd)
@@ -578,12 +590,8 @@ bool lcsn_impl_kernel_reaches(int block, int count, vec3 cut, vec2 q) {
     int pair = block;
     for (int i = 0; i < n; ++i) {
         int odd = i & 1;
-        vec4 ga = lcsn_fetch(pair + LCSN_GAUSS_FIRST + odd * (LCSN_GAUSS_SECOND - LCSN_GAUSS_FIRST));
-        vec4 gp = lcsn_fetch(pair + LCSN_GAUSS_CROSS);
-        vec2 pc = gp.xy;
-        if (odd == 1) {
-            pc = gp.zw;
-        }
+        vec2 pc;
+        vec4 ga = lcsn_impl_gaussian(pair, odd, pc);
         float ex = q.x - ga.y;
         float ey = q.y - ga.z;
         float px = ga.w * ex + pc.x * ey;
@@ -1168,12 +1176,8 @@ vec3 lcsn_impl_spot_0(int rec, bool spec, ivec2 pcell, vec2 poff) {
         int pair = kr0.x;
         for (int i = 0; i < hoisted; ++i) {
             int odd = i & 1;
-            hoist_a[i] = lcsn_fetch(pair + LCSN_GAUSS_FIRST + odd * (LCSN_GAUSS_SECOND - LCSN_GAUSS_FIRST));
-            vec4 gp = lcsn_fetch(pair + LCSN_GAUSS_CROSS);
-            vec2 pc = gp.xy;
-            if (odd == 1) {
-                pc = gp.zw;
-            }
+            vec2 pc;
+            hoist_a[i] = lcsn_impl_gaussian(pair, odd, pc);
             hoist_p[i] = pc;
             pair = pair + odd * LCSN_GAUSS_SIZE;
         }
@@ -1503,12 +1507,8 @@ vec3 lcsn_impl_spot_1(int rec, bool spec, ivec2 pcell, vec2 poff) {
         int pair = kr0.x;
         for (int i = 0; i < hoisted; ++i) {
             int odd = i & 1;
-            hoist_a[i] = lcsn_fetch(pair + LCSN_GAUSS_FIRST + odd * (LCSN_GAUSS_SECOND - LCSN_GAUSS_FIRST));
-            vec4 gp = lcsn_fetch(pair + LCSN_GAUSS_CROSS);
-            vec2 pc = gp.xy;
-            if (odd == 1) {
-                pc = gp.zw;
-            }
+            vec2 pc;
+            hoist_a[i] = lcsn_impl_gaussian(pair, odd, pc);
             hoist_p[i] = pc;
             pair = pair + odd * LCSN_GAUSS_SIZE;
         }
@@ -1800,23 +1800,28 @@ vec3 lcsn_impl_gaussian_filtered(vec4 ga, vec2 pc, vec2 q, vec4 sq, vec3 cut) {
     return s;
 }
 
-// Filtered kernel value and gradient at q (kernel coordinates): each Gaussian convolved with the
-// footprint Sigma_q = a0 a0^T + a1 a1^T (kernel coordinates; lcsn_impl_gaussian_filtered), one
-// Gaussian per iteration as in lcsn_impl_kernel.
-vec3 lcsn_impl_kernel_filtered(int block, int count, vec3 cut, vec2 q, vec2 a0, vec2 a1) {
+// The footprint Sigma_q = a0 a0^T + a1 a1^T in kernel coordinates as (sxx, sxy, syy, det Sigma_q):
+// the columns a0, a1 are those of the factor F (f00, f10; 0, f11) turned by rot and scaled by
+// inv_scale (the impulse's frame, as q). det = (a0 x a1)^2: no cancellation.
+vec4 lcsn_impl_footprint_in_kernel(vec2 rot, float inv_scale, float f00, float f10, float f11) {
+    vec2 a0 = vec2((rot.x * f00 + rot.y * f10) * inv_scale, (rot.x * f10 - rot.y * f00) * inv_scale);
+    vec2 a1 = vec2((rot.y * f11) * inv_scale, (rot.x * f11) * inv_scale);
     float cr = a0.x * a1.y - a0.y * a1.x;
-    vec4 sq = vec4(a0.x * a0.x + a1.x * a1.x, a0.x * a0.y + a1.x * a1.y, a0.y * a0.y + a1.y * a1.y, cr * cr);
+    return vec4(a0.x * a0.x + a1.x * a1.x, a0.x * a0.y + a1.x * a1.y, a0.y * a0.y + a1.y * a1.y, cr * cr);
+}
+
+// Filtered kernel value and gradient at q (kernel coordinates): each Gaussian convolved with the
+// footprint sq (lcsn_impl_footprint_in_kernel; lcsn_impl_gaussian_filtered), one
+// Gaussian per iteration as in lcsn_impl_kernel.
+vec3 lcsn_impl_kernel_filtered(int block, int count, vec3 cut, vec2 q, vec4 sq) {
     vec3 s = vec3(0.0, 0.0, 0.0);
     int n = min(count, LCSN_MAX_GAUSSIANS);
     int pair = block;                  // Gaussian i in the LCSN_GAUSS_SIZE vec4 at pair, slot i & 1
     for (int i = 0; i < n; ++i) {
         int odd = i & 1;
-        vec4 gp = lcsn_fetch(pair + LCSN_GAUSS_CROSS);
-        vec2 pc = gp.xy;
-        if (odd == 1) {
-            pc = gp.zw;
-        }
-        s = s + lcsn_impl_gaussian_filtered(lcsn_fetch(pair + LCSN_GAUSS_FIRST + odd * (LCSN_GAUSS_SECOND - LCSN_GAUSS_FIRST)), pc, q, sq, cut);
+        vec2 pc;
+        vec4 ga = lcsn_impl_gaussian(pair, odd, pc);
+        s = s + lcsn_impl_gaussian_filtered(ga, pc, q, sq, cut);
         pair = pair + odd * LCSN_GAUSS_SIZE;
     }
     return s;
@@ -1865,19 +1870,12 @@ vec3 lcsn_impl_spot_filtered(int rec, bool spec, ivec2 pcell, vec2 poff, vec3 fs
     if (p_rotation.y == 0.0 && p_scale.y == 0.0 && p_kernels == 1) {
         ivec2 kr0 = lcsn_impl_kernel_range(p_kernel_table, 0);
         hoisted = min(kr0.y, LCSN_MAX_GAUSSIANS);
-        vec2 h0 = vec2((p_rot0.x * f00 + p_rot0.y * f10) * p_inv_scale0, (p_rot0.x * f10 - p_rot0.y * f00) * p_inv_scale0);
-        vec2 h1 = vec2((p_rot0.y * f11) * p_inv_scale0, (p_rot0.x * f11) * p_inv_scale0);
-        float hc = h0.x * h1.y - h0.y * h1.x;
-        vec4 sq = vec4(h0.x * h0.x + h1.x * h1.x, h0.x * h0.y + h1.x * h1.y, h0.y * h0.y + h1.y * h1.y, hc * hc);
+        vec4 sq = lcsn_impl_footprint_in_kernel(p_rot0, p_inv_scale0, f00, f10, f11);
         int pair = kr0.x;
         for (int i = 0; i < hoisted; ++i) {
             int odd = i & 1;
-            vec4 ga = lcsn_fetch(pair + LCSN_GAUSS_FIRST + odd * (LCSN_GAUSS_SECOND - LCSN_GAUSS_FIRST));
-            vec4 gp = lcsn_fetch(pair + LCSN_GAUSS_CROSS);
-            vec2 pc = gp.xy;
-            if (odd == 1) {
-                pc = gp.zw;
-            }
+            vec2 pc;
+            vec4 ga = lcsn_impl_gaussian(pair, odd, pc);
             float det_p = max(ga.w * pc.y - pc.x * pc.x, 0.0);
             float r = inversesqrt(1.0 + ga.w * sq.x + 2.0 * pc.x * sq.y + pc.y * sq.z + det_p * sq.w);
             float inv = r * r;
@@ -1965,11 +1963,8 @@ vec3 lcsn_impl_spot_filtered(int rec, bool spec, ivec2 pcell, vec2 poff, vec3 fs
                         // Compiled out where no layer needs it (feature FILTER_PER_IMPULSE): llvmpipe pays
                         // for code no lane runs, and counts the loop in it against its iteration limit.
                         if (hoisted == 0) {
-                            // The footprint's columns in kernel coordinates.
-                            vec2 a0 = vec2((rot.x * f00 + rot.y * f10) * inv_scale, (rot.x * f10 - rot.y * f00) * inv_scale);
-                            vec2 a1 = vec2((rot.y * f11) * inv_scale, (rot.x * f11) * inv_scale);
                             ivec2 kr = lcsn_impl_kernel_range(p_kernel_table, kernel);
-                            ks = lcsn_impl_kernel_filtered(kr.x, kr.y, p_cut, q, a0, a1);
+                            ks = lcsn_impl_kernel_filtered(kr.x, kr.y, p_cut, q, lcsn_impl_footprint_in_kernel(rot, inv_scale, f00, f10, f11));
                         }
 #endif
 #if LCSN_FILTER_HOIST

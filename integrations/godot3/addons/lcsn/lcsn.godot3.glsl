@@ -353,6 +353,17 @@ vec2 lcsn_impl_taper(float amp, float m, vec3 cut) {
     return t;
 }
 
+// Gaussian i of the pairs at `pair` (LCSN_GAUSS_SIZE vec4 hold two; odd = i & 1): returns
+// (amp, cx, cy, pxx) and sets pc = (pxy, pyy). Two fetches.
+vec4 lcsn_impl_gaussian(int pair, int odd, out vec2 pc) {
+    vec4 gp = lcsn_fetch(pair + 2);
+    pc = gp.xy;
+    if (odd == 1) {
+        pc = gp.zw;
+    }
+    return lcsn_fetch(pair + 0 + odd * (1 - 0));
+}
+
 // Kernel value and gradient at q (kernel coordinates, layer cells): a sum of tapered Gaussians,
 // value A (exp(-m/2) - alpha + beta m), m = e^T P e, e = q - center, for m < m_max.
 // block: offset of the kernel's Gaussian pairs; count: its Gaussians; cut = (m_max, alpha, beta).
@@ -362,6 +373,7 @@ vec3 lcsn_impl_kernel(int block, int count, vec3 cut, vec2 q) {
     int pair = block;                  // Gaussian i in the LCSN_GAUSS_SIZE vec4 at pair, slot i & 1
     for (int i = 0; i < n; ++i) {
         int odd = i & 1;
+        // Written out, not lcsn_impl_gaussian: the hottest loop of lcsn_eval, kept as measured.
         vec4 ga = lcsn_fetch(pair + 0 + odd * (1 - 0));
         vec4 gp = lcsn_fetch(pair + 2);
         // Gaussian i: (amp, cx, cy, pxx) = ga, (pxy, pyy) = gp.xy (i even) or gp.zw (i odd)
@@ -392,12 +404,8 @@ bool lcsn_impl_kernel_reaches(int block, int count, vec3 cut, vec2 q) {
     int pair = block;
     for (int i = 0; i < n; ++i) {
         int odd = i & 1;
-        vec4 ga = lcsn_fetch(pair + 0 + odd * (1 - 0));
-        vec4 gp = lcsn_fetch(pair + 2);
-        vec2 pc = gp.xy;
-        if (odd == 1) {
-            pc = gp.zw;
-        }
+        vec2 pc;
+        vec4 ga = lcsn_impl_gaussian(pair, odd, pc);
         float ex = q.x - ga.y;
         float ey = q.y - ga.z;
         float px = ga.w * ex + pc.x * ey;
@@ -1476,23 +1484,28 @@ vec3 lcsn_impl_gaussian_filtered(vec4 ga, vec2 pc, vec2 q, vec4 sq, vec3 cut) {
     return s;
 }
 
-// Filtered kernel value and gradient at q (kernel coordinates): each Gaussian convolved with the
-// footprint Sigma_q = a0 a0^T + a1 a1^T (kernel coordinates; lcsn_impl_gaussian_filtered), one
-// Gaussian per iteration as in lcsn_impl_kernel.
-vec3 lcsn_impl_kernel_filtered(int block, int count, vec3 cut, vec2 q, vec2 a0, vec2 a1) {
+// The footprint Sigma_q = a0 a0^T + a1 a1^T in kernel coordinates as (sxx, sxy, syy, det Sigma_q):
+// the columns a0, a1 are those of the factor F (f00, f10; 0, f11) turned by rot and scaled by
+// inv_scale (the impulse's frame, as q). det = (a0 x a1)^2: no cancellation.
+vec4 lcsn_impl_footprint_in_kernel(vec2 rot, float inv_scale, float f00, float f10, float f11) {
+    vec2 a0 = vec2((rot.x * f00 + rot.y * f10) * inv_scale, (rot.x * f10 - rot.y * f00) * inv_scale);
+    vec2 a1 = vec2((rot.y * f11) * inv_scale, (rot.x * f11) * inv_scale);
     float cr = a0.x * a1.y - a0.y * a1.x;
-    vec4 sq = vec4(a0.x * a0.x + a1.x * a1.x, a0.x * a0.y + a1.x * a1.y, a0.y * a0.y + a1.y * a1.y, cr * cr);
+    return vec4(a0.x * a0.x + a1.x * a1.x, a0.x * a0.y + a1.x * a1.y, a0.y * a0.y + a1.y * a1.y, cr * cr);
+}
+
+// Filtered kernel value and gradient at q (kernel coordinates): each Gaussian convolved with the
+// footprint sq (lcsn_impl_footprint_in_kernel; lcsn_impl_gaussian_filtered), one
+// Gaussian per iteration as in lcsn_impl_kernel.
+vec3 lcsn_impl_kernel_filtered(int block, int count, vec3 cut, vec2 q, vec4 sq) {
     vec3 s = vec3(0.0, 0.0, 0.0);
     int n = min(count, 64);
     int pair = block;                  // Gaussian i in the LCSN_GAUSS_SIZE vec4 at pair, slot i & 1
     for (int i = 0; i < n; ++i) {
         int odd = i & 1;
-        vec4 gp = lcsn_fetch(pair + 2);
-        vec2 pc = gp.xy;
-        if (odd == 1) {
-            pc = gp.zw;
-        }
-        s = s + lcsn_impl_gaussian_filtered(lcsn_fetch(pair + 0 + odd * (1 - 0)), pc, q, sq, cut);
+        vec2 pc;
+        vec4 ga = lcsn_impl_gaussian(pair, odd, pc);
+        s = s + lcsn_impl_gaussian_filtered(ga, pc, q, sq, cut);
         pair = pair + odd * 3;
     }
     return s;
@@ -1607,11 +1620,8 @@ vec3 lcsn_impl_spot_filtered(int rec, bool spec, ivec2 pcell, vec2 poff, vec3 fs
                         // Compiled out where no layer needs it (feature FILTER_PER_IMPULSE): llvmpipe pays
                         // for code no lane runs, and counts the loop in it against its iteration limit.
                         if (hoisted == 0) {
-                            // The footprint's columns in kernel coordinates.
-                            vec2 a0 = vec2((rot.x * f00 + rot.y * f10) * inv_scale, (rot.x * f10 - rot.y * f00) * inv_scale);
-                            vec2 a1 = vec2((rot.y * f11) * inv_scale, (rot.x * f11) * inv_scale);
                             ivec2 kr = lcsn_impl_kernel_range(p_kernel_table, kernel);
-                            ks = lcsn_impl_kernel_filtered(kr.x, kr.y, p_cut, q, a0, a1);
+                            ks = lcsn_impl_kernel_filtered(kr.x, kr.y, p_cut, q, lcsn_impl_footprint_in_kernel(rot, inv_scale, f00, f10, f11));
                         }
                         s.x = s.x + weight * ks.x;
                         s.y = s.y + weight * (rot.x * ks.y - rot.y * ks.z) * inv_scale;
