@@ -759,6 +759,7 @@ OUTPARAM_RE = re.compile(r"\b(inout|out)\s+([A-Za-z_]\w*)\s+([A-Za-z_]\w*)")
 # a condition whose bound is a literal or the enclosing loop's counter (unrolled by the driver).
 LOOP_RE = re.compile(r"\bfor \(([^;]*);([^;]*);([^)]*)\)")
 LITERAL_BOUND_RE = re.compile(r"<=?\s*(\d+|j)\s*$")
+DO_WHILE_RE = re.compile(r"\}\s*while\s*\((.*)\);")
 
 
 def render_cpp(glsl_text):
@@ -803,6 +804,8 @@ def render_cpp(glsl_text):
         code = re.sub(r"\bhighp\s+", "", code)
         code = LOOP_RE.sub(lambda m: m.group(0) if LITERAL_BOUND_RE.search(m.group(2)) else
                            "for (%s;%s;%s, ++lcsn_loop_iterations)" % (m.group(1), m.group(2), m.group(3)), code)
+        # A bottom-tested loop (do ... while) counts each body it runs, as llvmpipe's limiter does.
+        code = DO_WHILE_RE.sub(lambda m: "} while ((++lcsn_loop_iterations, %s));" % m.group(1), code)
         out.append(code + comment)
     out.append("// The variable of LCSN_SPEC_<name> (nullptr for another name).")
     out.append("inline int* lcsn_spec_variable(const char* name) {")

@@ -104,16 +104,15 @@ uint lcsn_hash(uint x) {
     return x;
 }
 
-// lcsn_cell_seed -- seed of lattice cell `cell` of a layer: the hash chained over x, y and the
-// layer seed (no repetition along an axis before 2^32 cells, unlike Lagae's Morton seed).
+// lcsn_cell_seed -- seed of lattice cell `cell` of a layer: one hash of x * 0x9e3779b9 ^
+// y * 0x85ebca6b ^ the layer seed (each product a bijection of its coordinate: no repetition along
+// an axis before 2^32 cells, unlike Lagae's Morton seed).
 //   cell        lattice cell (int32, reinterpreted as uint32: two's complement)
 //   layer_seed  the layer's seed (lcsn_layer_seed)
 //   returns     the first state of the cell's stream
-//   cost        3 hashes
+//   cost        1 hash, 2 multiplies
 uint lcsn_cell_seed(ivec2 cell, uint layer_seed) {
-    uint h = lcsn_hash(uint(cell.x) ^ uint(-1640531527));
-    h = lcsn_hash(h ^ uint(cell.y));
-    return lcsn_hash(h ^ layer_seed);
+    return lcsn_hash((uint(cell.x) * uint(-1640531527)) ^ (uint(cell.y) * uint(-2048144789)) ^ layer_seed);
 }
 
 // lcsn_layer_seed -- seed of layer `index` of a texture (the packed data already holds it).
@@ -136,24 +135,24 @@ uint lcsn_reseed(uint layer_seed, int offset) {
     return layer_seed ^ lcsn_hash(uint(offset));
 }
 
-// lcsn_rng_next -- one step of the cell stream, PCG-RXS-M-XS 32 (full period 2^32).
+// The word of a stream state (what lcsn_rng_next returns after stepping to it): the state
+// xor-shifted by 16.
+uint lcsn_impl_rng_output(uint state) {
+    return state ^ (state >> uint(16));
+}
+
+// lcsn_rng_next -- one step of the cell stream: a full-period LCG (2^32) whose word is the state
+// xor-shifted by 16. Every consumer reads the top bits, the LCG's good ones (docs/model.md section 7).
 //   state    the stream state (inout), advanced by one LCG step
 //   returns  a 32-bit random word
-//   cost     2 multiplies, 2 shifts
+//   cost     1 multiply-add, 1 xor-shift
 uint lcsn_rng_next(inout uint state) {
     state = state * uint(747796405) + uint(-1403630843);
-    uint word = ((state >> ((state >> uint(28)) + uint(4))) ^ state) * uint(277803737);
-    return (word >> uint(22)) ^ word;
+    return lcsn_impl_rng_output(state);
 }
 
 // k LCG steps of the stream in one multiply-add: state_k = a^k state + c (a^(k-1) + ... + 1) mod 2^32
 // (a = 747796405, c = 2891336453), for the k = 1..7 draws of an impulse.
-
-// The output permutation of PCG-RXS-M-XS 32: the word lcsn_rng_next returns for a stream state.
-uint lcsn_impl_pcg_output(uint state) {
-    uint word = ((state >> ((state >> uint(28)) + uint(4))) ^ state) * uint(277803737);
-    return (word >> uint(22)) ^ word;
-}
 
 // lcsn_u01 -- uniform float in [0, 1) from a random word: the top 24 bits times 2^-24 (exact, never 1).
 //   word     a random word
@@ -364,33 +363,50 @@ vec4 lcsn_impl_gaussian(int pair, int odd, out vec2 pc) {
     return lcsn_fetch(pair + 0 + odd * (1 - 0));
 }
 
+// Gaussian `odd` (0 or 1) of the pair at `pair`, tapered, at q: adds (value, d/dq) to s. The body of
+// lcsn_impl_kernel's loop, written once for its two loop forms.
+void lcsn_impl_kernel_term(int pair, int odd, vec3 cut, vec2 q, inout vec3 s) {
+    vec4 ga = lcsn_fetch(pair + 0 + odd * (1 - 0));
+    vec4 gp = lcsn_fetch(pair + 2);
+    // Gaussian i: (amp, cx, cy, pxx) = ga, (pxy, pyy) = gp.xy (i even) or gp.zw (i odd)
+    vec2 pc = gp.xy;
+    if (odd == 1) {
+        pc = gp.zw;
+    }
+    float ex = q.x - ga.y;
+    float ey = q.y - ga.z;
+    float px = ga.w * ex + pc.x * ey;
+    float py = pc.x * ex + pc.y * ey;
+    float m = ex * px + ey * py;
+    vec2 t = lcsn_impl_taper(ga.x, m, cut);
+    s.x = s.x + t.x;
+    s.y = s.y + t.y * px;
+    s.z = s.z + t.y * py;
+}
+
 // Kernel value and gradient at q (kernel coordinates, layer cells): a sum of tapered Gaussians,
 // value A (exp(-m/2) - alpha + beta m), m = e^T P e, e = q - center, for m < m_max.
 // block: offset of the kernel's Gaussian pairs; count: its Gaussians; cut = (m_max, alpha, beta).
+// Two loop forms over the same terms in the same order: specialised, the count is a compile-time
+// constant and a top-tested loop is unrolled away (a bottom-tested one is not, and then every
+// Gaussian is a dynamically indexed read: 3.5x slower); generic, the loop is tested at the bottom,
+// as llvmpipe runs a top-tested loop's body once more with every lane masked off.
 vec3 lcsn_impl_kernel(int block, int count, vec3 cut, vec2 q) {
     vec3 s = vec3(0.0, 0.0, 0.0);
     int n = min(count, 64);
     int pair = block;                  // Gaussian i in the LCSN_GAUSS_SIZE vec4 at pair, slot i & 1
-    for (int i = 0; i < n; ++i) {
-        int odd = i & 1;
-        // Written out, not lcsn_impl_gaussian: the hottest loop of lcsn_eval, kept as measured.
-        vec4 ga = lcsn_fetch(pair + 0 + odd * (1 - 0));
-        vec4 gp = lcsn_fetch(pair + 2);
-        // Gaussian i: (amp, cx, cy, pxx) = ga, (pxy, pyy) = gp.xy (i even) or gp.zw (i odd)
-        vec2 pc = gp.xy;
-        if (odd == 1) {
-            pc = gp.zw;
+    if (-1 >= 0) {
+        for (int i = 0; i < n; ++i) {
+            lcsn_impl_kernel_term(pair, i & 1, cut, q, s);
+            pair = pair + (i & 1) * 3;
         }
-        float ex = q.x - ga.y;
-        float ey = q.y - ga.z;
-        float px = ga.w * ex + pc.x * ey;
-        float py = pc.x * ex + pc.y * ey;
-        float m = ex * px + ey * py;
-        vec2 t = lcsn_impl_taper(ga.x, m, cut);
-        s.x = s.x + t.x;
-        s.y = s.y + t.y * px;
-        s.z = s.z + t.y * py;
-        pair = pair + odd * 3;
+    } else if (0 < n) {
+        int i = 0;
+        do {
+            lcsn_impl_kernel_term(pair, i & 1, cut, q, s);
+            pair = pair + (i & 1) * 3;
+            i = i + 1;
+        } while (i < n);
     }
     return s;
 }
@@ -449,26 +465,30 @@ float lcsn_impl_density_profile(int src, ivec2 cell, vec2 local) {
     vec2 pp = vec2(float(cell.x) + local.x, float(cell.y) + local.y);   // cell in [0, period)
     float d = sh.x;
     int count = min(int(sh.y), 32);
-    for (int i = 0; i < count; ++i) {
-        int shape = payload + 3 * i;
-        vec4 s0 = lcsn_fetch(shape + 0);  // (kind, center.x, center.y, amplitude)
-        vec4 s1 = lcsn_fetch(shape + 1);   // (inv_size.x, inv_size.y, cos_r, sin_r)
-        float edge0 = lcsn_fetch(shape + 2).x;
-        float dx = pp.x - s0.y;
-        float dy = pp.y - s0.z;
-        dx = dx - per.x * floor(dx / per.x + 0.5);  // nearest periodic image
-        dy = dy - per.y * floor(dy / per.y + 0.5);
-        float rx = s1.z * dx + s1.w * dy;
-        float ry = s1.z * dy - s1.w * dx;
-        int kind = int(s0.x);
-        float t = abs(ry) * s1.x;                                          // stripe (LCSN_SHAPE_STRIPE)
-        if (kind == 0) {
-            t = sqrt(rx * s1.x * rx * s1.x + ry * s1.y * ry * s1.y);      // ellipse
-        }
-        if (kind == 1) {
-            t = max(abs(rx) * s1.x, abs(ry) * s1.y);                       // box
-        }
-        d = d + s0.w * lcsn_impl_shape_falloff(t, edge0);
+    if (0 < count) {
+        int i = 0;
+        do {
+            int shape = payload + 3 * i;
+            vec4 s0 = lcsn_fetch(shape + 0);  // (kind, center.x, center.y, amplitude)
+            vec4 s1 = lcsn_fetch(shape + 1);   // (inv_size.x, inv_size.y, cos_r, sin_r)
+            float edge0 = lcsn_fetch(shape + 2).x;
+            float dx = pp.x - s0.y;
+            float dy = pp.y - s0.z;
+            dx = dx - per.x * floor(dx / per.x + 0.5);  // nearest periodic image
+            dy = dy - per.y * floor(dy / per.y + 0.5);
+            float rx = s1.z * dx + s1.w * dy;
+            float ry = s1.z * dy - s1.w * dx;
+            int kind = int(s0.x);
+            float t = abs(ry) * s1.x;                                          // stripe (LCSN_SHAPE_STRIPE)
+            if (kind == 0) {
+                t = sqrt(rx * s1.x * rx * s1.x + ry * s1.y * ry * s1.y);      // ellipse
+            }
+            if (kind == 1) {
+                t = max(abs(rx) * s1.x, abs(ry) * s1.y);                       // box
+            }
+            d = d + s0.w * lcsn_impl_shape_falloff(t, edge0);
+            i = i + 1;
+        } while (i < count);
     }
     return min(max(d, 0.0), 1.0);
 }
@@ -711,20 +731,24 @@ int lcsn_impl_impulse_count(int p_rec, uint p_seed, int p_cell_size, ivec2 p_per
                 }
             }
         }
-        for (int it = 0; it < steps; ++it) {
-            int mid = min((lo + hi) >> 1, max(p_poisson_size - 1, 0));   // lo, hi >= 0
-            vec4 e = lcsn_fetch(p_poisson_table + (mid >> 1));
-            vec2 hw = e.xy;
-            if ((mid & 1) == 1) {
-                hw = e.zw;
-            }
-            bool le = lcsn_impl_word(hw.x, hw.y) <= word;
-            if (lo < hi && le) {
-                lo = mid + 1;
-            }
-            if (lo < hi && !le) {
-                hi = mid;
-            }
+        if (0 < steps) {
+            int it = 0;
+            do {
+                int mid = min((lo + hi) >> 1, max(p_poisson_size - 1, 0));   // lo, hi >= 0
+                vec4 e = lcsn_fetch(p_poisson_table + (mid >> 1));
+                vec2 hw = e.xy;
+                if ((mid & 1) == 1) {
+                    hw = e.zw;
+                }
+                bool le = lcsn_impl_word(hw.x, hw.y) <= word;
+                if (lo < hi && le) {
+                    lo = mid + 1;
+                }
+                if (lo < hi && !le) {
+                    hi = mid;
+                }
+                it = it + 1;
+            } while (it < steps);
         }
         n = p_poisson_lo + lo;
     }
@@ -758,8 +782,8 @@ int lcsn_impl_cell_kernel(int p_rec, uint p_seed, int p_cell_size, ivec2 p_perio
 // in sub-cell (kx, ky) = (k % s, k / s), or uniform in the impulse window (Poisson; the whole cell
 // gives exactly (ux, uy)).
 vec2 lcsn_impl_impulse_local(int p_rec, uint p_seed, int p_cell_size, ivec2 p_period, float p_support, vec3 p_cut, int p_distribution, int p_subdivisions, float p_jitter, int p_weights, int p_poisson_lo, int p_poisson_size, int p_poisson_table, int p_search_steps, int p_keep, int p_keep_layer, int p_select_mode, int p_select_type, int p_select_layer, ivec2 p_grid, int p_kernels, int p_kernel_table, vec3 p_rotation, vec3 p_scale, vec2 p_rot0, float p_inv_scale0, ivec4 p_lattice, bool p_affine, vec2 p_window_lo, vec2 p_window_span, uint s0, int kx, int ky) {
-    float ux = lcsn_u01(lcsn_impl_pcg_output(s0 * uint(747796405) + uint(-1403630843)));
-    float uy = lcsn_u01(lcsn_impl_pcg_output(s0 * uint(-93469191) + uint(1192405134)));
+    float ux = lcsn_u01(lcsn_impl_rng_output(s0 * uint(747796405) + uint(-1403630843)));
+    float uy = lcsn_u01(lcsn_impl_rng_output(s0 * uint(-93469191) + uint(1192405134)));
     vec2 local = p_window_lo + p_window_span * vec2(ux, uy);
     if (p_distribution == 0) {
         float fs = float(p_subdivisions);
@@ -776,63 +800,71 @@ vec3 lcsn_impl_lrp(int rec, ivec2 pcell, vec2 poff) {
     vec4 sd = lcsn_fetch(rec + 1);
     uint seed = lcsn_reseed(lcsn_impl_word(sd.x, sd.y), 0);
     int nstrata = min(int(kind.w), 16);
-    for (int si = 0; si < nstrata; ++si) {
-        // Each stratum has its own stream (strata sharing a cell size must not get locked phases).
-        uint stratum_seed = seed ^ (uint(si) * uint(-1640531527));
-        int srec = rec + 2 * si;
-        vec4 st = lcsn_fetch(srec + 3);         // (cell_size, period.x, period.y, cosines)
-        vec4 sf = lcsn_fetch(srec + 4);  // (frequency offset, count, 0, 0)
-        int cell_size = int(st.x);
-        ivec2 period = ivec2(int(st.y), int(st.z));
-        int cosines = min(int(st.w), 64);
-        int freqs = int(sf.x);
-        uint nf = uint(int(sf.y));
-        ivec2 cell;
-        vec2 g;
-        lcsn_impl_to_layer(pcell, poff, cell_size, cell, g);
-        float k = float(cell_size);
-        int bx = 0;
-        int by = 0;
-        if (g.x < 0.5) {
-            bx = -1;
-        }
-        if (g.y < 0.5) {
-            by = -1;
-        }
-        // The 2 x 2 nearest cell centres, row by row as the reference visits them.
-        for (int ci = 0; ci < 4; ++ci) {
-            int dx = bx + ci % 2;
-            int dy = by + ci / 2;
-            float tx = g.x - (float(dx) + 0.5);
-            float ty = g.y - (float(dy) + 0.5);
-            float dwx;
-            float dwy;
-            float wx = lcsn_impl_lrp_window(tx, dwx);
-            float wy = lcsn_impl_lrp_window(ty, dwy);
-            float w = wx * wy;
-            if (w != 0.0) {
-                ivec2 wc = lcsn_impl_wrap_cell(ivec2(lcsn_impl_wrap_add(cell.x, dx), lcsn_impl_wrap_add(cell.y, dy)), period);
-                uint rng = lcsn_cell_seed(wc, stratum_seed);
-                float ox = tx * k;   // offset from the cell centre, texture units
-                float oy = ty * k;
-                float sum = 0.0;
-                float dsx = 0.0;
-                float dsy = 0.0;
-                for (int j = 0; j < cosines; ++j) {
-                    vec4 fr = lcsn_fetch(freqs + int(lcsn_rand_index(lcsn_rng_next(rng), nf)));
-                    float phase = 6.28318530717958647692 * lcsn_u01(lcsn_rng_next(rng));
-                    float arg = 6.28318530717958647692 * (fr.x * ox + fr.y * oy) + phase;
-                    float c = cos(arg);
-                    float sn = sin(arg);
-                    sum = sum + fr.z * c;
-                    dsx = dsx - fr.z * sn * 6.28318530717958647692 * fr.x;
-                    dsy = dsy - fr.z * sn * 6.28318530717958647692 * fr.y;
-                }
-                s.x = s.x + w * sum;
-                s.y = s.y + (w * dsx + sum * (dwx * wy) / k);
-                s.z = s.z + (w * dsy + sum * (wx * dwy) / k);
+    if (0 < nstrata) {
+        int si = 0;
+        do {
+            // Each stratum has its own stream (strata sharing a cell size must not get locked phases).
+            uint stratum_seed = seed ^ (uint(si) * uint(-1640531527));
+            int srec = rec + 2 * si;
+            vec4 st = lcsn_fetch(srec + 3);         // (cell_size, period.x, period.y, cosines)
+            vec4 sf = lcsn_fetch(srec + 4);  // (frequency offset, count, 0, 0)
+            int cell_size = int(st.x);
+            ivec2 period = ivec2(int(st.y), int(st.z));
+            int cosines = min(int(st.w), 64);
+            int freqs = int(sf.x);
+            uint nf = uint(int(sf.y));
+            ivec2 cell;
+            vec2 g;
+            lcsn_impl_to_layer(pcell, poff, cell_size, cell, g);
+            float k = float(cell_size);
+            int bx = 0;
+            int by = 0;
+            if (g.x < 0.5) {
+                bx = -1;
             }
-        }
+            if (g.y < 0.5) {
+                by = -1;
+            }
+            // The 2 x 2 nearest cell centres, row by row as the reference visits them.
+            for (int ci = 0; ci < 4; ++ci) {
+                int dx = bx + ci % 2;
+                int dy = by + ci / 2;
+                float tx = g.x - (float(dx) + 0.5);
+                float ty = g.y - (float(dy) + 0.5);
+                float dwx;
+                float dwy;
+                float wx = lcsn_impl_lrp_window(tx, dwx);
+                float wy = lcsn_impl_lrp_window(ty, dwy);
+                float w = wx * wy;
+                if (w != 0.0) {
+                    ivec2 wc = lcsn_impl_wrap_cell(ivec2(lcsn_impl_wrap_add(cell.x, dx), lcsn_impl_wrap_add(cell.y, dy)), period);
+                    uint rng = lcsn_cell_seed(wc, stratum_seed);
+                    float ox = tx * k;   // offset from the cell centre, texture units
+                    float oy = ty * k;
+                    float sum = 0.0;
+                    float dsx = 0.0;
+                    float dsy = 0.0;
+                    if (0 < cosines) {
+                        int j = 0;
+                        do {
+                            vec4 fr = lcsn_fetch(freqs + int(lcsn_rand_index(lcsn_rng_next(rng), nf)));
+                            float phase = 6.28318530717958647692 * lcsn_u01(lcsn_rng_next(rng));
+                            float arg = 6.28318530717958647692 * (fr.x * ox + fr.y * oy) + phase;
+                            float c = cos(arg);
+                            float sn = sin(arg);
+                            sum = sum + fr.z * c;
+                            dsx = dsx - fr.z * sn * 6.28318530717958647692 * fr.x;
+                            dsy = dsy - fr.z * sn * 6.28318530717958647692 * fr.y;
+                            j = j + 1;
+                        } while (j < cosines);
+                    }
+                    s.x = s.x + w * sum;
+                    s.y = s.y + (w * dsx + sum * (dwx * wy) / k);
+                    s.z = s.z + (w * dsy + sum * (wx * dwy) / k);
+                }
+            }
+            si = si + 1;
+        } while (si < nstrata);
     }
     return s;
 }
@@ -851,7 +883,7 @@ float lcsn_impl_dlayer_0(int layer, ivec2 pcell, vec2 poff) {
 // Impulse k of lattice cell `cell` (unwrapped) of spot layer p, from the cell stream's state `s0`
 // before the impulse's 7 draws (x, y, weight, keep, kernel, rotation, scale) and its position
 // `local` (drawn by the caller from words 1 and 2: lcsn_impl_impulse_local). Word i is
-// lcsn_impl_pcg_output(a^i s0 + c_i) (LCSN_PCG_MUL_i, LCSN_PCG_ADD_i): only the words the layer
+// lcsn_impl_rng_output(a^i s0 + c_i) (LCSN_LCG_MUL_i, LCSN_LCG_ADD_i): only the words the layer
 // uses pay the output permutation, and the stream is bit for bit the reference's.
 // Outputs: weight (0 = dropped by the density test), kernel index, (cos, sin) of the rotation and
 // 1 / scale.
@@ -863,7 +895,7 @@ void lcsn_impl_impulse_0(int p_rec, uint p_seed, int p_cell_size, ivec2 p_period
                           out float weight, out int kernel, out vec2 rot, out float inv_scale) {
     weight = 1.0;                                          // constant
     if (p_weights != 3) {
-        uint w_weight = lcsn_impl_pcg_output(s0 * uint(-895109107) + uint(568162667));
+        uint w_weight = lcsn_impl_rng_output(s0 * uint(-895109107) + uint(568162667));
         if (p_weights == 0) {
             weight = 2.0 * lcsn_u01(w_weight) - 1.0;      // signed uniform [-1, 1)
         }
@@ -883,13 +915,13 @@ void lcsn_impl_impulse_0(int p_rec, uint p_seed, int p_cell_size, ivec2 p_period
         if (p_keep != 4) {
             d = lcsn_impl_density_local(p_keep, p_rec + 9, dcell.xy, local);
         }
-        if (!(lcsn_u01(lcsn_impl_pcg_output(s0 * uint(-2094846927) + uint(878960812))) < d)) {
+        if (!(lcsn_u01(lcsn_impl_rng_output(s0 * uint(-2094846927) + uint(878960812))) < d)) {
             weight = 0.0;
         }
     }
     kernel = cell_kernel;                                  // select mode cell: per cell (lcsn_impl_cell_kernel)
     if (p_select_mode == 1) {
-        kernel = int(lcsn_rand_index(lcsn_impl_pcg_output(s0 * uint(-1319434843) + uint(-696510303)), uint(p_kernels)));
+        kernel = int(lcsn_rand_index(lcsn_impl_rng_output(s0 * uint(-1319434843) + uint(-696510303)), uint(p_kernels)));
     }
     if (p_select_mode == 2) {
         float ds = dl.y;
@@ -897,7 +929,7 @@ void lcsn_impl_impulse_0(int p_rec, uint p_seed, int p_cell_size, ivec2 p_period
             ds = lcsn_impl_density_local(p_select_type, p_rec + 12, dcell.zw, local);
         }
         kernel = 1;
-        if (lcsn_u01(lcsn_impl_pcg_output(s0 * uint(-1319434843) + uint(-696510303))) < ds) {
+        if (lcsn_u01(lcsn_impl_rng_output(s0 * uint(-1319434843) + uint(-696510303))) < ds) {
             kernel = 0;
         }
     }
@@ -905,7 +937,7 @@ void lcsn_impl_impulse_0(int p_rec, uint p_seed, int p_cell_size, ivec2 p_period
     if (p_rotation.y != 0.0) {
         float tr = dl.z;
         if (p_rotation.z < 0.0) {
-            tr = lcsn_u01(lcsn_impl_pcg_output(s0 * uint(1226092713) + uint(-1185379366)));
+            tr = lcsn_u01(lcsn_impl_rng_output(s0 * uint(1226092713) + uint(-1185379366)));
         }
         float theta = p_rotation.x + p_rotation.y * tr;
         rot = vec2(cos(theta), sin(theta));
@@ -914,7 +946,7 @@ void lcsn_impl_impulse_0(int p_rec, uint p_seed, int p_cell_size, ivec2 p_period
     if (p_scale.y != 0.0) {
         float ts = dl.w;
         if (p_scale.z < 0.0) {
-            ts = lcsn_u01(lcsn_impl_pcg_output(s0 * uint(371291773) + uint(457671207)));
+            ts = lcsn_u01(lcsn_impl_rng_output(s0 * uint(371291773) + uint(457671207)));
         }
         inv_scale = 1.0 / (p_scale.x + p_scale.y * ts);
     }
@@ -1006,53 +1038,60 @@ vec3 lcsn_impl_spot_0(int rec, bool spec, ivec2 pcell, vec2 poff) {
             // Jittered: impulse k sits in sub-cell (kx, ky) = (k % s, k / s), kept as two counters.
             int kx = 0;
             int ky = 0;
-            for (int k = 0; k < n; ++k) {
-                vec2 local = lcsn_impl_impulse_local(p_rec, p_seed, p_cell_size, p_period, p_support, p_cut, p_distribution, p_subdivisions, p_jitter, p_weights, p_poisson_lo, p_poisson_size, p_poisson_table, p_search_steps, p_keep, p_keep_layer, p_select_mode, p_select_type, p_select_layer, p_grid, p_kernels, p_kernel_table, p_rotation, p_scale, p_rot0, p_inv_scale0, p_lattice, p_affine, p_window_lo, p_window_span, rng, kx, ky);
-                float ddx = g.x - (float(dx) + local.x);
-                float ddy = g.y - (float(dy) + local.y);
-                bool in_reach = ddx * ddx + ddy * ddy < r2;
-                // Kernel choice by a density layer, the impulse's frame fixed (rotation and scale
-                // ranges 0): the layer (a whole spot evaluation per impulse) is read only where one of
-                // the two kernels reaches the point; elsewhere either choice adds exact zeros. Not for
-                // profile or image densities: there the test costs more than the read it saves (fig8
-                // baked: 0.87x to 0.9x; exact: 2.1x to 2.3x faster).
-                if (in_reach && p_select_mode == 2 && p_select_type == 4 && p_rotation.y == 0.0 && p_scale.y == 0.0) {
-                    vec2 q0 = vec2((p_rot0.x * ddx + p_rot0.y * ddy) * p_inv_scale0, (p_rot0.x * ddy - p_rot0.y * ddx) * p_inv_scale0);
-                    ivec2 kr0 = lcsn_impl_kernel_range(p_kernel_table, 0);
-                    ivec2 kr1 = lcsn_impl_kernel_range(p_kernel_table, 1);
-                    in_reach = lcsn_impl_kernel_reaches(kr0.x, kr0.y, p_cut, q0) || lcsn_impl_kernel_reaches(kr1.x, kr1.y, p_cut, q0);
-                }
-                // Specialised without density tests or density layers: no branch (the impulse's work
-                // is a few words, and past the support its Gaussians give exact zeros).
-                if (in_reach || (-1 >= 0 && 1 == 0 && -1 == 0 && -1 >= 0 && -1 != 2)) {
-                    float weight;
-                    int kernel;
-                    vec2 rot;
-                    float inv_scale;
-                    lcsn_impl_impulse_0(p_rec, p_seed, p_cell_size, p_period, p_support, p_cut, p_distribution, p_subdivisions, p_jitter, p_weights, p_poisson_lo, p_poisson_size, p_poisson_table, p_search_steps, p_keep, p_keep_layer, p_select_mode, p_select_type, p_select_layer, p_grid, p_kernels, p_kernel_table, p_rotation, p_scale, p_rot0, p_inv_scale0, p_lattice, p_affine, p_window_lo, p_window_span, c, dcell, cell_kernel, rng, local, weight, kernel, rot, inv_scale);
-                    if (weight != 0.0 || (-1 >= 0 && 1 == 0 && -1 == 0 && -1 >= 0 && -1 != 2)) {
-                        vec2 q = vec2((rot.x * ddx + rot.y * ddy) * inv_scale, (rot.x * ddy - rot.y * ddx) * inv_scale);
-                        vec3 ks = vec3(0.0, 0.0, 0.0);
-                        // Compiled out where no output layer needs it (feature KERNEL_PER_IMPULSE):
-                        // llvmpipe pays for code no lane runs.
-                        if (hoisted == 0) {
-                            if (p_kernels == 1) {
-                                kernel = 0;    // the only index a one-kernel bank has: compile-time when specialised
-                            }
-                            ivec2 kr = lcsn_impl_kernel_range(p_kernel_table, kernel);
-                            ks = lcsn_impl_kernel(kr.x, kr.y, p_cut, q);
-                        }
-                        s.x = s.x + weight * ks.x;
-                        s.y = s.y + weight * (rot.x * ks.y - rot.y * ks.z) * inv_scale;
-                        s.z = s.z + weight * (rot.y * ks.y + rot.x * ks.z) * inv_scale;
+            // Bottom-tested: llvmpipe runs a loop's body until no lane is left, so a top-tested
+            // loop of n trips runs it n + 1 times (the last with every lane masked off); a
+            // do-while runs it max(n, 1) times. The impulses and their order are unchanged.
+            if (n > 0) {
+                int k = 0;
+                do {
+                    vec2 local = lcsn_impl_impulse_local(p_rec, p_seed, p_cell_size, p_period, p_support, p_cut, p_distribution, p_subdivisions, p_jitter, p_weights, p_poisson_lo, p_poisson_size, p_poisson_table, p_search_steps, p_keep, p_keep_layer, p_select_mode, p_select_type, p_select_layer, p_grid, p_kernels, p_kernel_table, p_rotation, p_scale, p_rot0, p_inv_scale0, p_lattice, p_affine, p_window_lo, p_window_span, rng, kx, ky);
+                    float ddx = g.x - (float(dx) + local.x);
+                    float ddy = g.y - (float(dy) + local.y);
+                    bool in_reach = ddx * ddx + ddy * ddy < r2;
+                    // Kernel choice by a density layer, the impulse's frame fixed (rotation and scale
+                    // ranges 0): the layer (a whole spot evaluation per impulse) is read only where one of
+                    // the two kernels reaches the point; elsewhere either choice adds exact zeros. Not for
+                    // profile or image densities: there the test costs more than the read it saves (fig8
+                    // baked: 0.87x to 0.9x; exact: 2.1x to 2.3x faster).
+                    if (in_reach && p_select_mode == 2 && p_select_type == 4 && p_rotation.y == 0.0 && p_scale.y == 0.0) {
+                        vec2 q0 = vec2((p_rot0.x * ddx + p_rot0.y * ddy) * p_inv_scale0, (p_rot0.x * ddy - p_rot0.y * ddx) * p_inv_scale0);
+                        ivec2 kr0 = lcsn_impl_kernel_range(p_kernel_table, 0);
+                        ivec2 kr1 = lcsn_impl_kernel_range(p_kernel_table, 1);
+                        in_reach = lcsn_impl_kernel_reaches(kr0.x, kr0.y, p_cut, q0) || lcsn_impl_kernel_reaches(kr1.x, kr1.y, p_cut, q0);
                     }
-                }
-                rng = rng * uint(371291773) + uint(457671207);    // the impulse's 7 draws in one step
-                kx = kx + 1;
-                if (kx == p_subdivisions) {
-                    kx = 0;
-                    ky = ky + 1;
-                }
+                    // Specialised without density tests or density layers: no branch (the impulse's work
+                    // is a few words, and past the support its Gaussians give exact zeros).
+                    if (in_reach || (-1 >= 0 && 1 == 0 && -1 == 0 && -1 >= 0 && -1 != 2)) {
+                        float weight;
+                        int kernel;
+                        vec2 rot;
+                        float inv_scale;
+                        lcsn_impl_impulse_0(p_rec, p_seed, p_cell_size, p_period, p_support, p_cut, p_distribution, p_subdivisions, p_jitter, p_weights, p_poisson_lo, p_poisson_size, p_poisson_table, p_search_steps, p_keep, p_keep_layer, p_select_mode, p_select_type, p_select_layer, p_grid, p_kernels, p_kernel_table, p_rotation, p_scale, p_rot0, p_inv_scale0, p_lattice, p_affine, p_window_lo, p_window_span, c, dcell, cell_kernel, rng, local, weight, kernel, rot, inv_scale);
+                        if (weight != 0.0 || (-1 >= 0 && 1 == 0 && -1 == 0 && -1 >= 0 && -1 != 2)) {
+                            vec2 q = vec2((rot.x * ddx + rot.y * ddy) * inv_scale, (rot.x * ddy - rot.y * ddx) * inv_scale);
+                            vec3 ks = vec3(0.0, 0.0, 0.0);
+                            // Compiled out where no output layer needs it (feature KERNEL_PER_IMPULSE):
+                            // llvmpipe pays for code no lane runs.
+                            if (hoisted == 0) {
+                                if (p_kernels == 1) {
+                                    kernel = 0;    // the only index a one-kernel bank has: compile-time when specialised
+                                }
+                                ivec2 kr = lcsn_impl_kernel_range(p_kernel_table, kernel);
+                                ks = lcsn_impl_kernel(kr.x, kr.y, p_cut, q);
+                            }
+                            s.x = s.x + weight * ks.x;
+                            s.y = s.y + weight * (rot.x * ks.y - rot.y * ks.z) * inv_scale;
+                            s.z = s.z + weight * (rot.y * ks.y + rot.x * ks.z) * inv_scale;
+                        }
+                    }
+                    rng = rng * uint(371291773) + uint(457671207);    // the impulse's 7 draws in one step
+                    kx = kx + 1;
+                    if (kx == p_subdivisions) {
+                        kx = 0;
+                        ky = ky + 1;
+                    }
+                    k = k + 1;
+                } while (k < n);
             }
         }
         wy = lcsn_impl_wrap_add(wy, 1);
@@ -1099,7 +1138,7 @@ float lcsn_impl_dlayer_1(int layer, ivec2 pcell, vec2 poff) {
 // Impulse k of lattice cell `cell` (unwrapped) of spot layer p, from the cell stream's state `s0`
 // before the impulse's 7 draws (x, y, weight, keep, kernel, rotation, scale) and its position
 // `local` (drawn by the caller from words 1 and 2: lcsn_impl_impulse_local). Word i is
-// lcsn_impl_pcg_output(a^i s0 + c_i) (LCSN_PCG_MUL_i, LCSN_PCG_ADD_i): only the words the layer
+// lcsn_impl_rng_output(a^i s0 + c_i) (LCSN_LCG_MUL_i, LCSN_LCG_ADD_i): only the words the layer
 // uses pay the output permutation, and the stream is bit for bit the reference's.
 // Outputs: weight (0 = dropped by the density test), kernel index, (cos, sin) of the rotation and
 // 1 / scale.
@@ -1111,7 +1150,7 @@ void lcsn_impl_impulse_1(int p_rec, uint p_seed, int p_cell_size, ivec2 p_period
                           out float weight, out int kernel, out vec2 rot, out float inv_scale) {
     weight = 1.0;                                          // constant
     if (p_weights != 3) {
-        uint w_weight = lcsn_impl_pcg_output(s0 * uint(-895109107) + uint(568162667));
+        uint w_weight = lcsn_impl_rng_output(s0 * uint(-895109107) + uint(568162667));
         if (p_weights == 0) {
             weight = 2.0 * lcsn_u01(w_weight) - 1.0;      // signed uniform [-1, 1)
         }
@@ -1165,13 +1204,13 @@ void lcsn_impl_impulse_1(int p_rec, uint p_seed, int p_cell_size, ivec2 p_period
         if (p_keep != 4) {
             d = lcsn_impl_density_local(p_keep, p_rec + 9, dcell.xy, local);
         }
-        if (!(lcsn_u01(lcsn_impl_pcg_output(s0 * uint(-2094846927) + uint(878960812))) < d)) {
+        if (!(lcsn_u01(lcsn_impl_rng_output(s0 * uint(-2094846927) + uint(878960812))) < d)) {
             weight = 0.0;
         }
     }
     kernel = cell_kernel;                                  // select mode cell: per cell (lcsn_impl_cell_kernel)
     if (p_select_mode == 1) {
-        kernel = int(lcsn_rand_index(lcsn_impl_pcg_output(s0 * uint(-1319434843) + uint(-696510303)), uint(p_kernels)));
+        kernel = int(lcsn_rand_index(lcsn_impl_rng_output(s0 * uint(-1319434843) + uint(-696510303)), uint(p_kernels)));
     }
     if (p_select_mode == 2) {
         float ds = dl.y;
@@ -1179,7 +1218,7 @@ void lcsn_impl_impulse_1(int p_rec, uint p_seed, int p_cell_size, ivec2 p_period
             ds = lcsn_impl_density_local(p_select_type, p_rec + 12, dcell.zw, local);
         }
         kernel = 1;
-        if (lcsn_u01(lcsn_impl_pcg_output(s0 * uint(-1319434843) + uint(-696510303))) < ds) {
+        if (lcsn_u01(lcsn_impl_rng_output(s0 * uint(-1319434843) + uint(-696510303))) < ds) {
             kernel = 0;
         }
     }
@@ -1187,7 +1226,7 @@ void lcsn_impl_impulse_1(int p_rec, uint p_seed, int p_cell_size, ivec2 p_period
     if (p_rotation.y != 0.0) {
         float tr = dl.z;
         if (p_rotation.z < 0.0) {
-            tr = lcsn_u01(lcsn_impl_pcg_output(s0 * uint(1226092713) + uint(-1185379366)));
+            tr = lcsn_u01(lcsn_impl_rng_output(s0 * uint(1226092713) + uint(-1185379366)));
         }
         float theta = p_rotation.x + p_rotation.y * tr;
         rot = vec2(cos(theta), sin(theta));
@@ -1196,7 +1235,7 @@ void lcsn_impl_impulse_1(int p_rec, uint p_seed, int p_cell_size, ivec2 p_period
     if (p_scale.y != 0.0) {
         float ts = dl.w;
         if (p_scale.z < 0.0) {
-            ts = lcsn_u01(lcsn_impl_pcg_output(s0 * uint(371291773) + uint(457671207)));
+            ts = lcsn_u01(lcsn_impl_rng_output(s0 * uint(371291773) + uint(457671207)));
         }
         inv_scale = 1.0 / (p_scale.x + p_scale.y * ts);
     }
@@ -1288,53 +1327,60 @@ vec3 lcsn_impl_spot_1(int rec, bool spec, ivec2 pcell, vec2 poff) {
             // Jittered: impulse k sits in sub-cell (kx, ky) = (k % s, k / s), kept as two counters.
             int kx = 0;
             int ky = 0;
-            for (int k = 0; k < n; ++k) {
-                vec2 local = lcsn_impl_impulse_local(p_rec, p_seed, p_cell_size, p_period, p_support, p_cut, p_distribution, p_subdivisions, p_jitter, p_weights, p_poisson_lo, p_poisson_size, p_poisson_table, p_search_steps, p_keep, p_keep_layer, p_select_mode, p_select_type, p_select_layer, p_grid, p_kernels, p_kernel_table, p_rotation, p_scale, p_rot0, p_inv_scale0, p_lattice, p_affine, p_window_lo, p_window_span, rng, kx, ky);
-                float ddx = g.x - (float(dx) + local.x);
-                float ddy = g.y - (float(dy) + local.y);
-                bool in_reach = ddx * ddx + ddy * ddy < r2;
-                // Kernel choice by a density layer, the impulse's frame fixed (rotation and scale
-                // ranges 0): the layer (a whole spot evaluation per impulse) is read only where one of
-                // the two kernels reaches the point; elsewhere either choice adds exact zeros. Not for
-                // profile or image densities: there the test costs more than the read it saves (fig8
-                // baked: 0.87x to 0.9x; exact: 2.1x to 2.3x faster).
-                if (in_reach && p_select_mode == 2 && p_select_type == 4 && p_rotation.y == 0.0 && p_scale.y == 0.0) {
-                    vec2 q0 = vec2((p_rot0.x * ddx + p_rot0.y * ddy) * p_inv_scale0, (p_rot0.x * ddy - p_rot0.y * ddx) * p_inv_scale0);
-                    ivec2 kr0 = lcsn_impl_kernel_range(p_kernel_table, 0);
-                    ivec2 kr1 = lcsn_impl_kernel_range(p_kernel_table, 1);
-                    in_reach = lcsn_impl_kernel_reaches(kr0.x, kr0.y, p_cut, q0) || lcsn_impl_kernel_reaches(kr1.x, kr1.y, p_cut, q0);
-                }
-                // Specialised without density tests or density layers: no branch (the impulse's work
-                // is a few words, and past the support its Gaussians give exact zeros).
-                if (in_reach || (-1 >= 0 && 1 == 0 && -1 == 0 && -1 >= 0 && -1 != 2)) {
-                    float weight;
-                    int kernel;
-                    vec2 rot;
-                    float inv_scale;
-                    lcsn_impl_impulse_1(p_rec, p_seed, p_cell_size, p_period, p_support, p_cut, p_distribution, p_subdivisions, p_jitter, p_weights, p_poisson_lo, p_poisson_size, p_poisson_table, p_search_steps, p_keep, p_keep_layer, p_select_mode, p_select_type, p_select_layer, p_grid, p_kernels, p_kernel_table, p_rotation, p_scale, p_rot0, p_inv_scale0, p_lattice, p_affine, p_window_lo, p_window_span, c, dcell, cell_kernel, rng, local, weight, kernel, rot, inv_scale);
-                    if (weight != 0.0 || (-1 >= 0 && 1 == 0 && -1 == 0 && -1 >= 0 && -1 != 2)) {
-                        vec2 q = vec2((rot.x * ddx + rot.y * ddy) * inv_scale, (rot.x * ddy - rot.y * ddx) * inv_scale);
-                        vec3 ks = vec3(0.0, 0.0, 0.0);
-                        // Compiled out where no output layer needs it (feature KERNEL_PER_IMPULSE):
-                        // llvmpipe pays for code no lane runs.
-                        if (hoisted == 0) {
-                            if (p_kernels == 1) {
-                                kernel = 0;    // the only index a one-kernel bank has: compile-time when specialised
-                            }
-                            ivec2 kr = lcsn_impl_kernel_range(p_kernel_table, kernel);
-                            ks = lcsn_impl_kernel(kr.x, kr.y, p_cut, q);
-                        }
-                        s.x = s.x + weight * ks.x;
-                        s.y = s.y + weight * (rot.x * ks.y - rot.y * ks.z) * inv_scale;
-                        s.z = s.z + weight * (rot.y * ks.y + rot.x * ks.z) * inv_scale;
+            // Bottom-tested: llvmpipe runs a loop's body until no lane is left, so a top-tested
+            // loop of n trips runs it n + 1 times (the last with every lane masked off); a
+            // do-while runs it max(n, 1) times. The impulses and their order are unchanged.
+            if (n > 0) {
+                int k = 0;
+                do {
+                    vec2 local = lcsn_impl_impulse_local(p_rec, p_seed, p_cell_size, p_period, p_support, p_cut, p_distribution, p_subdivisions, p_jitter, p_weights, p_poisson_lo, p_poisson_size, p_poisson_table, p_search_steps, p_keep, p_keep_layer, p_select_mode, p_select_type, p_select_layer, p_grid, p_kernels, p_kernel_table, p_rotation, p_scale, p_rot0, p_inv_scale0, p_lattice, p_affine, p_window_lo, p_window_span, rng, kx, ky);
+                    float ddx = g.x - (float(dx) + local.x);
+                    float ddy = g.y - (float(dy) + local.y);
+                    bool in_reach = ddx * ddx + ddy * ddy < r2;
+                    // Kernel choice by a density layer, the impulse's frame fixed (rotation and scale
+                    // ranges 0): the layer (a whole spot evaluation per impulse) is read only where one of
+                    // the two kernels reaches the point; elsewhere either choice adds exact zeros. Not for
+                    // profile or image densities: there the test costs more than the read it saves (fig8
+                    // baked: 0.87x to 0.9x; exact: 2.1x to 2.3x faster).
+                    if (in_reach && p_select_mode == 2 && p_select_type == 4 && p_rotation.y == 0.0 && p_scale.y == 0.0) {
+                        vec2 q0 = vec2((p_rot0.x * ddx + p_rot0.y * ddy) * p_inv_scale0, (p_rot0.x * ddy - p_rot0.y * ddx) * p_inv_scale0);
+                        ivec2 kr0 = lcsn_impl_kernel_range(p_kernel_table, 0);
+                        ivec2 kr1 = lcsn_impl_kernel_range(p_kernel_table, 1);
+                        in_reach = lcsn_impl_kernel_reaches(kr0.x, kr0.y, p_cut, q0) || lcsn_impl_kernel_reaches(kr1.x, kr1.y, p_cut, q0);
                     }
-                }
-                rng = rng * uint(371291773) + uint(457671207);    // the impulse's 7 draws in one step
-                kx = kx + 1;
-                if (kx == p_subdivisions) {
-                    kx = 0;
-                    ky = ky + 1;
-                }
+                    // Specialised without density tests or density layers: no branch (the impulse's work
+                    // is a few words, and past the support its Gaussians give exact zeros).
+                    if (in_reach || (-1 >= 0 && 1 == 0 && -1 == 0 && -1 >= 0 && -1 != 2)) {
+                        float weight;
+                        int kernel;
+                        vec2 rot;
+                        float inv_scale;
+                        lcsn_impl_impulse_1(p_rec, p_seed, p_cell_size, p_period, p_support, p_cut, p_distribution, p_subdivisions, p_jitter, p_weights, p_poisson_lo, p_poisson_size, p_poisson_table, p_search_steps, p_keep, p_keep_layer, p_select_mode, p_select_type, p_select_layer, p_grid, p_kernels, p_kernel_table, p_rotation, p_scale, p_rot0, p_inv_scale0, p_lattice, p_affine, p_window_lo, p_window_span, c, dcell, cell_kernel, rng, local, weight, kernel, rot, inv_scale);
+                        if (weight != 0.0 || (-1 >= 0 && 1 == 0 && -1 == 0 && -1 >= 0 && -1 != 2)) {
+                            vec2 q = vec2((rot.x * ddx + rot.y * ddy) * inv_scale, (rot.x * ddy - rot.y * ddx) * inv_scale);
+                            vec3 ks = vec3(0.0, 0.0, 0.0);
+                            // Compiled out where no output layer needs it (feature KERNEL_PER_IMPULSE):
+                            // llvmpipe pays for code no lane runs.
+                            if (hoisted == 0) {
+                                if (p_kernels == 1) {
+                                    kernel = 0;    // the only index a one-kernel bank has: compile-time when specialised
+                                }
+                                ivec2 kr = lcsn_impl_kernel_range(p_kernel_table, kernel);
+                                ks = lcsn_impl_kernel(kr.x, kr.y, p_cut, q);
+                            }
+                            s.x = s.x + weight * ks.x;
+                            s.y = s.y + weight * (rot.x * ks.y - rot.y * ks.z) * inv_scale;
+                            s.z = s.z + weight * (rot.y * ks.y + rot.x * ks.z) * inv_scale;
+                        }
+                    }
+                    rng = rng * uint(371291773) + uint(457671207);    // the impulse's 7 draws in one step
+                    kx = kx + 1;
+                    if (kx == p_subdivisions) {
+                        kx = 0;
+                        ky = ky + 1;
+                    }
+                    k = k + 1;
+                } while (k < n);
             }
         }
         wy = lcsn_impl_wrap_add(wy, 1);
@@ -1604,36 +1650,43 @@ vec3 lcsn_impl_spot_filtered(int rec, bool spec, ivec2 pcell, vec2 poff, vec3 fs
             }
             int kx = 0;
             int ky = 0;
-            for (int k = 0; k < n; ++k) {
-                vec2 local = lcsn_impl_impulse_local(p_rec, p_seed, p_cell_size, p_period, p_support, p_cut, p_distribution, p_subdivisions, p_jitter, p_weights, p_poisson_lo, p_poisson_size, p_poisson_table, p_search_steps, p_keep, p_keep_layer, p_select_mode, p_select_type, p_select_layer, p_grid, p_kernels, p_kernel_table, p_rotation, p_scale, p_rot0, p_inv_scale0, p_lattice, p_affine, p_window_lo, p_window_span, rng, kx, ky);
-                float ddx = g.x - (float(dx) + local.x);
-                float ddy = g.y - (float(dy) + local.y);
-                if (ddx * ddx + ddy * ddy < rf2) {
-                    float weight;
-                    int kernel;
-                    vec2 rot;
-                    float inv_scale;
-                    lcsn_impl_impulse_1(p_rec, p_seed, p_cell_size, p_period, p_support, p_cut, p_distribution, p_subdivisions, p_jitter, p_weights, p_poisson_lo, p_poisson_size, p_poisson_table, p_search_steps, p_keep, p_keep_layer, p_select_mode, p_select_type, p_select_layer, p_grid, p_kernels, p_kernel_table, p_rotation, p_scale, p_rot0, p_inv_scale0, p_lattice, p_affine, p_window_lo, p_window_span, c, dcell, cell_kernel, rng, local, weight, kernel, rot, inv_scale);
-                    if (weight != 0.0) {
-                        vec2 q = vec2((rot.x * ddx + rot.y * ddy) * inv_scale, (rot.x * ddy - rot.y * ddx) * inv_scale);
-                        vec3 ks = vec3(0.0, 0.0, 0.0);
-                        // Compiled out where no layer needs it (feature FILTER_PER_IMPULSE): llvmpipe pays
-                        // for code no lane runs, and counts the loop in it against its iteration limit.
-                        if (hoisted == 0) {
-                            ivec2 kr = lcsn_impl_kernel_range(p_kernel_table, kernel);
-                            ks = lcsn_impl_kernel_filtered(kr.x, kr.y, p_cut, q, lcsn_impl_footprint_in_kernel(rot, inv_scale, f00, f10, f11));
+            // Bottom-tested: llvmpipe runs a loop's body until no lane is left, so a top-tested
+            // loop of n trips runs it n + 1 times (the last with every lane masked off); a
+            // do-while runs it max(n, 1) times. The impulses and their order are unchanged.
+            if (n > 0) {
+                int k = 0;
+                do {
+                    vec2 local = lcsn_impl_impulse_local(p_rec, p_seed, p_cell_size, p_period, p_support, p_cut, p_distribution, p_subdivisions, p_jitter, p_weights, p_poisson_lo, p_poisson_size, p_poisson_table, p_search_steps, p_keep, p_keep_layer, p_select_mode, p_select_type, p_select_layer, p_grid, p_kernels, p_kernel_table, p_rotation, p_scale, p_rot0, p_inv_scale0, p_lattice, p_affine, p_window_lo, p_window_span, rng, kx, ky);
+                    float ddx = g.x - (float(dx) + local.x);
+                    float ddy = g.y - (float(dy) + local.y);
+                    if (ddx * ddx + ddy * ddy < rf2) {
+                        float weight;
+                        int kernel;
+                        vec2 rot;
+                        float inv_scale;
+                        lcsn_impl_impulse_1(p_rec, p_seed, p_cell_size, p_period, p_support, p_cut, p_distribution, p_subdivisions, p_jitter, p_weights, p_poisson_lo, p_poisson_size, p_poisson_table, p_search_steps, p_keep, p_keep_layer, p_select_mode, p_select_type, p_select_layer, p_grid, p_kernels, p_kernel_table, p_rotation, p_scale, p_rot0, p_inv_scale0, p_lattice, p_affine, p_window_lo, p_window_span, c, dcell, cell_kernel, rng, local, weight, kernel, rot, inv_scale);
+                        if (weight != 0.0) {
+                            vec2 q = vec2((rot.x * ddx + rot.y * ddy) * inv_scale, (rot.x * ddy - rot.y * ddx) * inv_scale);
+                            vec3 ks = vec3(0.0, 0.0, 0.0);
+                            // Compiled out where no layer needs it (feature FILTER_PER_IMPULSE): llvmpipe pays
+                            // for code no lane runs, and counts the loop in it against its iteration limit.
+                            if (hoisted == 0) {
+                                ivec2 kr = lcsn_impl_kernel_range(p_kernel_table, kernel);
+                                ks = lcsn_impl_kernel_filtered(kr.x, kr.y, p_cut, q, lcsn_impl_footprint_in_kernel(rot, inv_scale, f00, f10, f11));
+                            }
+                            s.x = s.x + weight * ks.x;
+                            s.y = s.y + weight * (rot.x * ks.y - rot.y * ks.z) * inv_scale;
+                            s.z = s.z + weight * (rot.y * ks.y + rot.x * ks.z) * inv_scale;
                         }
-                        s.x = s.x + weight * ks.x;
-                        s.y = s.y + weight * (rot.x * ks.y - rot.y * ks.z) * inv_scale;
-                        s.z = s.z + weight * (rot.y * ks.y + rot.x * ks.z) * inv_scale;
                     }
-                }
-                rng = rng * uint(371291773) + uint(457671207);    // the impulse's 7 draws in one step
-                kx = kx + 1;
-                if (kx == p_subdivisions) {
-                    kx = 0;
-                    ky = ky + 1;
-                }
+                    rng = rng * uint(371291773) + uint(457671207);    // the impulse's 7 draws in one step
+                    kx = kx + 1;
+                    if (kx == p_subdivisions) {
+                        kx = 0;
+                        ky = ky + 1;
+                    }
+                    k = k + 1;
+                } while (k < n);
             }
         }
         wy = lcsn_impl_wrap_add(wy, 1);
@@ -1689,74 +1742,82 @@ vec3 lcsn_impl_lrp_filtered(int rec, ivec2 pcell, vec2 poff, vec3 fs, vec3 fl) {
     vec4 sd = lcsn_fetch(rec + 1);
     uint seed = lcsn_reseed(lcsn_impl_word(sd.x, sd.y), 0);
     int nstrata = min(int(kind.w), 16);
-    for (int si = 0; si < nstrata; ++si) {
-        uint stratum_seed = seed ^ (uint(si) * uint(-1640531527));
-        int srec = rec + 2 * si;
-        vec4 st = lcsn_fetch(srec + 3);         // (cell_size, period.x, period.y, cosines)
-        vec4 sf = lcsn_fetch(srec + 4);  // (frequency offset, count, min_freq2, 0)
-        int cell_size = int(st.x);
-        float k = float(cell_size);
-        float fmin = max(sqrt(sf.z) - 1.0 / k, 0.0);
-        float t = lcsn_impl_filter_fade(exp(-19.7392088021787172 * fl.y * fmin * fmin));
-        if (t != 0.0) {
-            ivec2 period = ivec2(int(st.y), int(st.z));
-            int cosines = min(int(st.w), 64);
-            int freqs = int(sf.x);
-            uint nf = uint(int(sf.y));
-            ivec2 cell;
-            vec2 g;
-            lcsn_impl_to_layer(pcell, poff, cell_size, cell, g);
-            int bx = 0;
-            int by = 0;
-            if (g.x < 0.5) {
-                bx = -1;
-            }
-            if (g.y < 0.5) {
-                by = -1;
-            }
-            for (int ci = 0; ci < 4; ++ci) {
-                int dx = bx + ci % 2;
-                int dy = by + ci / 2;
-                float tx = g.x - (float(dx) + 0.5);
-                float ty = g.y - (float(dy) + 0.5);
-                float dwx;
-                float dwy;
-                float d2wx;
-                float d2wy;
-                float wx = lcsn_impl_lrp_window2(tx, dwx, d2wx);
-                float wy = lcsn_impl_lrp_window2(ty, dwy, d2wy);
-                float w = wx * wy;
-                if (w != 0.0) {
-                    // grad W and its Hessian, per texture unit.
-                    float gwx = dwx * wy / k;
-                    float gwy = wx * dwy / k;
-                    float hxx = d2wx * wy / (k * k);
-                    float hxy = dwx * dwy / (k * k);
-                    float hyy = wx * d2wy / (k * k);
-                    ivec2 wc = lcsn_impl_wrap_cell(ivec2(lcsn_impl_wrap_add(cell.x, dx), lcsn_impl_wrap_add(cell.y, dy)), period);
-                    uint rng = lcsn_cell_seed(wc, stratum_seed);
-                    float ox = tx * k;
-                    float oy = ty * k;
-                    for (int j = 0; j < cosines; ++j) {
-                        vec4 fr = lcsn_fetch(freqs + int(lcsn_rand_index(lcsn_rng_next(rng), nf)));
-                        float phase = 6.28318530717958647692 * lcsn_u01(lcsn_rng_next(rng));
-                        float vx = 6.28318530717958647692 * (fs.x * fr.x + fs.y * fr.y);
-                        float vy = 6.28318530717958647692 * (fs.y * fr.x + fs.z * fr.y);
-                        float fq = (fr.x * vx + fr.y * vy) / 6.28318530717958647692;   // f^T Sigma_f f
-                        float b = fr.z * t * exp(-19.7392088021787172 * fq);
-                        float arg = 6.28318530717958647692 * (fr.x * ox + fr.y * oy) + phase;
-                        float c = cos(arg);
-                        float sn = sin(arg);
-                        float gv = gwx * vx + gwy * vy;                     // grad W . v
-                        float kx = 6.28318530717958647692 * fr.x;
-                        float ky = 6.28318530717958647692 * fr.y;
-                        s.x = s.x + b * (w * c - gv * sn);
-                        s.y = s.y + b * (gwx * c - w * sn * kx - (hxx * vx + hxy * vy) * sn - gv * c * kx);
-                        s.z = s.z + b * (gwy * c - w * sn * ky - (hxy * vx + hyy * vy) * sn - gv * c * ky);
+    if (0 < nstrata) {
+        int si = 0;
+        do {
+            uint stratum_seed = seed ^ (uint(si) * uint(-1640531527));
+            int srec = rec + 2 * si;
+            vec4 st = lcsn_fetch(srec + 3);         // (cell_size, period.x, period.y, cosines)
+            vec4 sf = lcsn_fetch(srec + 4);  // (frequency offset, count, min_freq2, 0)
+            int cell_size = int(st.x);
+            float k = float(cell_size);
+            float fmin = max(sqrt(sf.z) - 1.0 / k, 0.0);
+            float t = lcsn_impl_filter_fade(exp(-19.7392088021787172 * fl.y * fmin * fmin));
+            if (t != 0.0) {
+                ivec2 period = ivec2(int(st.y), int(st.z));
+                int cosines = min(int(st.w), 64);
+                int freqs = int(sf.x);
+                uint nf = uint(int(sf.y));
+                ivec2 cell;
+                vec2 g;
+                lcsn_impl_to_layer(pcell, poff, cell_size, cell, g);
+                int bx = 0;
+                int by = 0;
+                if (g.x < 0.5) {
+                    bx = -1;
+                }
+                if (g.y < 0.5) {
+                    by = -1;
+                }
+                for (int ci = 0; ci < 4; ++ci) {
+                    int dx = bx + ci % 2;
+                    int dy = by + ci / 2;
+                    float tx = g.x - (float(dx) + 0.5);
+                    float ty = g.y - (float(dy) + 0.5);
+                    float dwx;
+                    float dwy;
+                    float d2wx;
+                    float d2wy;
+                    float wx = lcsn_impl_lrp_window2(tx, dwx, d2wx);
+                    float wy = lcsn_impl_lrp_window2(ty, dwy, d2wy);
+                    float w = wx * wy;
+                    if (w != 0.0) {
+                        // grad W and its Hessian, per texture unit.
+                        float gwx = dwx * wy / k;
+                        float gwy = wx * dwy / k;
+                        float hxx = d2wx * wy / (k * k);
+                        float hxy = dwx * dwy / (k * k);
+                        float hyy = wx * d2wy / (k * k);
+                        ivec2 wc = lcsn_impl_wrap_cell(ivec2(lcsn_impl_wrap_add(cell.x, dx), lcsn_impl_wrap_add(cell.y, dy)), period);
+                        uint rng = lcsn_cell_seed(wc, stratum_seed);
+                        float ox = tx * k;
+                        float oy = ty * k;
+                        if (0 < cosines) {
+                            int j = 0;
+                            do {
+                                vec4 fr = lcsn_fetch(freqs + int(lcsn_rand_index(lcsn_rng_next(rng), nf)));
+                                float phase = 6.28318530717958647692 * lcsn_u01(lcsn_rng_next(rng));
+                                float vx = 6.28318530717958647692 * (fs.x * fr.x + fs.y * fr.y);
+                                float vy = 6.28318530717958647692 * (fs.y * fr.x + fs.z * fr.y);
+                                float fq = (fr.x * vx + fr.y * vy) / 6.28318530717958647692;   // f^T Sigma_f f
+                                float b = fr.z * t * exp(-19.7392088021787172 * fq);
+                                float arg = 6.28318530717958647692 * (fr.x * ox + fr.y * oy) + phase;
+                                float c = cos(arg);
+                                float sn = sin(arg);
+                                float gv = gwx * vx + gwy * vy;                     // grad W . v
+                                float kx = 6.28318530717958647692 * fr.x;
+                                float ky = 6.28318530717958647692 * fr.y;
+                                s.x = s.x + b * (w * c - gv * sn);
+                                s.y = s.y + b * (gwx * c - w * sn * kx - (hxx * vx + hxy * vy) * sn - gv * c * kx);
+                                s.z = s.z + b * (gwy * c - w * sn * ky - (hxy * vx + hyy * vy) * sn - gv * c * ky);
+                                j = j + 1;
+                            } while (j < cosines);
+                        }
                     }
                 }
             }
-        }
+            si = si + 1;
+        } while (si < nstrata);
     }
     return s;
 }
@@ -1833,6 +1894,24 @@ float lcsn_density_layer(int layer, ivec2 cell, vec2 offset) {
     return lcsn_impl_dlayer_1(layer, cell, offset);
 }
 
+// Layer i's share of lcsn_eval: adds its weighted, centred value and gradient to n and grad.
+void lcsn_impl_eval_layer(int i, ivec2 cell, vec2 offset, inout float n, inout vec2 grad) {
+    int rec = lcsn_impl_layer_record(i);
+    vec4 kd = lcsn_fetch(rec + 0);     // (type, role, summed, ...)
+    if (int(kd.z) != 0) {          // summed: an output layer with weight > 0
+        vec4 sd = lcsn_fetch(rec + 1);     // (seed hi, seed lo, mean, stddev)
+        float w = lcsn_fetch(rec + 2).x;   // weight / stddev (Eq. 4 energy normalisation)
+        vec3 raw = vec3(0.0, 0.0, 0.0);
+        if (int(kd.x) == 0) {
+            raw = lcsn_impl_spot_1(rec, true, cell, offset);      // an output layer
+        } else {
+            raw = lcsn_impl_lrp(rec, cell, offset);
+        }
+        n = n + w * (raw.x - sd.z);
+        grad = grad + vec2(w * raw.y, w * raw.z);
+    }
+}
+
 // lcsn_eval -- the texture's output value and gradient at a point given as integer cell + offset.
 //   cell     integer part of the point, texture units; any int32 (cells wrap at 2^32): pass the
 //            integer part of a large-world coordinate here and results keep full precision
@@ -1848,21 +1927,21 @@ vec3 lcsn_eval(ivec2 cell, vec2 offset) {
     int nlayers = lcsn_layer_count();
     float n = 0.0;
     vec2 grad = vec2(0.0, 0.0);
-    for (int i = 0; i < min(nlayers, 16); ++i) {
-        int rec = lcsn_impl_layer_record(i);
-        vec4 kd = lcsn_fetch(rec + 0);     // (type, role, summed, ...)
-        if (int(kd.z) != 0) {          // summed: an output layer with weight > 0
-            vec4 sd = lcsn_fetch(rec + 1);     // (seed hi, seed lo, mean, stddev)
-            float w = lcsn_fetch(rec + 2).x;   // weight / stddev (Eq. 4 energy normalisation)
-            vec3 raw = vec3(0.0, 0.0, 0.0);
-            if (int(kd.x) == 0) {
-                raw = lcsn_impl_spot_1(rec, true, cell, offset);      // an output layer
-            } else {
-                raw = lcsn_impl_lrp(rec, cell, offset);
-            }
-            n = n + w * (raw.x - sd.z);
-            grad = grad + vec2(w * raw.y, w * raw.z);
+    // Two loop forms over the same layers in the same order: specialised, the count is a compile-time
+    // constant and the top-tested loop is unrolled away, so each layer's record reads fold into
+    // constants (a bottom-tested loop is not unrolled); generic, tested at the bottom, as llvmpipe
+    // runs a top-tested loop's body (here a whole layer) once more with every lane masked off.
+    if (-1 >= 0) {
+        for (int i = 0; i < min(nlayers, 16); ++i) {
+            lcsn_impl_eval_layer(i, cell, offset, n, grad);
         }
+    } else if (0 < nlayers) {
+        int layers = min(nlayers, 16);
+        int i = 0;
+        do {
+            lcsn_impl_eval_layer(i, cell, offset, n, grad);
+            i = i + 1;
+        } while (i < layers);
     }
     float value = outp.x + outp.y * n;
     grad = vec2(outp.y * grad.x, outp.y * grad.y);
@@ -1904,6 +1983,33 @@ float lcsn_eval_value_uv(vec2 p) {
     return lcsn_eval_uv(p).x;
 }
 
+// Layer i's share of lcsn_eval_filtered (footprint fs, fl): adds its weighted, centred value and
+// gradient to n and grad.
+void lcsn_impl_eval_layer_filtered(int i, ivec2 cell, vec2 offset, vec3 fs, vec3 fl, inout float n, inout vec2 grad) {
+    int rec = lcsn_impl_layer_record(i);
+    vec4 kd = lcsn_fetch(rec + 0);     // (type, role, summed, cell_size or strata)
+    if (int(kd.z) != 0) {
+        vec4 sd = lcsn_fetch(rec + 1);     // (seed hi, seed lo, mean, stddev)
+        float w = lcsn_fetch(rec + 2).x;   // weight / stddev
+        vec3 raw = vec3(sd.z, 0.0, 0.0);
+        if (int(kd.x) == 0) {
+            float k2 = kd.w * kd.w;
+            vec3 lfs;
+            vec3 lfl;
+            lcsn_impl_lattice_footprint(lcsn_fetch(rec + 15), fs, fl, lfs, lfl);
+            float t = lcsn_impl_filter_fade(lcsn_impl_spot_ratio(lcsn_fetch(rec + 16), lfl.z / (k2 * k2), lfl.y / k2));
+            if (t != 0.0) {        // t == 0: the mean switch, nothing evaluated
+                vec3 fv = lcsn_impl_spot_filtered(rec, true, cell, offset, lfs, lfl);   // an output layer
+                raw = vec3(sd.z + t * (fv.x - sd.z), t * fv.y, t * fv.z);
+            }
+        } else {
+            raw = lcsn_impl_lrp_filtered(rec, cell, offset, fs, fl);
+        }
+        n = n + w * (raw.x - sd.z);
+        grad = grad + vec2(w * raw.y, w * raw.z);
+    }
+}
+
 // lcsn_eval_filtered -- lcsn_eval anti-aliased: the texture convolved with the pixel's footprint,
 // the Gaussian of covariance LCSN_FILTER_SIGMA^2 (dpdx dpdx^T + dpdy dpdy^T) (docs/model.md section
 // 12; the CPU reference is evaluate_filtered). Each spot Gaussian is convolved with it in closed
@@ -1928,29 +2034,21 @@ vec3 lcsn_eval_filtered(ivec2 cell, vec2 offset, vec2 dpdx, vec2 dpdy) {
     int nlayers = lcsn_layer_count();
     float n = 0.0;
     vec2 grad = vec2(0.0, 0.0);
-    for (int i = 0; i < min(nlayers, 16); ++i) {
-        int rec = lcsn_impl_layer_record(i);
-        vec4 kd = lcsn_fetch(rec + 0);     // (type, role, summed, cell_size or strata)
-        if (int(kd.z) != 0) {
-            vec4 sd = lcsn_fetch(rec + 1);     // (seed hi, seed lo, mean, stddev)
-            float w = lcsn_fetch(rec + 2).x;   // weight / stddev
-            vec3 raw = vec3(sd.z, 0.0, 0.0);
-            if (int(kd.x) == 0) {
-                float k2 = kd.w * kd.w;
-                vec3 lfs;
-                vec3 lfl;
-                lcsn_impl_lattice_footprint(lcsn_fetch(rec + 15), fs, fl, lfs, lfl);
-                float t = lcsn_impl_filter_fade(lcsn_impl_spot_ratio(lcsn_fetch(rec + 16), lfl.z / (k2 * k2), lfl.y / k2));
-                if (t != 0.0) {        // t == 0: the mean switch, nothing evaluated
-                    vec3 fv = lcsn_impl_spot_filtered(rec, true, cell, offset, lfs, lfl);   // an output layer
-                    raw = vec3(sd.z + t * (fv.x - sd.z), t * fv.y, t * fv.z);
-                }
-            } else {
-                raw = lcsn_impl_lrp_filtered(rec, cell, offset, fs, fl);
-            }
-            n = n + w * (raw.x - sd.z);
-            grad = grad + vec2(w * raw.y, w * raw.z);
+    // Two loop forms over the same layers in the same order: specialised, the count is a compile-time
+    // constant and the top-tested loop is unrolled away, so each layer's record reads fold into
+    // constants (a bottom-tested loop is not unrolled); generic, tested at the bottom, as llvmpipe
+    // runs a top-tested loop's body (here a whole layer) once more with every lane masked off.
+    if (-1 >= 0) {
+        for (int i = 0; i < min(nlayers, 16); ++i) {
+            lcsn_impl_eval_layer_filtered(i, cell, offset, fs, fl, n, grad);
         }
+    } else if (0 < nlayers) {
+        int layers = min(nlayers, 16);
+        int i = 0;
+        do {
+            lcsn_impl_eval_layer_filtered(i, cell, offset, fs, fl, n, grad);
+            i = i + 1;
+        } while (i < layers);
     }
     float value = outp.x + outp.y * n;
     grad = vec2(outp.y * grad.x, outp.y * grad.y);
@@ -2017,8 +2115,12 @@ vec4 lcsn_impulse(int layer, ivec2 cell, int k, out vec3 transform) {
     int p_rec; uint p_seed; int p_cell_size; ivec2 p_period; float p_support; vec3 p_cut; int p_distribution; int p_subdivisions; float p_jitter; int p_weights; int p_poisson_lo; int p_poisson_size; int p_poisson_table; int p_search_steps; int p_keep; int p_keep_layer; int p_select_mode; int p_select_type; int p_select_layer; ivec2 p_grid; int p_kernels; int p_kernel_table; vec3 p_rotation; vec3 p_scale; vec2 p_rot0; float p_inv_scale0; ivec4 p_lattice; bool p_affine; vec2 p_window_lo; vec2 p_window_span; lcsn_impl_load_spot(rec, lcsn_impl_spec_covers(rec), p_rec, p_seed, p_cell_size, p_period, p_support, p_cut, p_distribution, p_subdivisions, p_jitter, p_weights, p_poisson_lo, p_poisson_size, p_poisson_table, p_search_steps, p_keep, p_keep_layer, p_select_mode, p_select_type, p_select_layer, p_grid, p_kernels, p_kernel_table, p_rotation, p_scale, p_rot0, p_inv_scale0, p_lattice, p_affine, p_window_lo, p_window_span);
     uint rng = lcsn_cell_seed(lcsn_impl_wrap_cell(cell, p_period), p_seed);
     int n = lcsn_impl_impulse_count(p_rec, p_seed, p_cell_size, p_period, p_support, p_cut, p_distribution, p_subdivisions, p_jitter, p_weights, p_poisson_lo, p_poisson_size, p_poisson_table, p_search_steps, p_keep, p_keep_layer, p_select_mode, p_select_type, p_select_layer, p_grid, p_kernels, p_kernel_table, p_rotation, p_scale, p_rot0, p_inv_scale0, p_lattice, p_affine, p_window_lo, p_window_span, rng);
-    for (int j = 0; j < min(k, 512); ++j) {
-        rng = rng * uint(371291773) + uint(457671207);   // skip one impulse (its LCSN_IMPULSE_DRAWS draws)
+    if (0 < min(k, 512)) {
+        int j = 0;
+        do {
+            rng = rng * uint(371291773) + uint(457671207);   // skip one impulse (its LCSN_IMPULSE_DRAWS draws)
+            j = j + 1;
+        } while (j < min(k, 512));
     }
     int s = max(p_subdivisions, 1);
     vec2 local = lcsn_impl_impulse_local(p_rec, p_seed, p_cell_size, p_period, p_support, p_cut, p_distribution, p_subdivisions, p_jitter, p_weights, p_poisson_lo, p_poisson_size, p_poisson_table, p_search_steps, p_keep, p_keep_layer, p_select_mode, p_select_type, p_select_layer, p_grid, p_kernels, p_kernel_table, p_rotation, p_scale, p_rot0, p_inv_scale0, p_lattice, p_affine, p_window_lo, p_window_span, rng, k % s, k / s);

@@ -281,16 +281,15 @@ uint lcsn_hash(uint x) {
     return x;
 }
 
-// lcsn_cell_seed -- seed of lattice cell `cell` of a layer: the hash chained over x, y and the
-// layer seed (no repetition along an axis before 2^32 cells, unlike Lagae's Morton seed).
+// lcsn_cell_seed -- seed of lattice cell `cell` of a layer: one hash of x * 0x9e3779b9 ^
+// y * 0x85ebca6b ^ the layer seed (each product a bijection of its coordinate: no repetition along
+// an axis before 2^32 cells, unlike Lagae's Morton seed).
 //   cell        lattice cell (int32, reinterpreted as uint32: two's complement)
 //   layer_seed  the layer's seed (lcsn_layer_seed)
 //   returns     the first state of the cell's stream
-//   cost        3 hashes
+//   cost        1 hash, 2 multiplies
 uint lcsn_cell_seed(int2 cell, uint layer_seed) {
-    uint h = lcsn_hash(uint(cell.x) ^ 0x9e3779b9u);
-    h = lcsn_hash(h ^ uint(cell.y));
-    return lcsn_hash(h ^ layer_seed);
+    return lcsn_hash((uint(cell.x) * 0x9e3779b9u) ^ (uint(cell.y) * 0x85ebca6bu) ^ layer_seed);
 }
 
 // lcsn_layer_seed -- seed of layer `index` of a texture (the packed data already holds it).
@@ -313,38 +312,38 @@ uint lcsn_reseed(uint layer_seed, int offset) {
     return layer_seed ^ lcsn_hash(uint(offset));
 }
 
-// lcsn_rng_next -- one step of the cell stream, PCG-RXS-M-XS 32 (full period 2^32).
+// The word of a stream state (what lcsn_rng_next returns after stepping to it): the state
+// xor-shifted by 16.
+uint lcsn_impl_rng_output(uint state) {
+    return state ^ (state >> 16u);
+}
+
+// lcsn_rng_next -- one step of the cell stream: a full-period LCG (2^32) whose word is the state
+// xor-shifted by 16. Every consumer reads the top bits, the LCG's good ones (docs/model.md section 7).
 //   state    the stream state (inout), advanced by one LCG step
 //   returns  a 32-bit random word
-//   cost     2 multiplies, 2 shifts
+//   cost     1 multiply-add, 1 xor-shift
 uint lcsn_rng_next(inout uint state) {
     state = state * 747796405u + 2891336453u;
-    uint word = ((state >> ((state >> 28u) + 4u)) ^ state) * 277803737u;
-    return (word >> 22u) ^ word;
+    return lcsn_impl_rng_output(state);
 }
 
 // k LCG steps of the stream in one multiply-add: state_k = a^k state + c (a^(k-1) + ... + 1) mod 2^32
 // (a = 747796405, c = 2891336453), for the k = 1..7 draws of an impulse.
-#define LCSN_PCG_MUL_1 0x2c9277b5u
-#define LCSN_PCG_ADD_1 0xac564b05u
-#define LCSN_PCG_MUL_2 0xfa6dc5f9u
-#define LCSN_PCG_ADD_2 0x4712a88eu
-#define LCSN_PCG_MUL_3 0xcaa5b80du
-#define LCSN_PCG_ADD_3 0x21dd796bu
-#define LCSN_PCG_MUL_4 0x83232c31u
-#define LCSN_PCG_ADD_4 0x3463e0acu
-#define LCSN_PCG_MUL_5 0xb15b05a5u
-#define LCSN_PCG_ADD_5 0xd67c18a1u
-#define LCSN_PCG_MUL_6 0x4914b0a9u
-#define LCSN_PCG_ADD_6 0xb9588bdau
-#define LCSN_PCG_MUL_7 0x1621767du
-#define LCSN_PCG_ADD_7 0x1b478227u
-
-// The output permutation of PCG-RXS-M-XS 32: the word lcsn_rng_next returns for a stream state.
-uint lcsn_impl_pcg_output(uint state) {
-    uint word = ((state >> ((state >> 28u) + 4u)) ^ state) * 277803737u;
-    return (word >> 22u) ^ word;
-}
+#define LCSN_LCG_MUL_1 0x2c9277b5u
+#define LCSN_LCG_ADD_1 0xac564b05u
+#define LCSN_LCG_MUL_2 0xfa6dc5f9u
+#define LCSN_LCG_ADD_2 0x4712a88eu
+#define LCSN_LCG_MUL_3 0xcaa5b80du
+#define LCSN_LCG_ADD_3 0x21dd796bu
+#define LCSN_LCG_MUL_4 0x83232c31u
+#define LCSN_LCG_ADD_4 0x3463e0acu
+#define LCSN_LCG_MUL_5 0xb15b05a5u
+#define LCSN_LCG_ADD_5 0xd67c18a1u
+#define LCSN_LCG_MUL_6 0x4914b0a9u
+#define LCSN_LCG_ADD_6 0xb9588bdau
+#define LCSN_LCG_MUL_7 0x1621767du
+#define LCSN_LCG_ADD_7 0x1b478227u
 
 // lcsn_u01 -- uniform float in [0, 1) from a random word: the top 24 bits times 2^-24 (exact, never 1).
 //   word     a random word
@@ -555,33 +554,50 @@ float4 lcsn_impl_gaussian(int pair, int odd, out float2 pc) {
     return lcsn_fetch(pair + LCSN_GAUSS_FIRST + odd * (LCSN_GAUSS_SECOND - LCSN_GAUSS_FIRST));
 }
 
+// Gaussian `odd` (0 or 1) of the pair at `pair`, tapered, at q: adds (value, d/dq) to s. The body of
+// lcsn_impl_kernel's loop, written once for its two loop forms.
+void lcsn_impl_kernel_term(int pair, int odd, float3 cut, float2 q, inout float3 s) {
+    float4 ga = lcsn_fetch(pair + LCSN_GAUSS_FIRST + odd * (LCSN_GAUSS_SECOND - LCSN_GAUSS_FIRST));
+    float4 gp = lcsn_fetch(pair + LCSN_GAUSS_CROSS);
+    // Gaussian i: (amp, cx, cy, pxx) = ga, (pxy, pyy) = gp.xy (i even) or gp.zw (i odd)
+    float2 pc = gp.xy;
+    if (odd == 1) {
+        pc = gp.zw;
+    }
+    float ex = q.x - ga.y;
+    float ey = q.y - ga.z;
+    float px = ga.w * ex + pc.x * ey;
+    float py = pc.x * ex + pc.y * ey;
+    float m = ex * px + ey * py;
+    float2 t = lcsn_impl_taper(ga.x, m, cut);
+    s.x = s.x + t.x;
+    s.y = s.y + t.y * px;
+    s.z = s.z + t.y * py;
+}
+
 // Kernel value and gradient at q (kernel coordinates, layer cells): a sum of tapered Gaussians,
 // value A (exp(-m/2) - alpha + beta m), m = e^T P e, e = q - center, for m < m_max.
 // block: offset of the kernel's Gaussian pairs; count: its Gaussians; cut = (m_max, alpha, beta).
+// Two loop forms over the same terms in the same order: specialised, the count is a compile-time
+// constant and a top-tested loop is unrolled away (a bottom-tested one is not, and then every
+// Gaussian is a dynamically indexed read: 3.5x slower); generic, the loop is tested at the bottom,
+// as llvmpipe runs a top-tested loop's body once more with every lane masked off.
 float3 lcsn_impl_kernel(int block, int count, float3 cut, float2 q) {
     float3 s = float3(0.0, 0.0, 0.0);
     int n = min(count, LCSN_MAX_GAUSSIANS);
     int pair = block;                  // Gaussian i in the LCSN_GAUSS_SIZE float4 at pair, slot i & 1
-    [loop] for (int i = 0; i < n; ++i) {
-        int odd = i & 1;
-        // Written out, not lcsn_impl_gaussian: the hottest loop of lcsn_eval, kept as measured.
-        float4 ga = lcsn_fetch(pair + LCSN_GAUSS_FIRST + odd * (LCSN_GAUSS_SECOND - LCSN_GAUSS_FIRST));
-        float4 gp = lcsn_fetch(pair + LCSN_GAUSS_CROSS);
-        // Gaussian i: (amp, cx, cy, pxx) = ga, (pxy, pyy) = gp.xy (i even) or gp.zw (i odd)
-        float2 pc = gp.xy;
-        if (odd == 1) {
-            pc = gp.zw;
+    if (LCSN_SPEC_GAUSSIANS >= 0) {
+        [loop] for (int i = 0; i < n; ++i) {
+            lcsn_impl_kernel_term(pair, i & 1, cut, q, s);
+            pair = pair + (i & 1) * LCSN_GAUSS_SIZE;
         }
-        float ex = q.x - ga.y;
-        float ey = q.y - ga.z;
-        float px = ga.w * ex + pc.x * ey;
-        float py = pc.x * ex + pc.y * ey;
-        float m = ex * px + ey * py;
-        float2 t = lcsn_impl_taper(ga.x, m, cut);
-        s.x = s.x + t.x;
-        s.y = s.y + t.y * px;
-        s.z = s.z + t.y * py;
-        pair = pair + odd * LCSN_GAUSS_SIZE;
+    } else if (0 < n) {
+        int i = 0;
+        [loop] do {
+            lcsn_impl_kernel_term(pair, i & 1, cut, q, s);
+            pair = pair + (i & 1) * LCSN_GAUSS_SIZE;
+            i = i + 1;
+        } while (i < n);
     }
     return s;
 }
@@ -640,26 +656,30 @@ float lcsn_impl_density_profile(int src, int2 cell, float2 local) {
     float2 pp = float2(float(cell.x) + local.x, float(cell.y) + local.y);   // cell in [0, period)
     float d = sh.x;
     int count = min(int(sh.y), LCSN_MAX_SHAPES);
-    [loop] for (int i = 0; i < count; ++i) {
-        int shape = payload + LCSN_SHAPE_REC_SIZE * i;
-        float4 s0 = lcsn_fetch(shape + LCSN_SHAPE_REC_CENTER);  // (kind, center.x, center.y, amplitude)
-        float4 s1 = lcsn_fetch(shape + LCSN_SHAPE_REC_FRAME);   // (inv_size.x, inv_size.y, cos_r, sin_r)
-        float edge0 = lcsn_fetch(shape + LCSN_SHAPE_REC_EDGE).x;
-        float dx = pp.x - s0.y;
-        float dy = pp.y - s0.z;
-        dx = dx - per.x * floor(dx / per.x + 0.5);  // nearest periodic image
-        dy = dy - per.y * floor(dy / per.y + 0.5);
-        float rx = s1.z * dx + s1.w * dy;
-        float ry = s1.z * dy - s1.w * dx;
-        int kind = int(s0.x);
-        float t = abs(ry) * s1.x;                                          // stripe (LCSN_SHAPE_STRIPE)
-        if (kind == LCSN_SHAPE_ELLIPSE) {
-            t = sqrt(rx * s1.x * rx * s1.x + ry * s1.y * ry * s1.y);      // ellipse
-        }
-        if (kind == LCSN_SHAPE_BOX) {
-            t = max(abs(rx) * s1.x, abs(ry) * s1.y);                       // box
-        }
-        d = d + s0.w * lcsn_impl_shape_falloff(t, edge0);
+    if (0 < count) {
+        int i = 0;
+        [loop] do {
+            int shape = payload + LCSN_SHAPE_REC_SIZE * i;
+            float4 s0 = lcsn_fetch(shape + LCSN_SHAPE_REC_CENTER);  // (kind, center.x, center.y, amplitude)
+            float4 s1 = lcsn_fetch(shape + LCSN_SHAPE_REC_FRAME);   // (inv_size.x, inv_size.y, cos_r, sin_r)
+            float edge0 = lcsn_fetch(shape + LCSN_SHAPE_REC_EDGE).x;
+            float dx = pp.x - s0.y;
+            float dy = pp.y - s0.z;
+            dx = dx - per.x * floor(dx / per.x + 0.5);  // nearest periodic image
+            dy = dy - per.y * floor(dy / per.y + 0.5);
+            float rx = s1.z * dx + s1.w * dy;
+            float ry = s1.z * dy - s1.w * dx;
+            int kind = int(s0.x);
+            float t = abs(ry) * s1.x;                                          // stripe (LCSN_SHAPE_STRIPE)
+            if (kind == LCSN_SHAPE_ELLIPSE) {
+                t = sqrt(rx * s1.x * rx * s1.x + ry * s1.y * ry * s1.y);      // ellipse
+            }
+            if (kind == LCSN_SHAPE_BOX) {
+                t = max(abs(rx) * s1.x, abs(ry) * s1.y);                       // box
+            }
+            d = d + s0.w * lcsn_impl_shape_falloff(t, edge0);
+            i = i + 1;
+        } while (i < count);
     }
     return min(max(d, 0.0), 1.0);
 }
@@ -940,20 +960,24 @@ int lcsn_impl_impulse_count(lcsn_impl_Spot p, inout uint rng) {
                 }
             }
         }
-        [loop] for (int it = 0; it < steps; ++it) {
-            int mid = min((lo + hi) >> 1, max(p.poisson_size - 1, 0));   // lo, hi >= 0
-            float4 e = lcsn_fetch(p.poisson_table + (mid >> 1));
-            float2 hw = e.xy;
-            if ((mid & 1) == 1) {
-                hw = e.zw;
-            }
-            bool le = lcsn_impl_word(hw.x, hw.y) <= word;
-            if (lo < hi && le) {
-                lo = mid + 1;
-            }
-            if (lo < hi && !le) {
-                hi = mid;
-            }
+        if (0 < steps) {
+            int it = 0;
+            [loop] do {
+                int mid = min((lo + hi) >> 1, max(p.poisson_size - 1, 0));   // lo, hi >= 0
+                float4 e = lcsn_fetch(p.poisson_table + (mid >> 1));
+                float2 hw = e.xy;
+                if ((mid & 1) == 1) {
+                    hw = e.zw;
+                }
+                bool le = lcsn_impl_word(hw.x, hw.y) <= word;
+                if (lo < hi && le) {
+                    lo = mid + 1;
+                }
+                if (lo < hi && !le) {
+                    hi = mid;
+                }
+                it = it + 1;
+            } while (it < steps);
         }
         n = p.poisson_lo + lo;
     }
@@ -987,8 +1011,8 @@ int lcsn_impl_cell_kernel(lcsn_impl_Spot p, int2 cell) {
 // in sub-cell (kx, ky) = (k % s, k / s), or uniform in the impulse window (Poisson; the whole cell
 // gives exactly (ux, uy)).
 float2 lcsn_impl_impulse_local(lcsn_impl_Spot p, uint s0, int kx, int ky) {
-    float ux = lcsn_u01(lcsn_impl_pcg_output(s0 * LCSN_PCG_MUL_1 + LCSN_PCG_ADD_1));
-    float uy = lcsn_u01(lcsn_impl_pcg_output(s0 * LCSN_PCG_MUL_2 + LCSN_PCG_ADD_2));
+    float ux = lcsn_u01(lcsn_impl_rng_output(s0 * LCSN_LCG_MUL_1 + LCSN_LCG_ADD_1));
+    float uy = lcsn_u01(lcsn_impl_rng_output(s0 * LCSN_LCG_MUL_2 + LCSN_LCG_ADD_2));
     float2 local = p.window_lo + p.window_span * float2(ux, uy);
     if (p.distribution == LCSN_DIST_JITTERED) {
         float fs = float(p.subdivisions);
@@ -1006,63 +1030,71 @@ float3 lcsn_impl_lrp(int rec, int2 pcell, float2 poff) {
     float4 sd = lcsn_fetch(rec + LCSN_REC_SEED);
     uint seed = lcsn_reseed(lcsn_impl_word(sd.x, sd.y), LCSN_SEED_OFFSET);
     int nstrata = min(int(kind.w), LCSN_MAX_STRATA);
-    [loop] for (int si = 0; si < nstrata; ++si) {
-        // Each stratum has its own stream (strata sharing a cell size must not get locked phases).
-        uint stratum_seed = seed ^ (uint(si) * 0x9e3779b9u);
-        int srec = rec + LCSN_REC_LRP_STRATUM_SIZE * si;
-        float4 st = lcsn_fetch(srec + LCSN_REC_LRP_STRATA);         // (cell_size, period.x, period.y, cosines)
-        float4 sf = lcsn_fetch(srec + LCSN_REC_LRP_STRATUM_FREQS);  // (frequency offset, count, 0, 0)
-        int cell_size = int(st.x);
-        int2 period = int2(int(st.y), int(st.z));
-        int cosines = min(int(st.w), LCSN_MAX_COSINES);
-        int freqs = int(sf.x);
-        uint nf = uint(int(sf.y));
-        int2 cell;
-        float2 g;
-        lcsn_impl_to_layer(pcell, poff, cell_size, cell, g);
-        float k = float(cell_size);
-        int bx = 0;
-        int by = 0;
-        if (g.x < 0.5) {
-            bx = -1;
-        }
-        if (g.y < 0.5) {
-            by = -1;
-        }
-        // The 2 x 2 nearest cell centres, row by row as the reference visits them.
-        [loop] for (int ci = 0; ci < 4; ++ci) {
-            int dx = bx + ci % 2;
-            int dy = by + ci / 2;
-            float tx = g.x - (float(dx) + 0.5);
-            float ty = g.y - (float(dy) + 0.5);
-            float dwx;
-            float dwy;
-            float wx = lcsn_impl_lrp_window(tx, dwx);
-            float wy = lcsn_impl_lrp_window(ty, dwy);
-            float w = wx * wy;
-            if (w != 0.0) {
-                int2 wc = lcsn_impl_wrap_cell(int2(lcsn_impl_wrap_add(cell.x, dx), lcsn_impl_wrap_add(cell.y, dy)), period);
-                uint rng = lcsn_cell_seed(wc, stratum_seed);
-                float ox = tx * k;   // offset from the cell centre, texture units
-                float oy = ty * k;
-                float sum = 0.0;
-                float dsx = 0.0;
-                float dsy = 0.0;
-                [loop] for (int j = 0; j < cosines; ++j) {
-                    float4 fr = lcsn_fetch(freqs + int(lcsn_rand_index(lcsn_rng_next(rng), nf)));
-                    float phase = LCSN_TWO_PI * lcsn_u01(lcsn_rng_next(rng));
-                    float arg = LCSN_TWO_PI * (fr.x * ox + fr.y * oy) + phase;
-                    float c = cos(arg);
-                    float sn = sin(arg);
-                    sum = sum + fr.z * c;
-                    dsx = dsx - fr.z * sn * LCSN_TWO_PI * fr.x;
-                    dsy = dsy - fr.z * sn * LCSN_TWO_PI * fr.y;
-                }
-                s.x = s.x + w * sum;
-                s.y = s.y + (w * dsx + sum * (dwx * wy) / k);
-                s.z = s.z + (w * dsy + sum * (wx * dwy) / k);
+    if (0 < nstrata) {
+        int si = 0;
+        [loop] do {
+            // Each stratum has its own stream (strata sharing a cell size must not get locked phases).
+            uint stratum_seed = seed ^ (uint(si) * 0x9e3779b9u);
+            int srec = rec + LCSN_REC_LRP_STRATUM_SIZE * si;
+            float4 st = lcsn_fetch(srec + LCSN_REC_LRP_STRATA);         // (cell_size, period.x, period.y, cosines)
+            float4 sf = lcsn_fetch(srec + LCSN_REC_LRP_STRATUM_FREQS);  // (frequency offset, count, 0, 0)
+            int cell_size = int(st.x);
+            int2 period = int2(int(st.y), int(st.z));
+            int cosines = min(int(st.w), LCSN_MAX_COSINES);
+            int freqs = int(sf.x);
+            uint nf = uint(int(sf.y));
+            int2 cell;
+            float2 g;
+            lcsn_impl_to_layer(pcell, poff, cell_size, cell, g);
+            float k = float(cell_size);
+            int bx = 0;
+            int by = 0;
+            if (g.x < 0.5) {
+                bx = -1;
             }
-        }
+            if (g.y < 0.5) {
+                by = -1;
+            }
+            // The 2 x 2 nearest cell centres, row by row as the reference visits them.
+            [loop] for (int ci = 0; ci < 4; ++ci) {
+                int dx = bx + ci % 2;
+                int dy = by + ci / 2;
+                float tx = g.x - (float(dx) + 0.5);
+                float ty = g.y - (float(dy) + 0.5);
+                float dwx;
+                float dwy;
+                float wx = lcsn_impl_lrp_window(tx, dwx);
+                float wy = lcsn_impl_lrp_window(ty, dwy);
+                float w = wx * wy;
+                if (w != 0.0) {
+                    int2 wc = lcsn_impl_wrap_cell(int2(lcsn_impl_wrap_add(cell.x, dx), lcsn_impl_wrap_add(cell.y, dy)), period);
+                    uint rng = lcsn_cell_seed(wc, stratum_seed);
+                    float ox = tx * k;   // offset from the cell centre, texture units
+                    float oy = ty * k;
+                    float sum = 0.0;
+                    float dsx = 0.0;
+                    float dsy = 0.0;
+                    if (0 < cosines) {
+                        int j = 0;
+                        [loop] do {
+                            float4 fr = lcsn_fetch(freqs + int(lcsn_rand_index(lcsn_rng_next(rng), nf)));
+                            float phase = LCSN_TWO_PI * lcsn_u01(lcsn_rng_next(rng));
+                            float arg = LCSN_TWO_PI * (fr.x * ox + fr.y * oy) + phase;
+                            float c = cos(arg);
+                            float sn = sin(arg);
+                            sum = sum + fr.z * c;
+                            dsx = dsx - fr.z * sn * LCSN_TWO_PI * fr.x;
+                            dsy = dsy - fr.z * sn * LCSN_TWO_PI * fr.y;
+                            j = j + 1;
+                        } while (j < cosines);
+                    }
+                    s.x = s.x + w * sum;
+                    s.y = s.y + (w * dsx + sum * (dwx * wy) / k);
+                    s.z = s.z + (w * dsy + sum * (wx * dwy) / k);
+                }
+            }
+            si = si + 1;
+        } while (si < nstrata);
     }
     return s;
 }
@@ -1082,7 +1114,7 @@ float lcsn_impl_dlayer_0(int layer, int2 pcell, float2 poff) {
 // Impulse k of lattice cell `cell` (unwrapped) of spot layer p, from the cell stream's state `s0`
 // before the impulse's 7 draws (x, y, weight, keep, kernel, rotation, scale) and its position
 // `local` (drawn by the caller from words 1 and 2: lcsn_impl_impulse_local). Word i is
-// lcsn_impl_pcg_output(a^i s0 + c_i) (LCSN_PCG_MUL_i, LCSN_PCG_ADD_i): only the words the layer
+// lcsn_impl_rng_output(a^i s0 + c_i) (LCSN_LCG_MUL_i, LCSN_LCG_ADD_i): only the words the layer
 // uses pay the output permutation, and the stream is bit for bit the reference's.
 // Outputs: weight (0 = dropped by the density test), kernel index, (cos, sin) of the rotation and
 // 1 / scale.
@@ -1094,7 +1126,7 @@ void lcsn_impl_impulse_0(lcsn_impl_Spot p, int2 cell, int4 dcell, int cell_kerne
                           out float weight, out int kernel, out float2 rot, out float inv_scale) {
     weight = 1.0;                                          // constant
     if (p.weights != LCSN_WEIGHTS_CONSTANT) {
-        uint w_weight = lcsn_impl_pcg_output(s0 * LCSN_PCG_MUL_3 + LCSN_PCG_ADD_3);
+        uint w_weight = lcsn_impl_rng_output(s0 * LCSN_LCG_MUL_3 + LCSN_LCG_ADD_3);
         if (p.weights == LCSN_WEIGHTS_SIGNED_UNIFORM) {
             weight = 2.0 * lcsn_u01(w_weight) - 1.0;      // signed uniform [-1, 1)
         }
@@ -1150,13 +1182,13 @@ void lcsn_impl_impulse_0(lcsn_impl_Spot p, int2 cell, int4 dcell, int cell_kerne
         if (p.keep != LCSN_DENSITY_LAYER) {
             d = lcsn_impl_density_local(p.keep, p.rec + LCSN_REC_SPOT_DENSITY, dcell.xy, local);
         }
-        if (!(lcsn_u01(lcsn_impl_pcg_output(s0 * LCSN_PCG_MUL_4 + LCSN_PCG_ADD_4)) < d)) {
+        if (!(lcsn_u01(lcsn_impl_rng_output(s0 * LCSN_LCG_MUL_4 + LCSN_LCG_ADD_4)) < d)) {
             weight = 0.0;
         }
     }
     kernel = cell_kernel;                                  // select mode cell: per cell (lcsn_impl_cell_kernel)
     if (p.select_mode == LCSN_SELECT_RANDOM) {
-        kernel = int(lcsn_rand_index(lcsn_impl_pcg_output(s0 * LCSN_PCG_MUL_5 + LCSN_PCG_ADD_5), uint(p.kernels)));
+        kernel = int(lcsn_rand_index(lcsn_impl_rng_output(s0 * LCSN_LCG_MUL_5 + LCSN_LCG_ADD_5), uint(p.kernels)));
     }
     if (p.select_mode == LCSN_SELECT_DENSITY) {
         float ds = dl.y;
@@ -1164,7 +1196,7 @@ void lcsn_impl_impulse_0(lcsn_impl_Spot p, int2 cell, int4 dcell, int cell_kerne
             ds = lcsn_impl_density_local(p.select_type, p.rec + LCSN_REC_SPOT_SELECT_DENSITY, dcell.zw, local);
         }
         kernel = 1;
-        if (lcsn_u01(lcsn_impl_pcg_output(s0 * LCSN_PCG_MUL_5 + LCSN_PCG_ADD_5)) < ds) {
+        if (lcsn_u01(lcsn_impl_rng_output(s0 * LCSN_LCG_MUL_5 + LCSN_LCG_ADD_5)) < ds) {
             kernel = 0;
         }
     }
@@ -1172,7 +1204,7 @@ void lcsn_impl_impulse_0(lcsn_impl_Spot p, int2 cell, int4 dcell, int cell_kerne
     if (p.rotation.y != 0.0) {
         float tr = dl.z;
         if (p.rotation.z < 0.0) {
-            tr = lcsn_u01(lcsn_impl_pcg_output(s0 * LCSN_PCG_MUL_6 + LCSN_PCG_ADD_6));
+            tr = lcsn_u01(lcsn_impl_rng_output(s0 * LCSN_LCG_MUL_6 + LCSN_LCG_ADD_6));
         }
         float theta = p.rotation.x + p.rotation.y * tr;
         rot = float2(cos(theta), sin(theta));
@@ -1181,7 +1213,7 @@ void lcsn_impl_impulse_0(lcsn_impl_Spot p, int2 cell, int4 dcell, int cell_kerne
     if (p.scale.y != 0.0) {
         float ts = dl.w;
         if (p.scale.z < 0.0) {
-            ts = lcsn_u01(lcsn_impl_pcg_output(s0 * LCSN_PCG_MUL_7 + LCSN_PCG_ADD_7));
+            ts = lcsn_u01(lcsn_impl_rng_output(s0 * LCSN_LCG_MUL_7 + LCSN_LCG_ADD_7));
         }
         inv_scale = 1.0 / (p.scale.x + p.scale.y * ts);
     }
@@ -1213,12 +1245,16 @@ float3 lcsn_impl_spot_0(int rec, bool spec, int2 pcell, float2 poff) {
         int2 kr0 = lcsn_impl_kernel_range(p.kernel_table, 0);
         hoisted = min(kr0.y, LCSN_MAX_GAUSSIANS);
         int pair = kr0.x;
-        [loop] for (int i = 0; i < hoisted; ++i) {
-            int odd = i & 1;
-            float2 pc;
-            hoist_a[i] = lcsn_impl_gaussian(pair, odd, pc);
-            hoist_p[i] = pc;
-            pair = pair + odd * LCSN_GAUSS_SIZE;
+        if (0 < hoisted) {
+            int i = 0;
+            [loop] do {
+                int odd = i & 1;
+                float2 pc;
+                hoist_a[i] = lcsn_impl_gaussian(pair, odd, pc);
+                hoist_p[i] = pc;
+                pair = pair + odd * LCSN_GAUSS_SIZE;
+                i = i + 1;
+            } while (i < hoisted);
         }
     }
 #endif
@@ -1294,71 +1330,82 @@ float3 lcsn_impl_spot_0(int rec, bool spec, int2 pcell, float2 poff) {
             // Jittered: impulse k sits in sub-cell (kx, ky) = (k % s, k / s), kept as two counters.
             int kx = 0;
             int ky = 0;
-            [loop] for (int k = 0; k < n; ++k) {
-                float2 local = lcsn_impl_impulse_local(p, rng, kx, ky);
-                float ddx = g.x - (float(dx) + local.x);
-                float ddy = g.y - (float(dy) + local.y);
-                bool in_reach = ddx * ddx + ddy * ddy < r2;
+            // Bottom-tested: llvmpipe runs a loop's body until no lane is left, so a top-tested
+            // loop of n trips runs it n + 1 times (the last with every lane masked off); a
+            // do-while runs it max(n, 1) times. The impulses and their order are unchanged.
+            if (n > 0) {
+                int k = 0;
+                [loop] do {
+                    float2 local = lcsn_impl_impulse_local(p, rng, kx, ky);
+                    float ddx = g.x - (float(dx) + local.x);
+                    float ddy = g.y - (float(dy) + local.y);
+                    bool in_reach = ddx * ddx + ddy * ddy < r2;
 #if LCSN_ENABLE_DENSITY_LAYERS
-                // Kernel choice by a density layer, the impulse's frame fixed (rotation and scale
-                // ranges 0): the layer (a whole spot evaluation per impulse) is read only where one of
-                // the two kernels reaches the point; elsewhere either choice adds exact zeros. Not for
-                // profile or image densities: there the test costs more than the read it saves (fig8
-                // baked: 0.87x to 0.9x; exact: 2.1x to 2.3x faster).
-                if (in_reach && p.select_mode == LCSN_SELECT_DENSITY && p.select_type == LCSN_DENSITY_LAYER && p.rotation.y == 0.0 && p.scale.y == 0.0) {
-                    float2 q0 = float2((p.rot0.x * ddx + p.rot0.y * ddy) * p.inv_scale0, (p.rot0.x * ddy - p.rot0.y * ddx) * p.inv_scale0);
-                    int2 kr0 = lcsn_impl_kernel_range(p.kernel_table, 0);
-                    int2 kr1 = lcsn_impl_kernel_range(p.kernel_table, 1);
-                    in_reach = lcsn_impl_kernel_reaches(kr0.x, kr0.y, p.cut, q0) || lcsn_impl_kernel_reaches(kr1.x, kr1.y, p.cut, q0);
-                }
+                    // Kernel choice by a density layer, the impulse's frame fixed (rotation and scale
+                    // ranges 0): the layer (a whole spot evaluation per impulse) is read only where one of
+                    // the two kernels reaches the point; elsewhere either choice adds exact zeros. Not for
+                    // profile or image densities: there the test costs more than the read it saves (fig8
+                    // baked: 0.87x to 0.9x; exact: 2.1x to 2.3x faster).
+                    if (in_reach && p.select_mode == LCSN_SELECT_DENSITY && p.select_type == LCSN_DENSITY_LAYER && p.rotation.y == 0.0 && p.scale.y == 0.0) {
+                        float2 q0 = float2((p.rot0.x * ddx + p.rot0.y * ddy) * p.inv_scale0, (p.rot0.x * ddy - p.rot0.y * ddx) * p.inv_scale0);
+                        int2 kr0 = lcsn_impl_kernel_range(p.kernel_table, 0);
+                        int2 kr1 = lcsn_impl_kernel_range(p.kernel_table, 1);
+                        in_reach = lcsn_impl_kernel_reaches(kr0.x, kr0.y, p.cut, q0) || lcsn_impl_kernel_reaches(kr1.x, kr1.y, p.cut, q0);
+                    }
 #endif
-                // Specialised without density tests or density layers: no branch (the impulse's work
-                // is a few words, and past the support its Gaussians give exact zeros).
-                if (in_reach || (LCSN_SPEC_CELL_SPAN >= 0 && LCSN_ENABLE_DENSITY_LAYERS == 0 && LCSN_SPEC_KEEP == LCSN_DENSITY_NONE && LCSN_SPEC_SELECT_MODE >= 0 && LCSN_SPEC_SELECT_MODE != LCSN_SELECT_DENSITY)) {
-                    float weight;
-                    int kernel;
-                    float2 rot;
-                    float inv_scale;
-                    lcsn_impl_impulse_0(p, c, dcell, cell_kernel, rng, local, weight, kernel, rot, inv_scale);
-                    if (weight != 0.0 || (LCSN_SPEC_CELL_SPAN >= 0 && LCSN_ENABLE_DENSITY_LAYERS == 0 && LCSN_SPEC_KEEP == LCSN_DENSITY_NONE && LCSN_SPEC_SELECT_MODE >= 0 && LCSN_SPEC_SELECT_MODE != LCSN_SELECT_DENSITY)) {
-                        float2 q = float2((rot.x * ddx + rot.y * ddy) * inv_scale, (rot.x * ddy - rot.y * ddx) * inv_scale);
-                        float3 ks = float3(0.0, 0.0, 0.0);
+                    // Specialised without density tests or density layers: no branch (the impulse's work
+                    // is a few words, and past the support its Gaussians give exact zeros).
+                    if (in_reach || (LCSN_SPEC_CELL_SPAN >= 0 && LCSN_ENABLE_DENSITY_LAYERS == 0 && LCSN_SPEC_KEEP == LCSN_DENSITY_NONE && LCSN_SPEC_SELECT_MODE >= 0 && LCSN_SPEC_SELECT_MODE != LCSN_SELECT_DENSITY)) {
+                        float weight;
+                        int kernel;
+                        float2 rot;
+                        float inv_scale;
+                        lcsn_impl_impulse_0(p, c, dcell, cell_kernel, rng, local, weight, kernel, rot, inv_scale);
+                        if (weight != 0.0 || (LCSN_SPEC_CELL_SPAN >= 0 && LCSN_ENABLE_DENSITY_LAYERS == 0 && LCSN_SPEC_KEEP == LCSN_DENSITY_NONE && LCSN_SPEC_SELECT_MODE >= 0 && LCSN_SPEC_SELECT_MODE != LCSN_SELECT_DENSITY)) {
+                            float2 q = float2((rot.x * ddx + rot.y * ddy) * inv_scale, (rot.x * ddy - rot.y * ddx) * inv_scale);
+                            float3 ks = float3(0.0, 0.0, 0.0);
 #if LCSN_ENABLE_KERNEL_PER_IMPULSE || !LCSN_KERNEL_HOIST || 0 == 0
-                        // Compiled out where no output layer needs it (feature KERNEL_PER_IMPULSE):
-                        // llvmpipe pays for code no lane runs.
-                        if (hoisted == 0) {
-                            if (p.kernels == 1) {
-                                kernel = 0;    // the only index a one-kernel bank has: compile-time when specialised
+                            // Compiled out where no output layer needs it (feature KERNEL_PER_IMPULSE):
+                            // llvmpipe pays for code no lane runs.
+                            if (hoisted == 0) {
+                                if (p.kernels == 1) {
+                                    kernel = 0;    // the only index a one-kernel bank has: compile-time when specialised
+                                }
+                                int2 kr = lcsn_impl_kernel_range(p.kernel_table, kernel);
+                                ks = lcsn_impl_kernel(kr.x, kr.y, p.cut, q);
                             }
-                            int2 kr = lcsn_impl_kernel_range(p.kernel_table, kernel);
-                            ks = lcsn_impl_kernel(kr.x, kr.y, p.cut, q);
-                        }
 #endif
 #if LCSN_KERNEL_HOIST && 0 == 1
-                        // lcsn_impl_kernel's loop on the Gaussians read above: the same operations.
-                        [loop] for (int i = 0; i < hoisted; ++i) {
-                            float4 ga = hoist_a[i];
-                            float2 pc = hoist_p[i];
-                            float ex = q.x - ga.y;
-                            float ey = q.y - ga.z;
-                            float px = ga.w * ex + pc.x * ey;
-                            float py = pc.x * ex + pc.y * ey;
-                            float m = ex * px + ey * py;
-                            float2 t = lcsn_impl_taper(ga.x, m, p.cut);
-                            ks = float3(ks.x + t.x, ks.y + t.y * px, ks.z + t.y * py);
-                        }
+                            // lcsn_impl_kernel's loop on the Gaussians read above: the same operations.
+                            if (0 < hoisted) {
+                                int i = 0;
+                                [loop] do {
+                                    float4 ga = hoist_a[i];
+                                    float2 pc = hoist_p[i];
+                                    float ex = q.x - ga.y;
+                                    float ey = q.y - ga.z;
+                                    float px = ga.w * ex + pc.x * ey;
+                                    float py = pc.x * ex + pc.y * ey;
+                                    float m = ex * px + ey * py;
+                                    float2 t = lcsn_impl_taper(ga.x, m, p.cut);
+                                    ks = float3(ks.x + t.x, ks.y + t.y * px, ks.z + t.y * py);
+                                    i = i + 1;
+                                } while (i < hoisted);
+                            }
 #endif
-                        s.x = s.x + weight * ks.x;
-                        s.y = s.y + weight * (rot.x * ks.y - rot.y * ks.z) * inv_scale;
-                        s.z = s.z + weight * (rot.y * ks.y + rot.x * ks.z) * inv_scale;
+                            s.x = s.x + weight * ks.x;
+                            s.y = s.y + weight * (rot.x * ks.y - rot.y * ks.z) * inv_scale;
+                            s.z = s.z + weight * (rot.y * ks.y + rot.x * ks.z) * inv_scale;
+                        }
                     }
-                }
-                rng = rng * LCSN_PCG_MUL_7 + LCSN_PCG_ADD_7;    // the impulse's 7 draws in one step
-                kx = kx + 1;
-                if (kx == p.subdivisions) {
-                    kx = 0;
-                    ky = ky + 1;
-                }
+                    rng = rng * LCSN_LCG_MUL_7 + LCSN_LCG_ADD_7;    // the impulse's 7 draws in one step
+                    kx = kx + 1;
+                    if (kx == p.subdivisions) {
+                        kx = 0;
+                        ky = ky + 1;
+                    }
+                    k = k + 1;
+                } while (k < n);
             }
         }
         wy = lcsn_impl_wrap_add(wy, 1);
@@ -1413,7 +1460,7 @@ float lcsn_impl_dlayer_1(int layer, int2 pcell, float2 poff) {
 // Impulse k of lattice cell `cell` (unwrapped) of spot layer p, from the cell stream's state `s0`
 // before the impulse's 7 draws (x, y, weight, keep, kernel, rotation, scale) and its position
 // `local` (drawn by the caller from words 1 and 2: lcsn_impl_impulse_local). Word i is
-// lcsn_impl_pcg_output(a^i s0 + c_i) (LCSN_PCG_MUL_i, LCSN_PCG_ADD_i): only the words the layer
+// lcsn_impl_rng_output(a^i s0 + c_i) (LCSN_LCG_MUL_i, LCSN_LCG_ADD_i): only the words the layer
 // uses pay the output permutation, and the stream is bit for bit the reference's.
 // Outputs: weight (0 = dropped by the density test), kernel index, (cos, sin) of the rotation and
 // 1 / scale.
@@ -1425,7 +1472,7 @@ void lcsn_impl_impulse_1(lcsn_impl_Spot p, int2 cell, int4 dcell, int cell_kerne
                           out float weight, out int kernel, out float2 rot, out float inv_scale) {
     weight = 1.0;                                          // constant
     if (p.weights != LCSN_WEIGHTS_CONSTANT) {
-        uint w_weight = lcsn_impl_pcg_output(s0 * LCSN_PCG_MUL_3 + LCSN_PCG_ADD_3);
+        uint w_weight = lcsn_impl_rng_output(s0 * LCSN_LCG_MUL_3 + LCSN_LCG_ADD_3);
         if (p.weights == LCSN_WEIGHTS_SIGNED_UNIFORM) {
             weight = 2.0 * lcsn_u01(w_weight) - 1.0;      // signed uniform [-1, 1)
         }
@@ -1481,13 +1528,13 @@ void lcsn_impl_impulse_1(lcsn_impl_Spot p, int2 cell, int4 dcell, int cell_kerne
         if (p.keep != LCSN_DENSITY_LAYER) {
             d = lcsn_impl_density_local(p.keep, p.rec + LCSN_REC_SPOT_DENSITY, dcell.xy, local);
         }
-        if (!(lcsn_u01(lcsn_impl_pcg_output(s0 * LCSN_PCG_MUL_4 + LCSN_PCG_ADD_4)) < d)) {
+        if (!(lcsn_u01(lcsn_impl_rng_output(s0 * LCSN_LCG_MUL_4 + LCSN_LCG_ADD_4)) < d)) {
             weight = 0.0;
         }
     }
     kernel = cell_kernel;                                  // select mode cell: per cell (lcsn_impl_cell_kernel)
     if (p.select_mode == LCSN_SELECT_RANDOM) {
-        kernel = int(lcsn_rand_index(lcsn_impl_pcg_output(s0 * LCSN_PCG_MUL_5 + LCSN_PCG_ADD_5), uint(p.kernels)));
+        kernel = int(lcsn_rand_index(lcsn_impl_rng_output(s0 * LCSN_LCG_MUL_5 + LCSN_LCG_ADD_5), uint(p.kernels)));
     }
     if (p.select_mode == LCSN_SELECT_DENSITY) {
         float ds = dl.y;
@@ -1495,7 +1542,7 @@ void lcsn_impl_impulse_1(lcsn_impl_Spot p, int2 cell, int4 dcell, int cell_kerne
             ds = lcsn_impl_density_local(p.select_type, p.rec + LCSN_REC_SPOT_SELECT_DENSITY, dcell.zw, local);
         }
         kernel = 1;
-        if (lcsn_u01(lcsn_impl_pcg_output(s0 * LCSN_PCG_MUL_5 + LCSN_PCG_ADD_5)) < ds) {
+        if (lcsn_u01(lcsn_impl_rng_output(s0 * LCSN_LCG_MUL_5 + LCSN_LCG_ADD_5)) < ds) {
             kernel = 0;
         }
     }
@@ -1503,7 +1550,7 @@ void lcsn_impl_impulse_1(lcsn_impl_Spot p, int2 cell, int4 dcell, int cell_kerne
     if (p.rotation.y != 0.0) {
         float tr = dl.z;
         if (p.rotation.z < 0.0) {
-            tr = lcsn_u01(lcsn_impl_pcg_output(s0 * LCSN_PCG_MUL_6 + LCSN_PCG_ADD_6));
+            tr = lcsn_u01(lcsn_impl_rng_output(s0 * LCSN_LCG_MUL_6 + LCSN_LCG_ADD_6));
         }
         float theta = p.rotation.x + p.rotation.y * tr;
         rot = float2(cos(theta), sin(theta));
@@ -1512,7 +1559,7 @@ void lcsn_impl_impulse_1(lcsn_impl_Spot p, int2 cell, int4 dcell, int cell_kerne
     if (p.scale.y != 0.0) {
         float ts = dl.w;
         if (p.scale.z < 0.0) {
-            ts = lcsn_u01(lcsn_impl_pcg_output(s0 * LCSN_PCG_MUL_7 + LCSN_PCG_ADD_7));
+            ts = lcsn_u01(lcsn_impl_rng_output(s0 * LCSN_LCG_MUL_7 + LCSN_LCG_ADD_7));
         }
         inv_scale = 1.0 / (p.scale.x + p.scale.y * ts);
     }
@@ -1544,12 +1591,16 @@ float3 lcsn_impl_spot_1(int rec, bool spec, int2 pcell, float2 poff) {
         int2 kr0 = lcsn_impl_kernel_range(p.kernel_table, 0);
         hoisted = min(kr0.y, LCSN_MAX_GAUSSIANS);
         int pair = kr0.x;
-        [loop] for (int i = 0; i < hoisted; ++i) {
-            int odd = i & 1;
-            float2 pc;
-            hoist_a[i] = lcsn_impl_gaussian(pair, odd, pc);
-            hoist_p[i] = pc;
-            pair = pair + odd * LCSN_GAUSS_SIZE;
+        if (0 < hoisted) {
+            int i = 0;
+            [loop] do {
+                int odd = i & 1;
+                float2 pc;
+                hoist_a[i] = lcsn_impl_gaussian(pair, odd, pc);
+                hoist_p[i] = pc;
+                pair = pair + odd * LCSN_GAUSS_SIZE;
+                i = i + 1;
+            } while (i < hoisted);
         }
     }
 #endif
@@ -1625,71 +1676,82 @@ float3 lcsn_impl_spot_1(int rec, bool spec, int2 pcell, float2 poff) {
             // Jittered: impulse k sits in sub-cell (kx, ky) = (k % s, k / s), kept as two counters.
             int kx = 0;
             int ky = 0;
-            [loop] for (int k = 0; k < n; ++k) {
-                float2 local = lcsn_impl_impulse_local(p, rng, kx, ky);
-                float ddx = g.x - (float(dx) + local.x);
-                float ddy = g.y - (float(dy) + local.y);
-                bool in_reach = ddx * ddx + ddy * ddy < r2;
+            // Bottom-tested: llvmpipe runs a loop's body until no lane is left, so a top-tested
+            // loop of n trips runs it n + 1 times (the last with every lane masked off); a
+            // do-while runs it max(n, 1) times. The impulses and their order are unchanged.
+            if (n > 0) {
+                int k = 0;
+                [loop] do {
+                    float2 local = lcsn_impl_impulse_local(p, rng, kx, ky);
+                    float ddx = g.x - (float(dx) + local.x);
+                    float ddy = g.y - (float(dy) + local.y);
+                    bool in_reach = ddx * ddx + ddy * ddy < r2;
 #if LCSN_ENABLE_DENSITY_LAYERS
-                // Kernel choice by a density layer, the impulse's frame fixed (rotation and scale
-                // ranges 0): the layer (a whole spot evaluation per impulse) is read only where one of
-                // the two kernels reaches the point; elsewhere either choice adds exact zeros. Not for
-                // profile or image densities: there the test costs more than the read it saves (fig8
-                // baked: 0.87x to 0.9x; exact: 2.1x to 2.3x faster).
-                if (in_reach && p.select_mode == LCSN_SELECT_DENSITY && p.select_type == LCSN_DENSITY_LAYER && p.rotation.y == 0.0 && p.scale.y == 0.0) {
-                    float2 q0 = float2((p.rot0.x * ddx + p.rot0.y * ddy) * p.inv_scale0, (p.rot0.x * ddy - p.rot0.y * ddx) * p.inv_scale0);
-                    int2 kr0 = lcsn_impl_kernel_range(p.kernel_table, 0);
-                    int2 kr1 = lcsn_impl_kernel_range(p.kernel_table, 1);
-                    in_reach = lcsn_impl_kernel_reaches(kr0.x, kr0.y, p.cut, q0) || lcsn_impl_kernel_reaches(kr1.x, kr1.y, p.cut, q0);
-                }
+                    // Kernel choice by a density layer, the impulse's frame fixed (rotation and scale
+                    // ranges 0): the layer (a whole spot evaluation per impulse) is read only where one of
+                    // the two kernels reaches the point; elsewhere either choice adds exact zeros. Not for
+                    // profile or image densities: there the test costs more than the read it saves (fig8
+                    // baked: 0.87x to 0.9x; exact: 2.1x to 2.3x faster).
+                    if (in_reach && p.select_mode == LCSN_SELECT_DENSITY && p.select_type == LCSN_DENSITY_LAYER && p.rotation.y == 0.0 && p.scale.y == 0.0) {
+                        float2 q0 = float2((p.rot0.x * ddx + p.rot0.y * ddy) * p.inv_scale0, (p.rot0.x * ddy - p.rot0.y * ddx) * p.inv_scale0);
+                        int2 kr0 = lcsn_impl_kernel_range(p.kernel_table, 0);
+                        int2 kr1 = lcsn_impl_kernel_range(p.kernel_table, 1);
+                        in_reach = lcsn_impl_kernel_reaches(kr0.x, kr0.y, p.cut, q0) || lcsn_impl_kernel_reaches(kr1.x, kr1.y, p.cut, q0);
+                    }
 #endif
-                // Specialised without density tests or density layers: no branch (the impulse's work
-                // is a few words, and past the support its Gaussians give exact zeros).
-                if (in_reach || (LCSN_SPEC_CELL_SPAN >= 0 && LCSN_ENABLE_DENSITY_LAYERS == 0 && LCSN_SPEC_KEEP == LCSN_DENSITY_NONE && LCSN_SPEC_SELECT_MODE >= 0 && LCSN_SPEC_SELECT_MODE != LCSN_SELECT_DENSITY)) {
-                    float weight;
-                    int kernel;
-                    float2 rot;
-                    float inv_scale;
-                    lcsn_impl_impulse_1(p, c, dcell, cell_kernel, rng, local, weight, kernel, rot, inv_scale);
-                    if (weight != 0.0 || (LCSN_SPEC_CELL_SPAN >= 0 && LCSN_ENABLE_DENSITY_LAYERS == 0 && LCSN_SPEC_KEEP == LCSN_DENSITY_NONE && LCSN_SPEC_SELECT_MODE >= 0 && LCSN_SPEC_SELECT_MODE != LCSN_SELECT_DENSITY)) {
-                        float2 q = float2((rot.x * ddx + rot.y * ddy) * inv_scale, (rot.x * ddy - rot.y * ddx) * inv_scale);
-                        float3 ks = float3(0.0, 0.0, 0.0);
+                    // Specialised without density tests or density layers: no branch (the impulse's work
+                    // is a few words, and past the support its Gaussians give exact zeros).
+                    if (in_reach || (LCSN_SPEC_CELL_SPAN >= 0 && LCSN_ENABLE_DENSITY_LAYERS == 0 && LCSN_SPEC_KEEP == LCSN_DENSITY_NONE && LCSN_SPEC_SELECT_MODE >= 0 && LCSN_SPEC_SELECT_MODE != LCSN_SELECT_DENSITY)) {
+                        float weight;
+                        int kernel;
+                        float2 rot;
+                        float inv_scale;
+                        lcsn_impl_impulse_1(p, c, dcell, cell_kernel, rng, local, weight, kernel, rot, inv_scale);
+                        if (weight != 0.0 || (LCSN_SPEC_CELL_SPAN >= 0 && LCSN_ENABLE_DENSITY_LAYERS == 0 && LCSN_SPEC_KEEP == LCSN_DENSITY_NONE && LCSN_SPEC_SELECT_MODE >= 0 && LCSN_SPEC_SELECT_MODE != LCSN_SELECT_DENSITY)) {
+                            float2 q = float2((rot.x * ddx + rot.y * ddy) * inv_scale, (rot.x * ddy - rot.y * ddx) * inv_scale);
+                            float3 ks = float3(0.0, 0.0, 0.0);
 #if LCSN_ENABLE_KERNEL_PER_IMPULSE || !LCSN_KERNEL_HOIST || 1 == 0
-                        // Compiled out where no output layer needs it (feature KERNEL_PER_IMPULSE):
-                        // llvmpipe pays for code no lane runs.
-                        if (hoisted == 0) {
-                            if (p.kernels == 1) {
-                                kernel = 0;    // the only index a one-kernel bank has: compile-time when specialised
+                            // Compiled out where no output layer needs it (feature KERNEL_PER_IMPULSE):
+                            // llvmpipe pays for code no lane runs.
+                            if (hoisted == 0) {
+                                if (p.kernels == 1) {
+                                    kernel = 0;    // the only index a one-kernel bank has: compile-time when specialised
+                                }
+                                int2 kr = lcsn_impl_kernel_range(p.kernel_table, kernel);
+                                ks = lcsn_impl_kernel(kr.x, kr.y, p.cut, q);
                             }
-                            int2 kr = lcsn_impl_kernel_range(p.kernel_table, kernel);
-                            ks = lcsn_impl_kernel(kr.x, kr.y, p.cut, q);
-                        }
 #endif
 #if LCSN_KERNEL_HOIST && 1 == 1
-                        // lcsn_impl_kernel's loop on the Gaussians read above: the same operations.
-                        [loop] for (int i = 0; i < hoisted; ++i) {
-                            float4 ga = hoist_a[i];
-                            float2 pc = hoist_p[i];
-                            float ex = q.x - ga.y;
-                            float ey = q.y - ga.z;
-                            float px = ga.w * ex + pc.x * ey;
-                            float py = pc.x * ex + pc.y * ey;
-                            float m = ex * px + ey * py;
-                            float2 t = lcsn_impl_taper(ga.x, m, p.cut);
-                            ks = float3(ks.x + t.x, ks.y + t.y * px, ks.z + t.y * py);
-                        }
+                            // lcsn_impl_kernel's loop on the Gaussians read above: the same operations.
+                            if (0 < hoisted) {
+                                int i = 0;
+                                [loop] do {
+                                    float4 ga = hoist_a[i];
+                                    float2 pc = hoist_p[i];
+                                    float ex = q.x - ga.y;
+                                    float ey = q.y - ga.z;
+                                    float px = ga.w * ex + pc.x * ey;
+                                    float py = pc.x * ex + pc.y * ey;
+                                    float m = ex * px + ey * py;
+                                    float2 t = lcsn_impl_taper(ga.x, m, p.cut);
+                                    ks = float3(ks.x + t.x, ks.y + t.y * px, ks.z + t.y * py);
+                                    i = i + 1;
+                                } while (i < hoisted);
+                            }
 #endif
-                        s.x = s.x + weight * ks.x;
-                        s.y = s.y + weight * (rot.x * ks.y - rot.y * ks.z) * inv_scale;
-                        s.z = s.z + weight * (rot.y * ks.y + rot.x * ks.z) * inv_scale;
+                            s.x = s.x + weight * ks.x;
+                            s.y = s.y + weight * (rot.x * ks.y - rot.y * ks.z) * inv_scale;
+                            s.z = s.z + weight * (rot.y * ks.y + rot.x * ks.z) * inv_scale;
+                        }
                     }
-                }
-                rng = rng * LCSN_PCG_MUL_7 + LCSN_PCG_ADD_7;    // the impulse's 7 draws in one step
-                kx = kx + 1;
-                if (kx == p.subdivisions) {
-                    kx = 0;
-                    ky = ky + 1;
-                }
+                    rng = rng * LCSN_LCG_MUL_7 + LCSN_LCG_ADD_7;    // the impulse's 7 draws in one step
+                    kx = kx + 1;
+                    if (kx == p.subdivisions) {
+                        kx = 0;
+                        ky = ky + 1;
+                    }
+                    k = k + 1;
+                } while (k < n);
             }
         }
         wy = lcsn_impl_wrap_add(wy, 1);
@@ -1911,16 +1973,20 @@ float3 lcsn_impl_spot_filtered(int rec, bool spec, int2 pcell, float2 poff, floa
         hoisted = min(kr0.y, LCSN_MAX_GAUSSIANS);
         float4 sq = lcsn_impl_footprint_in_kernel(p.rot0, p.inv_scale0, f00, f10, f11);
         int pair = kr0.x;
-        [loop] for (int i = 0; i < hoisted; ++i) {
-            int odd = i & 1;
-            float2 pc;
-            float4 ga = lcsn_impl_gaussian(pair, odd, pc);
-            float det_p = max(ga.w * pc.y - pc.x * pc.x, 0.0);
-            float r = rsqrt(1.0 + ga.w * sq.x + 2.0 * pc.x * sq.y + pc.y * sq.z + det_p * sq.w);
-            float inv = r * r;
-            hoist_a[i] = float4(ga.x * r, ga.y, ga.z, (ga.w + det_p * sq.z) * inv);
-            hoist_p[i] = float2((pc.x - det_p * sq.y) * inv, (pc.y + det_p * sq.x) * inv);
-            pair = pair + odd * LCSN_GAUSS_SIZE;
+        if (0 < hoisted) {
+            int i = 0;
+            [loop] do {
+                int odd = i & 1;
+                float2 pc;
+                float4 ga = lcsn_impl_gaussian(pair, odd, pc);
+                float det_p = max(ga.w * pc.y - pc.x * pc.x, 0.0);
+                float r = rsqrt(1.0 + ga.w * sq.x + 2.0 * pc.x * sq.y + pc.y * sq.z + det_p * sq.w);
+                float inv = r * r;
+                hoist_a[i] = float4(ga.x * r, ga.y, ga.z, (ga.w + det_p * sq.z) * inv);
+                hoist_p[i] = float2((pc.x - det_p * sq.y) * inv, (pc.y + det_p * sq.x) * inv);
+                pair = pair + odd * LCSN_GAUSS_SIZE;
+                i = i + 1;
+            } while (i < hoisted);
         }
     }
 #endif
@@ -1985,50 +2051,61 @@ float3 lcsn_impl_spot_filtered(int rec, bool spec, int2 pcell, float2 poff, floa
             }
             int kx = 0;
             int ky = 0;
-            [loop] for (int k = 0; k < n; ++k) {
-                float2 local = lcsn_impl_impulse_local(p, rng, kx, ky);
-                float ddx = g.x - (float(dx) + local.x);
-                float ddy = g.y - (float(dy) + local.y);
-                if (ddx * ddx + ddy * ddy < rf2) {
-                    float weight;
-                    int kernel;
-                    float2 rot;
-                    float inv_scale;
-                    lcsn_impl_impulse_1(p, c, dcell, cell_kernel, rng, local, weight, kernel, rot, inv_scale);
-                    if (weight != 0.0) {
-                        float2 q = float2((rot.x * ddx + rot.y * ddy) * inv_scale, (rot.x * ddy - rot.y * ddx) * inv_scale);
-                        float3 ks = float3(0.0, 0.0, 0.0);
+            // Bottom-tested: llvmpipe runs a loop's body until no lane is left, so a top-tested
+            // loop of n trips runs it n + 1 times (the last with every lane masked off); a
+            // do-while runs it max(n, 1) times. The impulses and their order are unchanged.
+            if (n > 0) {
+                int k = 0;
+                [loop] do {
+                    float2 local = lcsn_impl_impulse_local(p, rng, kx, ky);
+                    float ddx = g.x - (float(dx) + local.x);
+                    float ddy = g.y - (float(dy) + local.y);
+                    if (ddx * ddx + ddy * ddy < rf2) {
+                        float weight;
+                        int kernel;
+                        float2 rot;
+                        float inv_scale;
+                        lcsn_impl_impulse_1(p, c, dcell, cell_kernel, rng, local, weight, kernel, rot, inv_scale);
+                        if (weight != 0.0) {
+                            float2 q = float2((rot.x * ddx + rot.y * ddy) * inv_scale, (rot.x * ddy - rot.y * ddx) * inv_scale);
+                            float3 ks = float3(0.0, 0.0, 0.0);
 #if LCSN_ENABLE_FILTER_PER_IMPULSE || !LCSN_FILTER_HOIST
-                        // Compiled out where no layer needs it (feature FILTER_PER_IMPULSE): llvmpipe pays
-                        // for code no lane runs, and counts the loop in it against its iteration limit.
-                        if (hoisted == 0) {
-                            int2 kr = lcsn_impl_kernel_range(p.kernel_table, kernel);
-                            ks = lcsn_impl_kernel_filtered(kr.x, kr.y, p.cut, q, lcsn_impl_footprint_in_kernel(rot, inv_scale, f00, f10, f11));
-                        }
+                            // Compiled out where no layer needs it (feature FILTER_PER_IMPULSE): llvmpipe pays
+                            // for code no lane runs, and counts the loop in it against its iteration limit.
+                            if (hoisted == 0) {
+                                int2 kr = lcsn_impl_kernel_range(p.kernel_table, kernel);
+                                ks = lcsn_impl_kernel_filtered(kr.x, kr.y, p.cut, q, lcsn_impl_footprint_in_kernel(rot, inv_scale, f00, f10, f11));
+                            }
 #endif
 #if LCSN_FILTER_HOIST
-                        [loop] for (int i = 0; i < hoisted; ++i) {
-                            float4 ha = hoist_a[i];
-                            float2 hp = hoist_p[i];
-                            float ex = q.x - ha.y;
-                            float ey = q.y - ha.z;
-                            float vx = ha.w * ex + hp.x * ey;       // P' e
-                            float vy = hp.x * ex + hp.y * ey;
-                            float2 t = lcsn_impl_taper(ha.x, ex * vx + ey * vy, p.cut);
-                            ks = float3(ks.x + t.x, ks.y + t.y * vx, ks.z + t.y * vy);
-                        }
+                            if (0 < hoisted) {
+                                int i = 0;
+                                [loop] do {
+                                    float4 ha = hoist_a[i];
+                                    float2 hp = hoist_p[i];
+                                    float ex = q.x - ha.y;
+                                    float ey = q.y - ha.z;
+                                    float vx = ha.w * ex + hp.x * ey;       // P' e
+                                    float vy = hp.x * ex + hp.y * ey;
+                                    float2 t = lcsn_impl_taper(ha.x, ex * vx + ey * vy, p.cut);
+                                    ks = float3(ks.x + t.x, ks.y + t.y * vx, ks.z + t.y * vy);
+                                    i = i + 1;
+                                } while (i < hoisted);
+                            }
 #endif
-                        s.x = s.x + weight * ks.x;
-                        s.y = s.y + weight * (rot.x * ks.y - rot.y * ks.z) * inv_scale;
-                        s.z = s.z + weight * (rot.y * ks.y + rot.x * ks.z) * inv_scale;
+                            s.x = s.x + weight * ks.x;
+                            s.y = s.y + weight * (rot.x * ks.y - rot.y * ks.z) * inv_scale;
+                            s.z = s.z + weight * (rot.y * ks.y + rot.x * ks.z) * inv_scale;
+                        }
                     }
-                }
-                rng = rng * LCSN_PCG_MUL_7 + LCSN_PCG_ADD_7;    // the impulse's 7 draws in one step
-                kx = kx + 1;
-                if (kx == p.subdivisions) {
-                    kx = 0;
-                    ky = ky + 1;
-                }
+                    rng = rng * LCSN_LCG_MUL_7 + LCSN_LCG_ADD_7;    // the impulse's 7 draws in one step
+                    kx = kx + 1;
+                    if (kx == p.subdivisions) {
+                        kx = 0;
+                        ky = ky + 1;
+                    }
+                    k = k + 1;
+                } while (k < n);
             }
         }
         wy = lcsn_impl_wrap_add(wy, 1);
@@ -2085,74 +2162,82 @@ float3 lcsn_impl_lrp_filtered(int rec, int2 pcell, float2 poff, float3 fs, float
     float4 sd = lcsn_fetch(rec + LCSN_REC_SEED);
     uint seed = lcsn_reseed(lcsn_impl_word(sd.x, sd.y), LCSN_SEED_OFFSET);
     int nstrata = min(int(kind.w), LCSN_MAX_STRATA);
-    [loop] for (int si = 0; si < nstrata; ++si) {
-        uint stratum_seed = seed ^ (uint(si) * 0x9e3779b9u);
-        int srec = rec + LCSN_REC_LRP_STRATUM_SIZE * si;
-        float4 st = lcsn_fetch(srec + LCSN_REC_LRP_STRATA);         // (cell_size, period.x, period.y, cosines)
-        float4 sf = lcsn_fetch(srec + LCSN_REC_LRP_STRATUM_FREQS);  // (frequency offset, count, min_freq2, 0)
-        int cell_size = int(st.x);
-        float k = float(cell_size);
-        float fmin = max(sqrt(sf.z) - 1.0 / k, 0.0);
-        float t = lcsn_impl_filter_fade(exp(-LCSN_TWO_PI2 * fl.y * fmin * fmin));
-        if (t != 0.0) {
-            int2 period = int2(int(st.y), int(st.z));
-            int cosines = min(int(st.w), LCSN_MAX_COSINES);
-            int freqs = int(sf.x);
-            uint nf = uint(int(sf.y));
-            int2 cell;
-            float2 g;
-            lcsn_impl_to_layer(pcell, poff, cell_size, cell, g);
-            int bx = 0;
-            int by = 0;
-            if (g.x < 0.5) {
-                bx = -1;
-            }
-            if (g.y < 0.5) {
-                by = -1;
-            }
-            [loop] for (int ci = 0; ci < 4; ++ci) {
-                int dx = bx + ci % 2;
-                int dy = by + ci / 2;
-                float tx = g.x - (float(dx) + 0.5);
-                float ty = g.y - (float(dy) + 0.5);
-                float dwx;
-                float dwy;
-                float d2wx;
-                float d2wy;
-                float wx = lcsn_impl_lrp_window2(tx, dwx, d2wx);
-                float wy = lcsn_impl_lrp_window2(ty, dwy, d2wy);
-                float w = wx * wy;
-                if (w != 0.0) {
-                    // grad W and its Hessian, per texture unit.
-                    float gwx = dwx * wy / k;
-                    float gwy = wx * dwy / k;
-                    float hxx = d2wx * wy / (k * k);
-                    float hxy = dwx * dwy / (k * k);
-                    float hyy = wx * d2wy / (k * k);
-                    int2 wc = lcsn_impl_wrap_cell(int2(lcsn_impl_wrap_add(cell.x, dx), lcsn_impl_wrap_add(cell.y, dy)), period);
-                    uint rng = lcsn_cell_seed(wc, stratum_seed);
-                    float ox = tx * k;
-                    float oy = ty * k;
-                    [loop] for (int j = 0; j < cosines; ++j) {
-                        float4 fr = lcsn_fetch(freqs + int(lcsn_rand_index(lcsn_rng_next(rng), nf)));
-                        float phase = LCSN_TWO_PI * lcsn_u01(lcsn_rng_next(rng));
-                        float vx = LCSN_TWO_PI * (fs.x * fr.x + fs.y * fr.y);
-                        float vy = LCSN_TWO_PI * (fs.y * fr.x + fs.z * fr.y);
-                        float fq = (fr.x * vx + fr.y * vy) / LCSN_TWO_PI;   // f^T Sigma_f f
-                        float b = fr.z * t * exp(-LCSN_TWO_PI2 * fq);
-                        float arg = LCSN_TWO_PI * (fr.x * ox + fr.y * oy) + phase;
-                        float c = cos(arg);
-                        float sn = sin(arg);
-                        float gv = gwx * vx + gwy * vy;                     // grad W . v
-                        float kx = LCSN_TWO_PI * fr.x;
-                        float ky = LCSN_TWO_PI * fr.y;
-                        s.x = s.x + b * (w * c - gv * sn);
-                        s.y = s.y + b * (gwx * c - w * sn * kx - (hxx * vx + hxy * vy) * sn - gv * c * kx);
-                        s.z = s.z + b * (gwy * c - w * sn * ky - (hxy * vx + hyy * vy) * sn - gv * c * ky);
+    if (0 < nstrata) {
+        int si = 0;
+        [loop] do {
+            uint stratum_seed = seed ^ (uint(si) * 0x9e3779b9u);
+            int srec = rec + LCSN_REC_LRP_STRATUM_SIZE * si;
+            float4 st = lcsn_fetch(srec + LCSN_REC_LRP_STRATA);         // (cell_size, period.x, period.y, cosines)
+            float4 sf = lcsn_fetch(srec + LCSN_REC_LRP_STRATUM_FREQS);  // (frequency offset, count, min_freq2, 0)
+            int cell_size = int(st.x);
+            float k = float(cell_size);
+            float fmin = max(sqrt(sf.z) - 1.0 / k, 0.0);
+            float t = lcsn_impl_filter_fade(exp(-LCSN_TWO_PI2 * fl.y * fmin * fmin));
+            if (t != 0.0) {
+                int2 period = int2(int(st.y), int(st.z));
+                int cosines = min(int(st.w), LCSN_MAX_COSINES);
+                int freqs = int(sf.x);
+                uint nf = uint(int(sf.y));
+                int2 cell;
+                float2 g;
+                lcsn_impl_to_layer(pcell, poff, cell_size, cell, g);
+                int bx = 0;
+                int by = 0;
+                if (g.x < 0.5) {
+                    bx = -1;
+                }
+                if (g.y < 0.5) {
+                    by = -1;
+                }
+                [loop] for (int ci = 0; ci < 4; ++ci) {
+                    int dx = bx + ci % 2;
+                    int dy = by + ci / 2;
+                    float tx = g.x - (float(dx) + 0.5);
+                    float ty = g.y - (float(dy) + 0.5);
+                    float dwx;
+                    float dwy;
+                    float d2wx;
+                    float d2wy;
+                    float wx = lcsn_impl_lrp_window2(tx, dwx, d2wx);
+                    float wy = lcsn_impl_lrp_window2(ty, dwy, d2wy);
+                    float w = wx * wy;
+                    if (w != 0.0) {
+                        // grad W and its Hessian, per texture unit.
+                        float gwx = dwx * wy / k;
+                        float gwy = wx * dwy / k;
+                        float hxx = d2wx * wy / (k * k);
+                        float hxy = dwx * dwy / (k * k);
+                        float hyy = wx * d2wy / (k * k);
+                        int2 wc = lcsn_impl_wrap_cell(int2(lcsn_impl_wrap_add(cell.x, dx), lcsn_impl_wrap_add(cell.y, dy)), period);
+                        uint rng = lcsn_cell_seed(wc, stratum_seed);
+                        float ox = tx * k;
+                        float oy = ty * k;
+                        if (0 < cosines) {
+                            int j = 0;
+                            [loop] do {
+                                float4 fr = lcsn_fetch(freqs + int(lcsn_rand_index(lcsn_rng_next(rng), nf)));
+                                float phase = LCSN_TWO_PI * lcsn_u01(lcsn_rng_next(rng));
+                                float vx = LCSN_TWO_PI * (fs.x * fr.x + fs.y * fr.y);
+                                float vy = LCSN_TWO_PI * (fs.y * fr.x + fs.z * fr.y);
+                                float fq = (fr.x * vx + fr.y * vy) / LCSN_TWO_PI;   // f^T Sigma_f f
+                                float b = fr.z * t * exp(-LCSN_TWO_PI2 * fq);
+                                float arg = LCSN_TWO_PI * (fr.x * ox + fr.y * oy) + phase;
+                                float c = cos(arg);
+                                float sn = sin(arg);
+                                float gv = gwx * vx + gwy * vy;                     // grad W . v
+                                float kx = LCSN_TWO_PI * fr.x;
+                                float ky = LCSN_TWO_PI * fr.y;
+                                s.x = s.x + b * (w * c - gv * sn);
+                                s.y = s.y + b * (gwx * c - w * sn * kx - (hxx * vx + hxy * vy) * sn - gv * c * kx);
+                                s.z = s.z + b * (gwy * c - w * sn * ky - (hxy * vx + hyy * vy) * sn - gv * c * ky);
+                                j = j + 1;
+                            } while (j < cosines);
+                        }
                     }
                 }
             }
-        }
+            si = si + 1;
+        } while (si < nstrata);
     }
     return s;
 }
@@ -2234,6 +2319,26 @@ float lcsn_density_layer(int layer, int2 cell, float2 offset) {
     return lcsn_impl_dlayer_1(layer, cell, offset);
 }
 
+// Layer i's share of lcsn_eval: adds its weighted, centred value and gradient to n and grad.
+void lcsn_impl_eval_layer(int i, int2 cell, float2 offset, inout float n, inout float2 grad) {
+    int rec = lcsn_impl_layer_record(i);
+    float4 kd = lcsn_fetch(rec + LCSN_REC_KIND);     // (type, role, summed, ...)
+    if (int(kd.z) != 0) {          // summed: an output layer with weight > 0
+        float4 sd = lcsn_fetch(rec + LCSN_REC_SEED);     // (seed hi, seed lo, mean, stddev)
+        float w = lcsn_fetch(rec + LCSN_REC_NORM).x;   // weight / stddev (Eq. 4 energy normalisation)
+        float3 raw = float3(0.0, 0.0, 0.0);
+        if (int(kd.x) == LCSN_LAYER_SPOT) {
+            raw = lcsn_impl_spot_1(rec, true, cell, offset);      // an output layer
+        } else {
+#if LCSN_ENABLE_LRP
+            raw = lcsn_impl_lrp(rec, cell, offset);
+#endif
+        }
+        n = n + w * (raw.x - sd.z);
+        grad = grad + float2(w * raw.y, w * raw.z);
+    }
+}
+
 // lcsn_eval -- the texture's output value and gradient at a point given as integer cell + offset.
 //   cell     integer part of the point, texture units; any int32 (cells wrap at 2^32): pass the
 //            integer part of a large-world coordinate here and results keep full precision
@@ -2249,23 +2354,21 @@ float3 lcsn_eval(int2 cell, float2 offset) {
     int nlayers = lcsn_layer_count();
     float n = 0.0;
     float2 grad = float2(0.0, 0.0);
-    [loop] for (int i = 0; i < min(nlayers, LCSN_MAX_LAYERS); ++i) {
-        int rec = lcsn_impl_layer_record(i);
-        float4 kd = lcsn_fetch(rec + LCSN_REC_KIND);     // (type, role, summed, ...)
-        if (int(kd.z) != 0) {          // summed: an output layer with weight > 0
-            float4 sd = lcsn_fetch(rec + LCSN_REC_SEED);     // (seed hi, seed lo, mean, stddev)
-            float w = lcsn_fetch(rec + LCSN_REC_NORM).x;   // weight / stddev (Eq. 4 energy normalisation)
-            float3 raw = float3(0.0, 0.0, 0.0);
-            if (int(kd.x) == LCSN_LAYER_SPOT) {
-                raw = lcsn_impl_spot_1(rec, true, cell, offset);      // an output layer
-            } else {
-#if LCSN_ENABLE_LRP
-                raw = lcsn_impl_lrp(rec, cell, offset);
-#endif
-            }
-            n = n + w * (raw.x - sd.z);
-            grad = grad + float2(w * raw.y, w * raw.z);
+    // Two loop forms over the same layers in the same order: specialised, the count is a compile-time
+    // constant and the top-tested loop is unrolled away, so each layer's record reads fold into
+    // constants (a bottom-tested loop is not unrolled); generic, tested at the bottom, as llvmpipe
+    // runs a top-tested loop's body (here a whole layer) once more with every lane masked off.
+    if (LCSN_SPEC_LAYERS >= 0) {
+        [loop] for (int i = 0; i < min(nlayers, LCSN_MAX_LAYERS); ++i) {
+            lcsn_impl_eval_layer(i, cell, offset, n, grad);
         }
+    } else if (0 < nlayers) {
+        int layers = min(nlayers, LCSN_MAX_LAYERS);
+        int i = 0;
+        [loop] do {
+            lcsn_impl_eval_layer(i, cell, offset, n, grad);
+            i = i + 1;
+        } while (i < layers);
     }
     float value = outp.x + outp.y * n;
     grad = float2(outp.y * grad.x, outp.y * grad.y);
@@ -2307,6 +2410,35 @@ float lcsn_eval_value_uv(float2 p) {
     return lcsn_eval_uv(p).x;
 }
 
+// Layer i's share of lcsn_eval_filtered (footprint fs, fl): adds its weighted, centred value and
+// gradient to n and grad.
+void lcsn_impl_eval_layer_filtered(int i, int2 cell, float2 offset, float3 fs, float3 fl, inout float n, inout float2 grad) {
+    int rec = lcsn_impl_layer_record(i);
+    float4 kd = lcsn_fetch(rec + LCSN_REC_KIND);     // (type, role, summed, cell_size or strata)
+    if (int(kd.z) != 0) {
+        float4 sd = lcsn_fetch(rec + LCSN_REC_SEED);     // (seed hi, seed lo, mean, stddev)
+        float w = lcsn_fetch(rec + LCSN_REC_NORM).x;   // weight / stddev
+        float3 raw = float3(sd.z, 0.0, 0.0);
+        if (int(kd.x) == LCSN_LAYER_SPOT) {
+            float k2 = kd.w * kd.w;
+            float3 lfs;
+            float3 lfl;
+            lcsn_impl_lattice_footprint(lcsn_fetch(rec + LCSN_REC_SPOT_LATTICE), fs, fl, lfs, lfl);
+            float t = lcsn_impl_filter_fade(lcsn_impl_spot_ratio(lcsn_fetch(rec + LCSN_REC_SPOT_FILTER), lfl.z / (k2 * k2), lfl.y / k2));
+            if (t != 0.0) {        // t == 0: the mean switch, nothing evaluated
+                float3 fv = lcsn_impl_spot_filtered(rec, true, cell, offset, lfs, lfl);   // an output layer
+                raw = float3(sd.z + t * (fv.x - sd.z), t * fv.y, t * fv.z);
+            }
+        } else {
+#if LCSN_ENABLE_LRP
+            raw = lcsn_impl_lrp_filtered(rec, cell, offset, fs, fl);
+#endif
+        }
+        n = n + w * (raw.x - sd.z);
+        grad = grad + float2(w * raw.y, w * raw.z);
+    }
+}
+
 // lcsn_eval_filtered -- lcsn_eval anti-aliased: the texture convolved with the pixel's footprint,
 // the Gaussian of covariance LCSN_FILTER_SIGMA^2 (dpdx dpdx^T + dpdy dpdy^T) (docs/model.md section
 // 12; the CPU reference is evaluate_filtered). Each spot Gaussian is convolved with it in closed
@@ -2331,31 +2463,21 @@ float3 lcsn_eval_filtered(int2 cell, float2 offset, float2 dpdx, float2 dpdy) {
     int nlayers = lcsn_layer_count();
     float n = 0.0;
     float2 grad = float2(0.0, 0.0);
-    [loop] for (int i = 0; i < min(nlayers, LCSN_MAX_LAYERS); ++i) {
-        int rec = lcsn_impl_layer_record(i);
-        float4 kd = lcsn_fetch(rec + LCSN_REC_KIND);     // (type, role, summed, cell_size or strata)
-        if (int(kd.z) != 0) {
-            float4 sd = lcsn_fetch(rec + LCSN_REC_SEED);     // (seed hi, seed lo, mean, stddev)
-            float w = lcsn_fetch(rec + LCSN_REC_NORM).x;   // weight / stddev
-            float3 raw = float3(sd.z, 0.0, 0.0);
-            if (int(kd.x) == LCSN_LAYER_SPOT) {
-                float k2 = kd.w * kd.w;
-                float3 lfs;
-                float3 lfl;
-                lcsn_impl_lattice_footprint(lcsn_fetch(rec + LCSN_REC_SPOT_LATTICE), fs, fl, lfs, lfl);
-                float t = lcsn_impl_filter_fade(lcsn_impl_spot_ratio(lcsn_fetch(rec + LCSN_REC_SPOT_FILTER), lfl.z / (k2 * k2), lfl.y / k2));
-                if (t != 0.0) {        // t == 0: the mean switch, nothing evaluated
-                    float3 fv = lcsn_impl_spot_filtered(rec, true, cell, offset, lfs, lfl);   // an output layer
-                    raw = float3(sd.z + t * (fv.x - sd.z), t * fv.y, t * fv.z);
-                }
-            } else {
-#if LCSN_ENABLE_LRP
-                raw = lcsn_impl_lrp_filtered(rec, cell, offset, fs, fl);
-#endif
-            }
-            n = n + w * (raw.x - sd.z);
-            grad = grad + float2(w * raw.y, w * raw.z);
+    // Two loop forms over the same layers in the same order: specialised, the count is a compile-time
+    // constant and the top-tested loop is unrolled away, so each layer's record reads fold into
+    // constants (a bottom-tested loop is not unrolled); generic, tested at the bottom, as llvmpipe
+    // runs a top-tested loop's body (here a whole layer) once more with every lane masked off.
+    if (LCSN_SPEC_LAYERS >= 0) {
+        [loop] for (int i = 0; i < min(nlayers, LCSN_MAX_LAYERS); ++i) {
+            lcsn_impl_eval_layer_filtered(i, cell, offset, fs, fl, n, grad);
         }
+    } else if (0 < nlayers) {
+        int layers = min(nlayers, LCSN_MAX_LAYERS);
+        int i = 0;
+        [loop] do {
+            lcsn_impl_eval_layer_filtered(i, cell, offset, fs, fl, n, grad);
+            i = i + 1;
+        } while (i < layers);
     }
     float value = outp.x + outp.y * n;
     grad = float2(outp.y * grad.x, outp.y * grad.y);
@@ -2422,8 +2544,12 @@ float4 lcsn_impulse(int layer, int2 cell, int k, out float3 transform) {
     lcsn_impl_Spot p = lcsn_impl_load_spot(rec, lcsn_impl_spec_covers(rec));
     uint rng = lcsn_cell_seed(lcsn_impl_wrap_cell(cell, p.period), p.seed);
     int n = lcsn_impl_impulse_count(p, rng);
-    [loop] for (int j = 0; j < min(k, LCSN_MAX_IMPULSES); ++j) {
-        rng = rng * LCSN_PCG_MUL_7 + LCSN_PCG_ADD_7;   // skip one impulse (its LCSN_IMPULSE_DRAWS draws)
+    if (0 < min(k, LCSN_MAX_IMPULSES)) {
+        int j = 0;
+        [loop] do {
+            rng = rng * LCSN_LCG_MUL_7 + LCSN_LCG_ADD_7;   // skip one impulse (its LCSN_IMPULSE_DRAWS draws)
+            j = j + 1;
+        } while (j < min(k, LCSN_MAX_IMPULSES));
     }
     int s = max(p.subdivisions, 1);
     float2 local = lcsn_impl_impulse_local(p, rng, k % s, k / s);

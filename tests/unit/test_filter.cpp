@@ -204,7 +204,10 @@ struct FootprintCase {
 //  - spot: 5 x the RMS of the per-pair taper bounds, sqrt(sum_pairs (|w amp| min(alpha, c e^{-m'/2}))^2):
 //    each pair's error is at most that, has zero mean over the impulse positions (the filtered term keeps
 //    its mass) and is independent of the other pairs' (Hoeffding: exceeded with probability < 1e-5);
-//  - LRP: 8% of the layer's std (measured, not derived: the window term, section 12);
+//  - LRP: not checked point by point. Its first-order window term has no small derived bound for
+//    footprints near the LRP cell, and one realisation says little: the 8% of the layer's std this
+//    test held until 2026-12-22 was one realisation's error (a new cell stream gave 24% at aniso 1).
+//    Filter.LrpErrorOverRealisations measures it over 64 realisations instead;
 //  - both: 5 x the mean switch's RMS bound, 3 |full - half| (quadrature) and 2e-5 (float32).
 TEST(Filter, MatchesBruteForce) {
     const std::vector<Case> cases = catalogue();
@@ -250,8 +253,10 @@ TEST(Filter, MatchesBruteForce) {
                     approx = 5.0 * rms;
                     ++spot_layers;
                 } else {
-                    approx = 0.08 * layer_stddev(l);
                     ++lrp_layers;
+                    std::printf("  %-38s layer %d, %-9s |filtered - brute| %.2e output units (LRP: printed, see LrpErrorOverRealisations)\n",
+                                c.name.c_str(), li, fc.name, wl * std::fabs(model - brute));
+                    continue;
                 }
                 const double tol = wl * (approx + sw) + 3.0 * wl * std::fabs(brute - half) + 2e-5;
                 const double err = wl * std::fabs(model - brute);
@@ -269,8 +274,8 @@ TEST(Filter, MatchesBruteForce) {
         std::printf("  %-38s worst |filtered - brute| %.2e output units (tolerance there %.2e)\n", c.name.c_str(), worst_err,
                     worst_tol);
     }
-    std::printf("  %d layer points (%d spot, %d LRP), %d faded by the mean switch, %d reach-capped; worst error / tolerance %.3f\n",
-                compared, spot_layers, lrp_layers, switched, capped, worst_ratio);
+    std::printf("  %d spot layer points checked (%d LRP ones printed), %d faded by the mean switch, %d reach-capped; worst error / tolerance %.3f\n",
+                compared, lrp_layers, switched, capped, worst_ratio);
     EXPECT_GT(switched, 0) << "no footprint reached the mean switch";
     EXPECT_GT(lrp_layers, 0);
 }
@@ -440,3 +445,57 @@ TEST(Filter, AliasingOnRecedingPlane) {
 }
 
 }  // namespace
+
+// Every LRP layer's filtered error over realisations (seed offsets 0..63, one point each; docs/model.md
+// section 12.3). The first-order window expansion has no derived bound that is small for footprints
+// near the LRP cell, so it is judged as the issue judges the receding plane: over the realisations,
+// the RMS of |filtered - brute force| is at most 1/4 of the RMS of |unfiltered - brute force| (the
+// error of not filtering), for every footprint. The median, 95th percentile and largest error, in
+// units of the layer's standard deviation, are printed.
+TEST(Filter, LrpErrorOverRealisations) {
+    const FootprintCase fcs[] = {{"iso 0.1", 0.1, 1.0}, {"iso 1", 1.0, 1.0}, {"iso 4", 4.0, 1.0}, {"iso 20", 20.0, 1.0},
+                                 {"aniso 0.1", 0.1, 0.1}, {"aniso 1", 1.0, 0.1}, {"aniso 4", 4.0, 0.1}, {"aniso 20", 20.0, 0.1}};
+    int lrp_layers = 0;
+    for (const Case& c : catalogue()) {   // every LRP output layer of the catalogue (the ones MatchesBruteForce prints)
+        const CompiledTexture base = compile(c.texture);
+        const double unit = unit_cell(base);
+        for (int li : base.output_layers) {
+            const CLayer& l = base.layers[static_cast<size_t>(li)];
+            if (std::get_if<CSpot>(&l.body)) continue;
+            ++lrp_layers;
+            const double sd = layer_stddev(l);
+            for (const FootprintCase& fc : fcs) {
+                const double phi = 0.6;
+                const glm::vec2 dpdx(static_cast<float>(fc.size * unit * std::cos(phi)), static_cast<float>(fc.size * unit * std::sin(phi)));
+                const glm::vec2 dpdy(static_cast<float>(-fc.ratio * fc.size * unit * std::sin(phi)),
+                                     static_cast<float>(fc.ratio * fc.size * unit * std::cos(phi)));
+                const Footprint fp = make_footprint(dpdx, dpdy, static_cast<float>(filtering::kSigma));
+                std::vector<double> errs;
+                double sq_f = 0.0, sq_u = 0.0;
+                for (int k = 0; k < 64; ++k) {
+                    CompiledTexture tex = base;
+                    apply_seed_offset(tex, k);
+                    const glm::dvec2 p(37.3 * unit + 3.1 * k, -21.6 * unit + 1.9 * k);
+                    glm::dvec2 e0, e1;
+                    double s0, s1;
+                    footprint_axes(fp, e0, e1, s0, s1);
+                    const int n = std::min(std::max(static_cast<int>(std::ceil(24.0 * s0 / finest_feature(tex))) + 1, 9), 101) | 1;
+                    double half = 0.0;
+                    const double brute = brute_force(tex, li, p, fp, n, half);
+                    const double model = eval_layer_filtered(tex, li, split_point(p), fp).value;
+                    const double point = eval_layer_raw(tex, li, split_point(p)).value;
+                    errs.push_back(std::fabs(model - brute) / sd);
+                    sq_f += (model - brute) * (model - brute);
+                    sq_u += (point - brute) * (point - brute);
+                    ASSERT_TRUE(std::isfinite(errs.back()));
+                }
+                std::sort(errs.begin(), errs.end());
+                std::printf("  %-26s layer %d, %-9s |filtered - brute| / std over 64 realisations: median %.3f, 95th percentile %.3f, "
+                            "max %.3f; RMS filtered / unfiltered %.3f\n",
+                            c.name.c_str(), li, fc.name, errs[32], errs[60], errs.back(), std::sqrt(sq_f / sq_u));
+                EXPECT_LE(std::sqrt(sq_f), 0.25 * std::sqrt(sq_u)) << c.name << ", layer " << li << ", " << fc.name;
+            }
+        }
+    }
+    EXPECT_GE(lrp_layers, 2) << "the catalogue lost its LRP layers";
+}

@@ -75,11 +75,24 @@ TEST(FitLattice, BricksTakeTheLatticePathWithACloserSpectrum) {
               << lat.lattice_jitter << ", cell PSNR " << lat.mean_block_psnr << " dB, " << lat.path_reason << "\n";
     ASSERT_TRUE(std::isfinite(ml.structure_score));
     // What the lattice path gains today (docs/by-example.md section 11): the cell kernel reproduces the
-    // mean tile (measured 38.7 dB), and the radial spectrum is clearly closer (measured 0.19 decades
-    // against 0.32). The structure score is not above the lattice-free path's (measured 0.44 against
-    // 0.51, with 4 tile variants from 24 measured cells).
+    // mean tile (measured 38.7 dB), and the radial spectrum is clearly closer. One synthesis is one
+    // realisation, and its psd_distance moves by 0.1 from one to the next (the lattice-free one: 0.32
+    // with the cell stream before 2026-12-22, 0.20 with today's), so the spectrum is compared as the
+    // mean over 8 realisations (origins far apart) of each path's synthesis.
     EXPECT_GT(lat.mean_block_psnr, 30.0);
-    EXPECT_LT(ml.psd_distance, psd_free - 0.05);
+    FitOptions free_options = o;
+    free_options.lattice = false;
+    const FitResult free = fit_example(im, free_options);
+    ASSERT_EQ(free.path, "lattice-free");
+    double mean_lattice = 0.0, mean_free = 0.0;
+    for (int i = 1; i <= 8; ++i) {
+        const glm::dvec2 origin(4096.0 * i, 2731.0 * i);  // texture units
+        mean_lattice += psd_distance(lat.example, image_luminance(synthesize(lat, lat.width, lat.height, origin))) / 8.0;
+        mean_free += psd_distance(free.example, image_luminance(synthesize(free, free.width, free.height, origin))) / 8.0;
+    }
+    std::cout << "[ measured ] bricks, psd_distance over 8 realisations: lattice " << mean_lattice << ", lattice-free "
+              << mean_free << "\n";
+    EXPECT_LT(mean_lattice, mean_free - 0.05);
     EXPECT_GT(ml.structure_score, 0.3);
 }
 

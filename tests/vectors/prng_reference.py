@@ -21,9 +21,7 @@ def hash_u32(x):
 
 
 def cell_seed(x, y, layer_seed):
-    h = hash_u32((x & M) ^ 0x9E3779B9)
-    h = hash_u32(h ^ (y & M))
-    return hash_u32(h ^ layer_seed)
+    return hash_u32((((x & M) * 0x9E3779B9) & M) ^ (((y & M) * 0x85EBCA6B) & M) ^ layer_seed)
 
 
 def layer_seed(texture_seed, index, seed):
@@ -32,8 +30,7 @@ def layer_seed(texture_seed, index, seed):
 
 def rng_next(state):
     state = (state * 747796405 + 2891336453) & M
-    word = (((state >> ((state >> 28) + 4)) ^ state) * 277803737) & M
-    return state, ((word >> 22) ^ word) & M
+    return state, state ^ (state >> 16)
 
 
 def main():

@@ -1,9 +1,14 @@
 // lcsn PRNG: integer-only (uint32, wrapping), so that C++ and every shader dialect agree bit for bit.
 // - lcsn_hash: Chris Wellons' "lowbias32" integer hash (full avalanche, bijective).
-// - cell seeding: the hash is chained over (x, y, layer seed), so neighbouring cells get unrelated
-//   seeds and nothing repeats within 2^32 cells per axis (Lagae's Morton seed repeats every 2^16).
-// - stream: PCG-RXS-M-XS 32 (O'Neill): an LCG step with an output permutation. The LCG is full
-//   period (2^32) and the permutation hides its weak low bits.
+// - cell seeding: one hash of x * 0x9e3779b9 ^ y * 0x85ebca6b ^ layer seed. Each product is a
+//   bijection of its coordinate, so nothing repeats within 2^32 cells per axis (Lagae's Morton seed
+//   repeats every 2^16), and the hash makes neighbouring cells' seeds unrelated. (Until 2026-12-22:
+//   the hash chained three times; one hash is about 1.3x faster per pixel on llvmpipe.)
+// - stream: a full-period LCG (2^32) whose output is the state xor-shifted by 16. Every consumer
+//   reads the top bits (u01 the top 24, rand_index the top 16, the Poisson count compares whole
+//   words, the sign the top bit): those are the LCG's good bits, and the xor-shift folds them into
+//   the low half. (Until 2026-12-22: PCG-RXS-M-XS's output permutation, which repairs the low bits
+//   nothing here reads, at about 1.5x the per-pixel cost on llvmpipe.)
 // - uniforms: the top 24 bits scaled by 2^-24, so the value is exact in float and lies in [0, 1).
 // Every shader dialect mirrors these functions line by line; tests/unit/test_prng.cpp holds the
 // golden vectors they all run.
@@ -24,9 +29,7 @@ inline uint32_t hash_u32(uint32_t x) {
 
 // Seed of cell (x, y) of a layer. Cells are int32 cast to uint32 (two's complement, as in GLSL).
 inline uint32_t cell_seed(int32_t x, int32_t y, uint32_t layer_seed) {
-    uint32_t h = hash_u32(static_cast<uint32_t>(x) ^ 0x9e3779b9u);
-    h = hash_u32(h ^ static_cast<uint32_t>(y));
-    return hash_u32(h ^ layer_seed);
+    return hash_u32((static_cast<uint32_t>(x) * 0x9e3779b9u) ^ (static_cast<uint32_t>(y) * 0x85ebca6bu) ^ layer_seed);
 }
 
 // Seed of layer `index` of a texture with seed `texture_seed` and per-layer seed `layer_seed`.
@@ -38,11 +41,12 @@ inline uint32_t layer_seed(uint32_t texture_seed, uint32_t index, uint32_t layer
 // Offset 0 is the identity (hash(0) = 0). The shader library's lcsn_reseed (LCSN_SEED_OFFSET).
 inline uint32_t reseed(uint32_t seed, int32_t offset) { return seed ^ hash_u32(static_cast<uint32_t>(offset)); }
 
-// One PCG-RXS-M-XS step: advances *state and returns a 32-bit random word.
+// The word a stream state gives: the state xor-shifted by 16 (its top 16 bits are the state's).
+inline uint32_t rng_output(uint32_t state) { return state ^ (state >> 16u); }
+// One stream step: the LCG state * 747796405 + 2891336453 (full period 2^32), then its output word.
 inline uint32_t rng_next(uint32_t& state) {
     state = state * 747796405u + 2891336453u;
-    uint32_t word = ((state >> ((state >> 28u) + 4u)) ^ state) * 277803737u;
-    return (word >> 22u) ^ word;
+    return rng_output(state);
 }
 
 // Uniform float in [0, 1) from a random word: exact in float32.

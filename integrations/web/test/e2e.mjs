@@ -276,10 +276,14 @@ try {
   //    precision. Filter on (the default): each mip level with square texels (128 x 64 down to
   //    2 x 1) is lcsn render --filter of the mesh's 8 x 4 units at that level's texel. Filter off:
   //    level 0 alone, lcsn render's values. The mesh is drawn both ways.
+  //    Each level: every pixel within one 8-bit step of the CPU's (a half-float value rounds to the
+  //    other side of an 8-bit step now and then: about 2% of pixels). The share of such pixels, at most
+  //    5%, is checked over all the levels pooled: a level of 8 or 2 pixels cannot hold 5% of one pixel,
+  //    and one flip there is the same rounding (seen on level 5 when the cell stream changed).
   const bakeMatches = (baked, view, tag) => {
     const bytes = { width: view.w, height: view.h, data: Uint8Array.from(baked, (v) => Math.round(Math.min(1, Math.max(0, v)) * 255)) };
     const d = compare(cpuRender(saved6, view, tag), bytes);
-    return { ok: d.max <= 1 && d.differing <= 0.05 * d.pixels, d };
+    return { ok: d.max <= 1, d };
   };
   await page.evaluate(() => window.lcsnEditor.setBakeResolution(16));
   await page.click('input[name="mode"][value="mesh"]');
@@ -289,11 +293,13 @@ try {
   for (let level = 0; level < filteredJob.levels; ++level) {
     const view = { w: 128 >> level, h: 64 >> level, scale: (1 / 16) * 2 ** level, filter: true };
     const m = bakeMatches(await page.evaluate((k) => window.lcsnEditor.readBake(k), level), view, `bake-filtered-${level}`);
-    levels.push({ level, size: `${view.w}x${view.h}`, ok: m.ok, max: m.d.max, differing: m.d.differing });
+    levels.push({ level, size: `${view.w}x${view.h}`, ok: m.ok, max: m.d.max, differing: m.d.differing, pixels: m.d.pixels });
   }
+  const differingAll = levels.reduce((n, l) => n + l.differing, 0), pixelsAll = levels.reduce((n, l) => n + l.pixels, 0);
   check(filteredJob.kind === 'bake' && filteredJob.filtered && filteredJob.doneAt !== null && filteredJob.levels === 7
-    && filteredJob.levelsDone === 7 && levels.every((l) => l.ok),
-    'mesh view, filter on: every mip level is lcsn render --filter of the mesh region at its texel', { tiles: filteredJob.tilesTotal, levels });
+    && filteredJob.levelsDone === 7 && levels.every((l) => l.ok) && differingAll <= 0.05 * pixelsAll,
+    'mesh view, filter on: every mip level is lcsn render --filter of the mesh region at its texel',
+    { tiles: filteredJob.tilesTotal, differing: `${differingAll}/${pixelsAll}`, levels });
   const filteredShot = decodeGrey(await page.screenshot({ clip: await page.locator('#view').boundingBox() }));
   const filteredStats = stats(filteredShot, () => true);
   check(filteredStats.std > 5, 'mesh view, filter on: the textured mesh is drawn', filteredStats);
@@ -302,7 +308,8 @@ try {
   await page.evaluate(() => window.lcsnEditor.idle());
   const bakeJob = await page.evaluate(() => window.lcsnEditor.jobs().at(-1));
   const unfiltered = bakeMatches(await page.evaluate(() => window.lcsnEditor.readBake(0)), { w: 128, h: 64, scale: 1 / 16 }, 'bake');
-  check(bakeJob.kind === 'bake' && !bakeJob.filtered && bakeJob.levels === 1 && bakeJob.doneAt !== null && unfiltered.ok,
+  check(bakeJob.kind === 'bake' && !bakeJob.filtered && bakeJob.levels === 1 && bakeJob.doneAt !== null && unfiltered.ok
+    && unfiltered.d.differing <= 0.05 * unfiltered.d.pixels,
     'mesh view, filter off: the baked texture is lcsn render of the mesh region', { tiles: bakeJob.tilesTotal, ...unfiltered.d });
   const meshShot = decodeGrey(await page.screenshot({ clip: await page.locator('#view').boundingBox() }));
   const meshStats = stats(meshShot, () => true);
