@@ -1071,6 +1071,17 @@ float lcsn_impl_dlayer_0(int layer, ivec2 pcell, vec2 poff) {
     return 1.0;
 }
 
+// The spot sum's cell loops' form. Where at most 2 cells are visited per axis (LCSN_MAX_CELL_SPAN, a
+// specialised shader's own bound), the top-tested loops are kept: fig3a's specialised shader ran 5x
+// slower with the bottom-tested form (Mesa seems to unroll them; docs/benchmarks.md, 2026-12-25). Otherwise they are bottom-tested
+// (if (0 < n) do ... while), as llvmpipe runs a top-tested loop's body once more with every lane
+// masked off: same work, specialised, 1.25x to 1.4x faster.
+#if LCSN_MAX_CELL_SPAN <= 2
+#define LCSN_IMPL_CELL_LOOP_FOR 1
+#else
+#define LCSN_IMPL_CELL_LOOP_FOR 0
+#endif
+
 // ---- template spot expanded with L=0 ----
 // Impulse k of lattice cell `cell` (unwrapped) of spot layer p, from the cell stream's state `s0`
 // before the impulse's 7 draws (x, y, weight, keep, kernel, rotation, scale) and its position
@@ -1249,13 +1260,24 @@ vec3 lcsn_impl_spot_0(int rec, bool spec, ivec2 pcell, vec2 poff) {
     ivec4 dfirst = lcsn_impl_density_cells(first, dper);
     int dky = dfirst.y;
     int dsy = dfirst.w;
+#if LCSN_IMPL_CELL_LOOP_FOR
     for (int iy = 0; iy < ny; ++iy) {
+#else
+    int iy = 0;
+    if (0 < ny && 0 < nx) {
+    do {
+#endif
         int dy = y0 + iy;
         int wx = w0.x;
         int gx = k0.x;
         int dkx = dfirst.x;
         int dsx = dfirst.z;
+#if LCSN_IMPL_CELL_LOOP_FOR
         for (int ix = 0; ix < nx; ++ix) {
+#else
+        int ix = 0;
+        do {
+#endif
             int dx = x0 + ix;
             ivec2 c = ivec2(lcsn_impl_wrap_add(cell.x, dx), lcsn_impl_wrap_add(cell.y, dy));
             ivec4 dcell = ivec4(dkx, dky, dsx, dsy);
@@ -1368,7 +1390,12 @@ vec3 lcsn_impl_spot_0(int rec, bool spec, ivec2 pcell, vec2 poff) {
                     k = k + 1;
                 } while (k < n);
             }
+#if LCSN_IMPL_CELL_LOOP_FOR
         }
+#else
+            ix = ix + 1;
+        } while (ix < nx);
+#endif
         wy = lcsn_impl_wrap_add(wy, 1);
         if (wy == p_period.y) {
             wy = 0;
@@ -1385,7 +1412,13 @@ vec3 lcsn_impl_spot_0(int rec, bool spec, ivec2 pcell, vec2 poff) {
         if (dsy == dper.w) {
             dsy = 0;
         }
+#if LCSN_IMPL_CELL_LOOP_FOR
     }
+#else
+        iy = iy + 1;
+    } while (iy < ny);
+    }
+#endif
     s = lcsn_impl_spot_lattice_grad(p_rec, p_seed, p_cell_size, p_period, p_support, p_cut, p_distribution, p_subdivisions, p_jitter, p_weights, p_poisson_lo, p_poisson_size, p_poisson_table, p_search_steps, p_keep, p_keep_layer, p_select_mode, p_select_type, p_select_layer, p_grid, p_kernels, p_kernel_table, p_rotation, p_scale, p_rot0, p_inv_scale0, p_lattice, p_affine, p_window_lo, p_window_span, s);
     s.y = s.y / float(p_cell_size);
     s.z = s.z / float(p_cell_size);
@@ -1595,13 +1628,24 @@ vec3 lcsn_impl_spot_1(int rec, bool spec, ivec2 pcell, vec2 poff) {
     ivec4 dfirst = lcsn_impl_density_cells(first, dper);
     int dky = dfirst.y;
     int dsy = dfirst.w;
+#if LCSN_IMPL_CELL_LOOP_FOR
     for (int iy = 0; iy < ny; ++iy) {
+#else
+    int iy = 0;
+    if (0 < ny && 0 < nx) {
+    do {
+#endif
         int dy = y0 + iy;
         int wx = w0.x;
         int gx = k0.x;
         int dkx = dfirst.x;
         int dsx = dfirst.z;
+#if LCSN_IMPL_CELL_LOOP_FOR
         for (int ix = 0; ix < nx; ++ix) {
+#else
+        int ix = 0;
+        do {
+#endif
             int dx = x0 + ix;
             ivec2 c = ivec2(lcsn_impl_wrap_add(cell.x, dx), lcsn_impl_wrap_add(cell.y, dy));
             ivec4 dcell = ivec4(dkx, dky, dsx, dsy);
@@ -1714,7 +1758,12 @@ vec3 lcsn_impl_spot_1(int rec, bool spec, ivec2 pcell, vec2 poff) {
                     k = k + 1;
                 } while (k < n);
             }
+#if LCSN_IMPL_CELL_LOOP_FOR
         }
+#else
+            ix = ix + 1;
+        } while (ix < nx);
+#endif
         wy = lcsn_impl_wrap_add(wy, 1);
         if (wy == p_period.y) {
             wy = 0;
@@ -1731,7 +1780,13 @@ vec3 lcsn_impl_spot_1(int rec, bool spec, ivec2 pcell, vec2 poff) {
         if (dsy == dper.w) {
             dsy = 0;
         }
+#if LCSN_IMPL_CELL_LOOP_FOR
     }
+#else
+        iy = iy + 1;
+    } while (iy < ny);
+    }
+#endif
     s = lcsn_impl_spot_lattice_grad(p_rec, p_seed, p_cell_size, p_period, p_support, p_cut, p_distribution, p_subdivisions, p_jitter, p_weights, p_poisson_lo, p_poisson_size, p_poisson_table, p_search_steps, p_keep, p_keep_layer, p_select_mode, p_select_type, p_select_layer, p_grid, p_kernels, p_kernel_table, p_rotation, p_scale, p_rot0, p_inv_scale0, p_lattice, p_affine, p_window_lo, p_window_span, s);
     s.y = s.y / float(p_cell_size);
     s.z = s.z / float(p_cell_size);

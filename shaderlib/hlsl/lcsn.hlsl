@@ -1110,6 +1110,17 @@ float lcsn_impl_dlayer_0(int layer, int2 pcell, float2 poff) {
     return 1.0;
 }
 
+// The spot sum's cell loops' form. Where at most 2 cells are visited per axis (LCSN_MAX_CELL_SPAN, a
+// specialised shader's own bound), the top-tested loops are kept: fig3a's specialised shader ran 5x
+// slower with the bottom-tested form (Mesa seems to unroll them; docs/benchmarks.md, 2026-12-25). Otherwise they are bottom-tested
+// (if (0 < n) do ... while), as llvmpipe runs a top-tested loop's body once more with every lane
+// masked off: same work, specialised, 1.25x to 1.4x faster.
+#if LCSN_MAX_CELL_SPAN <= 2
+#define LCSN_IMPL_CELL_LOOP_FOR 1
+#else
+#define LCSN_IMPL_CELL_LOOP_FOR 0
+#endif
+
 // ---- template spot expanded with L=0 ----
 // Impulse k of lattice cell `cell` (unwrapped) of spot layer p, from the cell stream's state `s0`
 // before the impulse's 7 draws (x, y, weight, keep, kernel, rotation, scale) and its position
@@ -1288,13 +1299,24 @@ float3 lcsn_impl_spot_0(int rec, bool spec, int2 pcell, float2 poff) {
     int4 dfirst = lcsn_impl_density_cells(first, dper);
     int dky = dfirst.y;
     int dsy = dfirst.w;
+#if LCSN_IMPL_CELL_LOOP_FOR
     [loop] for (int iy = 0; iy < ny; ++iy) {
+#else
+    int iy = 0;
+    if (0 < ny && 0 < nx) {
+    [loop] do {
+#endif
         int dy = y0 + iy;
         int wx = w0.x;
         int gx = k0.x;
         int dkx = dfirst.x;
         int dsx = dfirst.z;
+#if LCSN_IMPL_CELL_LOOP_FOR
         [loop] for (int ix = 0; ix < nx; ++ix) {
+#else
+        int ix = 0;
+        [loop] do {
+#endif
             int dx = x0 + ix;
             int2 c = int2(lcsn_impl_wrap_add(cell.x, dx), lcsn_impl_wrap_add(cell.y, dy));
             int4 dcell = int4(dkx, dky, dsx, dsy);
@@ -1407,7 +1429,12 @@ float3 lcsn_impl_spot_0(int rec, bool spec, int2 pcell, float2 poff) {
                     k = k + 1;
                 } while (k < n);
             }
+#if LCSN_IMPL_CELL_LOOP_FOR
         }
+#else
+            ix = ix + 1;
+        } while (ix < nx);
+#endif
         wy = lcsn_impl_wrap_add(wy, 1);
         if (wy == p.period.y) {
             wy = 0;
@@ -1424,7 +1451,13 @@ float3 lcsn_impl_spot_0(int rec, bool spec, int2 pcell, float2 poff) {
         if (dsy == dper.w) {
             dsy = 0;
         }
+#if LCSN_IMPL_CELL_LOOP_FOR
     }
+#else
+        iy = iy + 1;
+    } while (iy < ny);
+    }
+#endif
     s = lcsn_impl_spot_lattice_grad(p, s);
     s.y = s.y / float(p.cell_size);
     s.z = s.z / float(p.cell_size);
@@ -1634,13 +1667,24 @@ float3 lcsn_impl_spot_1(int rec, bool spec, int2 pcell, float2 poff) {
     int4 dfirst = lcsn_impl_density_cells(first, dper);
     int dky = dfirst.y;
     int dsy = dfirst.w;
+#if LCSN_IMPL_CELL_LOOP_FOR
     [loop] for (int iy = 0; iy < ny; ++iy) {
+#else
+    int iy = 0;
+    if (0 < ny && 0 < nx) {
+    [loop] do {
+#endif
         int dy = y0 + iy;
         int wx = w0.x;
         int gx = k0.x;
         int dkx = dfirst.x;
         int dsx = dfirst.z;
+#if LCSN_IMPL_CELL_LOOP_FOR
         [loop] for (int ix = 0; ix < nx; ++ix) {
+#else
+        int ix = 0;
+        [loop] do {
+#endif
             int dx = x0 + ix;
             int2 c = int2(lcsn_impl_wrap_add(cell.x, dx), lcsn_impl_wrap_add(cell.y, dy));
             int4 dcell = int4(dkx, dky, dsx, dsy);
@@ -1753,7 +1797,12 @@ float3 lcsn_impl_spot_1(int rec, bool spec, int2 pcell, float2 poff) {
                     k = k + 1;
                 } while (k < n);
             }
+#if LCSN_IMPL_CELL_LOOP_FOR
         }
+#else
+            ix = ix + 1;
+        } while (ix < nx);
+#endif
         wy = lcsn_impl_wrap_add(wy, 1);
         if (wy == p.period.y) {
             wy = 0;
@@ -1770,7 +1819,13 @@ float3 lcsn_impl_spot_1(int rec, bool spec, int2 pcell, float2 poff) {
         if (dsy == dper.w) {
             dsy = 0;
         }
+#if LCSN_IMPL_CELL_LOOP_FOR
     }
+#else
+        iy = iy + 1;
+    } while (iy < ny);
+    }
+#endif
     s = lcsn_impl_spot_lattice_grad(p, s);
     s.y = s.y / float(p.cell_size);
     s.z = s.z / float(p.cell_size);

@@ -879,6 +879,12 @@ float lcsn_impl_dlayer_0(int layer, ivec2 pcell, vec2 poff) {
     return 1.0;
 }
 
+// The spot sum's cell loops' form. Where at most 2 cells are visited per axis (LCSN_MAX_CELL_SPAN, a
+// specialised shader's own bound), the top-tested loops are kept: fig3a's specialised shader ran 5x
+// slower with the bottom-tested form (Mesa seems to unroll them; docs/benchmarks.md, 2026-12-25). Otherwise they are bottom-tested
+// (if (0 < n) do ... while), as llvmpipe runs a top-tested loop's body once more with every lane
+// masked off: same work, specialised, 1.25x to 1.4x faster.
+
 // ---- template spot expanded with L=0 ----
 // Impulse k of lattice cell `cell` (unwrapped) of spot layer p, from the cell stream's state `s0`
 // before the impulse's 7 draws (x, y, weight, keep, kernel, rotation, scale) and its position
@@ -996,13 +1002,16 @@ vec3 lcsn_impl_spot_0(int rec, bool spec, ivec2 pcell, vec2 poff) {
     ivec4 dfirst = lcsn_impl_density_cells(first, dper);
     int dky = dfirst.y;
     int dsy = dfirst.w;
-    for (int iy = 0; iy < ny; ++iy) {
+    int iy = 0;
+    if (0 < ny && 0 < nx) {
+    do {
         int dy = y0 + iy;
         int wx = w0.x;
         int gx = k0.x;
         int dkx = dfirst.x;
         int dsx = dfirst.z;
-        for (int ix = 0; ix < nx; ++ix) {
+        int ix = 0;
+        do {
             int dx = x0 + ix;
             ivec2 c = ivec2(lcsn_impl_wrap_add(cell.x, dx), lcsn_impl_wrap_add(cell.y, dy));
             ivec4 dcell = ivec4(dkx, dky, dsx, dsy);
@@ -1093,7 +1102,8 @@ vec3 lcsn_impl_spot_0(int rec, bool spec, ivec2 pcell, vec2 poff) {
                     k = k + 1;
                 } while (k < n);
             }
-        }
+            ix = ix + 1;
+        } while (ix < nx);
         wy = lcsn_impl_wrap_add(wy, 1);
         if (wy == p_period.y) {
             wy = 0;
@@ -1110,6 +1120,8 @@ vec3 lcsn_impl_spot_0(int rec, bool spec, ivec2 pcell, vec2 poff) {
         if (dsy == dper.w) {
             dsy = 0;
         }
+        iy = iy + 1;
+    } while (iy < ny);
     }
     s = lcsn_impl_spot_lattice_grad(p_rec, p_seed, p_cell_size, p_period, p_support, p_cut, p_distribution, p_subdivisions, p_jitter, p_weights, p_poisson_lo, p_poisson_size, p_poisson_table, p_search_steps, p_keep, p_keep_layer, p_select_mode, p_select_type, p_select_layer, p_grid, p_kernels, p_kernel_table, p_rotation, p_scale, p_rot0, p_inv_scale0, p_lattice, p_affine, p_window_lo, p_window_span, s);
     s.y = s.y / float(p_cell_size);
@@ -1285,13 +1297,16 @@ vec3 lcsn_impl_spot_1(int rec, bool spec, ivec2 pcell, vec2 poff) {
     ivec4 dfirst = lcsn_impl_density_cells(first, dper);
     int dky = dfirst.y;
     int dsy = dfirst.w;
-    for (int iy = 0; iy < ny; ++iy) {
+    int iy = 0;
+    if (0 < ny && 0 < nx) {
+    do {
         int dy = y0 + iy;
         int wx = w0.x;
         int gx = k0.x;
         int dkx = dfirst.x;
         int dsx = dfirst.z;
-        for (int ix = 0; ix < nx; ++ix) {
+        int ix = 0;
+        do {
             int dx = x0 + ix;
             ivec2 c = ivec2(lcsn_impl_wrap_add(cell.x, dx), lcsn_impl_wrap_add(cell.y, dy));
             ivec4 dcell = ivec4(dkx, dky, dsx, dsy);
@@ -1382,7 +1397,8 @@ vec3 lcsn_impl_spot_1(int rec, bool spec, ivec2 pcell, vec2 poff) {
                     k = k + 1;
                 } while (k < n);
             }
-        }
+            ix = ix + 1;
+        } while (ix < nx);
         wy = lcsn_impl_wrap_add(wy, 1);
         if (wy == p_period.y) {
             wy = 0;
@@ -1399,6 +1415,8 @@ vec3 lcsn_impl_spot_1(int rec, bool spec, ivec2 pcell, vec2 poff) {
         if (dsy == dper.w) {
             dsy = 0;
         }
+        iy = iy + 1;
+    } while (iy < ny);
     }
     s = lcsn_impl_spot_lattice_grad(p_rec, p_seed, p_cell_size, p_period, p_support, p_cut, p_distribution, p_subdivisions, p_jitter, p_weights, p_poisson_lo, p_poisson_size, p_poisson_table, p_search_steps, p_keep, p_keep_layer, p_select_mode, p_select_type, p_select_layer, p_grid, p_kernels, p_kernel_table, p_rotation, p_scale, p_rot0, p_inv_scale0, p_lattice, p_affine, p_window_lo, p_window_span, s);
     s.y = s.y / float(p_cell_size);
