@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Same work, side by side in one run: the peer shader (gn-perf, timed by PEERS/run-gnperf.sh) and lcsn
 # (`lcsn bench --backend gl --asset`) on PEERS/same-work/*.lcsn.json at 32 pixels per cell
-# (--scale 0.03125), SIZE x SIZE pixels, FRAMES timed frames each (docs/benchmarks.md, "Same work"),
+# (--scale 0.03125), SIZE x SIZE pixels, FRAMES timed frames each (the peer: FRAMES one-frame runs, see
+# below; docs/benchmarks.md, "Same work"),
 # lcsn once per output set: value+gradient (lcsn_eval_uv) and value (lcsn_eval_value_uv, the value
 # alone, as the peer computes).
 # Not a test: the numbers go to docs/benchmarks.md.
@@ -23,8 +24,15 @@ if [ ! -x "$peers/run-gnperf.sh" ] || [ ! -d "$peers/same-work" ]; then
   exit 1
 fi
 echo "# $(date -u +%Y-%m-%dT%H:%MZ), $(nproc) cores, ${size}x${size}, $frames frames"
-echo "# peer: $peers/run-gnperf.sh $size $frames"
-bash "$peers/run-gnperf.sh" "$size" "$frames"
+# The peer one frame per run, FRAMES runs: run-gnperf.sh times N queued draws with one glFinish, and
+# llvmpipe drops a tile's queued commands when an opaque triangle covers the whole tile (lp_setup's bin
+# reset, no depth buffer), so with N > 1 most draws are never shaded and the per-frame time falls with N
+# (1200 x 1200, 2026-12-25: jittered 4 at 10 Mpix/s for N = 1, 23 for N = 3, 50 for N = 30). lcsn bench
+# times each frame from its draw to glFinish, which N = 1 matches.
+for run in $(seq "$frames"); do
+  echo "# peer: $peers/run-gnperf.sh $size 1 (run $run of $frames)"
+  bash "$peers/run-gnperf.sh" "$size" 1
+done
 for asset in "$peers"/same-work/*.lcsn.json; do
   for outputs in value+gradient value; do
     echo "# lcsn: $lcsn bench --backend gl --asset $asset --scale 0.03125 --size ${size}x${size} --repeat $frames --shader $shader --outputs $outputs --json"
