@@ -836,15 +836,22 @@ FitResult fit_example(const Image& image, const FitOptions& o) {
         o2.progress = nullptr;
         FitResult free = fit_example(image, o2);
         // On the top-left square of at most kChoiceSize pixels (psd_distance's bands are relative to
-        // Nyquist, so sizes compare): a render of the whole 512 x 512 example would cost seconds.
+        // Nyquist, so sizes compare): a render of the whole 512 x 512 example would cost seconds. Each
+        // path's distance is the mean over kPathChoiceRealisations syntheses (fit.hpp): one synthesis'
+        // distance is as noisy as the difference between the paths.
         const int cs = std::min({fc.w, fc.h, kChoiceSize});
         const Plane ex = crop(res.example, 0, 0, cs, cs);
-        const double dl = psd_distance(ex, image_luminance(synthesize(res, cs, cs)));
-        const double df = psd_distance(ex, image_luminance(synthesize(free, cs, cs)));
+        double dl = 0.0, df = 0.0;
+        for (int i = 0; i < kPathChoiceRealisations; ++i) {
+            const glm::dvec2 origin = path_choice_origin(i);
+            dl += psd_distance(ex, image_luminance(synthesize(res, cs, cs, origin))) / kPathChoiceRealisations;
+            df += psd_distance(ex, image_luminance(synthesize(free, cs, cs, origin))) / kPathChoiceRealisations;
+        }
         res.choice_psd_lattice = free.choice_psd_lattice = dl;
         res.choice_psd_lattice_free = free.choice_psd_lattice_free = df;
         std::ostringstream s;
-        s << "psd_distance " << dl << " on the lattice path against " << df << " lattice-free";
+        s << "psd_distance " << dl << " on the lattice path against " << df << " lattice-free (mean of "
+          << kPathChoiceRealisations << " syntheses each)";
         if (!(dl < df)) {
             free.lattice = res.lattice;
             free.path_reason = "the lattice path was tried and its synthesis is further from the example's spectrum (" +

@@ -68,7 +68,14 @@ TEST(FitLattice, BricksTakeTheLatticePathWithACloserSpectrum) {
     // The fit compared both paths (on the whole 128 x 128 example): the lattice-free path was fitted too.
     ASSERT_TRUE(std::isfinite(lat.choice_psd_lattice) && std::isfinite(lat.choice_psd_lattice_free));
     const StructureMetrics ml = judge(lat);
-    EXPECT_NEAR(ml.psd_distance, lat.choice_psd_lattice, 1e-12);
+    // The choice's distances are the mean over its realisations (the whole example: 128 <= kChoiceSize).
+    {
+        double dl = 0.0;
+        for (int i = 0; i < kPathChoiceRealisations; ++i)
+            dl += psd_distance(lat.example, image_luminance(synthesize(lat, lat.width, lat.height, path_choice_origin(i))));
+        EXPECT_NEAR(dl / kPathChoiceRealisations, lat.choice_psd_lattice, 1e-12);
+        EXPECT_NE(lat.path_reason.find("mean of " + std::to_string(kPathChoiceRealisations) + " syntheses"), std::string::npos) << lat.path_reason;
+    }
     const double psd_free = lat.choice_psd_lattice_free;
     std::cout << "[ measured ] bricks: lattice S " << ml.structure_score << " psd " << ml.psd_distance
               << ", lattice-free psd " << psd_free << " (rp " << ml.psd_distance_random_phase << "); jitter "

@@ -217,8 +217,8 @@ int cmd_fit(int argc, char** argv) {
     bool no_lattice = false;
     std::string path = "auto";
     app.add_option("--path", path,
-                   "auto (default: the lattice path when a lattice is detected and its synthesis is closer to the "
-                   "example's spectrum), lattice (the lattice path whenever a lattice is detected) or lattice-free")
+                   "auto (default: the lattice path when a lattice is detected and its syntheses are closer to the "
+                   "example's spectrum, the mean of " + std::to_string(kPathChoiceRealisations) + " each), lattice (the lattice path whenever a lattice is detected) or lattice-free")
         ->check(CLI::IsMember({"auto", "lattice", "lattice-free"}));
     app.add_flag("--no-lattice", no_lattice, "The same as --path lattice-free");
     app.add_option("--report", report, "Write an HTML report (index.html + PNGs) into this folder");

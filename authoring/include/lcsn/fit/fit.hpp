@@ -140,7 +140,8 @@ struct FitResult {
     double lattice_jitter = 0.0;
     double lattice_rotation_spread = 0.0;    // radians: the layer's impulse rotation is uniform in +-this
     // Where a lattice path was fitted: psd_distance (metrics.hpp) of each path's synthesis against the
-    // example, on the square the choice compares (NaN when no lattice path was fitted).
+    // example on the square the choice compares, the mean over the kPathChoiceRealisations syntheses
+    // at path_choice_origin(0 ..) (NaN when no lattice path was fitted).
     double choice_psd_lattice = std::numeric_limits<double>::quiet_NaN();
     double choice_psd_lattice_free = std::numeric_limits<double>::quiet_NaN();
 
@@ -173,6 +174,14 @@ Image synthesize(const FitResult& fit, int width, int height, glm::dvec2 origin 
 
 // The luminance (or grey) plane of a synthesis.
 Plane image_luminance(const Image& image);
+
+// The lattice path is kept when its syntheses are closer to the example's radial spectrum than the
+// lattice-free path's, as the mean psd_distance over this many syntheses of each (one synthesis'
+// distance moves by about 0.1 between realisations, as much as the two paths differ; docs/by-example.md
+// section 11). Realisation i is the synthesis starting at path_choice_origin(i) (texture units, far
+// apart, so the cells and their impulses are unrelated; i = 0 is the origin).
+constexpr int kPathChoiceRealisations = 4;
+inline glm::dvec2 path_choice_origin(int i) { return glm::dvec2(-3001.0 * i, 1877.0 * i); }
 
 // The fitted kernels drawn for display: each block's kernel alone, centred in a tile of `tile` pixels
 // that spans 2 blocks; tiles in the block grid with 1-pixel gaps. Values in the structure's units.
