@@ -841,12 +841,8 @@ FitResult fit_example(const Image& image, const FitOptions& o) {
         // distance is as noisy as the difference between the paths.
         const int cs = std::min({fc.w, fc.h, kChoiceSize});
         const Plane ex = crop(res.example, 0, 0, cs, cs);
-        double dl = 0.0, df = 0.0;
-        for (int i = 0; i < kPathChoiceRealisations; ++i) {
-            const glm::dvec2 origin = path_choice_origin(i);
-            dl += psd_distance(ex, image_luminance(synthesize(res, cs, cs, origin))) / kPathChoiceRealisations;
-            df += psd_distance(ex, image_luminance(synthesize(free, cs, cs, origin))) / kPathChoiceRealisations;
-        }
+        const double dl = mean_psd_distance(ex, res, path_choice_origins());
+        const double df = mean_psd_distance(ex, free, path_choice_origins());
         res.choice_psd_lattice = free.choice_psd_lattice = dl;
         res.choice_psd_lattice_free = free.choice_psd_lattice_free = df;
         std::ostringstream s;
@@ -883,6 +879,19 @@ Image synthesize(const FitResult& fit, int width, int height, glm::dvec2 origin)
         for (size_t i = 0; i < size_t(width) * height; ++i) out.pixels[i * 3 + c] = ch.pixels[i];
     }
     return out;
+}
+
+std::vector<glm::dvec2> path_choice_origins() {
+    std::vector<glm::dvec2> origins;
+    for (int i = 0; i < kPathChoiceRealisations; ++i) origins.emplace_back(-3001.0 * i, 1877.0 * i);
+    return origins;
+}
+
+double mean_psd_distance(const Plane& example, const FitResult& fit, const std::vector<glm::dvec2>& origins) {
+    double sum = 0.0;
+    for (const glm::dvec2& origin : origins)
+        sum += psd_distance(example, image_luminance(synthesize(fit, example.width, example.height, origin)));
+    return sum / static_cast<double>(origins.size());
 }
 
 Plane kernel_atlas(const FitResult& fit, int tile) {

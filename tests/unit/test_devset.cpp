@@ -111,10 +111,10 @@ TEST(DevSet, MeasureDefaults) {
         // realisation's periodogram noise, to set beside the Gaussian-field floor psd_gf. Only for the
         // documentation run (LCSN_DEVSET_OUT): 8 more syntheses per photo would slow CI's sanitizer run.
         double psd_o8 = std::numeric_limits<double>::quiet_NaN();
-        if (jsonl.is_open()) psd_o8 = 0.0;
-        for (int i = 1; i <= 8 && jsonl.is_open(); ++i) {
-            const glm::dvec2 origin(4096.0 * i, 2731.0 * i);  // texture units
-            psd_o8 += psd_distance(fit.example, image_luminance(synthesize(fit, fit.width, fit.height, origin))) / 8.0;
+        if (jsonl.is_open()) {
+            std::vector<glm::dvec2> origins;
+            for (int i = 1; i <= 8; ++i) origins.emplace_back(4096.0 * i, 2731.0 * i);  // texture units
+            psd_o8 = mean_psd_distance(fit.example, fit, origins);
         }
         std::cout << std::left << std::setw(22) << ("[ measured ] " + e.name) << std::right << std::setw(9)
                   << (std::to_string(fit.width) + "x" + std::to_string(fit.height)) << std::fixed

@@ -70,9 +70,10 @@ TEST(FitLattice, BricksTakeTheLatticePathWithACloserSpectrum) {
     const StructureMetrics ml = judge(lat);
     // The choice's distances are the mean over its realisations (the whole example: 128 <= kChoiceSize).
     {
+        ASSERT_EQ(path_choice_origins().size(), size_t(kPathChoiceRealisations));
         double dl = 0.0;
-        for (int i = 0; i < kPathChoiceRealisations; ++i)
-            dl += psd_distance(lat.example, image_luminance(synthesize(lat, lat.width, lat.height, path_choice_origin(i))));
+        for (const glm::dvec2& origin : path_choice_origins())
+            dl += psd_distance(lat.example, image_luminance(synthesize(lat, lat.width, lat.height, origin)));
         EXPECT_NEAR(dl / kPathChoiceRealisations, lat.choice_psd_lattice, 1e-12);
         EXPECT_NE(lat.path_reason.find("mean of " + std::to_string(kPathChoiceRealisations) + " syntheses"), std::string::npos) << lat.path_reason;
     }
@@ -91,12 +92,10 @@ TEST(FitLattice, BricksTakeTheLatticePathWithACloserSpectrum) {
     free_options.lattice = false;
     const FitResult free = fit_example(im, free_options);
     ASSERT_EQ(free.path, "lattice-free");
-    double mean_lattice = 0.0, mean_free = 0.0;
-    for (int i = 1; i <= 8; ++i) {
-        const glm::dvec2 origin(4096.0 * i, 2731.0 * i);  // texture units
-        mean_lattice += psd_distance(lat.example, image_luminance(synthesize(lat, lat.width, lat.height, origin))) / 8.0;
-        mean_free += psd_distance(free.example, image_luminance(synthesize(free, free.width, free.height, origin))) / 8.0;
-    }
+    std::vector<glm::dvec2> origins;
+    for (int i = 1; i <= 8; ++i) origins.emplace_back(4096.0 * i, 2731.0 * i);  // texture units
+    const double mean_lattice = mean_psd_distance(lat.example, lat, origins);
+    const double mean_free = mean_psd_distance(free.example, free, origins);
     std::cout << "[ measured ] bricks, psd_distance over 8 realisations: lattice " << mean_lattice << ", lattice-free "
               << mean_free << "\n";
     EXPECT_LT(mean_lattice, mean_free - 0.05);

@@ -178,10 +178,14 @@ Plane image_luminance(const Image& image);
 // The lattice path is kept when its syntheses are closer to the example's radial spectrum than the
 // lattice-free path's, as the mean psd_distance over this many syntheses of each (one synthesis'
 // distance moves by about 0.1 between realisations, as much as the two paths differ; docs/by-example.md
-// section 11). Realisation i is the synthesis starting at path_choice_origin(i) (texture units, far
-// apart, so the cells and their impulses are unrelated; i = 0 is the origin).
+// section 11). Realisation i is the synthesis starting at path_choice_origins()[i] (texture units, far
+// apart, so the cells and their impulses are unrelated; the first is the origin).
 constexpr int kPathChoiceRealisations = 4;
-inline glm::dvec2 path_choice_origin(int i) { return glm::dvec2(-3001.0 * i, 1877.0 * i); }
+std::vector<glm::dvec2> path_choice_origins();
+
+// The mean psd_distance (metrics.hpp) of `example` against the syntheses of `fit` of its size, one
+// starting at each origin (texture units): a spectrum distance with less of one realisation's noise.
+double mean_psd_distance(const Plane& example, const FitResult& fit, const std::vector<glm::dvec2>& origins);
 
 // The fitted kernels drawn for display: each block's kernel alone, centred in a tile of `tile` pixels
 // that spans 2 blocks; tiles in the block grid with 1-pixel gaps. Values in the structure's units.
