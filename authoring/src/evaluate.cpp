@@ -307,6 +307,10 @@ Sample eval_spot_filtered(const CompiledTexture& tex, const CSpot& spot, Point p
     const float ry = std::min(spot.support + std::sqrt(spot.m_max * yy),
                               spot.support_center + std::sqrt(spot.m_max * (ss2 + yy))) + kSupportMargin;
     const float rf = std::sqrt(spot.m_max * lmax);
+    // The same bound taken isotropically caps each kernel's reach below: every filtered Gaussian of an
+    // impulse farther than this is past its cut (the shader's rf). Tighter than support + rf where the
+    // footprint is small against the kernel.
+    const float reach_cap = spot.support_center + std::sqrt(spot.m_max * (ss2 + lmax)) + kSupportMargin;
     const bool shared_frame = spot.rotation.range == 0.f && spot.scale.range == 0.f;
     thread_local FilteredBankCache cache;
     if (shared_frame) {
@@ -324,7 +328,7 @@ Sample eval_spot_filtered(const CompiledTexture& tex, const CSpot& spot, Point p
                 const float ddx = g.x - (static_cast<float>(dx) + imp.local.x);
                 const float ddy = g.y - (static_cast<float>(dy) + imp.local.y);
                 const CKernel& kr = spot.kernels[static_cast<size_t>(imp.kernel)];
-                const float reach = kr.support / imp.inv_scale + rf + kSupportMargin;
+                const float reach = std::min(kr.support / imp.inv_scale + rf + kSupportMargin, reach_cap);
                 if (ddx * ddx + ddy * ddy >= reach * reach) return;
                 const float is = imp.inv_scale;
                 const glm::vec2 q((imp.cos_r * ddx + imp.sin_r * ddy) * is, (imp.cos_r * ddy - imp.sin_r * ddx) * is);

@@ -1120,6 +1120,13 @@ float lcsn_impl_dlayer_0(int layer, int2 pcell, float2 poff) {
 #else
 #define LCSN_IMPL_CELL_LOOP_FOR 0
 #endif
+// The filtered spot sum's cell loops, by the same rule on their own bound (generic path, 64 x 64,
+// one core: 0.1-cell filtered / unfiltered 1.44 -> 1.07 to 1.11 on jittered J = 1, docs/benchmarks.md).
+#if LCSN_MAX_FILTER_CELL_SPAN <= 2
+#define LCSN_IMPL_FILTER_CELL_LOOP_FOR 1
+#else
+#define LCSN_IMPL_FILTER_CELL_LOOP_FOR 0
+#endif
 
 // ---- template spot expanded with L=0 ----
 // Impulse k of lattice cell `cell` (unwrapped) of spot layer p, from the cell stream's state `s0`
@@ -2048,7 +2055,12 @@ float3 lcsn_impl_spot_filtered(int rec, bool spec, int2 pcell, float2 poff, floa
     float ss2 = fb.y * fb.y;
     float rx = min(p.support + sqrt(p.cut.x * xx), fb.x + sqrt(p.cut.x * (ss2 + xx))) + LCSN_SUPPORT_MARGIN;
     float ry = min(p.support + sqrt(p.cut.x * yy), fb.x + sqrt(p.cut.x * (ss2 + yy))) + LCSN_SUPPORT_MARGIN;
-    float rf = p.support + sqrt(p.cut.x * lmax) + LCSN_SUPPORT_MARGIN;   // an impulse farther contributes 0
+    // An impulse farther than rf contributes exact zeros: each of its filtered Gaussians (centre s R c,
+    // covariance s^2 R Sigma R^T + Sigma_f) is past its cut beyond |c| s + sqrt(m_max (sigma_max^2 s^2 +
+    // lambda_max(Sigma_f))), the cells' bound above taken isotropically, and beyond the unfiltered
+    // support + sqrt(m_max lambda_max(Sigma_f)). The first is the tighter where the footprint is small
+    // against the kernel (at 0.1 cell it admits about 1.4x fewer impulses than the second alone).
+    float rf = min(p.support + sqrt(p.cut.x * lmax), fb.x + sqrt(p.cut.x * (ss2 + lmax))) + LCSN_SUPPORT_MARGIN;
     float rf2 = rf * rf;
     float2 hi_gap = 1.0 - (p.window_lo + p.window_span);    // the impulse window, as lcsn_impl_spot
     int x0 = int(floor((g.x - rx) + hi_gap.x));
@@ -2072,13 +2084,24 @@ float3 lcsn_impl_spot_filtered(int rec, bool spec, int2 pcell, float2 poff, floa
     int4 dfirst = lcsn_impl_density_cells(first, dper);
     int dky = dfirst.y;
     int dsy = dfirst.w;
+#if LCSN_IMPL_FILTER_CELL_LOOP_FOR
     [loop] for (int iy = 0; iy < ny; ++iy) {
+#else
+    int iy = 0;
+    if (0 < ny && 0 < nx) {
+    [loop] do {
+#endif
         int dy = y0 + iy;
         int wx = w0.x;
         int gx = k0.x;
         int dkx = dfirst.x;
         int dsx = dfirst.z;
+#if LCSN_IMPL_FILTER_CELL_LOOP_FOR
         [loop] for (int ix = 0; ix < nx; ++ix) {
+#else
+        int ix = 0;
+        [loop] do {
+#endif
             int dx = x0 + ix;
             int2 c = int2(lcsn_impl_wrap_add(cell.x, dx), lcsn_impl_wrap_add(cell.y, dy));
             int4 dcell = int4(dkx, dky, dsx, dsy);
@@ -2162,7 +2185,12 @@ float3 lcsn_impl_spot_filtered(int rec, bool spec, int2 pcell, float2 poff, floa
                     k = k + 1;
                 } while (k < n);
             }
+#if LCSN_IMPL_FILTER_CELL_LOOP_FOR
         }
+#else
+            ix = ix + 1;
+        } while (ix < nx);
+#endif
         wy = lcsn_impl_wrap_add(wy, 1);
         if (wy == p.period.y) {
             wy = 0;
@@ -2179,7 +2207,13 @@ float3 lcsn_impl_spot_filtered(int rec, bool spec, int2 pcell, float2 poff, floa
         if (dsy == dper.w) {
             dsy = 0;
         }
+#if LCSN_IMPL_FILTER_CELL_LOOP_FOR
     }
+#else
+        iy = iy + 1;
+    } while (iy < ny);
+    }
+#endif
     s = lcsn_impl_spot_lattice_grad(p, s);
     s.y = s.y / float(p.cell_size);
     s.z = s.z / float(p.cell_size);
