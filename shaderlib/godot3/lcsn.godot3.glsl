@@ -363,25 +363,27 @@ vec4 lcsn_impl_gaussian(int pair, int odd, out vec2 pc) {
     return lcsn_fetch(pair + 0 + odd * (1 - 0));
 }
 
-// Gaussian `odd` (0 or 1) of the pair at `pair`, tapered, at q: adds (value, d/dq) to s. The body of
-// lcsn_impl_kernel's loop, written once for its two loop forms.
-void lcsn_impl_kernel_term(int pair, int odd, vec3 cut, vec2 q, inout vec3 s) {
-    vec4 ga = lcsn_fetch(pair + 0 + odd * (1 - 0));
-    vec4 gp = lcsn_fetch(pair + 2);
-    // Gaussian i: (amp, cx, cy, pxx) = ga, (pxy, pyy) = gp.xy (i even) or gp.zw (i odd)
-    vec2 pc = gp.xy;
-    if (odd == 1) {
-        pc = gp.zw;
-    }
+// One Gaussian, (amp, cx, cy, pxx) = ga and (pxy, pyy) = pc, tapered, at q: adds (value, d/dq) to s.
+// The term of every unfiltered kernel loop, and of the filtered ones over Gaussians already convolved
+// with the footprint (ga, pc then hold A / sqrt(d) and P'), so that all of them run the same operations.
+void lcsn_impl_gaussian_term(vec4 ga, vec2 pc, vec3 cut, vec2 q, inout vec3 s) {
     float ex = q.x - ga.y;
     float ey = q.y - ga.z;
-    float px = ga.w * ex + pc.x * ey;
+    float px = ga.w * ex + pc.x * ey;   // P e
     float py = pc.x * ex + pc.y * ey;
     float m = ex * px + ey * py;
     vec2 t = lcsn_impl_taper(ga.x, m, cut);
     s.x = s.x + t.x;
     s.y = s.y + t.y * px;
     s.z = s.z + t.y * py;
+}
+
+// Gaussian `odd` (0 or 1) of the pair at `pair`, tapered, at q: adds (value, d/dq) to s. The body of
+// lcsn_impl_kernel's loop, written once for its two loop forms.
+void lcsn_impl_kernel_term(int pair, int odd, vec3 cut, vec2 q, inout vec3 s) {
+    vec2 pc;
+    vec4 ga = lcsn_impl_gaussian(pair, odd, pc);
+    lcsn_impl_gaussian_term(ga, pc, cut, q, s);
 }
 
 // Kernel value and gradient at q (kernel coordinates, layer cells): a sum of tapered Gaussians,

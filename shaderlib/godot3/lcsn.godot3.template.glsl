@@ -549,25 +549,27 @@ vec4 lcsn_impl_gaussian(int pair, int odd, out vec2 pc) {
     return lcsn_fetch(pair + LCSN_GAUSS_FIRST + odd * (LCSN_GAUSS_SECOND - LCSN_GAUSS_FIRST));
 }
 
-// Gaussian `odd` (0 or 1) of the pair at `pair`, tapered, at q: adds (value, d/dq) to s. The body of
-// lcsn_impl_kernel's loop, written once for its two loop forms.
-void lcsn_impl_kernel_term(int pair, int odd, vec3 cut, vec2 q, inout vec3 s) {
-    vec4 ga = lcsn_fetch(pair + LCSN_GAUSS_FIRST + odd * (LCSN_GAUSS_SECOND - LCSN_GAUSS_FIRST));
-    vec4 gp = lcsn_fetch(pair + LCSN_GAUSS_CROSS);
-    // Gaussian i: (amp, cx, cy, pxx) = ga, (pxy, pyy) = gp.xy (i even) or gp.zw (i odd)
-    vec2 pc = gp.xy;
-    if (odd == 1) {
-        pc = gp.zw;
-    }
+// One Gaussian, (amp, cx, cy, pxx) = ga and (pxy, pyy) = pc, tapered, at q: adds (value, d/dq) to s.
+// The term of every unfiltered kernel loop, and of the filtered ones over Gaussians already convolved
+// with the footprint (ga, pc then hold A / sqrt(d) and P'), so that all of them run the same operations.
+void lcsn_impl_gaussian_term(vec4 ga, vec2 pc, vec3 cut, vec2 q, inout vec3 s) {
     float ex = q.x - ga.y;
     float ey = q.y - ga.z;
-    float px = ga.w * ex + pc.x * ey;
+    float px = ga.w * ex + pc.x * ey;   // P e
     float py = pc.x * ex + pc.y * ey;
     float m = ex * px + ey * py;
     vec2 t = lcsn_impl_taper(ga.x, m, cut);
     s.x = s.x + t.x;
     s.y = s.y + t.y * px;
     s.z = s.z + t.y * py;
+}
+
+// Gaussian `odd` (0 or 1) of the pair at `pair`, tapered, at q: adds (value, d/dq) to s. The body of
+// lcsn_impl_kernel's loop, written once for its two loop forms.
+void lcsn_impl_kernel_term(int pair, int odd, vec3 cut, vec2 q, inout vec3 s) {
+    vec2 pc;
+    vec4 ga = lcsn_impl_gaussian(pair, odd, pc);
+    lcsn_impl_gaussian_term(ga, pc, cut, q, s);
 }
 
 // Kernel value and gradient at q (kernel coordinates, layer cells): a sum of tapered Gaussians,
@@ -1370,15 +1372,7 @@ vec3 lcsn_impl_spot_0(int rec, bool spec, ivec2 pcell, vec2 poff) {
                             if (0 < hoisted) {
                                 int i = 0;
                                 do {
-                                    vec4 ga = hoist_a[i];
-                                    vec2 pc = hoist_p[i];
-                                    float ex = q.x - ga.y;
-                                    float ey = q.y - ga.z;
-                                    float px = ga.w * ex + pc.x * ey;
-                                    float py = pc.x * ex + pc.y * ey;
-                                    float m = ex * px + ey * py;
-                                    vec2 t = lcsn_impl_taper(ga.x, m, p_cut);
-                                    ks = vec3(ks.x + t.x, ks.y + t.y * px, ks.z + t.y * py);
+                                    lcsn_impl_gaussian_term(hoist_a[i], hoist_p[i], p_cut, q, ks);
                                     i = i + 1;
                                 } while (i < hoisted);
                             }
@@ -1738,15 +1732,7 @@ vec3 lcsn_impl_spot_1(int rec, bool spec, ivec2 pcell, vec2 poff) {
                             if (0 < hoisted) {
                                 int i = 0;
                                 do {
-                                    vec4 ga = hoist_a[i];
-                                    vec2 pc = hoist_p[i];
-                                    float ex = q.x - ga.y;
-                                    float ey = q.y - ga.z;
-                                    float px = ga.w * ex + pc.x * ey;
-                                    float py = pc.x * ex + pc.y * ey;
-                                    float m = ex * px + ey * py;
-                                    vec2 t = lcsn_impl_taper(ga.x, m, p_cut);
-                                    ks = vec3(ks.x + t.x, ks.y + t.y * px, ks.z + t.y * py);
+                                    lcsn_impl_gaussian_term(hoist_a[i], hoist_p[i], p_cut, q, ks);
                                     i = i + 1;
                                 } while (i < hoisted);
                             }
@@ -2120,14 +2106,7 @@ vec3 lcsn_impl_spot_filtered(int rec, bool spec, ivec2 pcell, vec2 poff, vec3 fs
                             if (0 < hoisted) {
                                 int i = 0;
                                 do {
-                                    vec4 ha = hoist_a[i];
-                                    vec2 hp = hoist_p[i];
-                                    float ex = q.x - ha.y;
-                                    float ey = q.y - ha.z;
-                                    float vx = ha.w * ex + hp.x * ey;       // P' e
-                                    float vy = hp.x * ex + hp.y * ey;
-                                    vec2 t = lcsn_impl_taper(ha.x, ex * vx + ey * vy, p_cut);
-                                    ks = vec3(ks.x + t.x, ks.y + t.y * vx, ks.z + t.y * vy);
+                                    lcsn_impl_gaussian_term(hoist_a[i], hoist_p[i], p_cut, q, ks);   // P' e
                                     i = i + 1;
                                 } while (i < hoisted);
                             }
