@@ -376,11 +376,15 @@ double patch_swd(const Plane& a, const Plane& b) {
     return total / kSwdProjections;
 }
 
-double psd_distance(const Plane& a, const Plane& b) {
-    check_min(a, 8, 8, "the first image");
-    check_min(b, 8, 8, "the second image");
-    const Plane da = density_no_dc(a), db = density_no_dc(b);
-    const std::vector<double> ba = radial_bands(da), bb = radial_bands(db);
+std::vector<double> psd_bands(const Plane& p) {
+    check_min(p, 8, 8, "the image");
+    return radial_bands(density_no_dc(p));
+}
+
+double psd_distance_of_bands(const std::vector<double>& ba, const std::vector<double>& bb) {
+    if (ba.size() != size_t(kPsdBins) || bb.size() != size_t(kPsdBins))
+        throw std::invalid_argument("psd_distance_of_bands: expected " + std::to_string(kPsdBins) + " bands each, got " +
+                                    std::to_string(ba.size()) + " and " + std::to_string(bb.size()));
     double top = 0.0;
     for (int k = 0; k < kPsdBins; ++k) top = std::max({top, ba[k], bb[k]});
     const double fl = std::max(kPsdFloor * top, 1e-30);
@@ -395,9 +399,14 @@ double psd_distance(const Plane& a, const Plane& b) {
     return used ? std::sqrt(s / used) : 0.0;
 }
 
+double psd_distance(const Plane& a, const Plane& b) {
+    check_min(a, 8, 8, "the first image");
+    check_min(b, 8, 8, "the second image");
+    return psd_distance_of_bands(psd_bands(a), psd_bands(b));
+}
+
 std::vector<double> radial_log_psd(const Plane& p) {
-    check_min(p, 8, 8, "the image");
-    std::vector<double> b = radial_bands(density_no_dc(p));
+    std::vector<double> b = psd_bands(p);
     for (double& v : b) v = v > 0.0 ? std::log10(v) : std::numeric_limits<double>::quiet_NaN();
     return b;
 }

@@ -888,9 +888,11 @@ std::vector<glm::dvec2> path_choice_origins() {
 }
 
 double mean_psd_distance(const Plane& example, const FitResult& fit, const std::vector<glm::dvec2>& origins) {
+    const std::vector<double> example_bands = psd_bands(example);  // once, not once per synthesis
     double sum = 0.0;
     for (const glm::dvec2& origin : origins)
-        sum += psd_distance(example, image_luminance(synthesize(fit, example.width, example.height, origin)));
+        sum += psd_distance_of_bands(example_bands,
+                                     psd_bands(image_luminance(synthesize(fit, example.width, example.height, origin))));
     return sum / static_cast<double>(origins.size());
 }
 

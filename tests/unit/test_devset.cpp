@@ -20,6 +20,7 @@
 #include <nlohmann/json.hpp>
 
 #include "../common/devset.hpp"
+#include "../common/far_origins.hpp"
 #include "../common/test_files.hpp"
 #include "lcsn/fit/fit.hpp"
 #include "lcsn/fit/metrics.hpp"
@@ -112,8 +113,7 @@ TEST(DevSet, MeasureDefaults) {
         // documentation run (LCSN_DEVSET_OUT): 8 more syntheses per photo would slow CI's sanitizer run.
         double psd_o8 = std::numeric_limits<double>::quiet_NaN();
         if (jsonl.is_open()) {
-            std::vector<glm::dvec2> origins;
-            for (int i = 1; i <= 8; ++i) origins.emplace_back(4096.0 * i, 2731.0 * i);  // texture units
+            const std::vector<glm::dvec2> origins = lcsn::test::far_origins(8);
             psd_o8 = mean_psd_distance(fit.example, fit, origins);
         }
         std::cout << std::left << std::setw(22) << ("[ measured ] " + e.name) << std::right << std::setw(9)

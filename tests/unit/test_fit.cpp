@@ -308,6 +308,17 @@ TEST(FitMetrics, StructureScoreSeparatesStructureFromRandomPhase) {
     const double d_noise = psd_distance(noise, noise_big), d_bricks = psd_distance(noise_big, bricks);
     std::cout << "[ measured ] psd distance noise 128x128 vs noise 256x192 " << d_noise << ", vs bricks " << d_bricks
               << "\n";
+    // In two steps (mean_psd_distance keeps the example's bands for all its syntheses): the same bits;
+    // band lists of the wrong length are refused with both lengths named.
+    EXPECT_EQ(psd_distance_of_bands(psd_bands(noise), psd_bands(noise_big)), d_noise);
+    EXPECT_EQ(psd_distance_of_bands(psd_bands(noise_big), psd_bands(bricks)), d_bricks);
+    EXPECT_EQ(psd_bands(noise).size(), size_t(kPsdBins));
+    try {
+        psd_distance_of_bands(psd_bands(noise), std::vector<double>(3, 1.0));
+        ADD_FAILURE() << "no error";
+    } catch (const std::invalid_argument& e) {
+        EXPECT_NE(std::string(e.what()).find("got 16 and 3"), std::string::npos) << e.what();
+    }
     EXPECT_LT(d_noise, 0.15);
     EXPECT_GT(d_bricks, 3.0 * d_noise);
     EXPECT_GT(patch_swd(noise, noise_big), 0.0);

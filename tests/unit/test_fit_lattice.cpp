@@ -16,6 +16,7 @@
 #include "lcsn/fit/metrics.hpp"
 #include "lcsn/fit/testset.hpp"
 #include "../common/lattice_images.hpp"
+#include "../common/far_origins.hpp"
 
 using namespace lcsn::fit;
 
@@ -92,8 +93,7 @@ TEST(FitLattice, BricksTakeTheLatticePathWithACloserSpectrum) {
     free_options.lattice = false;
     const FitResult free = fit_example(im, free_options);
     ASSERT_EQ(free.path, "lattice-free");
-    std::vector<glm::dvec2> origins;
-    for (int i = 1; i <= 8; ++i) origins.emplace_back(4096.0 * i, 2731.0 * i);  // texture units
+    const std::vector<glm::dvec2> origins = lcsn::test::far_origins(8);
     const double mean_lattice = mean_psd_distance(lat.example, lat, origins);
     const double mean_free = mean_psd_distance(free.example, free, origins);
     std::cout << "[ measured ] bricks, psd_distance over 8 realisations: lattice " << mean_lattice << ", lattice-free "

@@ -106,6 +106,12 @@ void split_halves(const Plane& p, Plane& first, Plane& second);
 // Throws std::invalid_argument when a plane is smaller than 8 x 8.
 double patch_swd(const Plane& a, const Plane& b);
 double psd_distance(const Plane& a, const Plane& b);
+// psd_distance in two steps, for one image compared with many: the band-averaged power spectral
+// densities of a plane (kPsdBins values; an empty band is negative), and the distance of two such
+// band lists (std::invalid_argument unless both hold kPsdBins). psd_distance(a, b) ==
+// psd_distance_of_bands(psd_bands(a), psd_bands(b)), bit for bit.
+std::vector<double> psd_bands(const Plane& p);
+double psd_distance_of_bands(const std::vector<double>& a, const std::vector<double>& b);
 // The band-averaged power spectral density of psd_distance, log10, kPsdBins values (empty bands: NaN).
 std::vector<double> radial_log_psd(const Plane& p);
 // Every measure above. The example must be at least 16 pixels on its longer side and 8 on the other
