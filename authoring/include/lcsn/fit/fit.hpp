@@ -141,7 +141,7 @@ struct FitResult {
     double lattice_rotation_spread = 0.0;    // radians: the layer's impulse rotation is uniform in +-this
     // Where a lattice path was fitted: psd_distance (metrics.hpp) of each path's synthesis against the
     // example on the square the choice compares, the mean over the kPathChoiceRealisations syntheses
-    // at path_choice_origin(0 ..) (NaN when no lattice path was fitted).
+    // at path_choice_origins() (NaN when no lattice path was fitted).
     double choice_psd_lattice = std::numeric_limits<double>::quiet_NaN();
     double choice_psd_lattice_free = std::numeric_limits<double>::quiet_NaN();
 
